@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.25)
+project(sh_smash VERSION 0.1.0 LANGUAGES C CXX)
+
+# Sh + SMASH: the embedded shading language of "Shader Metaprogramming",
+# its compiler, the SMASH machine, and the tools around them.
+# Layers depend downward only: shc -> stubs -> libsh -> formats <- libsmash.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(SH_WERROR "Treat warnings as errors (CI builds)" OFF)
+option(SH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SH_BUILD_TESTS "Build the tests" ON)
+
+include(cmake/Warnings.cmake)
+
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(glm REQUIRED)
+find_package(OpenImageIO REQUIRED)
+find_package(OpenSSL REQUIRED)   # SHA-256 of artifacts in manifests
+find_package(ZLIB REQUIRED)      # CRC-32 of .smb sections
+# Debian's interpreter, where the python3-* packages that tests use are installed.
+if(EXISTS /usr/bin/python3 AND NOT Python3_EXECUTABLE)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+if(SH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+add_subdirectory(formats)
+add_subdirectory(libsmash)
+add_subdirectory(libsh)
+add_subdirectory(stubs)
+add_subdirectory(shc)
+add_subdirectory(examples)
+
+if(SH_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,15 @@
+# examples: sample programs. For now the hand-assembled SMASH programs in
+# asm/, assembled into the build tree by the `examples` target (and by
+# ./run.sh into out/); later issues add the paper's C++ shaders.
+file(GLOB SH_EXAMPLE_ASM CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/asm/*.sasm)
+set(outputs)
+foreach(src ${SH_EXAMPLE_ASM})
+  get_filename_component(name ${src} NAME_WE)
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/${name}.smb)
+  add_custom_command(OUTPUT ${out} ${CMAKE_CURRENT_BINARY_DIR}/${name}.json
+    COMMAND shc asm ${src} -o ${out}
+    DEPENDS shc ${src}
+    COMMENT "Assembling ${name}.sasm")
+  list(APPEND outputs ${out})
+endforeach()
+add_custom_target(examples ALL DEPENDS ${outputs})

@@ -1,0 +1,37 @@
+// The JSON manifest that describes an .smb (formats/manifest.schema.json).
+//
+// The manifest is derived from the module and the exact bytes written, so it
+// cannot disagree with its artifact except by being paired with another one;
+// check_pair refuses such a pair.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <string_view>
+
+#include <nlohmann/json.hpp>
+
+#include "formats/module.h"
+
+namespace formats {
+
+inline constexpr int kManifestSchemaVersion = 1;
+
+// `smb_file` is the artifact's file name as the manifest records it.
+nlohmann::json make_manifest(const Module& m, std::span<const uint8_t> smb_bytes,
+                             std::string_view smb_file);
+
+// Parses manifest text and checks its structure (schema_version and the
+// fields a runtime uses). Throws FormatError (rule manifest-*) naming the
+// JSON path at fault.
+nlohmann::json parse_manifest(std::string_view text, std::string_view source_name = "<manifest>");
+
+// Throws FormatError (rule manifest-hash-mismatch) unless the manifest's
+// SHA-256 is the hash of smb_bytes.
+void check_pair(const nlohmann::json& manifest, std::span<const uint8_t> smb_bytes,
+                std::string_view manifest_name, std::string_view smb_name);
+
+std::string sha256_hex(std::span<const uint8_t> bytes);
+
+}  // namespace formats

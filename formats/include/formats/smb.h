@@ -1,0 +1,63 @@
+// Reading and writing .smb artifacts (formats/SPEC.md documents every byte).
+//
+// read_smb is the edge of the machine: it checks the header, every section,
+// every index and the control flow, and throws FormatError naming the rule,
+// section and byte offset of the first violation. A Module it returns can be
+// trusted by the interpreter without further checks.
+//
+// write_smb is deterministic (same Module, same bytes) and refuses a Module
+// that read_smb would refuse: it encodes, then validates its own output.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "formats/limits.h"
+#include "formats/module.h"
+
+namespace formats {
+
+// Section ids (SPEC.md, "Sections").
+enum class SectionId : uint32_t {
+  Constants = 1,
+  Bindings = 2,
+  Host = 3,
+  Layout = 4,  // one per level
+  Code = 5,    // one per level
+  Debug = 6,   // optional
+};
+std::string_view section_name(uint32_t id);  // "CONSTANTS" ... or "unknown"
+
+struct ReadOptions {
+  Limits limits;
+  std::string source_name = "<memory>";  // used in error messages
+};
+
+Module read_smb(std::span<const uint8_t> bytes, const ReadOptions& options = {});
+std::vector<uint8_t> write_smb(const Module& m);
+
+// The encoder without the validation step, for tests that craft bad files.
+std::vector<uint8_t> encode_smb_unchecked(const Module& m);
+
+// The header fields a reader can always read (they keep their place in every
+// format version), for tools that report on a file they refuse.
+struct SmbHeaderInfo {
+  uint16_t major = 0, minor = 0;
+  Producer producer;
+  std::vector<std::string> features;
+};
+// Throws FormatError if even the fixed header is unreadable.
+SmbHeaderInfo read_smb_header(std::span<const uint8_t> bytes, const ReadOptions& options = {});
+
+uint32_t crc32(std::span<const uint8_t> bytes);
+
+// Whole-file helpers: read a file (refusing one over the size limit) and
+// write one through a temporary name and a rename, so a crash never leaves a
+// truncated artifact where a good one was.
+std::vector<uint8_t> read_file_bytes(const std::string& path, uint64_t max_bytes);
+void write_file_atomic(const std::string& path, std::span<const uint8_t> bytes);
+
+}  // namespace formats

@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# ./run.sh: install what is missing, build into build/, and do the main job:
+# assemble, validate and disassemble the sample SMASH programs into out/.
+set -euo pipefail
+cd "$(dirname "$0")"
+source scripts/common.sh
+
+sh_ensure_packages
+sh_build build
+
+shc=build/shc/shc
+mkdir -p out
+for src in examples/asm/*.sasm; do
+  name=$(basename "$src" .sasm)
+  "$shc" asm "$src" -o "out/$name.smb" >/dev/null
+  "$shc" validate "out/$name.smb" >/dev/null
+  "$shc" dis "out/$name.smb" -o "out/$name.sasm"
+  cmp -s "$src" "out/$name.sasm" || { echo "round trip of $src differs: diff $src out/$name.sasm"; exit 1; }
+  echo "out/$name.smb  out/$name.json  out/$name.sasm  (assembled, validated, disassembled: identical text)"
+done

@@ -1,0 +1,47 @@
+# Shared by ./run.sh and ./test.sh: install what is missing, configure and build.
+# Quiet when there is nothing to do; a failing step prints its log.
+
+SH_APT_PACKAGES=(
+  build-essential cmake ninja-build pkg-config
+  libglm-dev libopenimageio-dev openimageio-tools libcli11-dev nlohmann-json3-dev libgtest-dev
+  libssl-dev zlib1g-dev
+  python3 python3-jsonschema
+  clang libclang-rt-14-dev
+)
+
+sh_log() { printf '%s\n' "$*"; }
+
+# Installs the Debian packages that are not installed yet (needs root).
+sh_ensure_packages() {
+  local missing=()
+  local p
+  for p in "${SH_APT_PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  sh_log "installing: ${missing[*]}"
+  local sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  $sudo apt-get update -qq >/dev/null
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+}
+
+# sh_build DIR [cmake options...]: configure DIR once, then build it.
+sh_build() {
+  local dir=$1
+  shift
+  local log="$dir.log"
+  mkdir -p "$dir"
+  if [ ! -f "$dir/build.ninja" ]; then
+    if ! cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "$@" >"$log" 2>&1; then
+      cat "$log"
+      sh_log "configuring $dir failed"
+      return 1
+    fi
+  fi
+  if ! cmake --build "$dir" >"$log" 2>&1; then
+    grep -v '^\[' "$log" | head -200
+    sh_log "building $dir failed (full log: $log)"
+    return 1
+  fi
+}

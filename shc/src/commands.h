@@ -1,0 +1,15 @@
+// shc subcommands. Each add_* registers one subcommand on the CLI11 app; the
+// callback throws formats::FormatError (or std::exception) on failure, which
+// main() turns into one message on stderr and exit status 1.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace shc {
+
+void add_asm_command(CLI::App& app);
+void add_dis_command(CLI::App& app);
+void add_validate_command(CLI::App& app);
+void add_info_command(CLI::App& app);
+
+}  // namespace shc

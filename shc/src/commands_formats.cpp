@@ -1,0 +1,166 @@
+// shc asm, dis, validate, info: the tools over artifacts of the formats layer.
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "commands.h"
+#include "formats/manifest.h"
+#include "formats/smb.h"
+#include "formats/text.h"
+
+namespace shc {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string read_text(const std::string& path) {
+  std::vector<uint8_t> bytes = formats::read_file_bytes(path, 64u << 20);
+  return std::string(bytes.begin(), bytes.end());
+}
+
+formats::Module load_smb(const std::string& path, std::vector<uint8_t>* bytes_out = nullptr) {
+  formats::ReadOptions options;
+  options.source_name = path;
+  std::vector<uint8_t> bytes = formats::read_file_bytes(path, options.limits.max_file_bytes);
+  formats::Module m = formats::read_smb(bytes, options);
+  if (bytes_out) *bytes_out = std::move(bytes);
+  return m;
+}
+
+std::string sibling_manifest(const std::string& smb) { return fs::path(smb).replace_extension(".json").string(); }
+
+void write_text_atomic(const std::string& path, const std::string& text) {
+  formats::write_file_atomic(path, std::span(reinterpret_cast<const uint8_t*>(text.data()), text.size()));
+}
+
+std::string layout_table(const nlohmann::json& layout) {
+  std::ostringstream out;
+  for (const auto& p : layout["params"]) {
+    std::string storage = p["storage"].get<std::string>() + "x" + std::to_string(p["components"].get<int>());
+    if (p["storage"] != "f32" && !p["normalized"].get<bool>()) storage += " int";
+    out << "      " << std::left << std::setw(16) << p["name"].get<std::string>() << std::setw(10)
+        << p["semantic"].get<std::string>() << std::setw(10) << storage << "byte " << p["byte_offset"].get<int>()
+        << "\n";
+  }
+  return out.str();
+}
+
+void print_manifest(const nlohmann::json& j, std::ostream& out) {
+  out << "artifact   " << j["artifact"]["file"].get<std::string>() << " (" << j["artifact"]["bytes"] << " bytes, format "
+      << j["artifact"]["format_version"].get<std::string>() << ")\n";
+  out << "sha256     " << j["artifact"]["sha256"].get<std::string>() << "\n";
+  out << "producer   " << j["producer"]["name"].get<std::string>() << " " << j["producer"]["version"].get<std::string>()
+      << "\n";
+  std::string caps;
+  for (const auto& c : j["capabilities"]) caps += (caps.empty() ? "" : ", ") + c.get<std::string>();
+  out << "requires   " << (caps.empty() ? "(nothing beyond the base machine)" : caps) << "\n";
+  out << "\nattributes\n";
+  if (j["attributes"].empty()) out << "  (none)\n";
+  for (const auto& a : j["attributes"]) {
+    std::ostringstream def;
+    for (const auto& v : a["default"]) def << (def.tellp() ? " " : "") << v;
+    out << "  " << std::left << std::setw(20) << a["name"].get<std::string>() << std::setw(14)
+        << a["kind"].get<std::string>() << std::setw(10) << a["semantic"].get<std::string>() << "c" << std::setw(5)
+        << a["slot"].get<int>() << (a["hidden"].get<bool>() ? "hidden  " : "        ") << def.str() << "\n";
+  }
+  out << "\ntextures\n";
+  if (j["textures"].empty()) out << "  (none)\n";
+  for (const auto& t : j["textures"])
+    out << "  " << std::left << std::setw(20) << t["name"].get<std::string>() << std::setw(6)
+        << t["target"].get<std::string>() << t["channels"].get<int>() << " channels  t" << t["unit"].get<int>() << "\n";
+  out << "\nlevels\n";
+  for (const auto& l : j["levels"]) {
+    out << "  level " << l["level"].get<int>() << " (" << l["stage"].get<std::string>() << "): "
+        << l["instructions"].get<int>() << " instructions, " << l["temps"].get<int>() << " temporaries\n";
+    out << "    inputs (" << l["inputs"]["words"].get<int>() << " words)\n" << layout_table(l["inputs"]);
+    out << "    outputs (" << l["outputs"]["words"].get<int>() << " words)\n" << layout_table(l["outputs"]);
+  }
+  out << "\nhost program: " << j["host_program"]["instructions"].get<int>() << " instructions\n";
+}
+
+}  // namespace
+
+void add_asm_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("asm", "Assemble a text program (.sasm) into a .smb artifact and its manifest");
+  auto input = std::make_shared<std::string>();
+  auto output = std::make_shared<std::string>();
+  auto manifest = std::make_shared<std::string>();
+  cmd->add_option("input", *input, "Text program to assemble")->required()->check(CLI::ExistingFile);
+  cmd->add_option("-o,--output", *output, "Artifact to write (default: the input with .smb)");
+  cmd->add_option("--manifest", *manifest, "Manifest to write (default: the artifact with .json)");
+  cmd->callback([=] {
+    std::string out = output->empty() ? fs::path(*input).replace_extension(".smb").string() : *output;
+    std::string man = manifest->empty() ? sibling_manifest(out) : *manifest;
+    formats::Module m = formats::assemble(read_text(*input), *input);
+    std::vector<uint8_t> bytes = formats::write_smb(m);
+    nlohmann::json j = formats::make_manifest(m, bytes, fs::path(out).filename().string());
+    formats::write_file_atomic(out, bytes);
+    write_text_atomic(man, j.dump(2) + "\n");
+    std::cout << "wrote " << out << " (" << bytes.size() << " bytes) and " << man << "\n";
+  });
+}
+
+void add_dis_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("dis", "Disassemble a .smb artifact into its canonical text form");
+  auto input = std::make_shared<std::string>();
+  auto output = std::make_shared<std::string>();
+  cmd->add_option("input", *input, "Artifact to disassemble")->required()->check(CLI::ExistingFile);
+  cmd->add_option("-o,--output", *output, "Write the text here instead of standard output");
+  cmd->callback([=] {
+    std::string text = formats::disassemble(load_smb(*input));
+    if (output->empty())
+      std::cout << text;
+    else
+      write_text_atomic(*output, text);
+  });
+}
+
+void add_validate_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "validate", "Check a .smb artifact (and its manifest, if given or found beside it) against every rule of the format");
+  auto input = std::make_shared<std::string>();
+  auto manifest = std::make_shared<std::string>();
+  cmd->add_option("input", *input, "Artifact to check")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--manifest", *manifest, "Manifest to check against the artifact (default: the artifact with .json, if present)");
+  cmd->callback([=] {
+    std::vector<uint8_t> bytes;
+    formats::Module m = load_smb(*input, &bytes);
+    std::string man = *manifest;
+    if (man.empty() && fs::exists(sibling_manifest(*input))) man = sibling_manifest(*input);
+    if (!man.empty()) {
+      nlohmann::json j = formats::parse_manifest(read_text(man), man);
+      formats::check_pair(j, bytes, man, *input);
+    }
+    size_t instructions = m.host.code.size();
+    for (const auto& l : m.levels) instructions += l.program.code.size();
+    std::cout << *input << ": valid (" << m.levels.size() << " levels, " << instructions << " instructions"
+              << (man.empty() ? "" : ", manifest " + man + " matches") << ")\n";
+  });
+}
+
+void add_info_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("info", "Print an artifact's manifest (attributes, textures, layouts) as tables");
+  auto input = std::make_shared<std::string>();
+  auto json = std::make_shared<bool>(false);
+  cmd->add_option("input", *input, "A .json manifest, or a .smb artifact (its manifest is derived)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_flag("--json", *json, "Print the manifest as JSON instead of tables");
+  cmd->callback([=] {
+    nlohmann::json j;
+    if (fs::path(*input).extension() == ".json") {
+      j = formats::parse_manifest(read_text(*input), *input);
+    } else {
+      std::vector<uint8_t> bytes;
+      formats::Module m = load_smb(*input, &bytes);
+      j = formats::make_manifest(m, bytes, fs::path(*input).filename().string());
+    }
+    if (*json)
+      std::cout << j.dump(2) << "\n";
+    else
+      print_manifest(j, std::cout);
+  });
+}
+
+}  // namespace shc

@@ -1,0 +1,27 @@
+// shc: the Sh + SMASH toolchain driver.
+#include <iostream>
+
+#include "commands.h"
+#include "formats/error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"shc: the Sh + SMASH shader toolchain (SMASH artifacts: .smb programs and .json manifests)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("shc ") + SH_SMASH_VERSION);
+  shc::add_asm_command(app);
+  shc::add_dis_command(app);
+  shc::add_validate_command(app);
+  shc::add_info_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const formats::FormatError& e) {
+    std::cerr << "shc: error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "shc: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,22 @@
+# Tests: tests/<layer>/ unit tests (GoogleTest), tests/golden/ golden files,
+# tests/error/ inputs that must fail with a given rule, tests/regression/
+# minimized cases kept forever, tests/fuzz/ fuzz targets.
+include(GoogleTest)
+
+function(sh_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE formats GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE SH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  sh_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+sh_test(isa_test formats/isa_test.cpp)
+sh_test(packet_test formats/packet_test.cpp)
+sh_test(smb_test formats/smb_test.cpp)
+#VT sh_test(validate_test formats/validate_test.cpp)
+#CT sh_test(corruption_test formats/corruption_test.cpp)
+sh_test(text_test formats/text_test.cpp)
+sh_test(manifest_test formats/manifest_test.cpp)
+
+add_subdirectory(cli)

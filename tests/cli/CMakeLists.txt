@@ -1,0 +1,5 @@
+# End-to-end tests of the shc command line, and the JSON Schema check of
+# every manifest the project writes.
+add_test(NAME shc_cli
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/shc_cli_test.sh $<TARGET_FILE:shc> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/work ${Python3_EXECUTABLE} $<TARGET_FILE:manifest_test>)

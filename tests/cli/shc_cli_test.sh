@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# shc_cli_test.sh SHC SOURCE_DIR WORK_DIR PYTHON MANIFEST_TEST
+# Runs shc as a user would and checks exit codes, outputs and messages.
+set -u
+shc=$1 src=$2 work=$3 python=$4 manifest_test=$5
+rm -rf "$work" && mkdir -p "$work"
+passed=0 failed=0
+check() {  # check NAME COMMAND...: the command must succeed
+  local name=$1
+  shift
+  if "$@" >"$work/out.txt" 2>"$work/err.txt"; then
+    passed=$((passed + 1))
+  else
+    failed=$((failed + 1))
+    echo "FAILED: $name"
+    sed 's/^/  | /' "$work/out.txt" "$work/err.txt"
+  fi
+}
+fails_with() {  # fails_with NAME PATTERN COMMAND...: non-zero exit and stderr matching PATTERN
+  local name=$1 pattern=$2
+  shift 2
+  "$@" >"$work/out.txt" 2>"$work/err.txt"
+  local rc=$?
+  if [ $rc -ne 0 ] && grep -Eq -- "$pattern" "$work/err.txt"; then
+    passed=$((passed + 1))
+  else
+    failed=$((failed + 1))
+    echo "FAILED: $name (exit $rc, wanted non-zero and stderr matching '$pattern')"
+    sed 's/^/  | /' "$work/err.txt"
+  fi
+}
+
+check "help lists the subcommands" bash -c "'$shc' --help | grep -q asm && '$shc' --help | grep -q validate"
+for sub in asm dis validate info; do
+  check "$sub --help" "$shc" "$sub" --help
+done
+check "version" bash -c "'$shc' --version | grep -q '^shc [0-9]'"
+fails_with "no subcommand" "subcommand" "$shc"
+
+for name in phong julia; do
+  check "asm $name" "$shc" asm "$src/examples/asm/$name.sasm" -o "$work/$name.smb"
+  check "asm wrote the manifest" test -s "$work/$name.json"
+  check "validate $name with its manifest" bash -c "'$shc' validate '$work/$name.smb' | grep -q 'manifest .* matches'"
+  check "dis $name is the source text" bash -c "'$shc' dis '$work/$name.smb' | cmp - '$src/examples/asm/$name.sasm'"
+  check "info $name" bash -c "'$shc' info '$work/$name.json' | grep -q 'level 1 (fragment)'"
+done
+check "info reads an .smb" bash -c "'$shc' info '$work/phong.smb' | grep -q phong_kd"
+
+cp "$work/phong.smb" "$work/corrupt.smb"
+printf '\x55' | dd of="$work/corrupt.smb" bs=1 seek=200 conv=notrunc 2>/dev/null
+fails_with "corrupted byte: offset and rule" "corrupt.smb: byte 0x[0-9a-f]+ .*\[section-checksum\]" \
+  "$shc" validate "$work/corrupt.smb"
+head -c 100 "$work/phong.smb" >"$work/short.smb"
+fails_with "truncated file" "short.smb: byte 0x[0-9a-f]+.*\[(truncated|header-size|section-overrun)\]" \
+  "$shc" validate "$work/short.smb"
+fails_with "not an artifact" "\[bad-magic\]" "$shc" validate "$src/examples/asm/phong.sasm"
+fails_with "manifest of another artifact" "\[manifest-hash-mismatch\]" \
+  "$shc" validate "$work/phong.smb" --manifest "$work/julia.json"
+
+printf '.smash 1.0\n.host temps 0\n  ADD r0, r1\n' >"$work/bad.sasm"
+fails_with "asm error names file:line:col" "bad.sasm:3:[0-9]+: .*\[asm-syntax\]" \
+  "$shc" asm "$work/bad.sasm" -o "$work/bad.smb"
+check "a failed asm leaves no artifact" test ! -e "$work/bad.smb"
+printf '.smash 1.0\n.level 0 temps 1\n.output "p" point f32x4\n  MOV o0, r5\n' >"$work/invalid.sasm"
+fails_with "asm refuses an invalid module" "\[register-bound\]" "$shc" asm "$work/invalid.sasm" -o "$work/invalid.smb"
+check "an invalid module leaves no artifact" test ! -e "$work/invalid.smb"
+fails_with "unwritable output" "\[file-write\]" "$shc" asm "$src/examples/asm/phong.sasm" -o "$work/no/such/dir/x.smb"
+
+# Every manifest the project writes validates against the published schema.
+mkdir -p "$work/manifests"
+check "manifest_test writes its manifests" env SH_MANIFEST_OUT_DIR="$work/manifests" "$manifest_test"
+check "manifests match formats/manifest.schema.json" "$python" "$src/tests/formats/check_manifests.py" \
+  "$src/formats/manifest.schema.json" "$work" "$src/tests/golden"
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]
