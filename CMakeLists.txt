@@ -13,6 +13,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(SH_WERROR "Treat warnings as errors (CI builds)" OFF)
 option(SH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SH_BUILD_TESTS "Build the tests" ON)
+option(SH_FUZZ "Build only the libFuzzer targets (needs clang)" OFF)
 
 include(cmake/Warnings.cmake)
 
@@ -31,6 +32,14 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 if(SH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(SH_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+  add_subdirectory(formats)
+  add_subdirectory(tests/fuzz)
+  return()
 endif()
 
 add_subdirectory(formats)

@@ -2,10 +2,14 @@
 # ./test.sh: install what is missing, build, and run every test; exits
 # non-zero on any failure. Runs the suite twice: a warnings-as-errors build
 # (build/) and an AddressSanitizer + UndefinedBehaviorSanitizer build
-# (build-asan/).
+# (build-asan/), then runs each libFuzzer target for a bounded time
+# (60 s; ./test.sh --long for 10 minutes each).
 set -euo pipefail
 cd "$(dirname "$0")"
 source scripts/common.sh
+
+fuzz_seconds=60
+[ "${1:-}" = "--long" ] && fuzz_seconds=600
 
 sh_ensure_packages
 
@@ -25,3 +29,5 @@ run_suite build
 echo "== build-asan/ (AddressSanitizer, UndefinedBehaviorSanitizer)"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   run_suite build-asan -DSH_SANITIZE=ON -DCMAKE_BUILD_TYPE=Debug
+echo "== fuzzing (${fuzz_seconds} s per target)"
+scripts/fuzz.sh "$fuzz_seconds"

@@ -6,7 +6,7 @@ SH_APT_PACKAGES=(
   libglm-dev libopenimageio-dev openimageio-tools libcli11-dev nlohmann-json3-dev libgtest-dev
   libssl-dev zlib1g-dev
   python3 python3-jsonschema
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev libmpfr-dev
 )
 
 sh_log() { printf '%s\n' "$*"; }

@@ -18,5 +18,7 @@ sh_test(smb_test formats/smb_test.cpp)
 #CT sh_test(corruption_test formats/corruption_test.cpp)
 sh_test(text_test formats/text_test.cpp)
 sh_test(manifest_test formats/manifest_test.cpp)
+sh_test(regression_test formats/regression_test.cpp)
 
 add_subdirectory(cli)
+

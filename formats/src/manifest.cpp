@@ -324,6 +324,11 @@ json parse_manifest(std::string_view text, std::string_view source_name) {
     throw FormatError("manifest-json", std::string(source_name),
                       "is not valid JSON (byte " + std::to_string(e.byte) + "): " + e.what() +
                           "; regenerate it with shc build");
+  } catch (const json::exception& e) {
+    // Valid syntax the library still refuses, such as a number too large
+    // for a double (found by fuzzing: tests/regression/manifest-number-overflow.json).
+    throw FormatError("manifest-json", std::string(source_name),
+                      std::string("cannot be read: ") + e.what() + "; regenerate it with shc build");
   }
   Checker ck(source_name);
   ck.check(root, "", Want::Object);

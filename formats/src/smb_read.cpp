@@ -118,6 +118,8 @@ Header read_header_fields(std::span<const uint8_t> bytes, const ReadOptions& o, 
   h.info.producer.name = hc.string("producer name", o.limits);
   h.info.producer.version = hc.string("producer version", o.limits);
   h.features_at = hc.pos();
+  // Past the producer, the header's layout belongs to the major version.
+  if (h.info.major != kFormatMajor) return h;
   uint32_t nf = hc.count("feature count", 4, 64);
   for (uint32_t i = 0; i < nf; ++i) h.info.features.push_back(hc.string("feature name", o.limits));
   for (size_t i = hc.pos(); i < h.header_size; ++i)

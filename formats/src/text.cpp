@@ -185,7 +185,8 @@ class LineParser {
     if (w.rfind("nan:0x", 0) == 0) {
       uint32_t bits = 0;
       auto r = std::from_chars(w.data() + 6, w.data() + w.size(), bits, 16);
-      if (r.ec == std::errc() && r.ptr == w.data() + w.size() && w.size() <= 14) {
+      bool is_nan = (bits & 0x7F800000u) == 0x7F800000u && (bits & 0x007FFFFFu) != 0;
+      if (r.ec == std::errc() && r.ptr == w.data() + w.size() && w.size() <= 14 && is_nan) {
         float f;
         std::memcpy(&f, &bits, 4);
         return f;
@@ -195,7 +196,7 @@ class LineParser {
       auto r = std::from_chars(w.data(), w.data() + w.size(), f);
       if (r.ec == std::errc() && r.ptr == w.data() + w.size()) return f;
     }
-    fail("asm-number", std::string("expected ") + what + " (a number, inf, -inf or nan:0xBITS), got '" + w + "'");
+    fail("asm-number", std::string("expected ") + what + " (a number, inf, -inf or nan:0xBITS with NaN bits), got '" + w + "'");
   }
   // A register "<letter><index>" of the given file.
   uint16_t reg(RegFile expected, const char* what) {
@@ -452,7 +453,7 @@ Module assemble(std::string_view text, std::string_view source_name) {
       prog->temp_count = p.number("the temporary count", 0xFFFFFFFFu);
       current = prog;
     } else if (head == ".input" || head == ".output") {
-      if (!level) p.fail("asm-order", head + " must follow a '.level' directive");
+      if (!level || current != &level->program) p.fail("asm-order", head + " must follow a '.level' directive");
       if (!current->code.empty()) p.fail("asm-order", head + " must come before the level's instructions");
       ParamDecl d;
       d.name = p.quoted("the parameter name");
@@ -477,6 +478,7 @@ Module assemble(std::string_view text, std::string_view source_name) {
       if (m.debug) p.fail("asm-order", "'.debug' appears twice");
       m.debug.emplace();
       current = nullptr;
+      level = nullptr;
     } else if (head == ".debug.file" || head == ".debug.line") {
       if (!m.debug) p.fail("asm-order", head + " must follow '.debug'");
       if (head == ".debug.file") {

@@ -184,13 +184,11 @@ void validate_param(const ParamDecl& p, const ByteCursor& c, size_t at) {
 }
 
 void validate_layout(const PacketLayout& layout, const ByteCursor& c, size_t at) {
-  if (layout.params.size() > kMaxPacketWords)
-    c.fail_at(at, "layout-too-long", "a layout of " + std::to_string(layout.params.size()) +
-                                         " parameters cannot fit a packet of 255 words");
-  LayoutPlan plan = plan_layout(layout);
-  if (plan.words > kMaxPacketWords)
-    c.fail_at(at, "layout-too-long",
-              "the parameters pack into " + std::to_string(plan.words) + " words; a packet holds at most 255");
+  try {
+    plan_layout(layout);  // the packing rule lives there, with its own checks
+  } catch (const FormatError& e) {
+    c.fail_at(at, e.rule(), e.detail());
+  }
 }
 
 void validate_level_interface(const Level& vertex, const Level& fragment, const ByteCursor& c, size_t at) {

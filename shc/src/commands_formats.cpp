@@ -39,7 +39,7 @@ std::string layout_table(const nlohmann::json& layout) {
   for (const auto& p : layout["params"]) {
     std::string storage = p["storage"].get<std::string>() + "x" + std::to_string(p["components"].get<int>());
     if (p["storage"] != "f32" && !p["normalized"].get<bool>()) storage += " int";
-    out << "      " << std::left << std::setw(16) << p["name"].get<std::string>() << std::setw(10)
+    out << "      " << std::left << std::setw(16) << p["name"].get<std::string>() + " " << std::setw(10)
         << p["semantic"].get<std::string>() << std::setw(10) << storage << "byte " << p["byte_offset"].get<int>()
         << "\n";
   }
@@ -60,14 +60,14 @@ void print_manifest(const nlohmann::json& j, std::ostream& out) {
   for (const auto& a : j["attributes"]) {
     std::ostringstream def;
     for (const auto& v : a["default"]) def << (def.tellp() ? " " : "") << v;
-    out << "  " << std::left << std::setw(20) << a["name"].get<std::string>() << std::setw(14)
+    out << "  " << std::left << std::setw(27) << a["name"].get<std::string>() + " " << std::setw(14)
         << a["kind"].get<std::string>() << std::setw(10) << a["semantic"].get<std::string>() << "c" << std::setw(5)
         << a["slot"].get<int>() << (a["hidden"].get<bool>() ? "hidden  " : "        ") << def.str() << "\n";
   }
   out << "\ntextures\n";
   if (j["textures"].empty()) out << "  (none)\n";
   for (const auto& t : j["textures"])
-    out << "  " << std::left << std::setw(20) << t["name"].get<std::string>() << std::setw(6)
+    out << "  " << std::left << std::setw(27) << t["name"].get<std::string>() + " " << std::setw(6)
         << t["target"].get<std::string>() << t["channels"].get<int>() << " channels  t" << t["unit"].get<int>() << "\n";
   out << "\nlevels\n";
   for (const auto& l : j["levels"]) {

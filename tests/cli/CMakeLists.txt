@@ -3,3 +3,7 @@
 add_test(NAME shc_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/shc_cli_test.sh $<TARGET_FILE:shc> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/work ${Python3_EXECUTABLE} $<TARGET_FILE:manifest_test>)
+
+# The opcode table of formats/SPEC.md is generated from isa.def.
+add_test(NAME spec_opcode_table
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/gen-spec-opcodes.py --check ${PROJECT_SOURCE_DIR}/formats/SPEC.md)

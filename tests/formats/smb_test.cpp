@@ -5,6 +5,7 @@
 
 #include <filesystem>
 
+#include "formats/manifest.h"
 #include "formats/smb.h"
 #include "formats/text.h"
 #include "test_util.h"
@@ -51,6 +52,18 @@ TEST(Golden, DisassemblingGivesTheCanonicalText) {
     o.source_name = c.smb_path;
     Module m = read_smb(test_util::read_bytes(c.smb_path), o);
     EXPECT_EQ(disassemble(m), test_util::read_text(c.text_path));
+  }
+}
+
+TEST(Golden, ManifestsDescribeTheirBinaries) {
+  for (const GoldenCase& c : golden_cases()) {
+    SCOPED_TRACE(c.smb_path);
+    std::string json_path = c.smb_path.substr(0, c.smb_path.size() - 4) + ".json";
+    nlohmann::json j = parse_manifest(test_util::read_text(json_path), json_path);
+    std::vector<uint8_t> bytes = test_util::read_bytes(c.smb_path);
+    check_pair(j, bytes, json_path, c.smb_path);
+    std::string file = std::filesystem::path(c.smb_path).filename().string();
+    EXPECT_EQ(make_manifest(read_smb(bytes), bytes, file), j);
   }
 }
 

@@ -44,7 +44,7 @@ enum OpFlag : uint32_t {
   kScalar = 1u << 2,        // reads the x component of each source, replicates
   kFragmentOnly = 1u << 3,  // needs a 2x2 quad: levels >= 1 only
   kTexture = 1u << 4,       // control field = TextureTarget
-  kProjective = 1u << 5,    // coordinate divided by its last component
+  kProjective = 1u << 5,    // first d coordinates divided by component d (d = target dims)
   kNoiseDim = 1u << 6,      // control field = dimension 1..3
   kIfOpen = 1u << 7,
   kIfElse = 1u << 8,

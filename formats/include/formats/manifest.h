@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "formats/error.h"
 #include "formats/module.h"
 
 namespace formats {

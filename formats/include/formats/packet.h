@@ -46,6 +46,10 @@ enum class PacketType : uint8_t {
 };
 std::string_view packet_type_name(PacketType t);
 
+// How the rasterizer assembles the vertices between BeginPrimitive and
+// EndPrimitive.
+enum class PrimitiveMode : uint32_t { Triangles = 0, TriangleStrip = 1, TriangleFan = 2 };
+
 struct PacketHeader {
   PacketType type = PacketType::Vertex;
   uint8_t length = 0;  // payload words

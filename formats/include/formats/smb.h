@@ -15,6 +15,7 @@
 #include <string_view>
 #include <vector>
 
+#include "formats/error.h"
 #include "formats/limits.h"
 #include "formats/module.h"
 

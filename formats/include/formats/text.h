@@ -8,6 +8,7 @@
 #include <string>
 #include <string_view>
 
+#include "formats/error.h"
 #include "formats/module.h"
 
 namespace formats {

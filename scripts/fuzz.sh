@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# scripts/fuzz.sh [SECONDS]: builds the libFuzzer targets (build-fuzz/, clang)
+# and runs each for SECONDS (default 60) from a seed corpus of the golden,
+# error and regression files. Prints executions and coverage per target;
+# exits non-zero if any target finds a crash, leaving the input in
+# build-fuzz/findings/ (minimize it with -minimize_crash=1 and add it to
+# tests/regression/).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+source scripts/common.sh
+seconds=${1:-60}
+CC=clang CXX=clang++ sh_build build-fuzz -DSH_FUZZ=ON
+
+corpus_of() {  # the seed files for one target
+  case $1 in
+    fuzz_smb) ls tests/golden/*.smb tests/regression/*.smb 2>/dev/null ;;
+    fuzz_asm) ls tests/golden/*.sasm examples/asm/*.sasm tests/error/*.sasm tests/regression/*.sasm 2>/dev/null ;;
+    fuzz_manifest) ls tests/golden/*.json tests/regression/*.json 2>/dev/null ;;
+  esac
+}
+
+status=0
+mkdir -p build-fuzz/findings
+for target in fuzz_smb fuzz_asm fuzz_manifest; do
+  corpus=build-fuzz/corpus/$target
+  mkdir -p "$corpus"
+  corpus_of "$target" | xargs -r cp -t "$corpus"
+  log=build-fuzz/$target.log
+  if build-fuzz/tests/fuzz/$target -max_total_time="$seconds" -print_final_stats=1 -timeout=10 -rss_limit_mb=2048 \
+       -artifact_prefix=build-fuzz/findings/$target- "$corpus" >"$log" 2>&1; then
+    execs=$(grep -o 'stat::number_of_executed_units: [0-9]*' "$log" | awk '{print $2}')
+    cov=$(grep -Eo 'cov: [0-9]+' "$log" | tail -1 | awk '{print $2}')
+    echo "$target: ${execs:-?} executions in ${seconds}s, coverage ${cov:-?} edges, no finding"
+  else
+    echo "$target: FINDING (see $log and build-fuzz/findings/)"
+    grep -E 'ERROR|runtime error|what\(\)' "$log" | head -5
+    status=1
+  fi
+done
+exit $status

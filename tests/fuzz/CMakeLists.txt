@@ -1,0 +1,8 @@
+# libFuzzer targets (clang, -DSH_FUZZ=ON). ./test.sh runs each for a bounded
+# time from a seed corpus of the golden files; a crash found becomes a case
+# in tests/regression/ that stays forever.
+foreach(name fuzz_smb fuzz_asm fuzz_manifest)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE formats)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+endforeach()
