@@ -30,4 +30,19 @@ echo "== build-asan/ (AddressSanitizer, UndefinedBehaviorSanitizer)"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   run_suite build-asan -DSH_SANITIZE=ON -DCMAKE_BUILD_TYPE=Debug
 echo "== fuzzing (${fuzz_seconds} s per target)"
-scripts/fuzz.sh "$fuzz_seconds"
+fuzz_failed=0
+scripts/fuzz.sh "$fuzz_seconds" || fuzz_failed=$?
+
+# One closing line over both suites and the fuzz runs.
+total=0
+for log in build/ctest.log build-asan/ctest.log; do
+  n=$(grep -Eo 'tests failed out of [0-9]+' "$log" | awk '{print $NF}')
+  total=$((total + ${n:-0}))
+done
+fuzz_targets=$(ls tests/fuzz/*.cpp | wc -l)
+if [ "$fuzz_failed" -eq 0 ]; then
+  echo "total: $((total + fuzz_targets)) passed, 0 failed"
+else
+  echo "total: $((total + fuzz_targets - fuzz_failed)) passed, $fuzz_failed failed (fuzzing found a crash; see above)"
+  exit 1
+fi

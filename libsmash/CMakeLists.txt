@@ -1,5 +1,28 @@
-# libsmash: the SMASH simulator (issue "libsmash"). Depends on formats only.
-# Not implemented yet: the target exists so the layering is fixed from the start.
-add_library(smash INTERFACE)
-target_include_directories(smash INTERFACE include)
-target_link_libraries(smash INTERFACE formats)
+# libsmash: the SMASH simulator. Depends on formats only, never on libsh.
+
+# The machine's own math (transcendentals, noise, fp16): no libm in the
+# accurate/fast/half paths, no FMA contraction, so results are the same
+# bytes on every host.
+add_library(smash_math STATIC
+  src/math/transcendental.cpp
+  src/math/noise.cpp
+  src/math/half.cpp
+)
+target_include_directories(smash_math PUBLIC src/math)
+target_compile_options(smash_math PRIVATE -ffp-contract=off -fno-fast-math)
+set_target_properties(smash_math PROPERTIES POSITION_INDEPENDENT_CODE ON)
+sh_warnings(smash_math)
+
+# The machine (shader units, pipeline, rasterizer, textures, sm* API).
+add_library(smash STATIC
+  src/precision.cpp
+  src/unit/shader_unit.cpp
+  src/unit/host_program.cpp
+)
+target_include_directories(smash PUBLIC include PRIVATE src)
+target_link_libraries(smash PUBLIC formats PRIVATE smash_math)
+# No FMA contraction (results must not depend on the compiler); nothing reads
+# errno, so sqrt can vectorize.
+target_compile_options(smash PRIVATE -ffp-contract=off -fno-math-errno)
+set_target_properties(smash PROPERTIES POSITION_INDEPENDENT_CODE ON)
+sh_warnings(smash)

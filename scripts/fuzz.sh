@@ -2,7 +2,7 @@
 # scripts/fuzz.sh [SECONDS]: builds the libFuzzer targets (build-fuzz/, clang)
 # and runs each for SECONDS (default 60) from a seed corpus of the golden,
 # error and regression files. Prints executions and coverage per target;
-# exits non-zero if any target finds a crash, leaving the input in
+# exits with the number of targets that found a crash, leaving the input in
 # build-fuzz/findings/ (minimize it with -minimize_crash=1 and add it to
 # tests/regression/).
 set -euo pipefail
@@ -11,12 +11,15 @@ source scripts/common.sh
 seconds=${1:-60}
 CC=clang CXX=clang++ sh_build build-fuzz -DSH_FUZZ=ON
 
+shopt -s nullglob
 corpus_of() {  # the seed files for one target
+  local files=()
   case $1 in
-    fuzz_smb) ls tests/golden/*.smb tests/regression/*.smb 2>/dev/null ;;
-    fuzz_asm) ls tests/golden/*.sasm examples/asm/*.sasm tests/error/*.sasm tests/regression/*.sasm 2>/dev/null ;;
-    fuzz_manifest) ls tests/golden/*.json tests/regression/*.json 2>/dev/null ;;
+    fuzz_smb) files=(tests/golden/*.smb tests/regression/*.smb) ;;
+    fuzz_asm) files=(tests/golden/*.sasm examples/asm/*.sasm tests/error/*.sasm tests/regression/*.sasm) ;;
+    fuzz_manifest) files=(tests/golden/*.json tests/regression/*.json) ;;
   esac
+  printf '%s\n' "${files[@]}"
 }
 
 status=0
@@ -34,7 +37,7 @@ for target in fuzz_smb fuzz_asm fuzz_manifest; do
   else
     echo "$target: FINDING (see $log and build-fuzz/findings/)"
     grep -E 'ERROR|runtime error|what\(\)' "$log" | head -5
-    status=1
+    status=$((status + 1))
   fi
 done
 exit $status

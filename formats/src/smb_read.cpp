@@ -348,6 +348,7 @@ Module read_smb(std::span<const uint8_t> bytes, const ReadOptions& o) {
         size_t l_at = s.pos();
         Level l;
         l.level = s.u32("level");
+        s.set_section("section LAYOUT level " + std::to_string(l.level));
         if (l.level != m.levels.size())
           s.fail_at(l_at, "level-order", "LAYOUT of level " + std::to_string(l.level) + " where level " +
                                              std::to_string(m.levels.size()) + " was expected (levels ascend from 0)");

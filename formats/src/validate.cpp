@@ -43,14 +43,14 @@ void check_register(RegFile f, uint32_t index, uint32_t span, bool write, const 
     allowed = f == RegFile::Input || f == RegFile::Constant || f == RegFile::Temp;
   if (!allowed)
     c.fail_at(at, "operand-file",
-              std::string(mnemonic) + " " + (write ? "writes" : "reads") + " a " + file_word(f) +
+              std::string(mnemonic) + " " + (write ? "writes" : "reads") + (f == RegFile::Input || f == RegFile::Output ? " an " : " a ") + file_word(f) +
                   " register, which " + (ctx.host ? "the host program" : "a shader level") +
                   " may not " + (write ? "write" : "read"));
   uint32_t size = file_size(ctx, f);
   if (uint64_t(index) + span > size)
     c.fail_at(at, "register-bound",
               std::string(mnemonic) + " uses " + reg_name(f, index + span - 1) + ", but the program has " +
-                  std::to_string(size) + " " + file_word(f) + " registers");
+                  std::to_string(size) + " " + file_word(f) + (size == 1 ? " register" : " registers"));
 }
 
 }  // namespace
@@ -268,8 +268,9 @@ void validate_debug(const DebugInfo& d, const Module& m, const ByteCursor& c, si
     if (!p) c.fail_at(entry_at, "debug-reference", "debug entry names level " + std::to_string(l.level) + ", which does not exist");
     if (l.instruction >= p->code.size())
       c.fail_at(entry_at, "debug-reference",
-                "debug entry names instruction " + std::to_string(l.instruction) + ", but the program has " +
-                    std::to_string(p->code.size()));
+                "debug entry names instruction " + std::to_string(l.instruction) + " of " +
+                    (l.level == kHostLevel ? std::string("the host program") : "level " + std::to_string(l.level)) +
+                    ", which has " + std::to_string(p->code.size()) + " instructions");
     if (l.file >= d.files.size())
       c.fail_at(entry_at, "debug-reference", "debug entry names file " + std::to_string(l.file) + ", but " +
                                                  std::to_string(d.files.size()) + " files are listed");

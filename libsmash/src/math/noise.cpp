@@ -1,0 +1,109 @@
+// Ken Perlin's "Improved Noise" (SIGGRAPH 2002), the reference algorithm of
+// https://mrl.cs.nyu.edu/~perlin/noise/ (permutation table, fade
+// 6t^5 - 15t^4 + 10t^3, 12 gradient directions chosen by hash & 15),
+// evaluated either all in float or all in double.
+//
+// Defined behaviour for every input (no UB, no crash):
+//   * The lattice cell is floor(c) mod 256, computed exactly in floating
+//     point (floor of a float/double via integer conversion only where it is
+//     in range; beyond 2^23 (float) / 2^52 (double) every value is already
+//     an integer). So noise has period exactly 256 in each coordinate and
+//     noise(x + 256k, ...) == noise(x, ...) bit for bit while x + 256k is
+//     exact.
+//   * At large coordinates the fraction c - floor(c) keeps the precision of
+//     the input: in float above 2^23 every coordinate is an integer, so the
+//     noise depends only on the coordinates mod 256 and is 0 where all three
+//     are integers (lattice points).
+//   * NaN or +-inf in any coordinate returns NaN (as Perlin's Java reference
+//     does: there x - floor(x) is NaN).
+//   * |noise| <= 1 (measured maximum about 0.97 in 3D, see docs/precision.md).
+#include "smash_math.h"
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+
+namespace smash::math {
+namespace {
+
+constexpr std::uint8_t kPermutation[256] = {
+    151, 160, 137, 91,  90,  15,  131, 13,  201, 95,  96,  53,  194, 233, 7,   225, 140, 36,  103, 30,  69,  142,
+    8,   99,  37,  240, 21,  10,  23,  190, 6,   148, 247, 120, 234, 75,  0,   26,  197, 62,  94,  252, 219, 203,
+    117, 35,  11,  32,  57,  177, 33,  88,  237, 149, 56,  87,  174, 20,  125, 136, 171, 168, 68,  175, 74,  165,
+    71,  134, 139, 48,  27,  166, 77,  146, 158, 231, 83,  111, 229, 122, 60,  211, 133, 230, 220, 105, 92,  41,
+    55,  46,  245, 40,  244, 102, 143, 54,  65,  25,  63,  161, 1,   216, 80,  73,  209, 76,  132, 187, 208, 89,
+    18,  169, 200, 196, 135, 130, 116, 188, 159, 86,  164, 100, 109, 198, 173, 186, 3,   64,  52,  217, 226, 250,
+    124, 123, 5,   202, 38,  147, 118, 126, 255, 82,  85,  212, 207, 206, 59,  227, 47,  16,  58,  17,  182, 189,
+    28,  42,  223, 183, 170, 213, 119, 248, 152, 2,   44,  154, 163, 70,  221, 153, 101, 155, 167, 43,  172, 9,
+    129, 22,  39,  253, 19,  98,  108, 110, 79,  113, 224, 232, 178, 185, 112, 104, 218, 246, 97,  228, 251, 34,
+    242, 193, 238, 210, 144, 12,  191, 179, 162, 241, 81,  51,  145, 235, 249, 14,  239, 107, 49,  192, 214, 31,
+    181, 199, 106, 157, 184, 84,  204, 176, 115, 121, 50,  45,  127, 4,   150, 254, 138, 236, 205, 93,  222, 114,
+    67,  29,  24,  72,  243, 141, 128, 195, 78,  66,  215, 61,  156, 180,
+};
+
+constexpr std::array<int, 512> make_p() {
+  std::array<int, 512> p{};
+  for (int i = 0; i < 512; ++i) p[static_cast<std::size_t>(i)] = kPermutation[i & 255];
+  return p;
+}
+constexpr std::array<int, 512> kP = make_p();
+
+template <class T> struct Lattice;
+template <> struct Lattice<float> {
+  static constexpr float kIntegral = 0x1p23f;  // every float at or above is an integer
+  static float trunc(float x) { return static_cast<float>(static_cast<std::int32_t>(x)); }
+};
+template <> struct Lattice<double> {
+  static constexpr double kIntegral = 0x1p52;
+  static double trunc(double x) { return static_cast<double>(static_cast<std::int64_t>(x)); }
+};
+
+template <class T> bool finite(T x) { return x - x == x - x; }  // false for NaN and inf
+
+template <class T> T floor_exact(T x) {  // x finite
+  const T ax = x < 0 ? -x : x;
+  if (!(ax < Lattice<T>::kIntegral)) return x;
+  const T t = Lattice<T>::trunc(x);
+  return t > x ? t - 1 : t;
+}
+
+template <class T> int mod256(T fl) {  // fl integer-valued: fl mod 256 in [0, 255], exact
+  const T q = floor_exact(fl * static_cast<T>(1.0 / 256));
+  return static_cast<int>(fl - q * static_cast<T>(256));
+}
+
+template <class T> T fade(T t) { return t * t * t * (t * (t * 6 - 15) + 10); }
+template <class T> T lerp(T t, T a, T b) { return a + t * (b - a); }
+template <class T> T grad(int hash, T x, T y, T z) {
+  const int h = hash & 15;
+  const T u = h < 8 ? x : y;
+  const T v = h < 4 ? y : (h == 12 || h == 14) ? x : z;
+  return ((h & 1) == 0 ? u : -u) + ((h & 2) == 0 ? v : -v);
+}
+
+template <class T> T improved_noise(T x, T y, T z) {
+  if (!finite(x) || !finite(y) || !finite(z)) return std::numeric_limits<T>::quiet_NaN();
+  const T fx = floor_exact(x), fy = floor_exact(y), fz = floor_exact(z);
+  const int X = mod256(fx), Y = mod256(fy), Z = mod256(fz);
+  x -= fx;
+  y -= fy;
+  z -= fz;
+  const T u = fade(x), v = fade(y), w = fade(z);
+  const auto p = [](int i) { return kP[static_cast<std::size_t>(i)]; };
+  const int A = p(X) + Y, AA = p(A) + Z, AB = p(A + 1) + Z;
+  const int B = p(X + 1) + Y, BA = p(B) + Z, BB = p(B + 1) + Z;
+  const T one = 1;
+  return lerp(w,
+              lerp(v, lerp(u, grad(p(AA), x, y, z), grad(p(BA), x - one, y, z)),
+                   lerp(u, grad(p(AB), x, y - one, z), grad(p(BB), x - one, y - one, z))),
+              lerp(v, lerp(u, grad(p(AA + 1), x, y, z - one), grad(p(BA + 1), x - one, y, z - one)),
+                   lerp(u, grad(p(AB + 1), x, y - one, z - one), grad(p(BB + 1), x - one, y - one, z - one))));
+}
+
+}  // namespace
+
+float perlin_noise(float x, float y, float z) { return improved_noise<float>(x, y, z); }
+double perlin_noise(double x, double y, double z) { return improved_noise<double>(x, y, z); }
+
+}  // namespace smash::math

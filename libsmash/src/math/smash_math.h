@@ -1,0 +1,63 @@
+// The machine's own transcendental functions and noise (internal).
+//
+// `accurate` and `fast` results must not depend on the host's libm or on
+// compiler flags, so the same artifact renders the same bytes everywhere:
+// these are implemented here with plain IEEE fp32/fp64 arithmetic (+ - * /,
+// sqrt, which IEEE 754 rounds exactly), with no FMA contraction. Bounds are
+// measured by tests/smash_math and documented in docs/precision.md.
+// `reference` mode uses the host's double-precision libm instead.
+#pragma once
+
+#include <cstdint>
+
+namespace smash::math {
+
+// Accurate mode (measured against MPFR by tests/smash_math, enforced there):
+// rcp (1/x) and sqrt are correctly rounded (<= 0.5 ULP); rsqrt, exp2, log2,
+// pow, sin and cos are computed in double and rounded once, <= 0.501 ULP over
+// the whole float range (sin/cos with a Payne-Hanek reduction for
+// |x| >= 2^23), except exp2 (1 ULP: x < -149 gives +0 by rule). Denormals
+// are kept. Vulkan's bounds (exp2 3+2|x| ULP, log2 3 ULP / 2^-21 absolute in
+// [0.5, 2], sin/cos 2^-11 absolute in [-pi, pi], rsqrt 2 ULP) are far looser.
+// Special values (both modes): rcp(+-0) = +-inf; rsqrt(+-0) = +-inf,
+// rsqrt(<0) = NaN; sqrt(-0) = -0, sqrt(<0) = NaN; log2(+-0) = -inf,
+// log2(<0) = NaN, log2(inf) = inf; exp2(-inf) = 0, exp2(>= 128) = inf,
+// exp2(< -149) = 0; pow as ISO C Annex F (pow(x, 0) = 1 and pow(1, y) = 1
+// even for NaN); sin/cos(inf) = NaN; NaN in, NaN out.
+float rcp_accurate(float x);
+float rsqrt_accurate(float x);
+float sqrt_accurate(float x);
+float exp2_accurate(float x);
+float log2_accurate(float x);
+float pow_accurate(float x, float y);
+float sin_accurate(float x);
+float cos_accurate(float x);
+
+// Fast mode: float polynomials; inputs and results flush denormals to zero
+// (same sign). Measured bounds: rcp, sqrt 0.5 ULP; rsqrt 1.5 ULP; exp2 2 ULP;
+// log2 3 ULP (2^-22 absolute in [0.5, 2]); pow = exp2(y log2 x) in float,
+// 512 ULP (grows with |y log2 x|); sin/cos 2^-22 absolute for every finite x.
+// flush_denormal(x): +-0 for a denormal x, x otherwise.
+float flush_denormal(float x);
+float rcp_fast(float x);
+float rsqrt_fast(float x);
+float sqrt_fast(float x);
+float exp2_fast(float x);
+float log2_fast(float x);
+float pow_fast(float x, float y);
+float sin_fast(float x);
+float cos_fast(float x);
+
+// fp16 storage: round-to-nearest-even to binary16 and back (overflow to
+// +-inf, NaN kept NaN, subnormal halfs kept).
+float round_to_half(float x);
+
+// Ken Perlin's improved noise (2002 reference algorithm), deterministic;
+// period 256 in each coordinate (cell = floor(c) mod 256, exact for every
+// finite c), 0 at integer lattice points, |noise| <= 1, NaN when a
+// coordinate is NaN or inf. 1D and 2D are the 3D function with the missing
+// coordinates zero. Computed in float (accurate/fast/half) or double.
+float perlin_noise(float x, float y, float z);
+double perlin_noise(double x, double y, double z);
+
+}  // namespace smash::math

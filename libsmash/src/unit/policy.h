@@ -1,0 +1,81 @@
+// Precision policies of the shader unit (internal): the scalar type and the
+// per-element operations that differ between modes. Everything else (the
+// arithmetic itself) is the same template code in every mode.
+#pragma once
+
+#include <cfloat>
+#include <cmath>
+#include <cstdint>
+
+#include "smash_math.h"
+
+namespace smash::unit {
+
+// Reference: fp64 registers, the host's double libm.
+struct ReferencePolicy {
+  using T = double;
+  static constexpr bool kStoreTransform = false;
+  static T store(T x) { return x; }
+  static T rcp(T x) { return 1.0 / x; }
+  static T rsq(T x) { return 1.0 / std::sqrt(x); }
+  static T sqrt(T x) { return std::sqrt(x); }
+  static T ex2(T x) { return std::exp2(x); }
+  static T lg2(T x) { return std::log2(x); }
+  static T pow(T x, T y) { return std::pow(x, y); }
+  static T sin(T x) { return std::sin(x); }
+  static T cos(T x) { return std::cos(x); }
+  // NRM3: x * nrm_factor(dot) computed as x / sqrt(dot).
+  static T nrm(T x, T dot) { return x / std::sqrt(dot); }
+  static T noise(T x, T y, T z) { return math::perlin_noise(x, y, z); }
+};
+
+// Accurate: fp32, the machine's accurate transcendentals. rcp, sqrt and
+// division are correctly rounded in smash_math, so the IEEE operators give
+// the same bits and are used inline (they vectorize).
+struct AccuratePolicy {
+  using T = float;
+  static constexpr bool kStoreTransform = false;
+  static T store(T x) { return x; }
+  static T rcp(T x) { return 1.0f / x; }
+  static T rsq(T x) { return math::rsqrt_accurate(x); }
+  static T sqrt(T x) { return std::sqrt(x); }
+  static T ex2(T x) { return math::exp2_accurate(x); }
+  static T lg2(T x) { return math::log2_accurate(x); }
+  static T pow(T x, T y) { return math::pow_accurate(x, y); }
+  static T sin(T x) { return math::sin_accurate(x); }
+  static T cos(T x) { return math::cos_accurate(x); }
+  static T nrm(T x, T dot) { return x / std::sqrt(dot); }
+  static T noise(T x, T y, T z) { return math::perlin_noise(x, y, z); }
+};
+
+// The same rule as math::flush_denormal, inline so store loops vectorize.
+inline float flush_denormal_inline(float x) {
+  return std::fabs(x) < FLT_MIN ? std::copysign(0.0f, x) : x;
+}
+
+// Fast: fp32, cheap approximations, every result flushed to zero when
+// denormal.
+struct FastPolicy {
+  using T = float;
+  static constexpr bool kStoreTransform = true;
+  static T store(T x) { return flush_denormal_inline(x); }
+  static T rcp(T x) { return math::rcp_fast(x); }
+  static T rsq(T x) { return math::rsqrt_fast(x); }
+  static T sqrt(T x) { return math::sqrt_fast(x); }
+  static T ex2(T x) { return math::exp2_fast(x); }
+  static T lg2(T x) { return math::log2_fast(x); }
+  static T pow(T x, T y) { return math::pow_fast(x, y); }
+  static T sin(T x) { return math::sin_fast(x); }
+  static T cos(T x) { return math::cos_fast(x); }
+  static T nrm(T x, T dot) { return x * math::rsqrt_fast(dot); }
+  static T noise(T x, T y, T z) { return math::perlin_noise(x, y, z); }
+};
+
+// Half: fp32 arithmetic (accurate transcendentals), binary16 storage of
+// every value written to a temporary or an output.
+struct HalfPolicy : AccuratePolicy {
+  static constexpr bool kStoreTransform = true;
+  static T store(T x) { return math::round_to_half(x); }
+};
+
+}  // namespace smash::unit

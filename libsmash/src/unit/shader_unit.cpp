@@ -1,0 +1,839 @@
+// The SMASH shader unit (see smash/shader_unit.h).
+//
+// Shape: ShaderUnit::Impl owns an Executor<Policy> for the precision mode.
+// The executor decodes the program once into Ins records whose operands are
+// resolved pointers into its own structure-of-arrays register file (one row
+// of kBatchWidth lanes per register component; constants the program reads
+// are broadcast into rows once per run). Each instruction is then a few
+// loops over kBatchWidth lanes. Results go to a scratch row set and are
+// stored under the write mask and the execution mask; when every lane is
+// active, the mode needs no rounding on store and the instruction cannot
+// read what it writes, per-component operations write their destination
+// directly.
+#include "smash/shader_unit.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+#include "formats/text.h"
+#include "unit/policy.h"
+
+namespace smash {
+
+namespace {
+
+using formats::Instruction;
+using formats::Opcode;
+using formats::RegFile;
+using formats::SrcOperand;
+using formats::Vec4;
+
+constexpr uint32_t W = kBatchWidth;
+using Mask = std::array<uint32_t, W>;
+
+bool any_lane(const Mask& m) {
+  uint32_t acc = 0;
+  for (uint32_t l = 0; l < W; ++l) acc |= m[l];
+  return acc != 0;
+}
+bool all_lanes(const Mask& m) {
+  uint32_t acc = 1;
+  for (uint32_t l = 0; l < W; ++l) acc &= m[l];
+  return acc != 0;
+}
+uint64_t count_lanes(const Mask& m) {
+  uint64_t n = 0;
+  for (uint32_t l = 0; l < W; ++l) n += m[l];
+  return n;
+}
+
+// Quad derivatives: lanes 4q..4q+3 = top-left, top-right, bottom-left,
+// bottom-right. Works for float and double rows.
+template <class T, class U>
+void quad_ddx(const T* a, U* out) {
+  for (uint32_t q = 0; q < W; q += 4) {
+    U top = static_cast<U>(a[q + 1] - a[q]);
+    U bottom = static_cast<U>(a[q + 3] - a[q + 2]);
+    out[q] = top;
+    out[q + 1] = top;
+    out[q + 2] = bottom;
+    out[q + 3] = bottom;
+  }
+}
+template <class T, class U>
+void quad_ddy(const T* a, U* out) {
+  for (uint32_t q = 0; q < W; q += 4) {
+    U left = static_cast<U>(a[q + 2] - a[q]);
+    U right = static_cast<U>(a[q + 3] - a[q + 1]);
+    out[q] = left;
+    out[q + 1] = right;
+    out[q + 2] = left;
+    out[q + 3] = right;
+  }
+}
+
+bool per_component(Opcode op) {
+  switch (op) {
+    case Opcode::Mov: case Opcode::Add: case Opcode::Mul: case Opcode::Mad:
+    case Opcode::Min: case Opcode::Max: case Opcode::Abs: case Opcode::Flr:
+    case Opcode::Frc: case Opcode::Slt: case Opcode::Sge: case Opcode::Seq:
+    case Opcode::Sne: case Opcode::Cmp: case Opcode::Lrp:
+      return true;
+    default:
+      return false;
+  }
+}
+
+}  // namespace
+
+class ExecBase {
+ public:
+  virtual ~ExecBase() = default;
+  virtual void run(Batch& b, std::span<const Vec4> constants, TextureUnits* tex, Stats* stats) = 0;
+};
+
+namespace {
+
+template <class P>
+class Executor final : public ExecBase {
+  using T = typename P::T;
+
+  struct Src {
+    const T* p[4] = {};   // per swizzled component
+    T* scratch[4] = {};   // where modifiers are applied
+    bool neg = false, abs = false;
+    uint8_t need = 0xF;   // components read
+  };
+  struct Ins {
+    Opcode op = Opcode::Mov;
+    uint8_t control = 0;
+    uint8_t mask = 0xF;
+    bool direct = false;  // may write dst in place when every lane is active
+    T* dst[4] = {};
+    Src s[3];
+    uint8_t nsrc = 0;
+    uint32_t tex_unit = 0;
+    uint32_t jump = 0;        // IF: its ELSE/ENDIF; ELSE: ENDIF; BRK: ENDLOOP; ENDLOOP: LOOP + 1
+    int32_t frame = -1;       // IF/ELSE/ENDIF/LOOP/ENDLOOP: own frame; BRK: its loop's frame
+    int32_t loop_frame = -1;  // ELSE/ENDIF: innermost enclosing loop's frame, or -1
+    // BRK/ENDIF inside a loop that leave no lane active: where the mask can
+    // next change (the enclosing IF's ELSE/ENDIF, when lanes remain in the
+    // loop) or the loop's ENDLOOP (when none remain).
+    uint32_t if_exit = UINT32_MAX;
+    uint32_t loop_end = UINT32_MAX;
+  };
+  struct Frame {
+    Mask saved{};
+    Mask cond{};  // IF: the lanes that took it; LOOP: the lanes that left it
+  };
+
+ public:
+  Executor(const formats::Module& m, const formats::Level& lvl, std::string name, UnitOptions opts)
+      : name_(std::move(name)), level_(lvl.level), options_(opts), fragment_(lvl.level >= 1) {
+    ni_ = uint32_t(lvl.inputs.params.size());
+    no_ = uint32_t(lvl.outputs.params.size());
+    nt_ = lvl.program.temp_count;
+    const auto& code = lvl.program.code;
+    // Constants the program reads get broadcast rows.
+    std::vector<uint32_t> slot_of(m.constants.size(), UINT32_MAX);
+    for (const Instruction& ins : code)
+      for (int i = 0; i < ins.src_count(); ++i)
+        if (ins.src[i].file == RegFile::Constant && slot_of[ins.src[i].index] == UINT32_MAX) {
+          slot_of[ins.src[i].index] = uint32_t(consts_.size());
+          consts_.push_back(ins.src[i].index);
+        }
+    nc_ = uint32_t(consts_.size());
+    in_row_ = 0;
+    out_row_ = in_row_ + 4 * ni_;
+    temp_row_ = out_row_ + 4 * no_;
+    const_row_ = temp_row_ + 4 * nt_;
+    res_row_ = const_row_ + 4 * nc_;
+    scratch_row_ = res_row_ + 4;
+    size_t rows = scratch_row_ + 12;
+    regs_.assign(rows * W, T(0));
+    tex_.assign(size_t(17) * W, 0.0f);
+
+    auto row = [&](uint32_t r) { return regs_.data() + size_t(r) * W; };
+    auto reg_row = [&](RegFile f, uint32_t index) -> uint32_t {
+      switch (f) {
+        case RegFile::Input: return in_row_ + 4 * index;
+        case RegFile::Output: return out_row_ + 4 * index;
+        case RegFile::Temp: return temp_row_ + 4 * index;
+        case RegFile::Constant: return const_row_ + 4 * slot_of[index];
+        case RegFile::TexUnit: break;
+      }
+      return res_row_;  // unreachable for a validated program
+    };
+
+    // Control-flow structure: static frame depth and jump targets.
+    struct Open {
+      size_t pc;
+      bool loop;
+      int32_t frame;
+      int32_t loop_frame;
+      std::vector<size_t> pending;  // instructions whose if_exit / loop_end this closes
+    };
+    std::vector<Open> open;
+    auto wait_for_exit = [&](size_t pc) {
+      // the innermost open IF (inside the innermost loop) gives if_exit; the
+      // innermost loop gives loop_end
+      for (size_t k = open.size(); k-- > 0;) {
+        open[k].pending.push_back(pc);
+        if (open[k].loop) break;
+      }
+    };
+    auto patch_if_exit = [&](Open& o, size_t pc) {
+      for (size_t k : o.pending) ins_[k].if_exit = uint32_t(pc);
+      o.pending.clear();
+    };
+    std::vector<int32_t> loop_frames;
+    int32_t depth = 0, max_depth = 0;
+    ins_.resize(code.size());
+    source_ = code;
+    for (size_t pc = 0; pc < code.size(); ++pc) {
+      const Instruction& in = code[pc];
+      const formats::OpInfo& info = in.info();
+      Ins& I = ins_[pc];
+      I.op = in.op;
+      I.control = in.control;
+      I.mask = in.dst.mask;
+      if (info.has_dst()) {
+        uint32_t r = reg_row(in.dst.file, in.dst.index);
+        for (uint32_t c = 0; c < 4; ++c) I.dst[c] = row(r + c);
+      }
+      int ns = in.src_count();
+      bool hazard = false;
+      for (int i = 0; i < ns; ++i) {
+        const SrcOperand& o = in.src[i];
+        if (o.file == RegFile::TexUnit) {
+          I.tex_unit = o.index;
+          continue;
+        }
+        Src& s = I.s[I.nsrc];
+        uint32_t r = reg_row(o.file, o.index);
+        for (int c = 0; c < 4; ++c) {
+          s.p[c] = row(r + uint32_t(formats::swizzle_component(o.swizzle, c)));
+          s.scratch[c] = row(scratch_row_ + 4 * I.nsrc + uint32_t(c));
+        }
+        s.neg = o.negate;
+        s.abs = o.abs;
+        if (info.has(formats::kScalar) || in.op == Opcode::If || in.op == Opcode::Brk)
+          s.need = 1;
+        else if (per_component(in.op) || in.op == Opcode::Ddx || in.op == Opcode::Ddy)
+          s.need = in.dst.mask;
+        else
+          s.need = 0xF;
+        bool same = info.has_dst() && o.file == in.dst.file && o.index == in.dst.index;
+        if (same && !s.neg && !s.abs)
+          for (int c = 0; c < 4; ++c) {
+            int sc = formats::swizzle_component(o.swizzle, c);
+            if ((in.dst.mask >> c & 1) && sc != c && (in.dst.mask >> sc & 1)) hazard = true;
+          }
+        ++I.nsrc;
+      }
+      I.direct = per_component(in.op) && !hazard && !P::kStoreTransform;
+      if (info.has(formats::kTexture)) uses_textures_ = true;
+
+      switch (in.op) {
+        case Opcode::If:
+        case Opcode::Loop:
+          I.frame = depth;
+          open.push_back({pc, in.op == Opcode::Loop, depth,
+                          loop_frames.empty() ? -1 : loop_frames.back(), {}});
+          if (in.op == Opcode::Loop) loop_frames.push_back(depth);
+          max_depth = std::max(max_depth, ++depth);
+          break;
+        case Opcode::Else:
+          I.frame = open.back().frame;
+          I.loop_frame = open.back().loop_frame;
+          ins_[open.back().pc].jump = uint32_t(pc);
+          open.back().pc = pc;
+          patch_if_exit(open.back(), pc);
+          break;
+        case Opcode::Endif:
+          I.frame = open.back().frame;
+          I.loop_frame = open.back().loop_frame;
+          ins_[open.back().pc].jump = uint32_t(pc);
+          patch_if_exit(open.back(), pc);
+          open.pop_back();
+          --depth;
+          if (I.loop_frame >= 0) wait_for_exit(pc);
+          break;
+        case Opcode::Brk:
+          I.frame = loop_frames.back();
+          I.loop_frame = I.frame;
+          wait_for_exit(pc);
+          break;
+        case Opcode::Endloop: {
+          I.frame = open.back().frame;
+          I.jump = uint32_t(open.back().pc + 1);
+          for (size_t k : open.back().pending) ins_[k].loop_end = uint32_t(pc);
+          open.pop_back();
+          loop_frames.pop_back();
+          --depth;
+          break;
+        }
+        default:
+          break;
+      }
+    }
+    stack_.resize(size_t(max_depth));
+  }
+
+  bool uses_textures() const { return uses_textures_; }
+
+  void run(Batch& b, std::span<const Vec4> constants, TextureUnits* tex, Stats* stats) override {
+    if (uses_textures_ && !tex)
+      throw MachineError("program '" + name_ + "' level " + std::to_string(level_) +
+                         " does texture lookups, but no texture units were given to run it");
+    for (uint32_t k = 0; k < nc_; ++k)
+      for (uint32_t c = 0; c < 4; ++c) {
+        T v = static_cast<T>(constants[consts_[k]][c]);
+        T* r = regs_.data() + size_t(const_row_ + 4 * k + c) * W;
+        for (uint32_t l = 0; l < W; ++l) r[l] = v;
+      }
+    b.killed.assign(b.count, 0);
+    for (uint32_t base = 0; base < b.count; base += W) {
+      uint32_t n = std::min(W, b.count - base);
+      if (stats)
+        run_chunk<true>(b, base, n, tex, stats);
+      else
+        run_chunk<false>(b, base, n, tex, nullptr);
+    }
+  }
+
+ private:
+  T* row(uint32_t r) { return regs_.data() + size_t(r) * W; }
+
+  void fetch(const Src& s, const T* out[4]) {
+    if (!s.neg && !s.abs) {
+      for (int c = 0; c < 4; ++c) out[c] = s.p[c];
+      return;
+    }
+    for (int c = 0; c < 4; ++c) {
+      out[c] = s.scratch[c];
+      if (!(s.need >> c & 1)) continue;
+      const T* x = s.p[c];
+      T* o = s.scratch[c];
+      if (s.abs && s.neg)
+        for (uint32_t l = 0; l < W; ++l) o[l] = -std::fabs(x[l]);
+      else if (s.abs)
+        for (uint32_t l = 0; l < W; ++l) o[l] = std::fabs(x[l]);
+      else
+        for (uint32_t l = 0; l < W; ++l) o[l] = -x[l];
+    }
+  }
+
+  // Stores the result rows under the write mask and the execution mask;
+  // `replicate` stores result row 0 into every masked component.
+  void store(const Ins& I, bool replicate) {
+    for (uint32_t c = 0; c < 4; ++c) {
+      if (!(I.mask >> c & 1)) continue;
+      const T* r = row(res_row_ + (replicate ? 0 : c));
+      T* d = I.dst[c];
+      if (all_active_) {
+        for (uint32_t l = 0; l < W; ++l) d[l] = P::store(r[l]);
+      } else {
+        for (uint32_t l = 0; l < W; ++l) d[l] = mask_[l] ? P::store(r[l]) : d[l];
+      }
+    }
+  }
+
+  template <class F>
+  void map1(const Ins& I, F f) {
+    const T* a[4];
+    fetch(I.s[0], a);
+    bool direct = I.direct && all_active_;
+    for (uint32_t c = 0; c < 4; ++c) {
+      if (!(I.mask >> c & 1)) continue;
+      T* o = direct ? I.dst[c] : row(res_row_ + c);
+      const T* x = a[c];
+      for (uint32_t l = 0; l < W; ++l) o[l] = f(x[l]);
+    }
+    if (!direct) store(I, false);
+  }
+  template <class F>
+  void map2(const Ins& I, F f) {
+    const T *a[4], *b[4];
+    fetch(I.s[0], a);
+    fetch(I.s[1], b);
+    bool direct = I.direct && all_active_;
+    for (uint32_t c = 0; c < 4; ++c) {
+      if (!(I.mask >> c & 1)) continue;
+      T* o = direct ? I.dst[c] : row(res_row_ + c);
+      const T* x = a[c];
+      const T* y = b[c];
+      for (uint32_t l = 0; l < W; ++l) o[l] = f(x[l], y[l]);
+    }
+    if (!direct) store(I, false);
+  }
+  template <class F>
+  void map3(const Ins& I, F f) {
+    const T *a[4], *b[4], *cc[4];
+    fetch(I.s[0], a);
+    fetch(I.s[1], b);
+    fetch(I.s[2], cc);
+    bool direct = I.direct && all_active_;
+    for (uint32_t c = 0; c < 4; ++c) {
+      if (!(I.mask >> c & 1)) continue;
+      T* o = direct ? I.dst[c] : row(res_row_ + c);
+      const T* x = a[c];
+      const T* y = b[c];
+      const T* z = cc[c];
+      for (uint32_t l = 0; l < W; ++l) o[l] = f(x[l], y[l], z[l]);
+    }
+    if (!direct) store(I, false);
+  }
+  // Scalar ops: f(a.x[, b.x]) replicated.
+  template <class F>
+  void scalar1(const Ins& I, F f) {
+    const T* a[4];
+    fetch(I.s[0], a);
+    T* o = row(res_row_);
+    const T* x = a[0];
+    for (uint32_t l = 0; l < W; ++l) o[l] = f(x[l]);
+    store(I, true);
+  }
+  void dot(const Ins& I, int n, bool homogeneous) {
+    const T *a[4], *b[4];
+    fetch(I.s[0], a);
+    fetch(I.s[1], b);
+    T* o = row(res_row_);
+    for (uint32_t l = 0; l < W; ++l) o[l] = a[0][l] * b[0][l];
+    for (int c = 1; c < n; ++c)
+      for (uint32_t l = 0; l < W; ++l) o[l] = o[l] + a[c][l] * b[c][l];
+    if (homogeneous)
+      for (uint32_t l = 0; l < W; ++l) o[l] = o[l] + b[3][l];
+    store(I, true);
+  }
+  void update_all_active() { all_active_ = all_lanes(mask_); }
+
+  // After a BRK or an ENDIF inside a loop left no lane active: go to the
+  // enclosing IF's ELSE/ENDIF if lanes remain in the loop, else to ENDLOOP.
+  size_t skip_empty(const Ins& I) const {
+    const Frame& lf = stack_[size_t(I.loop_frame)];
+    uint32_t remain = 0;
+    for (uint32_t l = 0; l < W; ++l) remain |= lf.saved[l] & ~lf.cond[l] & 1u;
+    return remain && I.if_exit != UINT32_MAX ? I.if_exit : I.loop_end;
+  }
+
+  [[noreturn]] void budget_exceeded(size_t pc) {
+    throw MachineError("program '" + name_ + "' level " + std::to_string(level_) +
+                       ": instruction budget exceeded at instruction #" + std::to_string(pc) + " (" +
+                       std::string(source_[pc].info().mnemonic) + ": " +
+                       formats::format_instruction(source_[pc]) + "): a lane ran more than " +
+                       std::to_string(options_.instruction_budget) +
+                       " instructions; a LOOP probably never ends (raise "
+                       "UnitOptions::instruction_budget if it is meant to run longer)");
+  }
+
+  void texture(const Ins& I, TextureUnits* tex) {
+    auto target = formats::TextureTarget(I.control);
+    uint32_t d = uint32_t(formats::texture_target_dims(target));
+    float* t = tex_.data();
+    float* coord[4];
+    float* ddx[4];
+    float* ddy[4];
+    float* out[4];
+    for (uint32_t c = 0; c < 4; ++c) {
+      coord[c] = t + size_t(c) * W;
+      ddx[c] = t + size_t(4 + c) * W;
+      ddy[c] = t + size_t(8 + c) * W;
+      out[c] = t + size_t(12 + c) * W;
+    }
+    float* bias = t + size_t(16) * W;
+    const T* a[4];
+    fetch(I.s[0], a);
+    if (I.op == Opcode::Txp) {
+      const T* q = a[d];
+      for (uint32_t c = 0; c < 4; ++c)
+        if (c < d)
+          for (uint32_t l = 0; l < W; ++l) coord[c][l] = static_cast<float>(a[c][l] / q[l]);
+        else
+          for (uint32_t l = 0; l < W; ++l) coord[c][l] = static_cast<float>(a[c][l]);
+    } else {
+      for (uint32_t c = 0; c < 4; ++c)
+        for (uint32_t l = 0; l < W; ++l) coord[c][l] = static_cast<float>(a[c][l]);
+    }
+    LookupArgs args;
+    args.lanes = W;
+    args.active = mask_.data();
+    for (uint32_t c = 0; c < 4; ++c) {
+      args.coord[c] = coord[c];
+      args.out[c] = out[c];
+    }
+    if (I.op == Opcode::Txd) {
+      const T *gx[4], *gy[4];
+      fetch(I.s[1], gx);
+      fetch(I.s[2], gy);
+      for (uint32_t c = 0; c < 4; ++c)
+        for (uint32_t l = 0; l < W; ++l) {
+          ddx[c][l] = static_cast<float>(gx[c][l]);
+          ddy[c][l] = static_cast<float>(gy[c][l]);
+        }
+      args.explicit_derivatives = true;
+    } else if (fragment_) {
+      for (uint32_t c = 0; c < 4; ++c) {
+        quad_ddx(coord[c], ddx[c]);
+        quad_ddy(coord[c], ddy[c]);
+      }
+    }
+    if (I.op == Opcode::Txd || fragment_)
+      for (uint32_t c = 0; c < 4; ++c) {
+        args.ddx[c] = ddx[c];
+        args.ddy[c] = ddy[c];
+      }
+    if (I.op == Opcode::Txb) {
+      const T* bb[4];
+      fetch(I.s[1], bb);
+      for (uint32_t l = 0; l < W; ++l) bias[l] = static_cast<float>(bb[0][l]);
+      args.bias = bias;
+    }
+    tex->sample(I.tex_unit, target, args);
+    for (uint32_t c = 0; c < 4; ++c) {
+      T* o = row(res_row_ + c);
+      for (uint32_t l = 0; l < W; ++l) o[l] = static_cast<T>(out[c][l]);
+    }
+    store(I, false);
+  }
+
+  template <bool kStats>
+  void run_chunk(Batch& b, uint32_t base, uint32_t n, TextureUnits* tex, Stats* st) {
+    // Load inputs; clear outputs and temporaries (deterministic results).
+    for (uint32_t r = 0; r < 4 * ni_; ++r) {
+      T* d = row(in_row_ + r);
+      const float* s = b.inputs.data() + size_t(r) * b.count + base;
+      for (uint32_t l = 0; l < n; ++l) d[l] = static_cast<T>(s[l]);
+      for (uint32_t l = n; l < W; ++l) d[l] = T(0);
+    }
+    std::fill(row(out_row_), row(const_row_), T(0));
+    for (uint32_t l = 0; l < W; ++l) {
+      mask_[l] = l < n ? 1u : 0u;
+      live_[l] = (l < n && (b.live.empty() || b.live[base + l] != 0)) ? 1u : 0u;
+      killed_[l] = 0;
+    }
+    all_active_ = n == W;
+
+    const size_t size = ins_.size();
+    const uint64_t budget = options_.instruction_budget;
+    uint64_t executed = 0;
+    size_t pc = 0;
+    while (pc < size) {
+      const Ins& I = ins_[pc];
+      if (++executed > budget) budget_exceeded(pc);
+      if constexpr (kStats) {
+        ++st->instructions;
+        st->lane_instructions += count_lanes(mask_);
+      }
+      switch (I.op) {
+        case Opcode::Mov: map1(I, [](T x) { return x; }); break;
+        case Opcode::Add: map2(I, [](T x, T y) { return x + y; }); break;
+        case Opcode::Mul: map2(I, [](T x, T y) { return x * y; }); break;
+        case Opcode::Mad: map3(I, [](T x, T y, T z) { T p = x * y; return p + z; }); break;
+        case Opcode::Dp2: dot(I, 2, false); break;
+        case Opcode::Dp3: dot(I, 3, false); break;
+        case Opcode::Dp4: dot(I, 4, false); break;
+        case Opcode::Dph: dot(I, 3, true); break;
+        case Opcode::Xpd: {
+          const T *a[4], *bb[4];
+          fetch(I.s[0], a);
+          fetch(I.s[1], bb);
+          T* o = row(res_row_);
+          for (uint32_t l = 0; l < W; ++l) {
+            o[l] = a[1][l] * bb[2][l] - a[2][l] * bb[1][l];
+            o[W + l] = a[2][l] * bb[0][l] - a[0][l] * bb[2][l];
+            o[2 * W + l] = a[0][l] * bb[1][l] - a[1][l] * bb[0][l];
+            o[3 * W + l] = T(0);
+          }
+          store(I, false);
+          break;
+        }
+        case Opcode::Min: map2(I, [](T x, T y) { return y < x ? y : x; }); break;
+        case Opcode::Max: map2(I, [](T x, T y) { return x < y ? y : x; }); break;
+        case Opcode::Abs: map1(I, [](T x) { return std::fabs(x); }); break;
+        case Opcode::Flr: map1(I, [](T x) { return std::floor(x); }); break;
+        case Opcode::Frc: map1(I, [](T x) { return x - std::floor(x); }); break;
+        case Opcode::Slt: map2(I, [](T x, T y) { return x < y ? T(1) : T(0); }); break;
+        case Opcode::Sge: map2(I, [](T x, T y) { return x >= y ? T(1) : T(0); }); break;
+        case Opcode::Seq: map2(I, [](T x, T y) { return x == y ? T(1) : T(0); }); break;
+        case Opcode::Sne: map2(I, [](T x, T y) { return x != y ? T(1) : T(0); }); break;
+        case Opcode::Cmp: map3(I, [](T x, T y, T z) { return x < T(0) ? y : z; }); break;
+        case Opcode::Lrp:
+          map3(I, [](T x, T y, T z) {
+            T p = x * y;
+            T q = (T(1) - x) * z;
+            return p + q;
+          });
+          break;
+        case Opcode::Rcp: scalar1(I, [](T x) { return P::rcp(x); }); break;
+        case Opcode::Rsq: scalar1(I, [](T x) { return P::rsq(x); }); break;
+        case Opcode::Sqrt: scalar1(I, [](T x) { return P::sqrt(x); }); break;
+        case Opcode::Ex2: scalar1(I, [](T x) { return P::ex2(x); }); break;
+        case Opcode::Lg2: scalar1(I, [](T x) { return P::lg2(x); }); break;
+        case Opcode::Sin: scalar1(I, [](T x) { return P::sin(x); }); break;
+        case Opcode::Cos: scalar1(I, [](T x) { return P::cos(x); }); break;
+        case Opcode::Pow: {
+          const T *a[4], *bb[4];
+          fetch(I.s[0], a);
+          fetch(I.s[1], bb);
+          T* o = row(res_row_);
+          for (uint32_t l = 0; l < W; ++l) o[l] = P::pow(a[0][l], bb[0][l]);
+          store(I, true);
+          break;
+        }
+        case Opcode::Nrm3: {
+          const T* a[4];
+          fetch(I.s[0], a);
+          T* o = row(res_row_);
+          for (uint32_t l = 0; l < W; ++l) {
+            T d = a[0][l] * a[0][l];
+            d = d + a[1][l] * a[1][l];
+            d = d + a[2][l] * a[2][l];
+            o[l] = P::nrm(a[0][l], d);
+            o[W + l] = P::nrm(a[1][l], d);
+            o[2 * W + l] = P::nrm(a[2][l], d);
+            o[3 * W + l] = T(0);
+          }
+          store(I, false);
+          break;
+        }
+        case Opcode::Ddx:
+        case Opcode::Ddy: {
+          const T* a[4];
+          fetch(I.s[0], a);
+          for (uint32_t c = 0; c < 4; ++c) {
+            if (!(I.mask >> c & 1)) continue;
+            if (I.op == Opcode::Ddx)
+              quad_ddx(a[c], row(res_row_ + c));
+            else
+              quad_ddy(a[c], row(res_row_ + c));
+          }
+          store(I, false);
+          break;
+        }
+        case Opcode::Tex:
+        case Opcode::Txp:
+        case Opcode::Txb:
+        case Opcode::Txd:
+          if constexpr (kStats) st->texture_lookups += count_lanes(mask_);
+          texture(I, tex);
+          break;
+        case Opcode::Noise: {
+          const T* a[4];
+          fetch(I.s[0], a);
+          const int dims = I.control;
+          for (uint32_t c = 0; c < 4; ++c) {
+            if (!(I.mask >> c & 1)) continue;
+            T s = T(1u << c);
+            T* o = row(res_row_ + c);
+            for (uint32_t l = 0; l < W; ++l) {
+              T x = s * a[0][l];
+              T y = dims >= 2 ? s * a[1][l] : T(0);
+              T z = dims >= 3 ? s * a[2][l] : T(0);
+              o[l] = P::noise(x, y, z);
+            }
+          }
+          store(I, false);
+          break;
+        }
+        case Opcode::Kil: {
+          const T* a[4];
+          fetch(I.s[0], a);
+          for (uint32_t l = 0; l < W; ++l) {
+            bool neg = a[0][l] < T(0) || a[1][l] < T(0) || a[2][l] < T(0) || a[3][l] < T(0);
+            killed_[l] |= (mask_[l] & live_[l] & (neg ? 1u : 0u));
+          }
+          break;
+        }
+        case Opcode::If: {
+          const T* a[4];
+          fetch(I.s[0], a);
+          Frame& f = stack_[size_t(I.frame)];
+          f.saved = mask_;
+          for (uint32_t l = 0; l < W; ++l) f.cond[l] = mask_[l] & (a[0][l] != T(0) ? 1u : 0u);
+          mask_ = f.cond;
+          update_all_active();
+          if (!any_lane(mask_)) {
+            pc = I.jump;  // run the ELSE or ENDIF
+            continue;
+          }
+          break;
+        }
+        case Opcode::Else: {
+          const Frame& f = stack_[size_t(I.frame)];
+          if (I.loop_frame >= 0) {
+            const Mask& gone = stack_[size_t(I.loop_frame)].cond;
+            for (uint32_t l = 0; l < W; ++l) mask_[l] = f.saved[l] & ~f.cond[l] & ~gone[l] & 1u;
+          } else {
+            for (uint32_t l = 0; l < W; ++l) mask_[l] = f.saved[l] & ~f.cond[l] & 1u;
+          }
+          update_all_active();
+          if (!any_lane(mask_)) {
+            pc = I.jump;  // run the ENDIF
+            continue;
+          }
+          break;
+        }
+        case Opcode::Endif: {
+          const Frame& f = stack_[size_t(I.frame)];
+          if (I.loop_frame >= 0) {
+            const Mask& gone = stack_[size_t(I.loop_frame)].cond;
+            for (uint32_t l = 0; l < W; ++l) mask_[l] = f.saved[l] & ~gone[l] & 1u;
+            update_all_active();
+            if (!any_lane(mask_)) {
+              pc = skip_empty(I);
+              continue;
+            }
+          } else {
+            mask_ = f.saved;
+            update_all_active();
+          }
+          break;
+        }
+        case Opcode::Loop: {
+          Frame& f = stack_[size_t(I.frame)];
+          f.saved = mask_;
+          f.cond.fill(0);
+          break;
+        }
+        case Opcode::Brk: {
+          const T* a[4];
+          fetch(I.s[0], a);
+          Mask& gone = stack_[size_t(I.frame)].cond;
+          for (uint32_t l = 0; l < W; ++l) {
+            uint32_t leave = mask_[l] & (a[0][l] != T(0) ? 1u : 0u);
+            gone[l] |= leave;
+            mask_[l] &= ~leave;
+          }
+          update_all_active();
+          if (!any_lane(mask_)) {
+            pc = skip_empty(I);
+            continue;
+          }
+          break;
+        }
+        case Opcode::Endloop: {
+          if (any_lane(mask_)) {
+            pc = I.jump;
+            continue;
+          }
+          mask_ = stack_[size_t(I.frame)].saved;
+          update_all_active();
+          break;
+        }
+        default:  // host-only opcodes never reach a validated level program
+          break;
+      }
+      ++pc;
+    }
+
+    // Outputs of live, surviving lanes go back to the batch.
+    for (uint32_t r = 0; r < 4 * no_; ++r) {
+      const T* s = row(out_row_ + r);
+      float* d = b.outputs.data() + size_t(r) * b.count + base;
+      for (uint32_t l = 0; l < n; ++l)
+        if (live_[l] && !killed_[l]) d[l] = static_cast<float>(s[l]);
+    }
+    uint64_t kills = 0;
+    for (uint32_t l = 0; l < n; ++l) {
+      b.killed[base + l] = uint8_t(killed_[l]);
+      kills += killed_[l];
+    }
+    if constexpr (kStats) {
+      ++st->batches;
+      st->lanes += n;
+      st->lanes_killed += kills;
+    }
+  }
+
+  std::string name_;
+  uint32_t level_;
+  UnitOptions options_;
+  bool fragment_;
+  bool uses_textures_ = false;
+  uint32_t ni_ = 0, no_ = 0, nt_ = 0, nc_ = 0;
+  uint32_t in_row_ = 0, out_row_ = 0, temp_row_ = 0, const_row_ = 0, res_row_ = 0, scratch_row_ = 0;
+  std::vector<uint32_t> consts_;  // constant register of each broadcast slot
+  std::vector<T> regs_;
+  std::vector<float> tex_;
+  std::vector<Ins> ins_;
+  std::vector<Instruction> source_;
+  std::vector<Frame> stack_;
+  Mask mask_{}, live_{}, killed_{};
+  bool all_active_ = false;
+};
+
+}  // namespace
+
+class ShaderUnit::Impl {
+ public:
+  std::string name;
+  uint32_t level = 0;
+  Precision precision = Precision::Accurate;
+  uint32_t inputs = 0, outputs = 0;
+  size_t constants = 0;
+  bool uses_textures = false;
+  std::unique_ptr<ExecBase> exec;
+};
+
+ShaderUnit::ShaderUnit(const formats::Module& m, uint32_t level, std::string name, Precision precision,
+                       UnitOptions options)
+    : impl_(std::make_unique<Impl>()) {
+  const formats::Level* lvl = nullptr;
+  for (const formats::Level& l : m.levels)
+    if (l.level == level) lvl = &l;
+  if (!lvl)
+    throw std::invalid_argument("program '" + name + "' has no level " + std::to_string(level));
+  impl_->level = level;
+  impl_->precision = precision;
+  impl_->inputs = uint32_t(lvl->inputs.params.size());
+  impl_->outputs = uint32_t(lvl->outputs.params.size());
+  impl_->constants = m.constants.size();
+  auto make = [&](auto policy) {
+    using Pol = decltype(policy);
+    auto e = std::make_unique<Executor<Pol>>(m, *lvl, name, options);
+    impl_->uses_textures = e->uses_textures();
+    impl_->exec = std::move(e);
+  };
+  switch (precision) {
+    case Precision::Reference: make(unit::ReferencePolicy{}); break;
+    case Precision::Accurate: make(unit::AccuratePolicy{}); break;
+    case Precision::Fast: make(unit::FastPolicy{}); break;
+    case Precision::Half: make(unit::HalfPolicy{}); break;
+  }
+  impl_->name = std::move(name);
+}
+
+ShaderUnit::~ShaderUnit() = default;
+ShaderUnit::ShaderUnit(ShaderUnit&&) noexcept = default;
+ShaderUnit& ShaderUnit::operator=(ShaderUnit&&) noexcept = default;
+
+void ShaderUnit::run(Batch& batch, std::span<const formats::Vec4> constants, TextureUnits* textures,
+                     Stats* stats) {
+  const Impl& p = *impl_;
+  if (batch.input_regs != p.inputs || batch.output_regs != p.outputs ||
+      batch.inputs.size() != size_t(p.inputs) * 4 * batch.count ||
+      batch.outputs.size() != size_t(p.outputs) * 4 * batch.count ||
+      (!batch.live.empty() && batch.live.size() != batch.count))
+    throw std::invalid_argument("program '" + p.name + "' level " + std::to_string(p.level) + " takes " +
+                                std::to_string(p.inputs) + " input and " + std::to_string(p.outputs) +
+                                " output registers; the batch is shaped for another program "
+                                "(use Batch::resize)");
+  if (constants.size() < p.constants)
+    throw std::invalid_argument("program '" + p.name + "' reads " + std::to_string(p.constants) +
+                                " constant registers, but " + std::to_string(constants.size()) +
+                                " were given");
+  impl_->exec->run(batch, constants, textures, stats);
+}
+
+const std::string& ShaderUnit::name() const { return impl_->name; }
+uint32_t ShaderUnit::level() const { return impl_->level; }
+Precision ShaderUnit::precision() const { return impl_->precision; }
+uint32_t ShaderUnit::input_count() const { return impl_->inputs; }
+uint32_t ShaderUnit::output_count() const { return impl_->outputs; }
+bool ShaderUnit::uses_textures() const { return impl_->uses_textures; }
+
+}  // namespace smash

@@ -1,0 +1,204 @@
+// IF/ELSE/ENDIF and LOOP/BRK/ENDLOOP with divergent lanes, the Julia loop,
+// and the instruction budget.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "unit_test_util.h"
+
+using namespace smash_test;
+using smash::Precision;
+
+namespace {
+
+const std::string kConsts = ".const c0 1 2 3 0\n.const c1 1 0 0 0\n";
+
+class ControlFlow : public ::testing::TestWithParam<Precision> {};
+
+TEST_P(ControlFlow, NestedIfElseWithDivergentLanes) {
+  formats::Module m = load(vertex_text(kConsts,
+                                       "  MOV r1, c0.w\n"
+                                       "  IF i0.x\n"
+                                       "    IF i0.y\n"
+                                       "      MOV o0.x, c0.x\n"
+                                       "    ELSE\n"
+                                       "      MOV o0.x, c0.y\n"
+                                       "      ADD r1.x, r1.x, c0.x\n"
+                                       "    ENDIF\n"
+                                       "    ADD r1.y, r1.y, c0.x\n"
+                                       "  ELSE\n"
+                                       "    MOV o0.x, c0.z\n"
+                                       "    IF i0.y\n"
+                                       "      MOV o0.y, c0.z\n"
+                                       "    ENDIF\n"
+                                       "  ENDIF\n"
+                                       "  ADD r1.z, r1.z, c0.x\n"
+                                       "  MOV o1, r1"));
+  smash::ShaderUnit unit(m, 0, "if", GetParam());
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::vector<Regs> lanes;
+  for (uint32_t l = 0; l < 100; ++l)
+    lanes.push_back({{l == 50 ? nan : float(l % 4), float(l % 3), 0, 0}, {}, {}});
+  auto out = run(unit, m, lanes);
+  for (uint32_t l = 0; l < 100; ++l) {
+    bool x = l == 50 || l % 4 != 0, y = l % 3 != 0;
+    Vec4 o0 = {x ? (y ? 1.0f : 2.0f) : 3.0f, (!x && y) ? 3.0f : 0.0f, 0, 0};
+    Vec4 o1 = {(x && !y) ? 1.0f : 0.0f, x ? 1.0f : 0.0f, 1, 0};
+    EXPECT_EQ(out[l][0], o0) << l;
+    EXPECT_EQ(out[l][1], o1) << l;
+  }
+}
+
+TEST_P(ControlFlow, IfWithNoActiveLaneIsSkipped) {
+  formats::Module m = load(vertex_text(kConsts, "  IF i0.x\n    MOV o0, c0\n  ELSE\n    MOV o0, c1\n  ENDIF"));
+  smash::ShaderUnit unit(m, 0, "skip", GetParam());
+  smash::Stats st;
+  auto out = run(unit, m, std::vector<Regs>(8, Regs{{0, 0, 0, 0}, {}, {}}), nullptr, &st);
+  EXPECT_EQ(out[3][0], (Vec4{1, 0, 0, 0}));
+  EXPECT_EQ(st.instructions, 4u);  // IF, ELSE, MOV, ENDIF: the IF body was jumped over
+  st = {};
+  out = run(unit, m, std::vector<Regs>(8, Regs{{1, 0, 0, 0}, {}, {}}), nullptr, &st);
+  EXPECT_EQ(out[3][0], (Vec4{1, 2, 3, 0}));
+  EXPECT_EQ(st.instructions, 4u);  // IF, MOV, ELSE, ENDIF
+}
+
+TEST_P(ControlFlow, LoopWithDivergentTripCounts) {
+  formats::Module m = load(vertex_text(kConsts,
+                                       "  MOV r0, c0.w\n"
+                                       "  LOOP\n"
+                                       "    ADD r0.x, r0.x, c1.x\n"
+                                       "    SGE r1.x, r0.x, i0.x\n"
+                                       "    IF r1.x\n"
+                                       "      BRK r1.x\n"
+                                       "    ENDIF\n"
+                                       "    ADD r0.y, r0.y, c1.x\n"
+                                       "  ENDLOOP\n"
+                                       "  MOV o0, r0"));
+  smash::ShaderUnit unit(m, 0, "loop", GetParam());
+  std::vector<Regs> lanes;
+  for (uint32_t l = 0; l < 70; ++l) lanes.push_back({{float(l % 9), 0, 0, 0}, {}, {}});
+  smash::Stats st;
+  auto out = run(unit, m, lanes, nullptr, &st);
+  for (uint32_t l = 0; l < 70; ++l) {
+    float n = std::max(1.0f, float(l % 9));
+    EXPECT_EQ(out[l][0], (Vec4{n, n - 1, 0, 0})) << l;
+  }
+  EXPECT_EQ(st.batches, 2u);
+}
+
+TEST_P(ControlFlow, NestedLoopsAndBreakAtTop) {
+  formats::Module m = load(vertex_text(kConsts,
+                                       "  MOV r0, c0.w\n"
+                                       "  LOOP\n"
+                                       "    SGE r1.x, r0.x, i0.x\n"
+                                       "    BRK r1.x\n"
+                                       "    ADD r0.x, r0.x, c1.x\n"
+                                       "    MOV r0.z, c0.w\n"
+                                       "    LOOP\n"
+                                       "      SGE r1.y, r0.z, i0.y\n"
+                                       "      BRK r1.y\n"
+                                       "      ADD r0.z, r0.z, c1.x\n"
+                                       "      ADD r0.y, r0.y, c1.x\n"
+                                       "    ENDLOOP\n"
+                                       "  ENDLOOP\n"
+                                       "  MOV o0, r0"));
+  smash::ShaderUnit unit(m, 0, "nested", GetParam());
+  std::vector<Regs> lanes;
+  for (uint32_t l = 0; l < 20; ++l) lanes.push_back({{float(l % 4), float(l % 5), 0, 0}, {}, {}});
+  auto out = run(unit, m, lanes);
+  for (uint32_t l = 0; l < 20; ++l) {
+    float a = float(l % 4), b = float(l % 5);
+    EXPECT_EQ(out[l][0], (Vec4{a, a * b, a > 0 ? b : 0, 0})) << l;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllModes, ControlFlow, ::testing::ValuesIn(kAllModes),
+                         [](const auto& p) { return std::string(smash::precision_name(p.param)); });
+
+TEST(Budget, InfiniteLoopStopsWithANamedError) {
+  formats::Module m = load(vertex_text(kConsts, "  LOOP\n    BRK c0.w\n  ENDLOOP"));
+  smash::UnitOptions opts;
+  opts.instruction_budget = 11 - 1;
+  smash::ShaderUnit unit(m, 0, "spin.smb", Precision::Accurate, opts);
+  smash::Batch b(5, 3, 3);
+  try {
+    unit.run(b, m.constants);
+    FAIL() << "no error";
+  } catch (const smash::MachineError& e) {
+    std::string msg = e.what();
+    EXPECT_NE(msg.find("'spin.smb'"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("level 0"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("instruction #2 (ENDLOOP"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("10 instructions"), std::string::npos) << msg;
+  }
+  // The default budget also ends it.
+  smash::ShaderUnit unit2(m, 0, "spin", Precision::Fast);
+  EXPECT_THROW(unit2.run(b, m.constants), smash::MachineError);
+}
+
+// ---- Julia (examples/asm/julia.sasm level 1) ----
+
+class RampTexture : public smash::TextureUnits {
+ public:
+  void sample(uint32_t, formats::TextureTarget, const smash::LookupArgs& a) override {
+    for (uint32_t l = 0; l < a.lanes; ++l) {
+      a.out[0][l] = a.coord[0][l];
+      a.out[1][l] = 0;
+      a.out[2][l] = 0;
+      a.out[3][l] = 1;
+    }
+  }
+};
+
+template <class T>
+T julia_hand(T x, T y) {
+  T n = 0;
+  const T cr = T(-0.8f), ci = T(0.156f);
+  for (;;) {
+    T d = x * x + y * y;
+    if (!(d < T(2) && n < T(256))) break;
+    T nx = x * x;
+    T yy = -y * y;
+    nx = yy + nx;
+    nx = nx + cr;
+    T ny = x * y;
+    ny = ny * T(2);
+    ny = ny + ci;
+    x = nx;
+    y = ny;
+    n = n + T(1);
+  }
+  return n * T(0.00390625);
+}
+
+TEST(Julia, LoopMatchesAHandComputation) {
+  std::ifstream f(std::string(SH_SOURCE_DIR) + "/examples/asm/julia.sasm");
+  ASSERT_TRUE(f) << "examples/asm/julia.sasm";
+  std::stringstream ss;
+  ss << f.rdbuf();
+  formats::Module m = load(ss.str());
+  const float pts[8][2] = {{0, 0},    {0.5f, 0.5f}, {1.5f, 1.5f}, {-0.2f, 0.3f},
+                           {0.1f, 0}, {-1, 0.2f},   {0.3f, -0.4f}, {0.9f, 0.9f}};
+  for (Precision p : {Precision::Reference, Precision::Accurate}) {
+    smash::ShaderUnit unit(m, 1, "julia", p);
+    RampTexture tex;
+    std::vector<Regs> lanes;
+    for (auto& q : pts) lanes.push_back({{q[0], q[1], 0, 0}, {0.5f, 0, 0, 0}, {3, 4, 0, 0}});
+    auto out = run(unit, m, lanes, &tex);
+    for (size_t l = 0; l < 8; ++l) {
+      float expect = p == Precision::Reference
+                         ? static_cast<float>(julia_hand<double>(double(pts[l][0]), double(pts[l][1])))
+                         : julia_hand<float>(pts[l][0], pts[l][1]);
+      EXPECT_EQ(out[l][0][0], expect) << l;
+      EXPECT_EQ(out[l][1][0], 0.5f);
+      EXPECT_EQ(out[l][2][1], 4.0f);
+    }
+    EXPECT_EQ(out[2][0][0], 0.0f);                     // escapes at once
+    EXPECT_GT(out[3][0][0], out[2][0][0]);             // divergent trip counts
+  }
+}
+
+}  // namespace

@@ -1,0 +1,164 @@
+// Perlin's improved noise against an independent transcription of his Java
+// reference (https://mrl.cs.nyu.edu/~perlin/noise/), in double.
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cfloat>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <random>
+
+#include "smash_math.h"
+
+namespace sm = smash::math;
+
+namespace {
+
+// ---- a line-by-line transcription of ImprovedNoise.java (valid while
+// floor(x) fits an int).
+const int kPermutation[] = {
+    151, 160, 137, 91, 90, 15, 131, 13, 201, 95, 96, 53, 194, 233, 7, 225, 140, 36, 103, 30, 69, 142, 8, 99, 37,
+    240, 21, 10, 23, 190, 6, 148, 247, 120, 234, 75, 0, 26, 197, 62, 94, 252, 219, 203, 117, 35, 11, 32, 57, 177,
+    33, 88, 237, 149, 56, 87, 174, 20, 125, 136, 171, 168, 68, 175, 74, 165, 71, 134, 139, 48, 27, 166, 77, 146,
+    158, 231, 83, 111, 229, 122, 60, 211, 133, 230, 220, 105, 92, 41, 55, 46, 245, 40, 244, 102, 143, 54, 65, 25,
+    63, 161, 1, 216, 80, 73, 209, 76, 132, 187, 208, 89, 18, 169, 200, 196, 135, 130, 116, 188, 159, 86, 164, 100,
+    109, 198, 173, 186, 3, 64, 52, 217, 226, 250, 124, 123, 5, 202, 38, 147, 118, 126, 255, 82, 85, 212, 207, 206,
+    59, 227, 47, 16, 58, 17, 182, 189, 28, 42, 223, 183, 170, 213, 119, 248, 152, 2, 44, 154, 163, 70, 221, 153,
+    101, 155, 167, 43, 172, 9, 129, 22, 39, 253, 19, 98, 108, 110, 79, 113, 224, 232, 178, 185, 112, 104, 218, 246,
+    97, 228, 251, 34, 242, 193, 238, 210, 144, 12, 191, 179, 162, 241, 81, 51, 145, 235, 249, 14, 239, 107, 49, 192,
+    214, 31, 181, 199, 106, 157, 184, 84, 204, 176, 115, 121, 50, 45, 127, 4, 150, 254, 138, 236, 205, 93, 222, 114,
+    67, 29, 24, 72, 243, 141, 128, 195, 78, 66, 215, 61, 156, 180};
+static_assert(sizeof(kPermutation) / sizeof(kPermutation[0]) == 256);
+
+struct Java {
+  int p[512];
+  Java() {
+    for (int i = 0; i < 256; i++) p[256 + i] = p[i] = kPermutation[i];
+  }
+  static double fade(double t) { return t * t * t * (t * (t * 6 - 15) + 10); }
+  static double lerp(double t, double a, double b) { return a + t * (b - a); }
+  static double grad(int hash, double x, double y, double z) {
+    int h = hash & 15;
+    double u = h < 8 ? x : y, v = h < 4 ? y : h == 12 || h == 14 ? x : z;
+    return ((h & 1) == 0 ? u : -u) + ((h & 2) == 0 ? v : -v);
+  }
+  double noise(double x, double y, double z) const {
+    int X = static_cast<int>(std::floor(x)) & 255, Y = static_cast<int>(std::floor(y)) & 255,
+        Z = static_cast<int>(std::floor(z)) & 255;
+    x -= std::floor(x);
+    y -= std::floor(y);
+    z -= std::floor(z);
+    double u = fade(x), v = fade(y), w = fade(z);
+    int A = p[X] + Y, AA = p[A] + Z, AB = p[A + 1] + Z, B = p[X + 1] + Y, BA = p[B] + Z, BB = p[B + 1] + Z;
+    return lerp(w,
+                lerp(v, lerp(u, grad(p[AA], x, y, z), grad(p[BA], x - 1, y, z)),
+                     lerp(u, grad(p[AB], x, y - 1, z), grad(p[BB], x - 1, y - 1, z))),
+                lerp(v, lerp(u, grad(p[AA + 1], x, y, z - 1), grad(p[BA + 1], x - 1, y, z - 1)),
+                     lerp(u, grad(p[AB + 1], x, y - 1, z - 1), grad(p[BB + 1], x - 1, y - 1, z - 1))));
+  }
+};
+const Java kJava;
+
+float nf(float x, float y, float z) { return sm::perlin_noise(x, y, z); }
+double nd(double x, double y, double z) { return sm::perlin_noise(x, y, z); }
+
+}  // namespace
+
+TEST(Noise, PermutationIsAPermutation) {
+  bool seen[256] = {};
+  for (int v : kPermutation) {
+    ASSERT_FALSE(seen[v]);
+    seen[v] = true;
+  }
+}
+
+TEST(Noise, KnownValue) {
+  // The value Perlin's Java reference prints for noise(3.14, 42, 7).
+  EXPECT_NEAR(kJava.noise(3.14, 42, 7), 0.13691995878400012, 1e-15);
+  EXPECT_NEAR(nd(3.14, 42, 7), 0.13691995878400012, 1e-15);
+  EXPECT_NEAR(nf(3.14f, 42.0f, 7.0f), 0.13691995878400012, 2e-6);
+}
+
+TEST(Noise, MatchesReferenceTranscription) {
+  std::mt19937_64 rng(42);
+  std::uniform_real_distribution<double> c(-600.0, 600.0);
+  for (int i = 0; i < 20000; ++i) {
+    const double x = c(rng), y = c(rng), z = c(rng);
+    const double ref = kJava.noise(x, y, z);
+    ASSERT_NEAR(nd(x, y, z), ref, 1e-13) << x << " " << y << " " << z;
+    const float fx = static_cast<float>(x), fy = static_cast<float>(y), fz = static_cast<float>(z);
+    ASSERT_NEAR(nf(fx, fy, fz), kJava.noise(fx, fy, fz), 2e-5) << fx << " " << fy << " " << fz;
+  }
+}
+
+TEST(Noise, Range) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> c(-300.0, 300.0);
+  double maxd = 0.0;
+  float maxf = 0.0f;
+  for (int i = 0; i < 200000; ++i) {
+    const double x = c(rng), y = c(rng), z = c(rng);
+    maxd = std::max(maxd, std::fabs(nd(x, y, z)));
+    maxf = std::max(maxf, std::fabs(nf(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z))));
+  }
+  std::printf("max |noise| over 200000 random points: double %.6f float %.6f\n", maxd, static_cast<double>(maxf));
+  EXPECT_LE(maxd, 1.0);
+  EXPECT_LE(maxf, 1.0f);
+  EXPECT_GT(maxd, 0.8);  // the noise does use its range
+}
+
+TEST(Noise, ZeroAtLatticePoints) {
+  for (int x = -5; x <= 5; ++x)
+    for (int y = -5; y <= 5; ++y)
+      for (int z = -5; z <= 5; ++z) {
+        ASSERT_EQ(nd(x, y, z), 0.0);
+        ASSERT_EQ(nf(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z)), 0.0f);
+      }
+  EXPECT_EQ(nf(1e8f, -1e8f, 16777216.0f), 0.0f);
+  EXPECT_EQ(nf(FLT_MAX, -FLT_MAX, 0x1p100f), 0.0f);
+  EXPECT_EQ(nd(1e300, -1e300, 0x1p60), 0.0);
+}
+
+TEST(Noise, DeterministicAndPeriodic) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<float> c(0.0f, 256.0f);
+  for (int i = 0; i < 2000; ++i) {
+    const float x = c(rng), y = c(rng), z = c(rng);
+    const float a = nf(x, y, z);
+    ASSERT_EQ(std::bit_cast<std::uint32_t>(a), std::bit_cast<std::uint32_t>(nf(x, y, z)));
+    // period 256 exactly, while x + 256 is exact
+    const float x2 = x + 256.0f;
+    if (x2 - 256.0f == x) {
+      ASSERT_EQ(nf(x2, y, z), a);
+    }
+    ASSERT_EQ(nd(static_cast<double>(x) + 512.0, y, z), nd(x, y, z));
+  }
+}
+
+TEST(Noise, LargeCoordinates) {
+  for (float big : {1e4f, 1e6f, 1e7f, 1e8f, -1e4f, -1e6f, -1e7f, -1e8f}) {
+    for (float off : {0.0f, 0.25f, 0.5f, 0.7f}) {
+      const float x = big + off;  // above 2^23 the offset is lost: x is an integer
+      const float got = nf(x, 0.5f, 0.3f);
+      EXPECT_NEAR(got, kJava.noise(x, 0.5, static_cast<double>(0.3f)), 2e-5) << x;
+      EXPECT_LE(std::fabs(got), 1.0f);
+      EXPECT_NEAR(nd(x, 0.5, 0.3), kJava.noise(x, 0.5, 0.3), 1e-13) << x;
+    }
+  }
+  // Beyond int range the reference transcription cannot go; the noise is the
+  // one at the coordinate mod 256 (a huge float is a multiple of 256).
+  EXPECT_EQ(nf(0x1p40f, 0.5f, 0.3f), nf(0.0f, 0.5f, 0.3f));
+  EXPECT_EQ(nf(FLT_MAX, 0.5f, 0.3f), nf(0.0f, 0.5f, 0.3f));
+  EXPECT_EQ(nd(0x1p80, 0.5, 0.3), nd(0.0, 0.5, 0.3));
+  EXPECT_EQ(nd(0x1p52 + 3.0, 0.5, 0.3), nd(3.0, 0.5, 0.3));
+}
+
+TEST(Noise, NonFiniteIsNaN) {
+  const float inf = std::numeric_limits<float>::infinity(), nan = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_TRUE(std::isnan(nf(inf, 0.5f, 0.5f)));
+  EXPECT_TRUE(std::isnan(nf(0.5f, -inf, 0.5f)));
+  EXPECT_TRUE(std::isnan(nf(0.5f, 0.5f, nan)));
+  EXPECT_TRUE(std::isnan(nd(static_cast<double>(nan), 0.0, 0.0)));
+  EXPECT_TRUE(std::isnan(nd(0.0, 0.0, -static_cast<double>(inf))));
+}
