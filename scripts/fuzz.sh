@@ -15,7 +15,7 @@ shopt -s nullglob
 corpus_of() {  # the seed files for one target
   local files=()
   case $1 in
-    fuzz_smb) files=(tests/golden/*.smb tests/regression/*.smb) ;;
+    fuzz_smb | fuzz_execute) files=(tests/golden/*.smb tests/regression/*.smb) ;;
     fuzz_asm) files=(tests/golden/*.sasm examples/asm/*.sasm tests/error/*.sasm tests/regression/*.sasm) ;;
     fuzz_manifest) files=(tests/golden/*.json tests/regression/*.json) ;;
   esac
@@ -24,7 +24,7 @@ corpus_of() {  # the seed files for one target
 
 status=0
 mkdir -p build-fuzz/findings
-for target in fuzz_smb fuzz_asm fuzz_manifest; do
+for target in fuzz_smb fuzz_asm fuzz_manifest fuzz_execute; do
   corpus=build-fuzz/corpus/$target
   mkdir -p "$corpus"
   corpus_of "$target" | xargs -r cp -t "$corpus"

@@ -6,3 +6,7 @@ foreach(name fuzz_smb fuzz_asm fuzz_manifest)
   target_link_libraries(${name} PRIVATE formats)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
 endforeach()
+
+add_executable(fuzz_execute fuzz_execute.cpp)
+target_link_libraries(fuzz_execute PRIVATE smash formats)
+target_link_options(fuzz_execute PRIVATE -fsanitize=fuzzer)
