@@ -21,8 +21,19 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(glm REQUIRED)
 find_package(OpenImageIO REQUIRED)
+# Debian 12's OpenImageIO config names /usr/include/opencv4 without
+# depending on OpenCV's headers; drop include directories that do not exist.
+get_target_property(_oiio_inc OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
+set(_oiio_existing)
+foreach(_dir IN LISTS _oiio_inc)
+  if(EXISTS "${_dir}")
+    list(APPEND _oiio_existing "${_dir}")
+  endif()
+endforeach()
+set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_existing}")
 find_package(OpenSSL REQUIRED)   # SHA-256 of artifacts in manifests
 find_package(ZLIB REQUIRED)      # CRC-32 of .smb sections
+find_package(Threads REQUIRED)
 # Debian's interpreter, where the python3-* packages that tests use are installed.
 if(EXISTS /usr/bin/python3 AND NOT Python3_EXECUTABLE)
   set(Python3_EXECUTABLE /usr/bin/python3)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # ./run.sh: install what is missing, build into build/, and do the main job:
-# assemble, validate and disassemble the sample SMASH programs into out/.
+# assemble, validate and disassemble the sample SMASH programs into out/,
+# and render the hand-assembled Phong pair through the sm* API.
 set -euo pipefail
 cd "$(dirname "$0")"
 source scripts/common.sh
@@ -18,3 +19,4 @@ for src in examples/asm/*.sasm; do
   cmp -s "$src" "out/$name.sasm" || { echo "round trip of $src differs: diff $src out/$name.sasm"; exit 1; }
   echo "out/$name.smb  out/$name.json  out/$name.sasm  (assembled, validated, disassembled: identical text)"
 done
+build/examples/phong_sphere out/phong.smb out/phong_sphere.png 512

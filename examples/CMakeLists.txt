@@ -13,3 +13,9 @@ foreach(src ${SH_EXAMPLE_ASM})
   list(APPEND outputs ${out})
 endforeach()
 add_custom_target(examples ALL DEPENDS ${outputs})
+
+# A host program rendering the hand-assembled Phong pair through the sm* API.
+add_executable(phong_sphere render/phong_sphere.cpp)
+target_include_directories(phong_sphere PRIVATE render)
+target_link_libraries(phong_sphere PRIVATE smash formats glm::glm)
+sh_warnings(phong_sphere)

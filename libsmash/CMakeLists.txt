@@ -18,9 +18,21 @@ add_library(smash STATIC
   src/precision.cpp
   src/unit/shader_unit.cpp
   src/unit/host_program.cpp
+  src/texture/texture.cpp
+  src/texture/sample.cpp
+  src/texture/image_io.cpp
+  src/raster/rasterizer.cpp
+  src/raster/clip.cpp
+  src/raster/assembly.cpp
+  src/pipeline/stream.cpp
+  src/pipeline/thread_pool.cpp
+  src/pipeline/framebuffer.cpp
+  src/pipeline/context.cpp
+  src/pipeline/sm_api.cpp
+  src/pipeline/geometry.cpp
 )
 target_include_directories(smash PUBLIC include PRIVATE src)
-target_link_libraries(smash PUBLIC formats PRIVATE smash_math)
+target_link_libraries(smash PUBLIC formats Threads::Threads PRIVATE smash_math OpenImageIO::OpenImageIO)
 # No FMA contraction (results must not depend on the compiler); nothing reads
 # errno, so sqrt can vectorize.
 target_compile_options(smash PRIVATE -ffp-contract=off -fno-math-errno)

@@ -24,3 +24,5 @@ add_subdirectory(cli)
 
 add_subdirectory(smash)
 add_subdirectory(smash_math)
+add_subdirectory(smash_texture)
+add_subdirectory(smash_raster)

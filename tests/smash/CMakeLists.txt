@@ -11,3 +11,10 @@ target_include_directories(smash_unit_test PRIVATE ${PROJECT_SOURCE_DIR}/libsmas
 target_compile_definitions(smash_unit_test PRIVATE SH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 sh_warnings(smash_unit_test)
 gtest_discover_tests(smash_unit_test DISCOVERY_TIMEOUT 60)
+
+add_executable(smash_render_test render_test.cpp)
+target_link_libraries(smash_render_test PRIVATE smash formats glm::glm OpenImageIO::OpenImageIO GTest::gtest_main)
+target_include_directories(smash_render_test PRIVATE ${PROJECT_SOURCE_DIR}/examples/render)
+target_compile_definitions(smash_render_test PRIVATE SH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+sh_warnings(smash_render_test)
+gtest_discover_tests(smash_render_test DISCOVERY_TIMEOUT 60)

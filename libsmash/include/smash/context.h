@@ -1,0 +1,125 @@
+// A SMASH machine with its state: the bound artifact, attributes, textures,
+// render state, framebuffer, and the immediate-mode and vertex-array calls
+// of the paper's low-level API (the sm* functions of smash/sm.h are thin
+// wrappers over a current Context).
+//
+// A draw runs the pipeline, each stage a module joined to the next by a
+// stream:
+//
+//   host command stream (vertex packets, packed by the level-0 input layout)
+//     -> vertex unit(s)         (level 0: packets in, packets out)
+//     -> primitive assembly and clipping, rasterizer (smash/raster.h)
+//     -> fragment unit(s)       (level 1, 2x2 quads)
+//     -> compositor             (depth test, framebuffer write)
+//
+// Program downloads travel down the same stream as ProgramChunk packets
+// with a depth counter: a unit absorbs a program whose counter is zero and
+// forwards the others with the counter decremented.
+//
+// Threads: vertex batches and fragment batches are shaded by a pool of
+// units, one per thread; results are composited in primitive order, so the
+// image is bit-identical for every thread count.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "formats/module.h"
+#include "smash/framebuffer.h"
+#include "smash/precision.h"
+#include "smash/raster.h"
+#include "smash/stream.h"
+#include "smash/texture.h"
+
+namespace smash {
+
+enum class DepthTest : uint8_t { Off, Less, LessEqual, Always };
+
+// Errors of the API: a draw with no program, an unknown attribute, a wrong
+// value count, a type mismatch in debug mode. The context stays usable.
+class ApiError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct RenderStats {
+  uint64_t vertices = 0, triangles = 0;
+  uint64_t instructions[2] = {0, 0};  // per level, lane-instructions
+  uint64_t fragments_shaded = 0, fragments_killed = 0, fragments_written = 0, helper_lanes = 0;
+  uint64_t texture_lookups = 0;
+  StreamStats host_to_vertex, vertex_to_raster, raster_to_fragment, fragment_to_compositor;
+  RasterStats raster;
+};
+
+struct ContextOptions {
+  Precision precision = Precision::Accurate;
+  uint32_t threads = 1;     // 0 = the cores available
+  bool debug = false;       // check every vertex against the program's input layout
+  bool stats = false;       // gather RenderStats
+  uint64_t instruction_budget = uint64_t(1) << 20;
+};
+
+class Context {
+ public:
+  explicit Context(ContextOptions options = {});
+  ~Context();
+  Context(const Context&) = delete;
+  Context& operator=(const Context&) = delete;
+
+  ContextOptions& options();
+
+  // Binds an artifact (validated by formats::read_smb) under `name`: its
+  // programs are downloaded to the units, its constants reset to the
+  // defaults and its host program run.
+  void bind_program(const formats::Module& module, std::string name);
+  bool has_program() const;
+  const formats::Module& module() const;
+
+  // Attributes by manifest name; `values` holds the tuple's components, or
+  // 16 (4x4) / 12 (3x4 affine) matrix values row-major. Dependent (hidden)
+  // attributes are recomputed. Throws ApiError on an unknown name, a hidden
+  // attribute or a wrong count.
+  void set_attribute(const std::string& name, std::span<const float> values);
+  std::vector<float> attribute(const std::string& name) const;
+  // Binds a texture by the module's texture name. Throws ApiError if the
+  // name is unknown or the texture's target differs.
+  void bind_texture(const std::string& name, Texture texture, Sampler sampler = {});
+
+  void set_framebuffer(uint32_t width, uint32_t height);
+  void clear(const std::array<float, 4>& color = {0, 0, 0, 1}, float depth = 1.0f);
+  void set_depth_test(DepthTest test);
+  void set_cull(CullMode cull);
+  const Framebuffer& framebuffer() const;
+
+  // Immediate mode: params accumulate into the current vertex packet in
+  // declaration order; vertex() adds the last one (the position) and sends
+  // the packet. `semantic` is checked in debug mode only.
+  void begin(formats::PrimitiveMode mode);
+  void param(std::span<const float> values, formats::Semantic semantic = formats::Semantic::Param);
+  void vertex(std::span<const float> position);
+  void end();
+
+  // Vertex arrays: `params[i]` holds the values of input parameter i for
+  // every vertex, `components[i]` per vertex (the position is the last
+  // parameter). draw_elements reads vertices through `indices`.
+  struct VertexArrays {
+    std::vector<std::span<const float>> params;
+    std::vector<uint32_t> components;
+  };
+  void draw_arrays(formats::PrimitiveMode mode, const VertexArrays& arrays, uint32_t first, uint32_t count);
+  void draw_elements(formats::PrimitiveMode mode, const VertexArrays& arrays, std::span<const uint32_t> indices);
+
+  const RenderStats& stats() const;
+  void reset_stats();
+
+  class Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace smash

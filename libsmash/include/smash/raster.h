@@ -1,0 +1,137 @@
+// The rasterizer stage: triangles of vertex-level outputs in, batches of
+// fragments out (section 4 of the paper: it "parses sequences of vertex
+// packets according to the current geometry mode, reconstructs triangles
+// from them, and converts them into streams of fragment packets").
+//
+// Coordinate spaces: a vertex's position (the last output of level 0) is a
+// homogeneous clip-space point (x, y, z, w). Triangles are clipped in
+// homogeneous space against the near plane z >= -w, the far plane z <= w,
+// w >= kMinW (so nothing divides by w <= 0) and a guard band on x and y,
+// then divided to normalized device coordinates. Window coordinates: pixel
+// (px, py) covers [px, px+1) x [py, py+1), py = 0 is the top row; NDC x = -1
+// is the left edge, y = +1 the top edge. Depth = z_ndc / 2 + 1/2, in [0, 1],
+// interpolated linearly in screen space. Every other vertex output is
+// interpolated perspective-correctly ("ratiolinearly"). Coverage uses
+// fixed-point window coordinates with kSubpixelBits fractional bits and a
+// top-left fill rule, sampled at pixel centres, so triangles sharing an edge
+// cover each pixel exactly once.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <vector>
+
+#include "formats/packet.h"
+
+namespace smash {
+
+inline constexpr int kSubpixelBits = 8;
+// Clip-space w below this is clipped away (the plane w >= kMinW), so the
+// divide to NDC and the 1/w of perspective-correct interpolation stay finite.
+inline constexpr double kMinW = 1e-6;
+// Guard band: triangles are clipped against x, y = +-G*w with G chosen per
+// axis so clipped window coordinates stay within kGuardBandPixels of the
+// framebuffer: G_x = 1 + 2 * kGuardBandPixels / width (likewise y). With the
+// framebuffer at most 16384 pixels, fixed-point window coordinates stay below
+// 2^23 in magnitude and edge functions below 2^50: exact in int64 and double.
+inline constexpr double kGuardBandPixels = 8192;
+inline constexpr uint32_t kMaxFramebufferSize = 16384;
+
+enum class CullMode : uint8_t { None, Back, Front };
+
+struct RasterConfig {
+  uint32_t width = 0, height = 0;  // framebuffer size, at most 16384 each
+  // Front faces are counter-clockwise on screen as the viewer sees it, that
+  // is counter-clockwise in NDC (y up, OpenGL's default); in window
+  // coordinates (y down) their signed area (x1-x0)(y2-y0) - (x2-x0)(y1-y0)
+  // is negative.
+  CullMode cull = CullMode::None;
+};
+
+// Fragments in 2x2 quads, structure-of-arrays. Lane 4q+i is pixel i of quad
+// q (0 top-left, 1 top-right, 2 bottom-left, 3 bottom-right); a lane whose
+// pixel the triangle does not cover (or that lies outside the framebuffer)
+// is a helper: live = 0, with its varyings still interpolated (extrapolated)
+// so derivatives are defined.
+struct FragmentBatch {
+  uint32_t varyings = 0;  // vertex outputs interpolated (all but the position)
+  uint32_t count = 0;     // lanes used, a multiple of 4
+  uint32_t capacity = 0;  // lanes allocated, a multiple of 4
+  // varying v component c of lane l: values[(v * 4 + c) * capacity + l]
+  std::vector<float> values;
+  std::vector<float> depth;   // per lane
+  std::vector<uint16_t> x, y; // pixel coordinates per lane
+  std::vector<uint8_t> live;  // 1 = covered pixel inside the framebuffer
+  // Sizes the arrays for `capacity_` lanes (rounded up to a multiple of 4) of
+  // `varyings_` varyings; count = 0.
+  void reset(uint32_t varyings_, uint32_t capacity_);
+  float& value(uint32_t v, uint32_t c, uint32_t lane) { return values[(size_t(v) * 4 + c) * capacity + lane]; }
+};
+
+// Called with a full (or, at flush, partial) batch; the batch is reused after
+// the call returns.
+using FragmentSink = std::function<void(const FragmentBatch&)>;
+
+// triangles_in = triangles_culled + triangles_drawn. Culled: a non-finite
+// position, entirely outside the clip volume, zero area after snapping, or
+// removed by the cull mode. Clipped: crossed a clip plane (counted whether or
+// not anything was left). Drawn: reached scan conversion (it may still cover
+// no pixel centre). quads: 2x2 quads emitted; fragments_live: live lanes.
+struct RasterStats {
+  uint64_t triangles_in = 0, triangles_culled = 0, triangles_clipped = 0, triangles_drawn = 0;
+  uint64_t quads = 0, fragments_live = 0;
+};
+
+class Rasterizer {
+ public:
+  // `varyings` = the number of vertex outputs before the position.
+  // Fragments are delivered to `sink` in batches of `batch_lanes` lanes.
+  // Throws std::invalid_argument if batch_lanes is not a positive multiple of
+  // 4 or the framebuffer is larger than kMaxFramebufferSize.
+  //
+  // Per-pixel results are a pure function of the triangle and the pixel
+  // (never of batching or emission order): barycentrics are the exact int64
+  // edge functions at the pixel centre divided by the exact doubled area, in
+  // double; varyings are v0 + p1 (v1 - v0) + p2 (v2 - v0) with p_i the
+  // perspective-corrected barycentrics (b_i / w_i normalized), in double,
+  // rounded to float once. Depth uses the screen-space barycentrics.
+  Rasterizer(const RasterConfig& config, uint32_t varyings, uint32_t batch_lanes, FragmentSink sink);
+
+  // One triangle: each vertex is (varyings + 1) x 4 floats, register-major
+  // (varying 0 xyzw, varying 1 xyzw, ..., position xyzw). Non-finite
+  // positions cull the triangle (counted in triangles_culled). Throws
+  // std::invalid_argument if a span is shorter than (varyings + 1) * 4.
+  void triangle(std::span<const float> v0, std::span<const float> v1, std::span<const float> v2);
+  // Delivers the fragments still buffered.
+  void flush();
+
+  const RasterStats& stats() const { return stats_; }
+
+ private:
+  // The clipped polygon in poly_ (n vertices of stride_ doubles, in
+  // homogeneous clip space): snapped, face-culled and fanned into triangles.
+  // Returns whether anything reached scan conversion.
+  bool raster_clipped(uint32_t n);
+  // Scan-converts the triangle of polygon vertices i0, i1, i2 (indices into
+  // poly_ and the snapped arrays), whose snapped area is positive.
+  void raster_triangle(uint32_t i0, uint32_t i1, uint32_t i2);
+  RasterConfig config_;
+  uint32_t varyings_;
+  FragmentBatch batch_;
+  FragmentSink sink_;
+  RasterStats stats_;
+  uint32_t stride_ = 0;               // doubles per vertex: (varyings + 1) * 4
+  double guard_x_ = 0, guard_y_ = 0;  // guard-band factors G per axis
+  std::vector<double> poly_, scratch_;  // clip polygons
+  // Per polygon vertex after the divide: fixed-point window x, y, 1/w, depth.
+  std::vector<int64_t> fx_, fy_;
+  std::vector<double> inv_w_, depth_;
+};
+
+// Primitive assembly: the triangles of a vertex sequence in a mode, as index
+// triples (strips alternate winding so every triangle keeps its orientation).
+std::vector<std::array<uint32_t, 3>> assemble_triangles(formats::PrimitiveMode mode, uint32_t vertex_count);
+
+}  // namespace smash

@@ -1,0 +1,619 @@
+// The Context: state of one SMASH machine, and the pipeline a draw runs.
+//
+// Stages and the streams between them (smash/context.h):
+//   host stream    PacketStream of Vertex packets (and program downloads)
+//   vertex stage   unpack -> level-0 ShaderUnit -> pack: PacketStream out
+//   assembly       unpack positions and varyings, triangles by mode
+//   rasterizer     FragmentBatch (SoA quads) out
+//   fragment stage FragmentBatch -> level-1 ShaderUnit inputs -> outputs
+//   compositor     depth test and framebuffer write, in primitive order
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <thread>
+
+#include "formats/smb.h"
+#include "pipeline/thread_pool.h"
+#include "smash/context.h"
+#include "smash/host_program.h"
+#include "smash/shader_unit.h"
+
+namespace smash {
+
+using formats::LayoutPlan;
+using formats::PacketHeader;
+using formats::PacketLayout;
+using formats::PacketType;
+using formats::Vec4;
+
+namespace {
+
+constexpr uint32_t kVertexChunk = 256;    // vertices per vertex-unit work item
+constexpr uint32_t kFragmentLanes = 256;  // lanes per fragment batch
+constexpr uint32_t kWindowBatches = 64;   // fragment batches shaded in parallel, then composited
+
+uint32_t pack_word(const uint8_t* b) {
+  return uint32_t(b[0]) | uint32_t(b[1]) << 8 | uint32_t(b[2]) << 16 | uint32_t(b[3]) << 24;
+}
+
+// A unit's program store: absorbs ProgramChunk packets of depth 0 and
+// forwards the others with the counter decremented (section 4).
+class ProgramReceiver {
+ public:
+  // Returns true when the packet was absorbed.
+  bool accept(const PacketHeader& h, std::span<const uint32_t> payload, PacketStream& forward) {
+    if (h.type != PacketType::ProgramChunk) {
+      forward.push(h, payload);
+      return false;
+    }
+    if (h.depth > 0) {
+      PacketHeader down = h;
+      --down.depth;
+      forward.push(down, payload);
+      return false;
+    }
+    uint32_t offset = payload[0], total = payload[1];
+    if (offset == 0) bytes_.assign(total, 0);
+    for (size_t w = 2; w < payload.size(); ++w)
+      for (int k = 0; k < 4; ++k) {
+        size_t at = size_t(offset) + (w - 2) * 4 + k;
+        if (at < bytes_.size()) bytes_[at] = uint8_t(payload[w] >> (8 * k));
+      }
+    complete_ = size_t(offset) + (payload.size() - 2) * 4 >= total;
+    return true;
+  }
+  bool complete() const { return complete_; }
+  const std::vector<uint8_t>& bytes() const { return bytes_; }
+
+ private:
+  std::vector<uint8_t> bytes_;
+  bool complete_ = false;
+};
+
+// Quantizes values through one parameter's storage, as packing them into a
+// packet and unpacking them again would. The one-parameter layout and its
+// plan are built once per stage, not per fragment.
+class StorageRoundTrip {
+ public:
+  explicit StorageRoundTrip(const formats::ParamDecl& p)
+      : layout_{{p}}, plan_(formats::plan_layout(layout_)), exact_(p.storage == formats::Storage::F32) {}
+  Vec4 operator()(const Vec4& v) const {
+    if (exact_) return v;
+    uint32_t words[4] = {};
+    formats::pack_packet(layout_, plan_, std::span(&v, 1), std::span(words, plan_.words));
+    Vec4 back;
+    formats::unpack_packet(layout_, plan_, std::span<const uint32_t>(words, plan_.words), std::span(&back, 1));
+    return back;
+  }
+
+ private:
+  PacketLayout layout_;
+  LayoutPlan plan_;
+  bool exact_;
+};
+
+bool all_f32(const PacketLayout& l, size_t first, size_t last) {
+  for (size_t i = first; i < last; ++i)
+    if (l.params[i].storage != formats::Storage::F32) return false;
+  return true;
+}
+
+}  // namespace
+
+class Context::Impl {
+ public:
+  explicit Impl(ContextOptions o) : options(o) {}
+
+  ContextOptions options;
+  formats::Module module;
+  std::string name;
+  bool bound = false;
+  std::vector<Vec4> constants;
+  std::map<std::string, size_t> attribute_index;
+  std::map<std::string, uint32_t> texture_units;
+  TextureBindings textures;
+  Framebuffer fb;
+  DepthTest depth_test = DepthTest::Off;
+  CullMode cull = CullMode::None;
+  RenderStats stats;
+
+  // Per-thread units of each level, bound from the downloaded program.
+  std::vector<ShaderUnit> vertex_units, fragment_units;
+  std::unique_ptr<detail::ThreadPool> pool;
+  uint32_t pool_threads = 0;
+  Precision units_precision = Precision::Accurate;
+  uint64_t units_budget = 0;
+
+  // Immediate mode.
+  bool in_primitive = false;
+  formats::PrimitiveMode mode = formats::PrimitiveMode::Triangles;
+  std::vector<Vec4> current;  // params of the vertex being specified
+  std::vector<formats::Semantic> current_semantics;
+  PacketStream host;
+  uint64_t vertices_in_primitive = 0;
+
+  uint32_t thread_count() const {
+    uint32_t t = options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency());
+    return std::min(t, 64u);
+  }
+
+  void require_program(const char* what) const {
+    if (!bound) throw ApiError(std::string(what) + ": no program is bound; call bind_program (smBindProgram) first");
+  }
+
+  const formats::Level& level(uint32_t l) const { return module.levels[l]; }
+
+  // Downloads the module to the units through the stream, as packets.
+  void download(const formats::Module& m) {
+    std::vector<uint8_t> bytes = formats::write_smb(m);
+    bytes.resize((bytes.size() + 3) & ~size_t(3), 0);
+    PacketStream stream;
+    constexpr size_t kDataWords = formats::kMaxPacketWords - 2;
+    for (uint32_t lvl = 0; lvl < m.levels.size(); ++lvl) {
+      for (size_t off = 0; off < bytes.size(); off += kDataWords * 4) {
+        std::vector<uint32_t> payload = {uint32_t(off), uint32_t(bytes.size())};
+        for (size_t w = off; w < std::min(bytes.size(), off + kDataWords * 4); w += 4) payload.push_back(pack_word(&bytes[w]));
+        stream.push({PacketType::ProgramChunk, uint8_t(payload.size()), true, uint8_t(lvl)}, payload);
+      }
+    }
+    // The vertex unit absorbs depth 0; the rasterizer forwards everything;
+    // the fragment unit absorbs what reaches it with depth 0.
+    ProgramReceiver vertex_store, fragment_store;
+    PacketStream after_vertex, after_fragment;
+    stream.for_each([&](const PacketHeader& h, std::span<const uint32_t> p) { vertex_store.accept(h, p, after_vertex); });
+    after_vertex.for_each([&](const PacketHeader& h, std::span<const uint32_t> p) { fragment_store.accept(h, p, after_fragment); });
+    formats::ReadOptions ro;
+    ro.source_name = name;
+    uint32_t n = thread_count();
+    vertex_units.clear();
+    fragment_units.clear();
+    UnitOptions uo;
+    uo.instruction_budget = options.instruction_budget;
+    formats::Module vm = formats::read_smb(vertex_store.bytes(), ro);
+    for (uint32_t t = 0; t < n; ++t) vertex_units.emplace_back(vm, 0, name, options.precision, uo);
+    if (m.levels.size() > 1) {
+      formats::Module fm = formats::read_smb(fragment_store.bytes(), ro);
+      for (uint32_t t = 0; t < n; ++t) fragment_units.emplace_back(fm, 1, name, options.precision, uo);
+    }
+    units_precision = options.precision;
+    units_budget = options.instruction_budget;
+    if (!pool || pool_threads != n) {
+      pool = std::make_unique<detail::ThreadPool>(n);
+      pool_threads = n;
+    }
+  }
+
+  // ------------------------------------------------------------ vertices
+
+  // Checks (debug mode) and packs the current vertex into the host stream.
+  void send_vertex() {
+    const PacketLayout& in = level(0).inputs;
+    if (options.debug) {
+      if (current.size() != in.params.size())
+        throw ApiError("vertex " + std::to_string(vertices_in_primitive) + ": " + std::to_string(current.size()) +
+                       " parameters given, but the program '" + name + "' declares " +
+                       std::to_string(in.params.size()) + " inputs at level 0");
+      for (size_t i = 0; i < current.size(); ++i) {
+        formats::Semantic s = current_semantics[i];
+        const formats::ParamDecl& d = in.params[i];
+        if (s != formats::Semantic::Param && s != d.semantic)
+          throw ApiError("vertex " + std::to_string(vertices_in_primitive) + ": parameter " + std::to_string(i) +
+                         " is given as a " + std::string(formats::semantic_name(s)) + ", but the program declares '" +
+                         d.name + "' as a " + std::string(formats::semantic_name(d.semantic)));
+      }
+    }
+    current.resize(in.params.size(), Vec4{0, 0, 0, 1});  // trusted mode: missing values read as (0,0,0,1)
+    LayoutPlan plan = formats::plan_layout(in);
+    std::vector<uint32_t> words(plan.words);
+    formats::pack_packet(in, plan, current, words);
+    host.push({PacketType::Vertex, uint8_t(words.size()), false, 0}, words);
+    current.clear();
+    current_semantics.clear();
+    ++vertices_in_primitive;
+  }
+
+  // Runs the vertex stage over the Vertex packets of `host`: returns every
+  // vertex's outputs (register-major, 4 floats each) after they went through
+  // the output layout's packing, and the primitive modes in order.
+  struct Primitive {
+    formats::PrimitiveMode mode;
+    uint32_t first, count;
+  };
+  void vertex_stage(std::vector<float>& out_regs, std::vector<Primitive>& prims) {
+    const formats::Level& l0 = level(0);
+    LayoutPlan in_plan = formats::plan_layout(l0.inputs), out_plan = formats::plan_layout(l0.outputs);
+    uint32_t nin = uint32_t(l0.inputs.params.size()), nout = uint32_t(l0.outputs.params.size());
+    std::vector<const uint32_t*> packets;
+    host.for_each([&](const PacketHeader& h, std::span<const uint32_t> p) {
+      if (h.type == PacketType::Vertex) {
+        packets.push_back(p.data());
+      } else if (h.type == PacketType::BeginPrimitive) {
+        prims.push_back({formats::PrimitiveMode(p[0]), uint32_t(packets.size()), 0});
+      } else if (h.type == PacketType::EndPrimitive && !prims.empty()) {
+        prims.back().count = uint32_t(packets.size()) - prims.back().first;
+      }
+    });
+    uint32_t n = uint32_t(packets.size());
+    out_regs.assign(size_t(n) * nout * 4, 0.0f);
+    uint32_t chunks = (n + kVertexChunk - 1) / kVertexChunk;
+    std::vector<Stats> unit_stats(pool->size());
+    pool->parallel_for(chunks, [&](uint32_t chunk, uint32_t worker) {
+      uint32_t first = chunk * kVertexChunk, count = std::min(kVertexChunk, n - first);
+      Batch b(count, nin, nout);
+      std::vector<Vec4> values(nin);
+      for (uint32_t v = 0; v < count; ++v) {
+        formats::unpack_packet(l0.inputs, in_plan, std::span(packets[first + v], in_plan.words), values);
+        for (uint32_t r = 0; r < nin; ++r)
+          for (uint32_t c = 0; c < 4; ++c) b.in(r, c, v) = values[r][c];
+      }
+      vertex_units[worker].run(b, constants, &textures, options.stats ? &unit_stats[worker] : nullptr);
+      std::vector<Vec4> outs(nout);
+      std::vector<uint32_t> words(out_plan.words);
+      for (uint32_t v = 0; v < count; ++v) {
+        for (uint32_t r = 0; r < nout; ++r)
+          for (uint32_t c = 0; c < 4; ++c) outs[r][c] = b.out(r, c, v);
+        // Through the packet the rasterizer receives (storage quantization).
+        formats::pack_packet(l0.outputs, out_plan, outs, words);
+        formats::unpack_packet(l0.outputs, out_plan, words, outs);
+        float* dst = &out_regs[(size_t(first) + v) * nout * 4];
+        for (uint32_t r = 0; r < nout; ++r) std::memcpy(dst + 4 * r, outs[r].data(), 16);
+      }
+    });
+    if (options.stats) {
+      stats.vertices += n;
+      for (const Stats& s : unit_stats) {
+        stats.instructions[0] += s.lane_instructions;
+        stats.texture_lookups += s.texture_lookups;
+      }
+      stats.vertex_to_raster.packets += n;
+      stats.vertex_to_raster.words += uint64_t(n) * (1 + out_plan.words);
+    }
+  }
+
+  // ----------------------------------------------------------- fragments
+
+  struct Shaded {
+    FragmentBatch frags;
+    Batch batch;
+    Stats unit_stats;
+  };
+
+  void shade(Shaded& s, uint32_t worker) {
+    const formats::Level& l1 = level(1);
+    const FragmentBatch& f = s.frags;
+    uint32_t nin = uint32_t(l1.inputs.params.size()), nout = uint32_t(l1.outputs.params.size());
+    uint32_t nv = f.varyings;
+    Batch& b = s.batch;
+    b.resize(f.count, nin, nout);
+    b.live.assign(f.live.begin(), f.live.begin() + f.count);
+    bool exact = all_f32(l1.inputs, 0, nv);
+    for (uint32_t v = 0; v < nv; ++v)
+      for (uint32_t c = 0; c < 4; ++c)
+        std::memcpy(&b.in(v, c, 0), &f.values[(size_t(v) * 4 + c) * f.capacity], f.count * sizeof(float));
+    if (!exact) {
+      for (uint32_t v = 0; v < nv; ++v) {
+        const formats::ParamDecl& p = l1.inputs.params[v];
+        if (p.storage == formats::Storage::F32) continue;
+        StorageRoundTrip through(p);
+        for (uint32_t lane = 0; lane < f.count; ++lane) {
+          Vec4 q = through({b.in(v, 0, lane), b.in(v, 1, lane), b.in(v, 2, lane), b.in(v, 3, lane)});
+          for (uint32_t c = 0; c < 4; ++c) b.in(v, c, lane) = q[c];
+        }
+      }
+    }
+    // Depth and x,y: the rasterizer appends them after the varyings.
+    const formats::ParamDecl& pz = l1.inputs.params[nv];
+    const formats::ParamDecl& pxy = l1.inputs.params[nv + 1];
+    bool xy_normalized = pxy.storage != formats::Storage::F32 && pxy.normalized;
+    StorageRoundTrip z_through(pz), xy_through(pxy);
+    for (uint32_t lane = 0; lane < f.count; ++lane) {
+      Vec4 z = z_through({f.depth[lane], 0, 0, 1});
+      Vec4 xy = xy_normalized ? Vec4{(f.x[lane] + 0.5f) / float(fb.width()), (f.y[lane] + 0.5f) / float(fb.height()), 0, 1}
+                              : Vec4{float(f.x[lane]), float(f.y[lane]), 0, 1};
+      xy = xy_through(xy);
+      for (uint32_t c = 0; c < 4; ++c) {
+        b.in(nv, c, lane) = z[c];
+        b.in(nv + 1, c, lane) = xy[c];
+      }
+    }
+    s.unit_stats = Stats{};
+    fragment_units[worker].run(b, constants, &textures, options.stats ? &s.unit_stats : nullptr);
+  }
+
+  // Writes the surviving fragments of one shaded batch, in lane order.
+  void composite(const Shaded& s) {
+    const formats::Level& l1 = level(1);
+    const Batch& b = s.batch;
+    uint32_t nout = uint32_t(l1.outputs.params.size());
+    const formats::ParamDecl& pc = l1.outputs.params[0];
+    const formats::ParamDecl& pz = l1.outputs.params[nout - 2];
+    const formats::ParamDecl& pxy = l1.outputs.params[nout - 1];
+    bool xy_normalized = pxy.storage != formats::Storage::F32 && pxy.normalized;
+    uint32_t w = fb.width(), h = fb.height();
+    StorageRoundTrip color_through(pc), z_through(pz), xy_through(pxy);
+    uint64_t written = 0, killed = 0, helpers = 0;
+    for (uint32_t lane = 0; lane < b.count; ++lane) {
+      if (!b.live[lane]) {
+        ++helpers;
+        continue;
+      }
+      if (b.killed[lane]) {
+        ++killed;
+        continue;
+      }
+      Vec4 xy = xy_through({b.out(nout - 1, 0, lane), b.out(nout - 1, 1, lane), 0, 1});
+      float fx = xy_normalized ? std::floor(xy[0] * float(w)) : std::floor(xy[0] + 0.5f);
+      float fy = xy_normalized ? std::floor(xy[1] * float(h)) : std::floor(xy[1] + 0.5f);
+      if (!(fx >= 0 && fy >= 0 && fx < float(w) && fy < float(h))) continue;  // also drops NaN
+      uint32_t px = uint32_t(fx), py = uint32_t(fy);
+      float z = z_through({b.out(nout - 2, 0, lane), 0, 0, 1})[0];
+      if (depth_test != DepthTest::Off) {
+        float* d = fb.depth_at(px, py);
+        bool pass = depth_test == DepthTest::Always || (depth_test == DepthTest::Less ? z < *d : z <= *d);
+        if (!pass) continue;
+        *d = z;
+      }
+      Vec4 color{0, 0, 0, 1};
+      for (uint32_t c = 0; c < pc.components; ++c) color[c] = b.out(0, c, lane);
+      color = color_through(color);
+      if (pc.components < 4) color[3] = 1.0f;
+      std::memcpy(fb.color_at(px, py), color.data(), 16);
+      ++written;
+    }
+    if (options.stats) {
+      stats.fragments_shaded += b.count - helpers;
+      stats.helper_lanes += helpers;
+      stats.fragments_killed += killed;
+      stats.fragments_written += written;
+      stats.instructions[1] += s.unit_stats.lane_instructions;
+      stats.texture_lookups += s.unit_stats.texture_lookups;
+      LayoutPlan in_plan = formats::plan_layout(l1.inputs), out_plan = formats::plan_layout(l1.outputs);
+      stats.raster_to_fragment.packets += b.count - helpers;
+      stats.raster_to_fragment.words += (b.count - helpers) * uint64_t(1 + in_plan.words);
+      stats.fragment_to_compositor.packets += b.count - helpers - killed;
+      stats.fragment_to_compositor.words += (b.count - helpers - killed) * uint64_t(1 + out_plan.words);
+    }
+  }
+
+  // Shades the buffered fragment batches in parallel, then composites them
+  // in the order the rasterizer produced them.
+  void drain(std::vector<Shaded>& window, uint32_t& used) {
+    pool->parallel_for(used, [&](uint32_t i, uint32_t worker) { shade(window[i], worker); });
+    for (uint32_t i = 0; i < used; ++i) composite(window[i]);
+    used = 0;
+  }
+
+  // The whole pipeline over the host stream.
+  void draw() {
+    require_program("draw");
+    if (module.levels.size() < 2) throw ApiError("draw: the program '" + name + "' has no fragment level");
+    if (fb.width() == 0) throw ApiError("draw: no framebuffer; call set_framebuffer (smFramebuffer) first");
+    if (depth_test != DepthTest::Off) fb.ensure_depth();
+    if (units_precision != options.precision || pool_threads != thread_count() ||
+        units_budget != options.instruction_budget)
+      download(module);  // options changed since the program was bound
+    if (options.stats) {
+      stats.host_to_vertex.packets += host.packets();
+      stats.host_to_vertex.words += host.words();
+    }
+    std::vector<float> regs;
+    std::vector<Primitive> prims;
+    vertex_stage(regs, prims);
+    host.clear();
+
+    uint32_t nout = uint32_t(level(0).outputs.params.size());
+    RasterConfig rc;
+    rc.width = fb.width();
+    rc.height = fb.height();
+    rc.cull = cull;
+    std::vector<Shaded> window(kWindowBatches);
+    uint32_t used = 0;
+    Rasterizer raster(rc, nout - 1, kFragmentLanes, [&](const FragmentBatch& f) {
+      window[used++].frags = f;
+      if (used == kWindowBatches) drain(window, used);
+    });
+    for (const Primitive& p : prims) {
+      for (const auto& t : assemble_triangles(p.mode, p.count)) {
+        auto vert = [&](uint32_t i) { return std::span<const float>(&regs[(size_t(p.first) + i) * nout * 4], nout * 4); };
+        raster.triangle(vert(t[0]), vert(t[1]), vert(t[2]));
+      }
+    }
+    raster.flush();
+    drain(window, used);
+    if (options.stats) {
+      const RasterStats& r = raster.stats();
+      stats.triangles += r.triangles_in;
+      stats.raster.triangles_in += r.triangles_in;
+      stats.raster.triangles_culled += r.triangles_culled;
+      stats.raster.triangles_clipped += r.triangles_clipped;
+      stats.raster.triangles_drawn += r.triangles_drawn;
+      stats.raster.quads += r.quads;
+      stats.raster.fragments_live += r.fragments_live;
+    }
+  }
+
+  void recompute_hidden() {
+    HostProgramResult r = run_host_program(module, constants);
+    (void)r;  // warnings (a singular matrix) are reported by the artifact's tools, not per draw
+  }
+};
+
+Context::Context(ContextOptions options) : impl_(std::make_unique<Impl>(options)) {}
+Context::~Context() = default;
+
+ContextOptions& Context::options() { return impl_->options; }
+
+void Context::bind_program(const formats::Module& module, std::string name) {
+  Impl& s = *impl_;
+  if (s.in_primitive) throw ApiError("bind_program: called between begin and end");
+  s.name = std::move(name);
+  s.module = module;
+  s.download(module);
+  s.constants = module.constants;
+  s.attribute_index.clear();
+  for (size_t i = 0; i < module.attributes.size(); ++i) s.attribute_index[module.attributes[i].name] = i;
+  s.texture_units.clear();
+  for (const auto& t : module.textures) s.texture_units[t.name] = t.unit;
+  s.textures = TextureBindings();
+  s.bound = true;
+  s.recompute_hidden();
+}
+
+bool Context::has_program() const { return impl_->bound; }
+
+const formats::Module& Context::module() const {
+  impl_->require_program("module");
+  return impl_->module;
+}
+
+void Context::set_attribute(const std::string& name, std::span<const float> values) {
+  Impl& s = *impl_;
+  s.require_program("set_attribute");
+  auto it = s.attribute_index.find(name);
+  if (it == s.attribute_index.end())
+    throw ApiError("set_attribute: the program '" + s.name + "' has no attribute named '" + name +
+                   "' (shc info lists its attributes)");
+  const formats::AttributeBinding& a = s.module.attributes[it->second];
+  if (a.hidden)
+    throw ApiError("set_attribute: '" + name + "' is computed from other attributes and cannot be set");
+  if (a.kind == formats::AttributeKind::Tuple) {
+    if (values.size() != a.components)
+      throw ApiError("set_attribute: '" + name + "' has " + std::to_string(a.components) + " components, " +
+                     std::to_string(values.size()) + " values given");
+    for (size_t c = 0; c < values.size(); ++c) s.constants[a.slot][c] = values[c];
+  } else {
+    bool affine = a.kind == formats::AttributeKind::AffineXform;
+    if (values.size() != 16 && !(affine && values.size() == 12))
+      throw ApiError("set_attribute: '" + name + "' is a " + std::string(formats::attribute_kind_name(a.kind)) +
+                     " matrix: give 16 values row-major" + (affine ? " (or 12 for the 3x4 part)" : ""));
+    for (size_t i = 0; i < values.size(); ++i) s.constants[a.slot + i / 4][i % 4] = values[i];
+    if (affine) s.constants[a.slot + 3] = {0, 0, 0, 1};
+  }
+  s.recompute_hidden();
+}
+
+std::vector<float> Context::attribute(const std::string& name) const {
+  const Impl& s = *impl_;
+  s.require_program("attribute");
+  auto it = s.attribute_index.find(name);
+  if (it == s.attribute_index.end()) throw ApiError("attribute: no attribute named '" + name + "'");
+  const formats::AttributeBinding& a = s.module.attributes[it->second];
+  std::vector<float> out;
+  uint32_t n = formats::attribute_slot_count(a.kind);
+  for (uint32_t r = 0; r < n; ++r)
+    for (uint32_t c = 0; c < (a.kind == formats::AttributeKind::Tuple ? a.components : 4u); ++c)
+      out.push_back(s.constants[a.slot + r][c]);
+  return out;
+}
+
+void Context::bind_texture(const std::string& name, Texture texture, Sampler sampler) {
+  Impl& s = *impl_;
+  s.require_program("bind_texture");
+  auto it = s.texture_units.find(name);
+  if (it == s.texture_units.end())
+    throw ApiError("bind_texture: the program '" + s.name + "' has no texture named '" + name + "'");
+  for (const auto& t : s.module.textures)
+    if (t.name == name && t.target != texture.target())
+      throw ApiError("bind_texture: '" + name + "' is a " + std::string(formats::texture_target_name(t.target)) +
+                     " texture, but a " + std::string(formats::texture_target_name(texture.target())) +
+                     " texture was given");
+  s.textures.bind(it->second, std::move(texture), sampler);
+}
+
+void Context::set_framebuffer(uint32_t width, uint32_t height) {
+  if (width == 0 || height == 0 || width > 16384 || height > 16384)
+    throw ApiError("set_framebuffer: " + std::to_string(width) + "x" + std::to_string(height) +
+                   " is outside 1..16384 on an axis");
+  impl_->fb = Framebuffer(width, height, impl_->depth_test != DepthTest::Off);
+}
+
+void Context::clear(const std::array<float, 4>& color, float depth) { impl_->fb.clear(color, depth); }
+void Context::set_depth_test(DepthTest test) { impl_->depth_test = test; }
+void Context::set_cull(CullMode cull) { impl_->cull = cull; }
+const Framebuffer& Context::framebuffer() const { return impl_->fb; }
+
+void Context::begin(formats::PrimitiveMode mode) {
+  Impl& s = *impl_;
+  s.require_program("begin");
+  if (s.in_primitive) throw ApiError("begin: already inside begin/end; call end first");
+  s.in_primitive = true;
+  s.mode = mode;
+  s.vertices_in_primitive = 0;
+  uint32_t word = uint32_t(mode);
+  s.host.push({PacketType::BeginPrimitive, 1, false, 0}, std::span(&word, 1));
+}
+
+void Context::param(std::span<const float> values, formats::Semantic semantic) {
+  Impl& s = *impl_;
+  if (!s.in_primitive) throw ApiError("param: called outside begin/end");
+  if (values.empty() || values.size() > 4) throw ApiError("param: 1 to 4 values, " + std::to_string(values.size()) + " given");
+  Vec4 v{0, 0, 0, 1};
+  std::copy(values.begin(), values.end(), v.begin());
+  s.current.push_back(v);
+  s.current_semantics.push_back(semantic);
+}
+
+void Context::vertex(std::span<const float> position) {
+  Impl& s = *impl_;
+  param(position, formats::Semantic::Point);
+  s.send_vertex();
+}
+
+void Context::end() {
+  Impl& s = *impl_;
+  if (!s.in_primitive) throw ApiError("end: called without begin");
+  s.in_primitive = false;
+  s.host.push({PacketType::EndPrimitive, 0, false, 0}, {});
+  try {
+    s.draw();
+  } catch (...) {
+    s.host.clear();
+    throw;
+  }
+}
+
+void Context::draw_elements(formats::PrimitiveMode mode, const VertexArrays& arrays, std::span<const uint32_t> indices) {
+  Impl& s = *impl_;
+  s.require_program("draw_elements");
+  if (arrays.params.size() != arrays.components.size())
+    throw ApiError("draw_elements: " + std::to_string(arrays.params.size()) + " arrays but " +
+                   std::to_string(arrays.components.size()) + " component counts");
+  for (size_t p = 0; p < arrays.params.size(); ++p) {
+    uint32_t c = arrays.components[p];
+    if (c < 1 || c > 4) throw ApiError("draw_elements: array " + std::to_string(p) + " has " + std::to_string(c) + " components per vertex");
+  }
+  for (uint32_t i : indices)
+    for (size_t p = 0; p < arrays.params.size(); ++p)
+      if ((size_t(i) + 1) * arrays.components[p] > arrays.params[p].size())
+        throw ApiError("draw_elements: index " + std::to_string(i) + " is past the end of array " + std::to_string(p));
+  begin(mode);
+  try {
+    for (uint32_t i : indices) {
+      for (size_t p = 0; p < arrays.params.size(); ++p) {
+        uint32_t c = arrays.components[p];
+        auto v = arrays.params[p].subspan(size_t(i) * c, c);
+        if (p + 1 == arrays.params.size())
+          vertex(v);
+        else
+          param(v);
+      }
+    }
+  } catch (...) {
+    s.in_primitive = false;
+    s.host.clear();
+    throw;
+  }
+  end();
+}
+
+void Context::draw_arrays(formats::PrimitiveMode mode, const VertexArrays& arrays, uint32_t first, uint32_t count) {
+  std::vector<uint32_t> indices(count);
+  for (uint32_t i = 0; i < count; ++i) indices[i] = first + i;
+  draw_elements(mode, arrays, indices);
+}
+
+const RenderStats& Context::stats() const { return impl_->stats; }
+void Context::reset_stats() { impl_->stats = RenderStats{}; }
+
+}  // namespace smash

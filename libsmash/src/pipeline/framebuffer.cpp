@@ -1,0 +1,76 @@
+#include "smash/framebuffer.h"
+
+#include <OpenImageIO/imageio.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "smash/context.h"
+
+namespace smash {
+
+Framebuffer::Framebuffer(uint32_t width, uint32_t height, bool with_depth)
+    : width_(width), height_(height), color_(size_t(width) * height * 4, 0.0f) {
+  if (with_depth) depth_.assign(size_t(width) * height, 1.0f);
+}
+
+void Framebuffer::clear(const std::array<float, 4>& color, float depth) {
+  for (size_t i = 0; i < color_.size(); i += 4) std::copy(color.begin(), color.end(), color_.begin() + i);
+  std::fill(depth_.begin(), depth_.end(), depth);
+}
+
+std::array<float, 4> Framebuffer::pixel(uint32_t x, uint32_t y) const {
+  const float* p = &color_[(size_t(y) * width_ + x) * 4];
+  return {p[0], p[1], p[2], p[3]};
+}
+
+std::vector<uint8_t> Framebuffer::rgba8() const {
+  std::vector<uint8_t> out(color_.size());
+  for (size_t i = 0; i < color_.size(); ++i) {
+    float v = color_[i];
+    v = v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f;  // NaN -> 0
+    out[i] = uint8_t(std::floor(v * 255.0f + 0.5f));
+  }
+  return out;
+}
+
+void Framebuffer::write_image(const std::string& path, int channels) const {
+  if (channels != 3 && channels != 4) throw ApiError("write_image: channels must be 3 or 4");
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  bool is_float = ext == ".exr" || ext == ".hdr";
+  // The temporary keeps the extension, which OpenImageIO uses to pick the format.
+  std::string tmp = path + ".tmp" + std::to_string(::getpid()) + ext;
+  auto out = OIIO::ImageOutput::create(path);
+  if (!out) throw ApiError(path + ": cannot write an image with this extension (" + OIIO::geterror() + ")");
+  OIIO::ImageSpec spec(int(width_), int(height_), channels, is_float ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
+  bool ok = out->open(tmp, spec);
+  if (ok) {
+    if (is_float) {
+      std::vector<float> pixels(size_t(width_) * height_ * channels);
+      for (size_t p = 0, n = size_t(width_) * height_; p < n; ++p)
+        for (int c = 0; c < channels; ++c) pixels[p * channels + c] = color_[p * 4 + c];
+      ok = out->write_image(OIIO::TypeDesc::FLOAT, pixels.data());
+    } else {
+      std::vector<uint8_t> rgba = rgba8(), pixels(size_t(width_) * height_ * channels);
+      for (size_t p = 0, n = size_t(width_) * height_; p < n; ++p)
+        for (int c = 0; c < channels; ++c) pixels[p * channels + c] = rgba[p * 4 + c];
+      ok = out->write_image(OIIO::TypeDesc::UINT8, pixels.data());
+    }
+    ok = out->close() && ok;
+  }
+  if (!ok) {
+    std::string err = out->geterror();
+    std::remove(tmp.c_str());
+    throw ApiError(path + ": writing the image failed: " + err + "; the previous file, if any, is unchanged");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw ApiError(path + ": cannot rename the written image into place");
+  }
+}
+
+}  // namespace smash

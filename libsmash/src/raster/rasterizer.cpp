@@ -1,0 +1,267 @@
+// The rasterizer: clipping, setup, traversal in 2x2 quads, interpolation.
+//
+// Setup: after clipping (raster/clip.h) every vertex has w >= kMinW and lies
+// within the guard band. It is divided to NDC, mapped to window coordinates
+// x_w = (x_ndc + 1) / 2 * width, y_w = (1 - y_ndc) / 2 * height (y down) in
+// double and snapped to fixed point with kSubpixelBits fractional bits. Edge
+// functions are evaluated in int64 at pixel centres (px + 1/2, py + 1/2):
+// with the guard band every coordinate is below 2^23 in magnitude and every
+// edge function below 2^50, so they are exact, and exact in double too.
+//
+// Interpolation is a pure function of the (clipped, snapped) triangle and the
+// pixel: b_i = E_i / area in double from the exact integers; depth = d0 +
+// b1 (d1 - d0) + b2 (d2 - d0); varyings use the perspective-corrected
+// p_i = (b_i / w_i) / sum_j (b_j / w_j) the same way (so a varying equal at
+// all three vertices is reproduced exactly). Helper lanes evaluate the same
+// formulas at their own pixel centre (extrapolation), with sum_j b_j / w_j
+// kept above min_j (1/w_j) / 256 so they stay finite beyond the vanishing
+// line of the triangle's plane.
+#include "smash/raster.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "raster/clip.h"
+
+namespace smash {
+
+namespace {
+
+constexpr int64_t kOne = int64_t(1) << kSubpixelBits;  // one pixel in fixed point
+constexpr int64_t kHalf = kOne / 2;                    // a pixel centre's offset
+
+int64_t floor_div(int64_t a, int64_t b) {  // b > 0
+  int64_t q = a / b;
+  if (a % b != 0 && a < 0) --q;
+  return q;
+}
+int64_t ceil_div(int64_t a, int64_t b) { return -floor_div(-a, b); }
+
+// E(px, py) = a px + b py + c for the directed edge p -> q; inside is E > 0
+// for triangles of positive area (clockwise on screen, y down). A pixel
+// centre with E == 0 is covered only on a top or left edge: with that
+// orientation an edge going up (dy < 0) is a left edge and a horizontal edge
+// going right (dy == 0, dx > 0) is a top edge.
+struct Edge {
+  int64_t a, b, c, min;
+  Edge(int64_t px, int64_t py, int64_t qx, int64_t qy) {
+    const int64_t dx = qx - px, dy = qy - py;
+    a = -dy;
+    b = dx;
+    c = dy * px - dx * py;
+    const bool top_left = dy < 0 || (dy == 0 && dx > 0);
+    min = top_left ? 0 : 1;
+  }
+  int64_t at(int64_t x, int64_t y) const { return a * x + b * y + c; }
+};
+
+int64_t doubled_area(int64_t x0, int64_t y0, int64_t x1, int64_t y1, int64_t x2, int64_t y2) {
+  return (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0);
+}
+
+}  // namespace
+
+void FragmentBatch::reset(uint32_t varyings_, uint32_t capacity_) {
+  varyings = varyings_;
+  capacity = (capacity_ + 3) / 4 * 4;
+  count = 0;
+  values.assign(size_t(varyings) * 4 * capacity, 0.0f);
+  depth.assign(capacity, 0.0f);
+  x.assign(capacity, 0);
+  y.assign(capacity, 0);
+  live.assign(capacity, 0);
+}
+
+Rasterizer::Rasterizer(const RasterConfig& config, uint32_t varyings, uint32_t batch_lanes, FragmentSink sink)
+    : config_(config), varyings_(varyings), sink_(std::move(sink)) {
+  if (batch_lanes == 0 || batch_lanes % 4 != 0)
+    throw std::invalid_argument("Rasterizer: batch_lanes must be a positive multiple of 4 (got " +
+                                std::to_string(batch_lanes) + ")");
+  if (config.width > kMaxFramebufferSize || config.height > kMaxFramebufferSize)
+    throw std::invalid_argument("Rasterizer: framebuffer " + std::to_string(config.width) + "x" +
+                                std::to_string(config.height) + " is larger than " +
+                                std::to_string(kMaxFramebufferSize) + " pixels on a side");
+  batch_.reset(varyings, batch_lanes);
+  stride_ = (varyings + 1) * 4;
+  if (config.width > 0 && config.height > 0) {
+    raster::GuardBand g = raster::guard_band(config.width, config.height);
+    guard_x_ = g.gx;
+    guard_y_ = g.gy;
+  }
+  poly_.assign(raster::kMaxClipVertices * stride_, 0.0);
+  scratch_.assign(raster::kMaxClipVertices * stride_, 0.0);
+  fx_.assign(raster::kMaxClipVertices, 0);
+  fy_.assign(raster::kMaxClipVertices, 0);
+  inv_w_.assign(raster::kMaxClipVertices, 0.0);
+  depth_.assign(raster::kMaxClipVertices, 0.0);
+}
+
+void Rasterizer::triangle(std::span<const float> v0, std::span<const float> v1, std::span<const float> v2) {
+  ++stats_.triangles_in;
+  const std::span<const float> vs[3] = {v0, v1, v2};
+  for (const auto& v : vs)
+    if (v.size() < stride_)
+      throw std::invalid_argument("Rasterizer::triangle: a vertex has " + std::to_string(v.size()) +
+                                  " floats, expected " + std::to_string(stride_) + " ((varyings + 1) x 4)");
+  const size_t pos = stride_ - 4;
+  for (const auto& v : vs)
+    for (size_t k = pos; k < stride_; ++k)
+      if (!std::isfinite(v[k])) {
+        ++stats_.triangles_culled;
+        return;
+      }
+  if (config_.width == 0 || config_.height == 0) {
+    ++stats_.triangles_culled;
+    return;
+  }
+  const raster::GuardBand g{guard_x_, guard_y_};
+  uint32_t codes[3];
+  for (size_t i = 0; i < 3; ++i) {
+    double* out = &poly_[i * stride_];
+    for (size_t k = 0; k < stride_; ++k) out[k] = double(vs[i][k]);
+    codes[i] = raster::outcode(out + pos, g);
+  }
+  if (codes[0] & codes[1] & codes[2]) {  // all outside one plane
+    ++stats_.triangles_culled;
+    return;
+  }
+  size_t n = 3;
+  if (const uint32_t planes = codes[0] | codes[1] | codes[2]) {
+    ++stats_.triangles_clipped;
+    n = raster::clip_polygon(poly_, scratch_, 3, stride_, planes, g);
+    if (n < 3) {
+      ++stats_.triangles_culled;
+      return;
+    }
+  }
+  if (raster_clipped(uint32_t(n)))
+    ++stats_.triangles_drawn;
+  else
+    ++stats_.triangles_culled;
+}
+
+bool Rasterizer::raster_clipped(uint32_t n) {
+  const double width = config_.width, height = config_.height;
+  const double scale = double(kOne);
+  const size_t pos = stride_ - 4;
+  for (uint32_t i = 0; i < n; ++i) {
+    const double* p = &poly_[i * stride_ + pos];
+    const double inv_w = 1.0 / p[3];
+    double xw = (p[0] * inv_w + 1.0) * 0.5 * width;
+    double yw = (1.0 - p[1] * inv_w) * 0.5 * height;
+    // Clipping keeps these within the guard band up to rounding; the clamp
+    // only makes the fixed-point range a guarantee.
+    xw = std::clamp(xw, -kGuardBandPixels - 1.0, width + kGuardBandPixels + 1.0);
+    yw = std::clamp(yw, -kGuardBandPixels - 1.0, height + kGuardBandPixels + 1.0);
+    fx_[i] = std::llround(xw * scale);
+    fy_[i] = std::llround(yw * scale);
+    inv_w_[i] = inv_w;
+    depth_[i] = p[2] * inv_w * 0.5 + 0.5;
+  }
+  // The facing of the whole (convex) polygon decides culling; a fan triangle
+  // whose snapped area disagrees with it (a sliver flipped by snapping) or is
+  // zero is skipped.
+  int64_t total = 0;
+  for (uint32_t i = 1; i + 1 < n; ++i)
+    total += doubled_area(fx_[0], fy_[0], fx_[i], fy_[i], fx_[i + 1], fy_[i + 1]);
+  if (total == 0) return false;
+  const bool front = total < 0;  // counter-clockwise on screen (y down)
+  if ((config_.cull == CullMode::Back && !front) || (config_.cull == CullMode::Front && front)) return false;
+  bool any = false;
+  for (uint32_t i = 1; i + 1 < n; ++i) {
+    const int64_t a = doubled_area(fx_[0], fy_[0], fx_[i], fy_[i], fx_[i + 1], fy_[i + 1]);
+    if (a == 0 || (a < 0) != (total < 0)) continue;
+    any = true;
+    if (a > 0)
+      raster_triangle(0, i, i + 1);
+    else
+      raster_triangle(0, i + 1, i);
+  }
+  return any;
+}
+
+void Rasterizer::raster_triangle(uint32_t i0, uint32_t i1, uint32_t i2) {
+  const int64_t x0 = fx_[i0], y0 = fy_[i0], x1 = fx_[i1], y1 = fy_[i1], x2 = fx_[i2], y2 = fy_[i2];
+  const int64_t area = doubled_area(x0, y0, x1, y1, x2, y2);  // > 0
+  const Edge e0(x1, y1, x2, y2), e1(x2, y2, x0, y0), e2(x0, y0, x1, y1);
+
+  // Pixels whose centre lies in the bounding box, clamped to the framebuffer.
+  const int64_t W = config_.width, H = config_.height;
+  int64_t px_lo = ceil_div(std::min({x0, x1, x2}) - kHalf, kOne);
+  int64_t px_hi = floor_div(std::max({x0, x1, x2}) - kHalf, kOne);
+  int64_t py_lo = ceil_div(std::min({y0, y1, y2}) - kHalf, kOne);
+  int64_t py_hi = floor_div(std::max({y0, y1, y2}) - kHalf, kOne);
+  px_lo = std::max<int64_t>(px_lo, 0);
+  py_lo = std::max<int64_t>(py_lo, 0);
+  px_hi = std::min(px_hi, W - 1);
+  py_hi = std::min(py_hi, H - 1);
+  if (px_lo > px_hi || py_lo > py_hi) return;
+
+  const double darea = double(area);
+  const double d0 = depth_[i0], d01 = depth_[i1] - d0, d02 = depth_[i2] - d0;
+  const double iw0 = inv_w_[i0], iw1 = inv_w_[i1], iw2 = inv_w_[i2];
+  // Floor of sum_j b_j / w_j: it is >= min 1/w_j inside the triangle, but a
+  // helper beyond the plane's vanishing line would divide by <= 0.
+  const double q_floor = std::min({iw0, iw1, iw2}) * 0x1p-8;
+  const double* va = &poly_[size_t(i0) * stride_];
+  const double* vb = &poly_[size_t(i1) * stride_];
+  const double* vc = &poly_[size_t(i2) * stride_];
+  const uint32_t comps = varyings_ * 4;
+
+  for (int64_t qy = py_lo & ~int64_t(1); qy <= py_hi; qy += 2) {
+    for (int64_t qx = px_lo & ~int64_t(1); qx <= px_hi; qx += 2) {
+      int64_t e[4][3];
+      bool covered[4];
+      uint32_t ncovered = 0;
+      for (int l = 0; l < 4; ++l) {
+        const int64_t px = qx + (l & 1), py = qy + (l >> 1);
+        const int64_t cx = px * kOne + kHalf, cy = py * kOne + kHalf;
+        e[l][0] = e0.at(cx, cy);
+        e[l][1] = e1.at(cx, cy);
+        e[l][2] = e2.at(cx, cy);
+        covered[l] = px < W && py < H && e[l][0] >= e0.min && e[l][1] >= e1.min && e[l][2] >= e2.min;
+        ncovered += covered[l] ? 1u : 0u;
+      }
+      if (ncovered == 0) continue;
+
+      const uint32_t cap = batch_.capacity;
+      const uint32_t base = batch_.count;
+      for (uint32_t l = 0; l < 4; ++l) {
+        const uint32_t lane = base + l;
+        const int64_t px = qx + (l & 1), py = qy + (l >> 1);
+        batch_.x[lane] = uint16_t(std::min(px, W - 1));
+        batch_.y[lane] = uint16_t(std::min(py, H - 1));
+        batch_.live[lane] = covered[l] ? 1 : 0;
+        const double b0 = double(e[l][0]) / darea;
+        const double b1 = double(e[l][1]) / darea;
+        const double b2 = double(e[l][2]) / darea;
+        batch_.depth[lane] = float(std::clamp(d0 + b1 * d01 + b2 * d02, 0.0, 1.0));
+        const double p0 = b0 * iw0, p1 = b1 * iw1, p2 = b2 * iw2;
+        const double q = std::max(p0 + p1 + p2, q_floor);
+        const double r1 = p1 / q, r2 = p2 / q;
+        if (comps == 0) continue;
+        float* out = batch_.values.data() + lane;
+        for (uint32_t k = 0; k < comps; ++k)
+          out[size_t(k) * cap] = float(va[k] + r1 * (vb[k] - va[k]) + r2 * (vc[k] - va[k]));
+      }
+      batch_.count += 4;
+      ++stats_.quads;
+      stats_.fragments_live += ncovered;
+      if (batch_.count == batch_.capacity) {
+        if (sink_) sink_(batch_);
+        batch_.count = 0;
+      }
+    }
+  }
+}
+
+void Rasterizer::flush() {
+  if (batch_.count == 0) return;
+  if (sink_) sink_(batch_);
+  batch_.count = 0;
+}
+
+}  // namespace smash

@@ -1,0 +1,166 @@
+// Private storage of smash::Texture: the texel bytes of every level and the
+// lazily built MIP chain. Shared by texture.cpp, sample.cpp and image_io.cpp.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <mutex>
+#include <vector>
+
+#include "smash/texture.h"
+
+namespace smash {
+
+namespace texel {
+
+// IEEE binary16 <-> binary32, bit exact (round to nearest even on the way
+// down, subnormals kept, +-inf kept, NaN kept a quiet NaN).
+inline float half_to_float(uint16_t h) {
+  const uint32_t sign = static_cast<uint32_t>(h & 0x8000u) << 16;
+  const uint32_t exp = (h >> 10) & 0x1Fu;
+  uint32_t mant = h & 0x3FFu;
+  uint32_t bits;
+  if (exp == 0) {
+    if (mant == 0) {
+      bits = sign;
+    } else {  // subnormal: normalize
+      int e = -1;
+      do {
+        ++e;
+        mant <<= 1;
+      } while ((mant & 0x400u) == 0);
+      mant &= 0x3FFu;
+      bits = sign | (static_cast<uint32_t>(127 - 15 - e) << 23) | (mant << 13);
+    }
+  } else if (exp == 0x1F) {
+    bits = sign | 0x7F800000u | (mant << 13) | (mant != 0 ? 0x00400000u : 0u);
+  } else {
+    bits = sign | ((exp + (127 - 15)) << 23) | (mant << 13);
+  }
+  float f;
+  std::memcpy(&f, &bits, sizeof f);
+  return f;
+}
+
+inline uint16_t float_to_half(float f) {
+  uint32_t bits;
+  std::memcpy(&bits, &f, sizeof bits);
+  const auto sign = static_cast<uint16_t>((bits >> 16) & 0x8000u);
+  const uint32_t exp = (bits >> 23) & 0xFFu;
+  const uint32_t mant = bits & 0x7FFFFFu;
+  if (exp == 0xFF) {  // inf or NaN
+    return static_cast<uint16_t>(sign | 0x7C00u | (mant != 0 ? 0x200u | (mant >> 13) : 0u));
+  }
+  const int e = static_cast<int>(exp) - 127 + 15;
+  if (e >= 0x1F) return static_cast<uint16_t>(sign | 0x7C00u);  // overflow -> inf
+  if (e <= 0) {
+    // Subnormal half (or zero): shift the full significand into place.
+    if (e < -10) return sign;  // below half the smallest subnormal: +-0
+    const uint32_t m = mant | 0x800000u;
+    const int shift = 14 - e;  // 24-bit significand -> 10-bit field at exponent -14
+    uint32_t h = m >> shift;
+    const uint32_t rem = m & ((1u << shift) - 1u);
+    const uint32_t halfway = 1u << (shift - 1);
+    if (rem > halfway || (rem == halfway && (h & 1u))) ++h;
+    return static_cast<uint16_t>(sign | h);
+  }
+  uint32_t h = (static_cast<uint32_t>(e) << 10) | (mant >> 13);
+  const uint32_t rem = mant & 0x1FFFu;
+  if (rem > 0x1000u || (rem == 0x1000u && (h & 1u))) ++h;  // may carry into the exponent: correct
+  return static_cast<uint16_t>(sign | h);
+}
+
+inline size_t bytes_per_channel(TexelFormat f) {
+  switch (f) {
+    case TexelFormat::U8: return 1;
+    case TexelFormat::U16: return 2;
+    case TexelFormat::F16: return 2;
+    case TexelFormat::F32: return 4;
+  }
+  return 4;
+}
+
+// Reads channel value `i` (an index into the channel array) as a float.
+template <TexelFormat F>
+inline float load(const uint8_t* base, size_t i) {
+  if constexpr (F == TexelFormat::U8) {
+    return static_cast<float>(base[i]) / 255.0f;  // correctly rounded k / 255
+  } else if constexpr (F == TexelFormat::U16) {
+    uint16_t v;
+    std::memcpy(&v, base + 2 * i, 2);
+    return static_cast<float>(v) / 65535.0f;
+  } else if constexpr (F == TexelFormat::F16) {
+    uint16_t v;
+    std::memcpy(&v, base + 2 * i, 2);
+    return half_to_float(v);
+  } else {
+    float v;
+    std::memcpy(&v, base + 4 * i, 4);
+    return v;
+  }
+}
+
+// Writes a float into channel slot `i`: u8/u16 clamp to 0..1 and round to
+// nearest (NaN stores 0); f16 rounds to nearest even.
+inline void store(TexelFormat f, uint8_t* base, size_t i, float v) {
+  switch (f) {
+    case TexelFormat::U8: {
+      const float c = v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f;  // NaN -> 0
+      base[i] = static_cast<uint8_t>(c * 255.0f + 0.5f);
+      return;
+    }
+    case TexelFormat::U16: {
+      const float c = v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f;
+      const auto u = static_cast<uint16_t>(c * 65535.0f + 0.5f);
+      std::memcpy(base + 2 * i, &u, 2);
+      return;
+    }
+    case TexelFormat::F16: {
+      const uint16_t h = float_to_half(v);
+      std::memcpy(base + 2 * i, &h, 2);
+      return;
+    }
+    case TexelFormat::F32: std::memcpy(base + 4 * i, &v, 4); return;
+  }
+}
+
+}  // namespace texel
+
+// One level of an image: width x height x depth texels (depth = 6 faces for
+// cube maps at every level), channels interleaved, rows top to bottom.
+struct Level {
+  uint32_t width = 1, height = 1, depth = 1;
+  std::vector<uint8_t> bytes;
+};
+
+struct Texture::Data {
+  formats::TextureTarget target = formats::TextureTarget::Tex2D;
+  TexelFormat format = TexelFormat::U8;
+  uint32_t channels = 4;
+  Level base;  // level 0
+
+  // Levels 1.. of the MIP chain. Written only under `mip_mutex` while
+  // `mips_built` is false; read only after `mips_built` was seen true
+  // (acquire), so concurrent samplers never see a chain half built.
+  std::vector<Level> mips;
+  std::atomic<bool> mips_built{false};
+  std::mutex mip_mutex;
+
+  size_t texel_count() const { return static_cast<size_t>(base.width) * base.height * base.depth; }
+  // Builds the chain once (thread safe); returns with mips_built == true.
+  void ensure_mips();
+  // The level (0 = base); `level` must be < level_count() with the chain built.
+  const Level& level(uint32_t l) const { return l == 0 ? base : mips[l - 1]; }
+  uint32_t built_levels() const {
+    return mips_built.load(std::memory_order_acquire) ? static_cast<uint32_t>(mips.size()) + 1 : 1;
+  }
+};
+
+// The number of levels a full chain of the texture has (down to 1x1x1 on
+// the target's axes).
+uint32_t full_level_count(const Texture::Data& d);
+
+}  // namespace smash

@@ -1,0 +1,125 @@
+// The rasterizer's interface: batches, configuration errors, statistics,
+// batching invariance.
+#include <algorithm>
+#include <cstring>
+#include <random>
+#include <stdexcept>
+
+#include "raster_test_util.h"
+
+namespace raster_test {
+namespace {
+
+TEST(RasterBatch, ResetSizesTheArrays) {
+  FragmentBatch b;
+  b.reset(3, 64);
+  EXPECT_EQ(b.varyings, 3u);
+  EXPECT_EQ(b.capacity, 64u);
+  EXPECT_EQ(b.count, 0u);
+  EXPECT_EQ(b.values.size(), 3u * 4 * 64);
+  EXPECT_EQ(b.depth.size(), 64u);
+  EXPECT_EQ(b.x.size(), 64u);
+  EXPECT_EQ(b.y.size(), 64u);
+  EXPECT_EQ(b.live.size(), 64u);
+  b.value(2, 3, 63) = 5.f;
+  EXPECT_EQ(b.values[(2 * 4 + 3) * 64 + 63], 5.f);
+  b.count = 8;
+  b.reset(0, 6);  // rounded up to a multiple of 4
+  EXPECT_EQ(b.capacity, 8u);
+  EXPECT_EQ(b.count, 0u);
+  EXPECT_TRUE(b.values.empty());
+}
+
+TEST(RasterConfigErrors, BadBatchSizeOrFramebuffer) {
+  RasterConfig c;
+  c.width = c.height = 16;
+  EXPECT_THROW(Rasterizer(c, 1, 0, nullptr), std::invalid_argument);
+  EXPECT_THROW(Rasterizer(c, 1, 6, nullptr), std::invalid_argument);
+  c.width = 20000;
+  EXPECT_THROW(Rasterizer(c, 1, 64, nullptr), std::invalid_argument);
+  c.width = 16;
+  Rasterizer r(c, 1, 64, nullptr);  // no sink: fragments are dropped
+  const Vertex ok = clip_vertex(0, 0, 0, 1, {0, 0, 0, 0});
+  const Vertex shorter(4, 0.f);
+  EXPECT_THROW(r.triangle(ok, ok, shorter), std::invalid_argument);
+  r.triangle(clip_vertex(-1, -1, 0, 1, {0, 0, 0, 0}), clip_vertex(1, -1, 0, 1, {0, 0, 0, 0}),
+             clip_vertex(0, 1, 0, 1, {0, 0, 0, 0}));
+  r.flush();
+  EXPECT_GT(r.stats().fragments_live, 0u);
+}
+
+TEST(RasterConfigErrors, EmptyFramebufferDrawsNothing) {
+  Output o = render(0, 0, 0, {{clip_vertex(-1, -1, 0, 1), clip_vertex(1, -1, 0, 1), clip_vertex(0, 1, 0, 1)}});
+  EXPECT_TRUE(o.frags.empty());
+  EXPECT_EQ(o.stats.triangles_culled, 1u);
+}
+
+TEST(RasterStatsTest, CountsAddUp) {
+  constexpr uint32_t W = 32, H = 32;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::vector<Tri> tris = {
+      {win_vertex(W, H, 2, 2), win_vertex(W, H, 30, 3), win_vertex(W, H, 5, 29)},        // drawn (clockwise)
+      {win_vertex(W, H, 2, 2), win_vertex(W, H, 5, 29), win_vertex(W, H, 30, 3)},        // back-culled? (ccw = front)
+      {clip_vertex(nan, 0, 0, 1), clip_vertex(1, 0, 0, 1), clip_vertex(0, 1, 0, 1)},     // non-finite
+      {clip_vertex(0, 0, 0, -1), clip_vertex(1, 0, 0, -1), clip_vertex(0, 1, 0, -1)},    // behind
+      {clip_vertex(-0.5, 0, 0, 1), clip_vertex(0.5, 0, 0, 1), clip_vertex(0, 0.5, 0, -1)},  // clipped
+  };
+  Output o = render(W, H, 0, tris, CullMode::Back);
+  EXPECT_EQ(o.bad_lanes, 0u);
+  EXPECT_EQ(o.stats.triangles_in, 5u);
+  EXPECT_EQ(o.stats.triangles_culled, 3u);  // the clockwise one, NaN, behind
+  EXPECT_EQ(o.stats.triangles_drawn, 2u);
+  EXPECT_EQ(o.stats.triangles_clipped, 1u);
+  EXPECT_EQ(o.stats.quads * 4, o.frags.size());
+}
+
+// Random triangles (some clipped, with perspective) rendered with different
+// batch sizes give the same fragments in the same order, bit for bit; each
+// triangle alone gives the same fragments as in the stream.
+TEST(RasterBatching, SameFragmentsWhateverTheBatchSize) {
+  constexpr uint32_t W = 50, H = 38;
+  std::mt19937 rng(4242);
+  std::uniform_real_distribution<double> pos(-1.3, 1.3), w(0.2, 3.0), val(-10, 10);
+  std::vector<Tri> tris;
+  for (int i = 0; i < 120; ++i) {
+    Tri t;
+    for (auto& v : t) {
+      const double ww = i % 10 == 0 ? w(rng) - 1.0 : w(rng);
+      v = clip_vertex(pos(rng) * ww, pos(rng) * ww, pos(rng) * ww * 0.5, ww,
+                      {float(val(rng)), float(val(rng)), float(val(rng)), float(val(rng)), float(val(rng)),
+                       float(val(rng)), float(val(rng)), float(val(rng))});
+    }
+    tris.push_back(t);
+  }
+  auto same = [](const std::vector<Frag>& a, const std::vector<Frag>& b) {
+    if (a.size() != b.size()) return false;
+    for (size_t i = 0; i < a.size(); ++i) {
+      if (a[i].x != b[i].x || a[i].y != b[i].y || a[i].live != b[i].live) return false;
+      if (std::memcmp(&a[i].depth, &b[i].depth, sizeof(float)) != 0) return false;
+      if (a[i].values.size() != b[i].values.size() ||
+          std::memcmp(a[i].values.data(), b[i].values.data(), a[i].values.size() * sizeof(float)) != 0)
+        return false;
+    }
+    return true;
+  };
+  Output base = render(W, H, 2, tris, CullMode::None, 4);
+  EXPECT_EQ(base.bad_lanes, 0u);
+  EXPECT_GT(base.stats.fragments_live, 1000u);
+  EXPECT_GT(base.stats.triangles_clipped, 5u);
+  for (uint32_t lanes : {64u, 1024u, 12u}) {
+    Output o = render(W, H, 2, tris, CullMode::None, lanes);
+    EXPECT_EQ(o.bad_lanes, 0u);
+    EXPECT_TRUE(same(base.frags, o.frags)) << lanes;
+    EXPECT_EQ(o.stats.quads, base.stats.quads);
+  }
+  // One at a time, concatenated.
+  std::vector<Frag> cat;
+  for (const Tri& t : tris) {
+    Output o = render(W, H, 2, {t}, CullMode::None, 1024);
+    cat.insert(cat.end(), o.frags.begin(), o.frags.end());
+  }
+  EXPECT_TRUE(same(base.frags, cat));
+}
+
+}  // namespace
+}  // namespace raster_test

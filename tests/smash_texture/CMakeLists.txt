@@ -1,0 +1,11 @@
+# Tests of libsmash's textures: lookups against hand-computed values for every
+# target, wrap mode, filter and texel format; special coordinates; cube face
+# selection; MIP chains and LOD; load/save round trips; and a comparison with
+# OpenImageIO's TextureSystem.
+include(GoogleTest)
+
+add_executable(smash_texture_test texture_test.cpp image_io_test.cpp oiio_compare_test.cpp)
+target_link_libraries(smash_texture_test PRIVATE smash formats OpenImageIO::OpenImageIO GTest::gtest_main)
+target_compile_definitions(smash_texture_test PRIVATE SH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+sh_warnings(smash_texture_test)
+gtest_discover_tests(smash_texture_test DISCOVERY_TIMEOUT 60)
