@@ -38,7 +38,8 @@ inline glm::mat4 perspective() { return glm::perspective(glm::radians(45.0f), 1.
 // Sets attributes and textures, clears, and draws the sphere in immediate
 // mode with the calls of section 3 (smNormal3fv, smTexCoord2fv, smVertex3fv
 // in the order the vertex program declares its inputs: ui, nm, pm).
-inline void render(smash::Context& ctx, uint32_t size, uint32_t slices = 64, uint32_t stacks = 32) {
+// Binds the scene's state (attributes, textures, framebuffer) without drawing.
+inline void setup(smash::Context& ctx, uint32_t size, smash::Sampler kd_sampler = {}) {
   ctx.set_framebuffer(size, size);
   ctx.set_depth_test(smash::DepthTest::Less);
   ctx.set_cull(smash::CullMode::Back);
@@ -48,12 +49,15 @@ inline void render(smash::Context& ctx, uint32_t size, uint32_t slices = 64, uin
   ctx.set_attribute("light_position", std::vector<float>{3, 3, 0});
   ctx.set_attribute("light_color", std::vector<float>{18, 18, 18});
   ctx.set_attribute("phong_exp", std::vector<float>{32});
-  smash::Sampler linear;
-  ctx.bind_texture("phong_kd", checkerboard(256, 16), linear);
+  ctx.bind_texture("phong_kd", checkerboard(256, 16), kd_sampler);
   smash::Texture ks = smash::Texture::create(formats::TextureTarget::Tex2D, smash::TexelFormat::U8, 3, 1, 1);
   ks.set_texel(0, 0, 0, {0.5f, 0.5f, 0.5f, 1});
-  ctx.bind_texture("phong_ks", ks, linear);
+  ctx.bind_texture("phong_ks", ks, smash::Sampler{});
+}
 
+inline void render(smash::Context& ctx, uint32_t size, uint32_t slices = 64, uint32_t stacks = 32,
+                   smash::Sampler kd_sampler = {}) {
+  setup(ctx, size, kd_sampler);
   smash::Mesh sphere = smash::make_sphere(slices, stacks);
   smash::smMakeCurrent(&ctx);
   smash::smBegin(smash::SM_TRIANGLES);

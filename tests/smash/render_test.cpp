@@ -202,3 +202,143 @@ TEST(Api, DebugModeNamesAMismatchedParameter) {
   ctx.param(std::span<const float>(v, 2), formats::Semantic::TexCoord);
   EXPECT_THROW(ctx.vertex(v), smash::ApiError);
 }
+
+TEST(Api, VertexArraysDrawTheSameImageAsImmediateMode) {
+  smash::Context immediate, arrays;
+  immediate.bind_program(phong_module(), "phong.smb");
+  arrays.bind_program(phong_module(), "phong.smb");
+  phong_scene::render(immediate, 96, 32, 16);
+  phong_scene::setup(arrays, 96);
+  smash::Mesh m = smash::make_sphere(32, 16);
+  smash::Context::VertexArrays va{{m.uvs, m.normals, m.positions}, {2, 3, 3}};
+  arrays.draw_elements(formats::PrimitiveMode::Triangles, va, m.indices);
+  EXPECT_TRUE(arrays.framebuffer().rgba8() == immediate.framebuffer().rgba8());
+  // An out-of-range index is refused before anything is drawn.
+  std::vector<uint32_t> bad = {0, 1, 100000};
+  EXPECT_THROW(arrays.draw_elements(formats::PrimitiveMode::Triangles, va, bad), smash::ApiError);
+}
+
+TEST(Api, DrawArraysWithAStripCoversTheQuad) {
+  smash::Context ctx;
+  ctx.bind_program(phong_module(), "phong.smb");
+  phong_scene::setup(ctx, 64);
+  ctx.set_attribute("modelview", phong_scene::rows(glm::mat4(1)));
+  ctx.set_attribute("perspective", phong_scene::rows(glm::mat4(1)));
+  ctx.set_attribute("light_position", std::vector<float>{0, 0, 2});  // in front of the quad, which faces +z
+  ctx.set_cull(smash::CullMode::None);
+  ctx.clear({0, 0, 0, 1});
+  // x in [-0.5, 0.5], y in [-0.25, 0.75] of NDC as a 4-vertex strip: 32 x 32 pixels.
+  std::vector<float> uv = {0, 0, 1, 0, 0, 1, 1, 1}, n = {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1},
+                     p = {-0.5f, 0.75f, 0, 0.5f, 0.75f, 0, -0.5f, -0.25f, 0, 0.5f, -0.25f, 0};
+  ctx.draw_arrays(formats::PrimitiveMode::TriangleStrip, {{uv, n, p}, {2, 3, 3}}, 0, 4);
+  std::vector<uint8_t> img = ctx.framebuffer().rgba8();
+  uint32_t covered = 0;
+  for (uint32_t y = 0; y < 64; ++y)
+    for (uint32_t x = 0; x < 64; ++x) {
+      const uint8_t* px = &img[(size_t(y) * 64 + x) * 4];
+      bool lit = px[0] || px[1] || px[2];
+      covered += lit;
+      bool inside = x >= 16 && x < 48 && y >= 8 && y < 40;
+      EXPECT_EQ(lit, inside) << x << "," << y;
+    }
+  EXPECT_EQ(covered, 32u * 32u);
+}
+
+TEST(Api, TypedAndGenericCallsPackTheSameVertices) {
+  auto draw = [](bool typed) {
+    smash::Context ctx;
+    ctx.bind_program(phong_module(), "phong.smb");
+    phong_scene::setup(ctx, 48);
+    smash::Mesh m = smash::make_sphere(16, 8);
+    smash::smMakeCurrent(&ctx);
+    smash::smBegin(smash::SM_TRIANGLES);
+    for (uint32_t i : m.indices) {
+      const float* uv = &m.uvs[2 * i];
+      const float* nm = &m.normals[3 * i];
+      if (typed) {
+        smash::smTexCoord2fv(uv);
+        smash::smNormal3fv(nm);
+      } else {
+        smash::smParam2f(uv[0], uv[1]);
+        smash::smParam3fv(nm);
+      }
+      float pm[4] = {m.positions[3 * i], m.positions[3 * i + 1], m.positions[3 * i + 2], 1};
+      if (typed)
+        smash::smVertex3fv(pm);
+      else
+        smash::smVertex4fv(pm);
+    }
+    smash::smEnd();
+    smash::smMakeCurrent(nullptr);
+    return ctx.framebuffer().rgba8();
+  };
+  EXPECT_TRUE(draw(true) == draw(false));
+  EXPECT_THROW(smash::smBegin(smash::SM_TRIANGLES), smash::ApiError);  // no current context
+}
+
+TEST(Api, TraceRecordsAStreamReadably) {
+  smash::ContextOptions o;
+  o.trace = smash::ContextOptions::TraceStream::HostToVertex;
+  smash::Context ctx(o);
+  ctx.bind_program(phong_module(), "phong.smb");
+  phong_scene::render(ctx, 16, 6, 3);
+  const std::string& t = ctx.trace();
+  EXPECT_EQ(t.rfind("host -> vertex\nBEGIN-PRIMITIVE [1 words] mode=triangles\nVERTEX [8 words] ui=(", 0), 0u) << t.substr(0, 200);
+  EXPECT_NE(t.find(" nm=("), std::string::npos);
+  EXPECT_NE(t.find("END-PRIMITIVE [0 words]"), std::string::npos);
+  size_t vertices = 0;
+  for (size_t at = t.find("VERTEX ["); at != std::string::npos; at = t.find("VERTEX [", at + 1)) ++vertices;
+  EXPECT_EQ(vertices, smash::make_sphere(6, 3).indices.size());
+
+  o.trace = smash::ContextOptions::TraceStream::VertexToRaster;
+  smash::Context ctx2(o);
+  ctx2.bind_program(phong_module(), "phong.smb");
+  phong_scene::render(ctx2, 16, 6, 3);
+  EXPECT_NE(ctx2.trace().find("VERTEX [15 words] hv=("), std::string::npos) << ctx2.trace().substr(0, 200);
+  EXPECT_NE(ctx2.trace().find(" pd=("), std::string::npos);
+}
+
+TEST(Render, HelperLanesAreModeledOnlyWhenLevelOfDetailNeedsThem) {
+  auto helpers = [](smash::Sampler s) {
+    smash::ContextOptions o;
+    o.stats = true;
+    smash::Context ctx(o);
+    ctx.bind_program(phong_module(), "phong.smb");
+    phong_scene::render(ctx, 64, 24, 12, s);
+    return std::pair(ctx.stats().helper_lanes, ctx.stats().fragments_shaded);
+  };
+  auto [plain_helpers, plain_shaded] = helpers({});  // bilinear, no MIP: no level of detail
+  smash::Sampler trilinear;
+  trilinear.mip = smash::MipFilter::Linear;
+  auto [mip_helpers, mip_shaded] = helpers(trilinear);
+  EXPECT_EQ(plain_shaded, mip_shaded);
+  EXPECT_LT(plain_helpers, 4u * 64u);  // only the padding of partly filled quads per batch
+  EXPECT_GT(mip_helpers, plain_helpers + mip_shaded / 20);
+}
+
+TEST(Api, NarrowFormsConvertToTheSameFloats) {
+  auto draw = [](bool narrow) {
+    smash::ContextOptions o;
+    o.trace = smash::ContextOptions::TraceStream::HostToVertex;
+    smash::Context ctx(o);
+    ctx.bind_program(phong_module(), "phong.smb");
+    phong_scene::setup(ctx, 8);
+    smash::smMakeCurrent(&ctx);
+    smash::smBegin(smash::SM_TRIANGLES);
+    uint16_t uv16[2] = {65535, 32768};
+    float uvf[2] = {1.0f, 32768.0f / 65535.0f}, n[3] = {0, 0, 1}, p[3] = {0, 0, -1};
+    for (int i = 0; i < 3; ++i) {
+      if (narrow)
+        smash::smTexCoord2usv(uv16);
+      else
+        smash::smTexCoord2fv(uvf);
+      smash::smNormal3fv(n);
+      smash::smVertex3fv(p);
+    }
+    smash::smEnd();
+    smash::smMakeCurrent(nullptr);
+    return ctx.trace();
+  };
+  EXPECT_EQ(draw(true), draw(false));
+  EXPECT_NE(draw(true).find("ui=(1, 0.5000076)"), std::string::npos) << draw(true);
+}

@@ -60,6 +60,11 @@ struct ContextOptions {
   uint32_t threads = 1;     // 0 = the cores available
   bool debug = false;       // check every vertex against the program's input layout
   bool stats = false;       // gather RenderStats
+  // Record the stream between two stages of the next draws in readable form
+  // (Context::trace): the host -> vertex stream or the vertex -> rasterizer
+  // stream. At most trace_limit packets are kept.
+  enum class TraceStream : uint8_t { None, HostToVertex, VertexToRaster } trace = TraceStream::None;
+  uint32_t trace_limit = 10000;
   uint64_t instruction_budget = uint64_t(1) << 20;
 };
 
@@ -112,6 +117,9 @@ class Context {
   };
   void draw_arrays(formats::PrimitiveMode mode, const VertexArrays& arrays, uint32_t first, uint32_t count);
   void draw_elements(formats::PrimitiveMode mode, const VertexArrays& arrays, std::span<const uint32_t> indices);
+
+  // The packet trace recorded so far (ContextOptions::trace), one packet a line.
+  const std::string& trace() const;
 
   const RenderStats& stats() const;
   void reset_stats();

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "formats/packet.h"
@@ -40,6 +41,11 @@ class PacketStream {
   std::vector<uint32_t> words_;
   uint64_t packets_ = 0;
 };
+
+// One packet in readable form: "VERTEX [8 words] ui=(0, 0.5) nm=(0, 1, 0)".
+// Vertex and fragment payloads are decoded with `layout` when given.
+std::string format_packet(const formats::PacketHeader& h, std::span<const uint32_t> payload,
+                          const formats::PacketLayout* layout);
 
 // Words moved between two stages, for the statistics.
 struct StreamStats {

@@ -76,6 +76,8 @@ class TextureBindings : public TextureUnits {
  public:
   void bind(uint32_t unit, Texture texture, Sampler sampler);
   bool bound(uint32_t unit) const;
+  // The sampler bound to `unit`, or nullptr.
+  const Sampler* sampler(uint32_t unit) const;
   void sample(uint32_t unit, formats::TextureTarget target, const LookupArgs& args) override;
 
  private:

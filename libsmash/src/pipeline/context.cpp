@@ -117,6 +117,13 @@ class Context::Impl {
   DepthTest depth_test = DepthTest::Off;
   CullMode cull = CullMode::None;
   RenderStats stats;
+  std::string trace;
+  uint64_t traced = 0;
+
+  void trace_packet(const PacketHeader& h, std::span<const uint32_t> payload, const PacketLayout* layout) {
+    if (traced++ < options.trace_limit) trace += format_packet(h, payload, layout) + "\n";
+    else if (traced == uint64_t(options.trace_limit) + 1) trace += "... (trace_limit reached)\n";
+  }
 
   // Per-thread units of each level, bound from the downloaded program.
   std::vector<ShaderUnit> vertex_units, fragment_units;
@@ -234,8 +241,14 @@ class Context::Impl {
         prims.back().count = uint32_t(packets.size()) - prims.back().first;
       }
     });
+    if (options.trace == ContextOptions::TraceStream::HostToVertex) {
+      trace += "host -> vertex\n";
+      host.for_each([&](const PacketHeader& h, std::span<const uint32_t> p) { trace_packet(h, p, &l0.inputs); });
+    }
     uint32_t n = uint32_t(packets.size());
     out_regs.assign(size_t(n) * nout * 4, 0.0f);
+    bool trace_out = options.trace == ContextOptions::TraceStream::VertexToRaster;
+    std::vector<uint32_t> out_words(trace_out ? size_t(n) * out_plan.words : 0);
     uint32_t chunks = (n + kVertexChunk - 1) / kVertexChunk;
     std::vector<Stats> unit_stats(pool->size());
     pool->parallel_for(chunks, [&](uint32_t chunk, uint32_t worker) {
@@ -256,10 +269,17 @@ class Context::Impl {
         // Through the packet the rasterizer receives (storage quantization).
         formats::pack_packet(l0.outputs, out_plan, outs, words);
         formats::unpack_packet(l0.outputs, out_plan, words, outs);
+        if (trace_out) std::copy(words.begin(), words.end(), out_words.begin() + (size_t(first) + v) * out_plan.words);
         float* dst = &out_regs[(size_t(first) + v) * nout * 4];
         for (uint32_t r = 0; r < nout; ++r) std::memcpy(dst + 4 * r, outs[r].data(), 16);
       }
     });
+    if (trace_out) {
+      trace += "vertex -> rasterizer\n";
+      for (uint32_t v = 0; v < n; ++v)
+        trace_packet({PacketType::Vertex, uint8_t(out_plan.words), false, 0},
+                     std::span<const uint32_t>(&out_words[size_t(v) * out_plan.words], out_plan.words), &l0.outputs);
+    }
     if (options.stats) {
       stats.vertices += n;
       for (const Stats& s : unit_stats) {
@@ -279,8 +299,44 @@ class Context::Impl {
     Stats unit_stats;
   };
 
+  // Whether the fragment program needs whole 2x2 quads: DDX/DDY, or an
+  // implicit-derivative lookup whose sampler chooses a level of detail. If
+  // not, helper lanes are not modeled: only covered pixels are shaded.
+  bool fragment_needs_quads() const {
+    for (const formats::Instruction& ins : level(1).program.code) {
+      if (ins.op == formats::Opcode::Ddx || ins.op == formats::Opcode::Ddy) return true;
+      bool implicit = ins.op == formats::Opcode::Tex || ins.op == formats::Opcode::Txp || ins.op == formats::Opcode::Txb;
+      if (!implicit) continue;
+      const Sampler* smp = textures.sampler(ins.src[ins.src_count() - 1].index);
+      if (!smp || smp->mip != MipFilter::None || smp->min != smp->mag) return true;
+    }
+    return false;
+  }
+  bool needs_quads = true;
+
+  // Keeps the live lanes of a batch only (padded to whole quads of helpers).
+  static void drop_helpers(FragmentBatch& f) {
+    uint32_t n = 0;
+    for (uint32_t l = 0; l < f.count; ++l) {
+      if (!f.live[l]) continue;
+      if (n != l) {
+        for (uint32_t v = 0; v < f.varyings; ++v)
+          for (uint32_t c = 0; c < 4; ++c) f.value(v, c, n) = f.value(v, c, l);
+        f.depth[n] = f.depth[l];
+        f.x[n] = f.x[l];
+        f.y[n] = f.y[l];
+        f.live[n] = 1;
+      }
+      ++n;
+    }
+    uint32_t padded = (n + 3) & ~3u;
+    for (uint32_t l = n; l < padded; ++l) f.live[l] = 0;
+    f.count = padded;
+  }
+
   void shade(Shaded& s, uint32_t worker) {
     const formats::Level& l1 = level(1);
+    if (!needs_quads) drop_helpers(s.frags);
     const FragmentBatch& f = s.frags;
     uint32_t nin = uint32_t(l1.inputs.params.size()), nout = uint32_t(l1.outputs.params.size());
     uint32_t nv = f.varyings;
@@ -407,6 +463,7 @@ class Context::Impl {
     rc.width = fb.width();
     rc.height = fb.height();
     rc.cull = cull;
+    needs_quads = fragment_needs_quads();
     std::vector<Shaded> window(kWindowBatches);
     uint32_t used = 0;
     Rasterizer raster(rc, nout - 1, kFragmentLanes, [&](const FragmentBatch& f) {
@@ -613,6 +670,7 @@ void Context::draw_arrays(formats::PrimitiveMode mode, const VertexArrays& array
   draw_elements(mode, arrays, indices);
 }
 
+const std::string& Context::trace() const { return impl_->trace; }
 const RenderStats& Context::stats() const { return impl_->stats; }
 void Context::reset_stats() { impl_->stats = RenderStats{}; }
 

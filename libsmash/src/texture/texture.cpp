@@ -254,6 +254,10 @@ void TextureBindings::bind(uint32_t unit, Texture texture, Sampler sampler) {
 
 bool TextureBindings::bound(uint32_t unit) const { return unit < units_.size() && units_[unit] != nullptr; }
 
+const Sampler* TextureBindings::sampler(uint32_t unit) const {
+  return bound(unit) ? &units_[unit]->sampler : nullptr;
+}
+
 void TextureBindings::sample(uint32_t unit, TextureTarget target, const LookupArgs& args) {
   if (!bound(unit)) {
     throw TextureError("texture unit " + std::to_string(unit) + " has no texture bound; bind one before drawing");
