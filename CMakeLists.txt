@@ -34,6 +34,7 @@ set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRE
 find_package(OpenSSL REQUIRED)   # SHA-256 of artifacts in manifests
 find_package(ZLIB REQUIRED)      # CRC-32 of .smb sections
 find_package(Threads REQUIRED)
+find_package(tinyobjloader REQUIRED)  # OBJ meshes in scenes
 # Debian's interpreter, where the python3-* packages that tests use are installed.
 if(EXISTS /usr/bin/python3 AND NOT Python3_EXECUTABLE)
   set(Python3_EXECUTABLE /usr/bin/python3)
@@ -60,6 +61,7 @@ add_subdirectory(libsh)
 add_subdirectory(stubs)
 add_subdirectory(shc)
 add_subdirectory(examples)
+add_subdirectory(bench)
 
 if(SH_BUILD_TESTS)
   enable_testing()

@@ -19,4 +19,7 @@ for src in examples/asm/*.sasm; do
   cmp -s "$src" "out/$name.sasm" || { echo "round trip of $src differs: diff $src out/$name.sasm"; exit 1; }
   echo "out/$name.smb  out/$name.json  out/$name.sasm  (assembled, validated, disassembled: identical text)"
 done
-build/examples/phong_sphere out/phong.smb out/phong_sphere.png 512
+build/examples/phong_sphere out/phong.smb out/phong_sphere.png 512 >/dev/null
+"$shc" render examples/scenes/phong.json --quiet -o out/phong_scene.png
+"$shc" render examples/scenes/julia.json --quiet -o out/julia.png
+echo "out/phong_sphere.png out/phong_scene.png out/julia.png  (rendered)"

@@ -13,3 +13,4 @@ add_library(formats
 target_include_directories(formats PUBLIC include)
 target_link_libraries(formats PUBLIC nlohmann_json::nlohmann_json PRIVATE OpenSSL::Crypto ZLIB::ZLIB)
 sh_warnings(formats)
+set_target_properties(formats PROPERTIES POSITION_INDEPENDENT_CODE ON)

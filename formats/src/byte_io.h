@@ -36,7 +36,8 @@ class ByteCursor {
 
   void need(size_t n, const char* what) const {
     if (n > remaining())
-      fail("truncated", std::string("unexpected end of ") + (section_.empty() ? "file" : "section") +
+      fail("truncated", std::string("unexpected end of ") +
+                            (section_.empty() ? "file" : section_ == "header" ? "header" : "section") +
                             " while reading " + what + " (needs " + std::to_string(n) + " bytes, " +
                             std::to_string(remaining()) + " left)");
   }

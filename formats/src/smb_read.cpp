@@ -112,8 +112,8 @@ Header read_header_fields(std::span<const uint8_t> bytes, const ReadOptions& o, 
   h.crc = c.u32("header checksum");
   if (h.header_size < kFixedHeaderBytes || h.header_size % 4 != 0 || h.header_size > bytes.size())
     c.fail_at(size_at, "header-size", "header size " + std::to_string(h.header_size) +
-                                          " is not a multiple of 4 between 24 and the file size (" +
-                                          std::to_string(bytes.size()) + ")");
+                                          " is invalid: it must be a multiple of 4, at least 24, and within the file (" +
+                                          std::to_string(bytes.size()) + " bytes); the file is truncated or corrupt");
   ByteCursor hc(bytes, c.pos(), h.header_size, o.source_name, "header");
   h.info.producer.name = hc.string("producer name", o.limits);
   h.info.producer.version = hc.string("producer version", o.limits);

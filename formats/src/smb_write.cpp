@@ -126,10 +126,10 @@ std::vector<uint8_t> encode_smb_unchecked(const Module& m) {
   return std::move(out.bytes());
 }
 
-std::vector<uint8_t> write_smb(const Module& m) {
+std::vector<uint8_t> write_smb(const Module& m, std::string_view source_name) {
   std::vector<uint8_t> bytes = encode_smb_unchecked(m);
   ReadOptions options;
-  options.source_name = "<module being written>";
+  options.source_name = std::string(source_name);
   read_smb(bytes, options);  // one validator for reading and writing
   return bytes;
 }

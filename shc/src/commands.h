@@ -11,5 +11,6 @@ void add_asm_command(CLI::App& app);
 void add_dis_command(CLI::App& app);
 void add_validate_command(CLI::App& app);
 void add_info_command(CLI::App& app);
+void add_render_command(CLI::App& app);
 
 }  // namespace shc

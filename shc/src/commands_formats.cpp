@@ -93,7 +93,7 @@ void add_asm_command(CLI::App& app) {
     std::string out = output->empty() ? fs::path(*input).replace_extension(".smb").string() : *output;
     std::string man = manifest->empty() ? sibling_manifest(out) : *manifest;
     formats::Module m = formats::assemble(read_text(*input), *input);
-    std::vector<uint8_t> bytes = formats::write_smb(m);
+    std::vector<uint8_t> bytes = formats::write_smb(m, *input + " (as assembled)");
     nlohmann::json j = formats::make_manifest(m, bytes, fs::path(out).filename().string());
     formats::write_file_atomic(out, bytes);
     write_text_atomic(man, j.dump(2) + "\n");

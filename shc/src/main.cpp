@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   shc::add_dis_command(app);
   shc::add_validate_command(app);
   shc::add_info_command(app);
+  shc::add_render_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -7,3 +7,8 @@ add_test(NAME shc_cli
 # The opcode table of formats/SPEC.md is generated from isa.def.
 add_test(NAME spec_opcode_table
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/gen-spec-opcodes.py --check ${PROJECT_SOURCE_DIR}/formats/SPEC.md)
+
+# docs/errors.md lists every message with its trigger; this runs them all.
+add_test(NAME errors_doc
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/gen-errors-doc.py --shc $<TARGET_FILE:shc>
+          --check ${PROJECT_SOURCE_DIR}/docs/errors.md)

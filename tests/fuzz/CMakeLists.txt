@@ -10,3 +10,8 @@ endforeach()
 add_executable(fuzz_execute fuzz_execute.cpp)
 target_link_libraries(fuzz_execute PRIVATE smash formats)
 target_link_options(fuzz_execute PRIVATE -fsanitize=fuzzer)
+
+add_executable(fuzz_scene fuzz_scene.cpp)
+target_link_libraries(fuzz_scene PRIVATE smash formats)
+target_compile_definitions(fuzz_scene PRIVATE SH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_options(fuzz_scene PRIVATE -fsanitize=fuzzer)

@@ -38,7 +38,10 @@ struct ReadOptions {
 };
 
 Module read_smb(std::span<const uint8_t> bytes, const ReadOptions& options = {});
-std::vector<uint8_t> write_smb(const Module& m);
+// `source_name` names the module in the error a refusal throws (for
+// example the text file it was assembled from); offsets refer to the bytes
+// the writer produced.
+std::vector<uint8_t> write_smb(const Module& m, std::string_view source_name = "<module being written>");
 
 // The encoder without the validation step, for tests that craft bad files.
 std::vector<uint8_t> encode_smb_unchecked(const Module& m);

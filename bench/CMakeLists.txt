@@ -1,0 +1,7 @@
+# Benchmarks: they print ratios against a baseline measured in the same run
+# and assert nothing (timed assertions do not belong in tests).
+add_executable(bench_render bench_render.cpp)
+target_include_directories(bench_render PRIVATE ${PROJECT_SOURCE_DIR}/examples/render)
+target_link_libraries(bench_render PRIVATE smash formats glm::glm)
+target_compile_definitions(bench_render PRIVATE SH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+sh_warnings(bench_render)

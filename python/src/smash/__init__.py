@@ -1,0 +1,589 @@
+"""Python bindings of the SMASH machine through its C ABI (libsmash.so, smash.h).
+
+A Context loads an artifact pair (NAME.smb + NAME.json), takes attributes and
+textures by the names the artifact declares, draws vertex arrays, and gives
+the framebuffer back as numpy arrays or writes it as an image. Every failure
+raises a subclass of Error carrying the status and the library's message;
+the context stays usable after it.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import enum
+import os
+from typing import Any, Dict, Iterable, Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from . import _lib
+from ._lib import LibraryNotFound, library_path
+
+__all__ = [
+    "Context", "Texture", "Error", "InvalidHandleError", "InvalidArgumentError", "SmashIOError",
+    "FormatError", "MismatchError", "UnknownNameError", "StateError", "MachineError", "InternalError",
+    "LibraryNotFound", "Status", "Precision", "Primitive", "DepthTest", "Cull", "TextureTarget", "TexelFormat",
+    "Filter", "MipFilter", "Wrap", "version", "library_path",
+]
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+
+# ---- enums (the fixed values of smash.h) ---------------------------------------
+
+class Status(enum.IntEnum):
+    OK = 0
+    INVALID_HANDLE = 1
+    INVALID_ARGUMENT = 2
+    IO = 3
+    FORMAT = 4
+    MISMATCH = 5
+    UNKNOWN_NAME = 6
+    STATE = 7
+    MACHINE = 8
+    INTERNAL = 9
+
+
+class Precision(enum.IntEnum):
+    REFERENCE = 0
+    ACCURATE = 1
+    FAST = 2
+    HALF = 3
+
+
+class Primitive(enum.IntEnum):
+    TRIANGLES = 0
+    TRIANGLE_STRIP = 1
+    TRIANGLE_FAN = 2
+
+
+class DepthTest(enum.IntEnum):
+    OFF = 0
+    LESS = 1
+    LESS_EQUAL = 2
+    ALWAYS = 3
+
+
+class Cull(enum.IntEnum):
+    NONE = 0
+    BACK = 1
+    FRONT = 2
+
+
+class TextureTarget(enum.IntEnum):
+    TEX1D = 0
+    TEX2D = 1
+    TEX3D = 2
+    CUBE = 3
+
+
+class TexelFormat(enum.IntEnum):
+    U8 = 0
+    U16 = 1
+    F16 = 2
+    F32 = 3
+
+
+class Filter(enum.IntEnum):
+    NEAREST = 0
+    LINEAR = 1
+
+
+class MipFilter(enum.IntEnum):
+    NONE = 0
+    NEAREST = 1
+    LINEAR = 2
+
+
+class Wrap(enum.IntEnum):
+    REPEAT = 0
+    CLAMP = 1
+    MIRROR = 2
+
+
+_TARGET_NAMES = {"1d": TextureTarget.TEX1D, "2d": TextureTarget.TEX2D, "3d": TextureTarget.TEX3D,
+                 "cube": TextureTarget.CUBE}
+
+
+def _enum(cls, value, what: str):
+    """An enum member from a member, an int or a (case-insensitive) name."""
+    if isinstance(value, cls):
+        return value
+    if isinstance(value, str):
+        key = value.strip().lower()
+        if cls is TextureTarget and key in _TARGET_NAMES:
+            return _TARGET_NAMES[key]
+        for m in cls:
+            if m.name.lower() == key:
+                return m
+        names = ", ".join(m.name.lower() for m in cls)
+        raise InvalidArgumentError(Status.INVALID_ARGUMENT, f"{what}: '{value}' is not one of {names}")
+    try:
+        return cls(int(value))
+    except (ValueError, TypeError):
+        raise InvalidArgumentError(Status.INVALID_ARGUMENT,
+                                   f"{what}: {value!r} is not one of {[int(m) for m in cls]}") from None
+
+
+# ---- errors ----------------------------------------------------------------------
+
+class Error(Exception):
+    """A failed call: `status` (Status) and `message` (the library's message)."""
+
+    def __init__(self, status: int, message: str):
+        self.status = Status(status) if status in Status._value2member_map_ else status
+        self.message = message
+        super().__init__(f"{message} [{getattr(self.status, 'name', self.status)}]")
+
+
+class InvalidHandleError(Error):
+    pass
+
+
+class InvalidArgumentError(Error, ValueError):
+    pass
+
+
+class SmashIOError(Error, OSError):
+    def __init__(self, status: int, message: str):
+        Error.__init__(self, status, message)
+
+    def __str__(self) -> str:
+        return Error.__str__(self)
+
+
+class FormatError(Error):
+    pass
+
+
+class MismatchError(Error):
+    pass
+
+
+class UnknownNameError(Error):
+    pass
+
+
+class StateError(Error):
+    pass
+
+
+class MachineError(Error):
+    pass
+
+
+class InternalError(Error):
+    pass
+
+
+_ERRORS = {
+    Status.INVALID_HANDLE: InvalidHandleError, Status.INVALID_ARGUMENT: InvalidArgumentError,
+    Status.IO: SmashIOError, Status.FORMAT: FormatError, Status.MISMATCH: MismatchError,
+    Status.UNKNOWN_NAME: UnknownNameError, Status.STATE: StateError, Status.MACHINE: MachineError,
+    Status.INTERNAL: InternalError,
+}
+
+
+def _raise(status: int, handle=None) -> None:
+    if status == Status.OK:
+        return
+    lib = _lib.lib()
+    msg = lib.smash_last_error(handle) if handle is not None else lib.smash_last_global_error()
+    text = msg.decode("utf-8", "replace") if msg else "(no message)"
+    raise _ERRORS.get(status, Error)(status, text)
+
+
+def _bytes(s: Any, what: str) -> bytes:
+    if isinstance(s, bytes):
+        return s
+    if isinstance(s, (str, os.PathLike)):
+        return os.fsencode(s)
+    raise InvalidArgumentError(Status.INVALID_ARGUMENT, f"{what} must be a str or a path, not {type(s).__name__}")
+
+
+def _floats(values: Any, what: str) -> np.ndarray:
+    try:
+        a = np.ascontiguousarray(np.asarray(values, dtype=np.float32).reshape(-1))
+    except (ValueError, TypeError) as e:
+        raise InvalidArgumentError(Status.INVALID_ARGUMENT, f"{what}: not a sequence of numbers ({e})") from None
+    return a
+
+
+def _fptr(a: np.ndarray):
+    return a.ctypes.data_as(_lib.c_float_p)
+
+
+def version() -> str:
+    """The library's version, "MAJOR.MINOR.PATCH"."""
+    return _lib.lib().smash_version().decode()
+
+
+# ---- textures ----------------------------------------------------------------------
+
+_DTYPE_FORMATS = {np.dtype(np.uint8): (TexelFormat.U8, 255.0), np.dtype(np.uint16): (TexelFormat.U16, 65535.0),
+                  np.dtype(np.float16): (TexelFormat.F16, 1.0), np.dtype(np.float32): (TexelFormat.F32, 1.0),
+                  np.dtype(np.float64): (TexelFormat.F32, 1.0)}
+
+
+class Texture:
+    """An image the machine samples: 1D, 2D, 3D or cube, u8/u16/f16/f32 texels.
+
+    Texture(array) makes one from a numpy array: (H, W) or (H, W, C) for 2D,
+    (W,) or (W, C) with target="1d", (D, H, W, C) for 3D, (6, S, S, C) for a
+    cube. The texel format follows the dtype (uint8 -> u8, uint16 -> u16,
+    float16 -> f16, float32/64 -> f32) unless `format` is given, which then
+    quantizes float data in 0..1. Texture.load(path) reads an image file.
+    """
+
+    def __init__(self, data: Any = None, *, format: Any = None, target: Any = "2d", _handle=None):
+        self._handle = None
+        if _handle is not None:
+            self._handle = _handle
+            return
+        if data is None:
+            raise InvalidArgumentError(Status.INVALID_ARGUMENT, "Texture: give an array (or use Texture.load)")
+        arr = np.asarray(data)
+        tgt = _enum(TextureTarget, target, "target")
+        if arr.dtype not in _DTYPE_FORMATS:
+            raise InvalidArgumentError(Status.INVALID_ARGUMENT,
+                                       f"Texture: dtype {arr.dtype} is not one of uint8, uint16, float16, float32")
+        fmt, scale = _DTYPE_FORMATS[arr.dtype]
+        if format is not None:
+            fmt = _enum(TexelFormat, format, "format")
+        w, h, d, c = self._shape(arr, tgt)
+        values = np.ascontiguousarray(arr.astype(np.float64).reshape(-1) / scale, dtype=np.float32)
+        out = ctypes.c_void_p()
+        _raise(_lib.lib().smash_texture_create_ex(int(tgt), int(fmt), c, w, h, d, _fptr(values), ctypes.byref(out)))
+        self._handle = out
+
+    @staticmethod
+    def _shape(arr: np.ndarray, tgt: TextureTarget) -> Tuple[int, int, int, int]:
+        s = arr.shape
+        if tgt == TextureTarget.TEX1D:
+            if arr.ndim == 1:
+                return s[0], 1, 1, 1
+            if arr.ndim == 2:
+                return s[0], 1, 1, s[1]
+        elif tgt == TextureTarget.TEX2D:
+            if arr.ndim == 2:
+                return s[1], s[0], 1, 1
+            if arr.ndim == 3:
+                return s[1], s[0], 1, s[2]
+        elif arr.ndim == 4:
+            return s[2], s[1], s[0], s[3]
+        raise InvalidArgumentError(Status.INVALID_ARGUMENT,
+                                   f"Texture: an array of shape {s} does not make a {tgt.name} texture "
+                                   "(2D: (H, W) or (H, W, C); 1D: (W,) or (W, C); 3D/cube: (D, H, W, C))")
+
+    @classmethod
+    def load(cls, path: PathLike, target: Any = "2d") -> "Texture":
+        """Reads an image file (PNG, EXR, TIFF, ... through OpenImageIO)."""
+        out = ctypes.c_void_p()
+        tgt = _enum(TextureTarget, target, "target")
+        _raise(_lib.lib().smash_texture_load(_bytes(path, "path"), int(tgt), ctypes.byref(out)))
+        return cls(_handle=out)
+
+    def _h(self):
+        if self._handle is None:
+            raise InvalidHandleError(Status.INVALID_HANDLE, "the texture is closed")
+        return self._handle
+
+    def info(self) -> Dict[str, Any]:
+        t, f = ctypes.c_int(), ctypes.c_int()
+        c, w, h, d = (ctypes.c_uint32() for _ in range(4))
+        _raise(_lib.lib().smash_texture_info(self._h(), ctypes.byref(t), ctypes.byref(f), ctypes.byref(c),
+                                             ctypes.byref(w), ctypes.byref(h), ctypes.byref(d)))
+        return {"target": TextureTarget(t.value), "format": TexelFormat(f.value), "channels": c.value,
+                "width": w.value, "height": h.value, "depth": d.value}
+
+    @property
+    def shape(self) -> Tuple[int, ...]:
+        """The numpy shape read() returns."""
+        i = self.info()
+        if i["target"] == TextureTarget.TEX1D:
+            return (i["width"], i["channels"])
+        if i["target"] == TextureTarget.TEX2D:
+            return (i["height"], i["width"], i["channels"])
+        return (i["depth"], i["height"], i["width"], i["channels"])
+
+    def read(self, dtype: Any = np.float32) -> np.ndarray:
+        """Level-0 texels; float32 (0..1 for u8/u16), or dtype uint8/uint16 to get back the stored integers."""
+        shape = self.shape
+        out = np.empty(int(np.prod(shape)), dtype=np.float32)
+        _raise(_lib.lib().smash_texture_read(self._h(), _fptr(out), out.size))
+        out = out.reshape(shape)
+        dt = np.dtype(dtype)
+        if dt == np.uint8:
+            return np.rint(out * 255.0).astype(np.uint8)
+        if dt == np.uint16:
+            return np.rint(out.astype(np.float64) * 65535.0).astype(np.uint16)
+        return out.astype(dt, copy=False)
+
+    def write(self, data: Any) -> None:
+        """Replaces level-0 texels (an array of the shape read() returns)."""
+        arr = np.asarray(data)
+        scale = _DTYPE_FORMATS.get(arr.dtype, (None, 1.0))[1]
+        values = np.ascontiguousarray(arr.astype(np.float64).reshape(-1) / scale, dtype=np.float32)
+        _raise(_lib.lib().smash_texture_write(self._h(), _fptr(values), values.size))
+
+    def save(self, path: PathLike) -> None:
+        _raise(_lib.lib().smash_texture_save(self._h(), _bytes(path, "path")))
+
+    def close(self) -> None:
+        if self._handle is not None:
+            h, self._handle = self._handle, None
+            _raise(_lib.lib().smash_texture_destroy(h))
+
+    def __enter__(self) -> "Texture":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def __del__(self) -> None:
+        try:
+            self.close()
+        except Exception:
+            pass
+
+
+# ---- contexts -----------------------------------------------------------------------
+
+class Context:
+    """A SMASH machine with its state (program, attributes, textures, framebuffer).
+
+    Context(precision="accurate", threads=1, instruction_budget=None,
+    debug=False, stats=False); threads=0 uses every core (the image does not
+    depend on the thread count). Use it as a context manager, or call close().
+    """
+
+    def __init__(self, precision: Any = "accurate", threads: int = 1, instruction_budget: Optional[int] = None,
+                 debug: bool = False, stats: bool = False):
+        self._handle = None
+        lib = _lib.lib()
+        opts = _lib.Options()
+        lib.smash_options_init(ctypes.byref(opts))
+        opts.precision = int(_enum(Precision, precision, "precision"))
+        opts.threads = int(threads)
+        if instruction_budget is not None:
+            opts.instruction_budget = int(instruction_budget)
+        opts.debug = 1 if debug else 0
+        opts.stats = 1 if stats else 0
+        out = ctypes.c_void_p()
+        _raise(lib.smash_context_create(ctypes.byref(opts), ctypes.byref(out)))
+        self._handle = out
+
+    # -- lifetime
+    def close(self) -> None:
+        if self._handle is not None:
+            h, self._handle = self._handle, None
+            _raise(_lib.lib().smash_context_destroy(h))
+
+    def __enter__(self) -> "Context":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def __del__(self) -> None:
+        try:
+            self.close()
+        except Exception:
+            pass
+
+    def _h(self):
+        if self._handle is None:
+            raise InvalidHandleError(Status.INVALID_HANDLE, "the context is closed")
+        return self._handle
+
+    def _call(self, name: str, *args) -> None:
+        h = self._h()
+        _raise(getattr(_lib.lib(), name)(h, *args), h)
+
+    @property
+    def last_error(self) -> str:
+        m = _lib.lib().smash_last_error(self._handle)
+        return m.decode("utf-8", "replace") if m else ""
+
+    # -- program
+    def load(self, smb: PathLike, manifest: Optional[PathLike] = None) -> None:
+        """Loads NAME.smb; checks it against `manifest`, or against NAME.json beside it if that exists."""
+        self._call("smash_load", _bytes(smb, "smb"), None if manifest is None else _bytes(manifest, "manifest"))
+
+    @property
+    def attributes(self) -> Dict[str, Dict[str, Any]]:
+        """name -> {"count": values set_attribute takes, "hidden": computed by the program}."""
+        lib, h = _lib.lib(), self._h()
+        n = ctypes.c_uint32()
+        _raise(lib.smash_attribute_count(h, ctypes.byref(n)), h)
+        out = {}
+        for i in range(n.value):
+            name, count, hidden = ctypes.c_char_p(), ctypes.c_uint32(), ctypes.c_int32()
+            _raise(lib.smash_attribute_info(h, i, ctypes.byref(name), ctypes.byref(count), ctypes.byref(hidden)), h)
+            out[name.value.decode()] = {"count": count.value, "hidden": bool(hidden.value)}
+        return out
+
+    @property
+    def textures(self) -> Dict[str, Dict[str, Any]]:
+        """name -> {"target": TextureTarget, "channels": n}: the textures the program samples."""
+        lib, h = _lib.lib(), self._h()
+        n = ctypes.c_uint32()
+        _raise(lib.smash_texture_binding_count(h, ctypes.byref(n)), h)
+        out = {}
+        for i in range(n.value):
+            name, target, channels = ctypes.c_char_p(), ctypes.c_int(), ctypes.c_uint32()
+            _raise(lib.smash_texture_binding_info(h, i, ctypes.byref(name), ctypes.byref(target),
+                                                  ctypes.byref(channels)), h)
+            out[name.value.decode()] = {"target": TextureTarget(target.value), "channels": channels.value}
+        return out
+
+    def set_attribute(self, name: str, values: Any) -> None:
+        """Sets an attribute: its components, or a matrix as 16 (or 12) values row-major / a 4x4 array."""
+        a = _floats(values, f"set_attribute('{name}')")
+        self._call("smash_set_attribute", name.encode(), _fptr(a), a.size)
+
+    def attribute(self, name: str) -> np.ndarray:
+        """The attribute's values (float32; 16 row-major for a matrix)."""
+        h, lib = self._h(), _lib.lib()
+        count = ctypes.c_size_t()
+        _raise(lib.smash_get_attribute(h, name.encode(), None, 0, ctypes.byref(count)), h)
+        out = np.empty(count.value, dtype=np.float32)
+        _raise(lib.smash_get_attribute(h, name.encode(), _fptr(out), out.size, ctypes.byref(count)), h)
+        return out
+
+    def bind_texture(self, name: str, texture: Any, *, mag: Any = "linear", min: Any = "linear",
+                     mip: Any = "none", wrap: Any = "repeat", format: Any = None) -> Texture:
+        """Binds a Texture, a numpy array (see Texture) or an image file path to the program's `name`.
+
+        wrap is one mode or three (s, t, r). Returns the Texture bound.
+        """
+        if isinstance(texture, Texture):
+            tex = texture
+        elif isinstance(texture, (str, bytes, os.PathLike)):
+            try:
+                target = self.textures.get(name, {}).get("target", TextureTarget.TEX2D)
+            except Error:  # no program yet: smash_bind_texture reports it
+                target = TextureTarget.TEX2D
+            tex = Texture.load(texture, target)
+        else:
+            tex = Texture(texture, format=format)
+        s = _lib.Sampler()
+        _lib.lib().smash_sampler_init(ctypes.byref(s))
+        s.mag = int(_enum(Filter, mag, "mag"))
+        s.min = int(_enum(Filter, min, "min"))
+        s.mip = int(_enum(MipFilter, mip, "mip"))
+        wraps = [wrap] * 3 if isinstance(wrap, (str, int, Wrap)) else list(wrap)
+        if len(wraps) != 3:
+            raise InvalidArgumentError(Status.INVALID_ARGUMENT, "wrap: one mode or three (s, t, r)")
+        for i, w in enumerate(wraps):
+            s.wrap[i] = int(_enum(Wrap, w, "wrap"))
+        self._call("smash_bind_texture", name.encode(), tex._h(), ctypes.byref(s))
+        return tex
+
+    # -- render state
+    def set_framebuffer(self, width: int, height: int) -> None:
+        self._call("smash_set_framebuffer", int(width), int(height))
+
+    @property
+    def framebuffer_size(self) -> Tuple[int, int]:
+        w, h = ctypes.c_uint32(), ctypes.c_uint32()
+        self._call("smash_framebuffer_size", ctypes.byref(w), ctypes.byref(h))
+        return w.value, h.value
+
+    def clear(self, rgba: Sequence[float] = (0.0, 0.0, 0.0, 1.0)) -> None:
+        c = _floats(rgba, "clear")
+        if c.size != 4:
+            raise InvalidArgumentError(Status.INVALID_ARGUMENT, f"clear: 4 values (r, g, b, a), {c.size} given")
+        self._call("smash_clear", _fptr(c))
+
+    def set_depth_test(self, test: Any) -> None:
+        self._call("smash_set_depth_test", int(_enum(DepthTest, test, "depth test")))
+
+    def set_cull(self, cull: Any) -> None:
+        self._call("smash_set_cull", int(_enum(Cull, cull, "cull")))
+
+    def set_precision(self, precision: Any) -> None:
+        self._call("smash_set_precision", int(_enum(Precision, precision, "precision")))
+
+    def set_threads(self, threads: int) -> None:
+        self._call("smash_set_threads", int(threads))
+
+    def set_instruction_budget(self, budget: int) -> None:
+        self._call("smash_set_instruction_budget", int(budget))
+
+    # -- drawing
+    @staticmethod
+    def _arrays(arrays: Iterable[Any]):
+        prepared = []
+        for i, a in enumerate(arrays):
+            a = np.ascontiguousarray(a, dtype=np.float32)
+            if a.ndim == 1:
+                a = a.reshape(-1, 1)
+            if a.ndim != 2:
+                raise InvalidArgumentError(Status.INVALID_ARGUMENT,
+                                           f"array {i} has shape {a.shape}; give (vertices, components)")
+            prepared.append(a)
+        if not prepared:
+            raise InvalidArgumentError(Status.INVALID_ARGUMENT, "no vertex arrays given")
+        n = prepared[0].shape[0]
+        for i, a in enumerate(prepared):
+            if a.shape[0] != n:
+                raise InvalidArgumentError(Status.INVALID_ARGUMENT,
+                                           f"array {i} has {a.shape[0]} vertices, array 0 has {n}")
+        ptrs = (_lib.c_float_p * len(prepared))(*[_fptr(a) for a in prepared])
+        comps = (ctypes.c_uint32 * len(prepared))(*[a.shape[1] for a in prepared])
+        return prepared, ptrs, comps, n
+
+    def draw_elements(self, primitive: Any, arrays: Sequence[Any], indices: Any) -> None:
+        """Draws vertices arrays[k][indices[i]]: one (vertices, components) array per input of the vertex
+        program, in declaration order (the position last)."""
+        prim = _enum(Primitive, primitive, "primitive")
+        keep, ptrs, comps, n = self._arrays(arrays)
+        idx = np.ascontiguousarray(np.asarray(indices).reshape(-1))
+        if idx.size and (idx.min() < 0 or not np.issubdtype(idx.dtype, np.integer)):
+            raise InvalidArgumentError(Status.INVALID_ARGUMENT, "indices must be non-negative integers")
+        idx = idx.astype(np.uint32)
+        self._call("smash_draw_elements", int(prim), len(keep), ptrs, comps, n,
+                   idx.ctypes.data_as(_lib.c_uint32_p), idx.size)
+
+    def draw_arrays(self, primitive: Any, arrays: Sequence[Any], first: int = 0, count: Optional[int] = None) -> None:
+        """Draws vertices first .. first + count - 1 of the arrays (count: to the end)."""
+        prim = _enum(Primitive, primitive, "primitive")
+        keep, ptrs, comps, n = self._arrays(arrays)
+        if count is None:
+            count = n - first
+        if first < 0 or count < 0 or first + count > n:
+            raise InvalidArgumentError(Status.INVALID_ARGUMENT,
+                                       f"draw_arrays: vertices {first}..{first + count - 1} are outside the "
+                                       f"{n} vertices of the arrays")
+        self._call("smash_draw_arrays", int(prim), len(keep), ptrs, comps, int(first), int(count))
+
+    # -- results
+    def framebuffer(self) -> np.ndarray:
+        """(height, width, 4) uint8 RGBA, rows top to bottom: the bytes a PNG of the image holds."""
+        w, h = self.framebuffer_size
+        out = np.empty((h, w, 4), dtype=np.uint8)
+        self._call("smash_read_framebuffer", out.ctypes.data_as(_lib.c_uint8_p), out.size)
+        return out
+
+    def framebuffer_float(self) -> np.ndarray:
+        """(height, width, 4) float32 RGBA, unclamped."""
+        w, h = self.framebuffer_size
+        out = np.empty((h, w, 4), dtype=np.float32)
+        self._call("smash_read_framebuffer_float", _fptr(out), out.size)
+        return out
+
+    def write_image(self, path: PathLike, channels: int = 3) -> None:
+        """Writes the framebuffer (format from the extension; channels 3 = RGB or 4 = RGBA)."""
+        self._call("smash_write_image_channels", _bytes(path, "path"), int(channels))
+
+    def set_stats(self, enable: bool = True) -> None:
+        self._call("smash_set_stats", 1 if enable else 0)
+
+    def stats(self) -> Dict[str, int]:
+        s = _lib.Stats()
+        self._call("smash_get_stats", ctypes.byref(s))
+        return {"vertices": s.vertices, "triangles": s.triangles, "vertex_instructions": s.instructions[0],
+                "fragment_instructions": s.instructions[1], "fragments_shaded": s.fragments_shaded,
+                "fragments_killed": s.fragments_killed, "fragments_written": s.fragments_written,
+                "helper_lanes": s.helper_lanes, "texture_lookups": s.texture_lookups}

@@ -1,0 +1,121 @@
+"""Failures raise smash.Error subclasses with the status and the library's message,
+and leave the context usable."""
+
+import numpy as np
+import pytest
+
+import render_phong
+import smash
+
+
+@pytest.fixture
+def ctx(artifacts):
+    with smash.Context() as c:
+        c.load(artifacts / "phong.smb", artifacts / "phong.json")
+        yield c
+
+
+def assert_usable(ctx):
+    ctx.set_attribute("phong_exp", [8])
+    assert ctx.attribute("phong_exp")[0] == 8
+
+
+def test_unknown_attribute(ctx):
+    with pytest.raises(smash.UnknownNameError) as e:
+        ctx.set_attribute("no_such", [1])
+    assert e.value.status == smash.Status.UNKNOWN_NAME
+    assert "'no_such'" in e.value.message and "smash_set_attribute" in e.value.message
+    assert "'light_color'" in e.value.message  # names what exists
+    assert isinstance(e.value, smash.Error)
+    with pytest.raises(smash.UnknownNameError):
+        ctx.attribute("no_such")
+    assert_usable(ctx)
+
+
+def test_wrong_count(ctx):
+    with pytest.raises(smash.InvalidArgumentError) as e:
+        ctx.set_attribute("light_color", [1, 2])
+    assert "'light_color' takes 3 values; 2 given" in e.value.message
+    assert isinstance(e.value, ValueError)
+    with pytest.raises(smash.InvalidArgumentError, match="hidden"):
+        ctx.set_attribute("inverse(modelview)", np.eye(4))
+    with pytest.raises(smash.InvalidArgumentError):
+        ctx.set_attribute("light_color", "abc")
+    assert_usable(ctx)
+
+
+def test_bad_paths(ctx, artifacts, tmp_path):
+    with pytest.raises(smash.SmashIOError) as e:
+        ctx.load(tmp_path / "missing.smb")
+    assert "missing.smb" in e.value.message
+    assert isinstance(e.value, OSError)
+    with pytest.raises(smash.SmashIOError):
+        ctx.load(artifacts / "phong.smb", tmp_path / "missing.json")
+    with pytest.raises(smash.SmashIOError, match="does not exist"):
+        smash.Texture.load(tmp_path / "missing.png")
+    with pytest.raises(smash.SmashIOError):
+        ctx.bind_texture("phong_kd", tmp_path / "missing.png")
+    (tmp_path / "junk.png").write_bytes(b"not a png")
+    with pytest.raises(smash.FormatError, match="junk.png"):
+        smash.Texture.load(tmp_path / "junk.png")
+    (tmp_path / "junk.smb").write_bytes(b"not an smb")
+    with pytest.raises(smash.FormatError):
+        ctx.load(tmp_path / "junk.smb")
+    with pytest.raises(smash.SmashIOError):
+        render_phong.render(ctx, 8)
+        ctx.write_image(tmp_path / "no" / "such" / "dir.png")
+    assert_usable(ctx)
+
+
+def test_mismatched_manifest(ctx, artifacts):
+    with pytest.raises(smash.MismatchError) as e:
+        ctx.load(artifacts / "phong.smb", artifacts / "julia.json")
+    assert e.value.status == smash.Status.MISMATCH
+    assert "manifest-hash-mismatch" in e.value.message and "julia.json" in e.value.message
+    assert_usable(ctx)  # phong is still bound
+
+
+def test_missing_state():
+    with smash.Context() as c:
+        with pytest.raises(smash.StateError, match="smash_load"):
+            c.set_attribute("phong_exp", [1])
+        with pytest.raises(smash.StateError, match="no program"):
+            c.draw_elements("triangles", [np.zeros((3, 2)), np.zeros((3, 3)), np.zeros((3, 3))], [0, 1, 2])
+        with pytest.raises(smash.StateError, match="no framebuffer"):
+            c.framebuffer()
+
+
+def test_draw_errors(ctx):
+    ctx.set_framebuffer(8, 8)
+    tri = np.float32([[-1, -1, 0], [1, -1, 0], [0, 1, 0]])  # covers the middle of the screen
+    arrays = [np.zeros((3, 2)), np.float32([[0, 0, 1]] * 3), tri]
+    ctx.set_attribute("modelview", np.float32([[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, -2], [0, 0, 0, 1]]))
+    ctx.set_attribute("perspective", render_phong.projection())
+    with pytest.raises(smash.StateError, match="no texture bound"):
+        ctx.draw_elements("triangles", arrays, [0, 1, 2])
+    with pytest.raises(smash.InvalidArgumentError, match="2 parameter arrays"):
+        ctx.draw_elements("triangles", arrays[:2], [0, 1, 2])
+    with pytest.raises(smash.InvalidArgumentError, match="indices"):
+        ctx.draw_elements("triangles", arrays, [0, 1, 3])
+    with pytest.raises(smash.InvalidArgumentError, match="not one of"):
+        ctx.draw_elements("quads", arrays, [0, 1, 2])
+    render_phong.render(ctx, 16)  # still draws
+
+
+def test_closed_handles(artifacts):
+    c = smash.Context()
+    c.close()
+    c.close()  # twice is fine
+    with pytest.raises(smash.InvalidHandleError):
+        c.load(artifacts / "phong.smb")
+    t = smash.Texture(np.zeros((2, 2, 3), np.uint8))
+    t.close()
+    with pytest.raises(smash.InvalidHandleError):
+        t.read()
+
+
+def test_bad_options():
+    with pytest.raises(smash.InvalidArgumentError, match="precision"):
+        smash.Context(precision="quad")
+    with pytest.raises(smash.InvalidArgumentError):
+        smash.Context(instruction_budget=0)

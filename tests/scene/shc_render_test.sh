@@ -1,0 +1,96 @@
+#!/usr/bin/env bash
+# shc_render_test.sh SHC SOURCE_DIR WORK_DIR
+# Runs shc render as a user would: the image is written, the statistics are
+# printed, and every bad input ends with one message, exit status 1 and no
+# output file.
+set -u
+shc=$1 src=$2 work=$3
+rm -rf "$work" && mkdir -p "$work"
+passed=0 failed=0
+check() {  # check NAME COMMAND...: the command must succeed
+  local name=$1
+  shift
+  if "$@" >"$work/out.txt" 2>"$work/err.txt"; then
+    passed=$((passed + 1))
+  else
+    failed=$((failed + 1))
+    echo "FAILED: $name"
+    sed 's/^/  | /' "$work/out.txt" "$work/err.txt"
+  fi
+}
+# fails_with NAME PATTERN COMMAND...: exit status 1, stderr matching PATTERN,
+# and no image left at $work/bad.png.
+fails_with() {
+  local name=$1 pattern=$2
+  shift 2
+  rm -f "$work/bad.png"
+  "$@" >"$work/out.txt" 2>"$work/err.txt"
+  local rc=$?
+  if [ $rc -eq 1 ] && grep -Eq -- "$pattern" "$work/err.txt" && [ ! -e "$work/bad.png" ] &&
+    [ -z "$(ls "$work" | grep -E '^bad\.png.' || true)" ]; then
+    passed=$((passed + 1))
+  else
+    failed=$((failed + 1))
+    echo "FAILED: $name (exit $rc, wanted 1, stderr matching '$pattern' and no output file)"
+    sed 's/^/  | /' "$work/err.txt"
+  fi
+}
+
+"$shc" asm "$src/examples/asm/phong.sasm" -o "$work/phong.smb" >/dev/null || { echo "cannot assemble phong.sasm"; exit 1; }
+"$shc" asm "$src/examples/asm/julia.sasm" -o "$work/julia.smb" >/dev/null || { echo "cannot assemble julia.sasm"; exit 1; }
+
+# The example scenes, with their artifact pointed at the ones built here.
+sed 's|"../../out/phong.smb"|"phong.smb"|; s|"../../out/phong_scene.png"|"phong_scene.png"|' \
+  "$src/examples/scenes/phong.json" >"$work/scene.json"
+sed 's|"../../out/julia.smb"|"julia.smb"|; s|"../../out/julia.png"|"julia_scene.png"|' \
+  "$src/examples/scenes/julia.json" >"$work/julia_scene.json"
+
+check "render --help" "$shc" render --help
+check "help lists render" bash -c "'$shc' --help | grep -q render"
+check "render writes the scene's output" bash -c "'$shc' render '$work/scene.json' | grep -q 'wrote .*phong_scene.png (512x512, accurate'"
+check "the image exists" test -s "$work/phong_scene.png"
+check "-o and --size" bash -c "'$shc' render '$work/scene.json' -o '$work/sub/dir/small.png' --size 64x48 --precision fast --threads 2 | grep -q '64x48, fast'"
+check "the -o image exists" test -s "$work/sub/dir/small.png"
+check "--quiet prints nothing" bash -c "[ -z \"\$('$shc' render '$work/scene.json' -o '$work/q.png' --quiet)\" ] && test -s '$work/q.png'"
+check "--stats prints the table" bash -c "'$shc' render '$work/scene.json' -o '$work/s.png' --size 128x128 --stats >'$work/stats.txt' &&
+  grep -q 'render statistics' '$work/stats.txt' && grep -Eq 'vertices shaded +11904' '$work/stats.txt' &&
+  grep -Eq 'culled +[1-9]' '$work/stats.txt' && grep -Eq 'fragments shaded +[1-9]' '$work/stats.txt' &&
+  grep -Eq 'texture lookups +[1-9]' '$work/stats.txt' && grep -Eq 'host -> vertex +11906 +[0-9]+ +36' '$work/stats.txt' &&
+  grep -q 'bytes/packet' '$work/stats.txt'"
+check "the julia scene renders" bash -c "'$shc' render '$work/julia_scene.json' --size 64x64 | grep -q julia_scene.png"
+check "a scene without output writes SCENE.png" bash -c "grep -v '\"output\"' '$work/scene.json' | sed 's/\"cull\": \"back\",/\"cull\": \"back\"/' >'$work/noout.json' &&
+  '$shc' render '$work/noout.json' --size 32x32 --quiet && test -s '$work/noout.png'"
+check "the same image whatever the thread count" bash -c "'$shc' render '$work/scene.json' -o '$work/t1.png' --threads 1 --quiet &&
+  '$shc' render '$work/scene.json' -o '$work/t2.png' --threads 2 --quiet && cmp '$work/t1.png' '$work/t2.png' &&
+  cmp '$work/t1.png' '$work/phong_scene.png'"
+
+# Bad input: one message, exit status 1, no image.
+fails_with "missing scene" "nope.json: cannot read" "$shc" render "$work/nope.json" -o "$work/bad.png"
+printf '{\n  "artifact": "phong.smb",\n  "geometry": [}\n' >"$work/malformed.json"
+fails_with "malformed JSON" "malformed.json: malformed JSON: .*line 3, column 16" "$shc" render "$work/malformed.json" -o "$work/bad.png"
+sed 's|"cull": "back"|"cul": "back"|' "$work/scene.json" >"$work/typo.json"
+fails_with "unknown key" "typo.json: /cul: unknown key 'cul'" "$shc" render "$work/typo.json" -o "$work/bad.png"
+sed 's|"phong_exp"|"phong_expo"|' "$work/scene.json" >"$work/attr.json"
+fails_with "unknown attribute" "/attributes/phong_expo: the program has no attribute named 'phong_expo'" \
+  "$shc" render "$work/attr.json" -o "$work/bad.png"
+sed 's|"phong_ks"|"phong_kz"|' "$work/scene.json" >"$work/tex.json"
+fails_with "unknown texture" "/textures/phong_kz: the program has no texture named 'phong_kz'" \
+  "$shc" render "$work/tex.json" -o "$work/bad.png"
+sed 's|"light_position": \[3, 3, 0\]|"light_position": [3, 3]|' "$work/scene.json" >"$work/count.json"
+fails_with "wrong value count" "/attributes/light_position: 'light_position' has 3 components, 2 values given" \
+  "$shc" render "$work/count.json" -o "$work/bad.png"
+echo "not an image" >"$work/junk.png"
+sed 's|"phong_kd": {"checkerboard": {[^}]*}}|"phong_kd": {"file": "junk.png"}|' "$work/scene.json" >"$work/image.json"
+fails_with "unreadable image" "/textures/phong_kd/file: .*junk.png" "$shc" render "$work/image.json" -o "$work/bad.png"
+mkdir -p "$work/mismatch" && cp "$work/phong.smb" "$work/mismatch/phong.smb" && cp "$work/julia.json" "$work/mismatch/phong.json"
+sed 's|"phong.smb"|"mismatch/phong.smb"|' "$work/scene.json" >"$work/pair.json"
+fails_with "mismatched manifest" "/artifact: .*manifest-hash-mismatch" "$shc" render "$work/pair.json" -o "$work/bad.png"
+sed 's|"phong.smb"|"absent.smb"|' "$work/scene.json" >"$work/absent.json"
+fails_with "missing artifact" "/artifact: the artifact .*absent.smb' does not exist" "$shc" render "$work/absent.json" -o "$work/bad.png"
+fails_with "bad --size" "--size '12': expected WIDTHxHEIGHT" "$shc" render "$work/scene.json" -o "$work/bad.png" --size 12
+fails_with "bad --precision" "--precision 'double' is not a precision mode" "$shc" render "$work/scene.json" -o "$work/bad.png" --precision double
+fails_with "unwritable output" "junk.png" "$shc" render "$work/scene.json" -o "$work/junk.png/bad.png" --size 8x8
+fails_with "unknown image format" "bad.png.xyz|xyz" "$shc" render "$work/scene.json" -o "$work/bad.png.xyz" --size 8x8
+
+echo "shc render: $passed passed, $failed failed"
+[ "$failed" -eq 0 ]
