@@ -14,6 +14,7 @@ option(SH_WERROR "Treat warnings as errors (CI builds)" OFF)
 option(SH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SH_BUILD_TESTS "Build the tests" ON)
 option(SH_FUZZ "Build only the libFuzzer targets (needs clang)" OFF)
+option(SH_TSAN "Build with ThreadSanitizer" OFF)
 
 include(cmake/Warnings.cmake)
 
@@ -44,6 +45,11 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 if(SH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(SH_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 
 if(SH_FUZZ)

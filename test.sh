@@ -29,6 +29,20 @@ run_suite build
 echo "== build-asan/ (AddressSanitizer, UndefinedBehaviorSanitizer)"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   run_suite build-asan -DSH_SANITIZE=ON -DCMAKE_BUILD_TYPE=Debug
+echo "== build-tsan/ (ThreadSanitizer: the threaded pipeline and two contexts on two threads)"
+SH_TARGETS="smash_render_test capi_test" sh_build build-tsan -DSH_TSAN=ON -DSH_WERROR=ON
+tsan_tests=0
+for t in "build-tsan/tests/smash/smash_render_test --gtest_filter=*ThreadCount*" \
+         "build-tsan/tests/capi/capi_test --gtest_filter=*Thread*"; do
+  if ! TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 $t >build-tsan/tsan.log 2>&1; then
+    tail -60 build-tsan/tsan.log
+    echo "ThreadSanitizer run failed: $t"
+    exit 1
+  fi
+  tsan_tests=$((tsan_tests + $(grep -Eo '\[  PASSED  \] [0-9]+' build-tsan/tsan.log | awk '{print $NF}')))
+done
+echo "$tsan_tests threaded tests passed under ThreadSanitizer"
+
 echo "== fuzzing (${fuzz_seconds} s per target)"
 fuzz_failed=0
 scripts/fuzz.sh "$fuzz_seconds" || fuzz_failed=$?
@@ -41,8 +55,8 @@ for log in build/ctest.log build-asan/ctest.log; do
 done
 fuzz_targets=$(ls tests/fuzz/*.cpp | wc -l)
 if [ "$fuzz_failed" -eq 0 ]; then
-  echo "total: $((total + fuzz_targets)) passed, 0 failed"
+  echo "total: $((total + tsan_tests + fuzz_targets)) passed, 0 failed"
 else
-  echo "total: $((total + fuzz_targets - fuzz_failed)) passed, $fuzz_failed failed (fuzzing found a crash; see above)"
+  echo "total: $((total + tsan_tests + fuzz_targets - fuzz_failed)) passed, $fuzz_failed failed (fuzzing found a crash; see above)"
   exit 1
 fi

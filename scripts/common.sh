@@ -26,7 +26,8 @@ sh_ensure_packages() {
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 }
 
-# sh_build DIR [cmake options...]: configure DIR once, then build it.
+# sh_build DIR [cmake options...]: configure DIR once, then build it (only
+# the targets in $SH_TARGETS, when set).
 sh_build() {
   local dir=$1
   shift
@@ -39,7 +40,9 @@ sh_build() {
       return 1
     fi
   fi
-  if ! cmake --build "$dir" >"$log" 2>&1; then
+  local targets=()
+  [ -n "${SH_TARGETS:-}" ] && targets=(--target $SH_TARGETS)
+  if ! cmake --build "$dir" "${targets[@]}" >"$log" 2>&1; then
     grep -v '^\[' "$log" | head -200
     sh_log "building $dir failed (full log: $log)"
     return 1

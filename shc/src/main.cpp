@@ -1,10 +1,15 @@
 // shc: the Sh + SMASH toolchain driver.
+#include <csignal>
 #include <iostream>
 
 #include "commands.h"
 #include "formats/error.h"
 
 int main(int argc, char** argv) {
+  // A file-size limit (or a full quota) makes write() fail with EFBIG instead
+  // of killing the process, so the writer can remove its temporary file and
+  // report the error; the previous artifact stays as it was.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"shc: the Sh + SMASH shader toolchain (SMASH artifacts: .smb programs and .json manifests)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("shc ") + SH_SMASH_VERSION);

@@ -66,6 +66,16 @@ fails_with "asm refuses an invalid module" "\[register-bound\]" "$shc" asm "$wor
 check "an invalid module leaves no artifact" test ! -e "$work/invalid.smb"
 fails_with "unwritable output" "\[file-write\]" "$shc" asm "$src/examples/asm/phong.sasm" -o "$work/no/such/dir/x.smb"
 
+# Nothing lost: with the file size limited below the artifact's size, the
+# write fails, the good artifact written before stays intact, and no
+# temporary file is left behind.
+check "a good artifact first" "$shc" asm "$src/examples/asm/phong.sasm" -o "$work/keep.smb"
+cp "$work/keep.smb" "$work/keep.before"
+fails_with "a write past the file size limit" "\[file-write\]" \
+  bash -c "ulimit -f 1; exec '$shc' asm '$src/examples/asm/phong.sasm' -o '$work/keep.smb'"
+check "the earlier artifact is unchanged" cmp "$work/keep.smb" "$work/keep.before"
+check "no temporary file is left" bash -c "! ls '$work'/keep.smb.tmp* 2>/dev/null | grep -q ."
+
 # Every manifest the project writes validates against the published schema.
 mkdir -p "$work/manifests"
 check "manifest_test writes its manifests" env SH_MANIFEST_OUT_DIR="$work/manifests" "$manifest_test"
