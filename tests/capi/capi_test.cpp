@@ -14,6 +14,7 @@
 #include <thread>
 #include <vector>
 
+#include "smash/geometry.h"
 #include "smash/smash.h"
 
 namespace {
@@ -49,37 +50,9 @@ struct Ctx {
   std::string error() const { return smash_last_error(h); }
 };
 
-struct Mesh {
-  std::vector<float> positions, normals, uvs;
-  std::vector<uint32_t> indices;
-  uint32_t vertex_count() const { return uint32_t(positions.size() / 3); }
-};
-
-// The sphere of smash::make_sphere.
-Mesh sphere(uint32_t slices, uint32_t stacks) {
-  Mesh m;
-  const double pi = 3.14159265358979323846;
-  for (uint32_t j = 0; j <= stacks; ++j) {
-    double v = double(j) / stacks, theta = v * pi;
-    for (uint32_t i = 0; i <= slices; ++i) {
-      double u = double(i) / slices, phi = u * 2 * pi;
-      for (double c : {std::sin(theta) * std::sin(phi), std::cos(theta), std::sin(theta) * std::cos(phi)}) {
-        m.positions.push_back(float(c));
-        m.normals.push_back(float(c));
-      }
-      m.uvs.push_back(float(u));
-      m.uvs.push_back(float(v));
-    }
-  }
-  uint32_t row = slices + 1;
-  for (uint32_t j = 0; j < stacks; ++j)
-    for (uint32_t i = 0; i < slices; ++i) {
-      uint32_t a = j * row + i, b = a + 1, c = a + row, d = c + 1;
-      if (j != 0) m.indices.insert(m.indices.end(), {a, c, b});
-      if (j != stacks - 1) m.indices.insert(m.indices.end(), {b, c, d});
-    }
-  return m;
-}
+// Geometry comes from the C++ library; the C ABI is what is under test.
+using Mesh = smash::Mesh;
+Mesh sphere(uint32_t slices, uint32_t stacks) { return smash::make_sphere(slices, stacks); }
 
 const float kModelview[16] = {1, 0, 0, 0, 0, 0.921061f, -0.389418f, 0, 0, 0.389418f, 0.921061f, -3, 0, 0, 0, 1};
 const float kPerspective[16] = {2.414213f, 0, 0, 0, 0, 2.414213f, 0, 0, 0, 0, -1.105263f, -1.052631f, 0, 0, -1, 0};

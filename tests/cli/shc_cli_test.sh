@@ -4,18 +4,7 @@
 set -u
 shc=$1 src=$2 work=$3 python=$4 manifest_test=$5
 rm -rf "$work" && mkdir -p "$work"
-passed=0 failed=0
-check() {  # check NAME COMMAND...: the command must succeed
-  local name=$1
-  shift
-  if "$@" >"$work/out.txt" 2>"$work/err.txt"; then
-    passed=$((passed + 1))
-  else
-    failed=$((failed + 1))
-    echo "FAILED: $name"
-    sed 's/^/  | /' "$work/out.txt" "$work/err.txt"
-  fi
-}
+source "$src/tests/lib/cli_checks.sh"
 fails_with() {  # fails_with NAME PATTERN COMMAND...: non-zero exit and stderr matching PATTERN
   local name=$1 pattern=$2
   shift 2
@@ -82,5 +71,4 @@ check "manifest_test writes its manifests" env SH_MANIFEST_OUT_DIR="$work/manife
 check "manifests match formats/manifest.schema.json" "$python" "$src/tests/formats/check_manifests.py" \
   "$src/formats/manifest.schema.json" "$work" "$src/tests/golden"
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+summary

@@ -6,18 +6,7 @@
 set -u
 shc=$1 src=$2 work=$3
 rm -rf "$work" && mkdir -p "$work"
-passed=0 failed=0
-check() {  # check NAME COMMAND...: the command must succeed
-  local name=$1
-  shift
-  if "$@" >"$work/out.txt" 2>"$work/err.txt"; then
-    passed=$((passed + 1))
-  else
-    failed=$((failed + 1))
-    echo "FAILED: $name"
-    sed 's/^/  | /' "$work/out.txt" "$work/err.txt"
-  fi
-}
+source "$src/tests/lib/cli_checks.sh"
 # fails_with NAME PATTERN COMMAND...: exit status 1, stderr matching PATTERN,
 # and no image left at $work/bad.png.
 fails_with() {
@@ -92,5 +81,4 @@ fails_with "bad --precision" "--precision 'double' is not a precision mode" "$sh
 fails_with "unwritable output" "junk.png" "$shc" render "$work/scene.json" -o "$work/junk.png/bad.png" --size 8x8
 fails_with "unknown image format" "bad.png.xyz|xyz" "$shc" render "$work/scene.json" -o "$work/bad.png.xyz" --size 8x8
 
-echo "shc render: $passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+summary "shc render"
