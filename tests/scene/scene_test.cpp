@@ -576,6 +576,16 @@ TEST_F(SceneTest, ExampleJuliaSceneRenders) {
 
 }  // namespace
 
+TEST_F(SceneTest, ProceduralMeshesAreBoundedInTotal) {
+  json j = phong();
+  j["geometry"] = json::parse(R"([{"sphere": {"slices": 4096, "stacks": 4096}}])");
+  expect_error(j, "/geometry/0/sphere", "use fewer segments");
+  j["geometry"] = json::parse(R"([{"plane": {"n": 4096}}])");
+  expect_error(j, "/geometry/0/plane", "use fewer segments");
+  j["geometry"] = json::parse(R"([{"sphere": {"slices": 2048, "stacks": 1024}}])");  // 2M vertices: allowed
+  EXPECT_NO_THROW(load(j));
+}
+
 // Every scene case in tests/regression/ is answered with a SceneError, never
 // another exception.
 TEST(SceneRegression, EveryCaseIsASceneError) {

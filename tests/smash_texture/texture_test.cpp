@@ -591,3 +591,11 @@ TEST(TextureMips, ConcurrentLazyBuild) {
 }
 
 }  // namespace
+
+TEST(TextureLimits, AHugeImageIsRefusedNotAllocated) {
+  EXPECT_THROW(smash::Texture::create(formats::TextureTarget::Tex3D, smash::TexelFormat::U8, 1, 16384, 16384, 16384),
+               smash::TextureError);
+  EXPECT_THROW(smash::Texture::create(formats::TextureTarget::Tex2D, smash::TexelFormat::F32, 4, 16384, 16384),
+               smash::TextureError);  // 4 GiB
+  EXPECT_NO_THROW(smash::Texture::create(formats::TextureTarget::Tex2D, smash::TexelFormat::U8, 1, 4096, 4096));
+}

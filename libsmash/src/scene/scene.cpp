@@ -674,6 +674,15 @@ Mesh load_obj(const Parser& p, const std::string& file, const std::string& path)
   return m;
 }
 
+// Procedural meshes are bounded in total, not only per axis, so a scene
+// cannot ask for 4096 x 4096 segments (docs/limits.md).
+constexpr uint64_t kMaxProceduralVertices = uint64_t(1) << 22;
+void check_vertex_count(const Parser& p, const std::string& at, uint32_t a, uint32_t b) {
+  if (uint64_t(a + 1) * (b + 1) > kMaxProceduralVertices)
+    p.fail(at, std::to_string(a) + " x " + std::to_string(b) + " segments make more than " +
+                   std::to_string(kMaxProceduralVertices) + " vertices; use fewer segments or an OBJ file");
+}
+
 SceneObject parse_object(const Parser& p, const json& j, const std::string& path) {
   std::string kind = p.one_of(j, path, {"sphere", "plane", "quad", "cube", "torus", "obj"}, "shape");
   const json& v = j.begin().value();
@@ -689,10 +698,13 @@ SceneObject parse_object(const Parser& p, const json& j, const std::string& path
     p.check_keys(v, at, {"slices", "stacks"});
     uint32_t slices = v.contains("slices") ? p.integer(v["slices"], at + "/slices", 3, 4096) : 32;
     uint32_t stacks = v.contains("stacks") ? p.integer(v["stacks"], at + "/stacks", 2, 4096) : 16;
+    check_vertex_count(p, at, slices, stacks);
     o.mesh = make_sphere(slices, stacks);
   } else if (kind == "plane") {
     p.check_keys(v, at, {"n"});
-    o.mesh = make_plane(v.contains("n") ? p.integer(v["n"], at + "/n", 1, 4096) : 1);
+    uint32_t n = v.contains("n") ? p.integer(v["n"], at + "/n", 1, 4096) : 1;
+    check_vertex_count(p, at, n, n);
+    o.mesh = make_plane(n);
   } else if (kind == "quad") {
     p.check_keys(v, at, {"uv"});
     std::vector<float> uv = {0, 0, 1, 1};
@@ -713,6 +725,7 @@ SceneObject parse_object(const Parser& p, const json& j, const std::string& path
     if (!(minor > 0 && major > minor)) p.fail(at, "a torus needs 0 < minor < major");
     uint32_t slices = v.contains("slices") ? p.integer(v["slices"], at + "/slices", 3, 4096) : 32;
     uint32_t stacks = v.contains("stacks") ? p.integer(v["stacks"], at + "/stacks", 3, 4096) : 16;
+    check_vertex_count(p, at, slices, stacks);
     o.mesh = make_torus(major, minor, slices, stacks);
   }
   return o;

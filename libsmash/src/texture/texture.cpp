@@ -165,9 +165,11 @@ Texture Texture::create(TextureTarget target, TexelFormat format, uint32_t chann
       break;
   }
   const size_t bytes = static_cast<size_t>(width) * height * depth * channels * texel::bytes_per_channel(format);
-  if (bytes > (size_t{1} << 32)) {
+  // A bound on the whole image (docs/limits.md), so a 16384^3 request is
+  // refused rather than allocated.
+  if (bytes > (size_t{1} << 30)) {
     throw TextureError(what + "the image would need " + std::to_string(bytes) +
-                       " bytes (more than 4 GiB); use a smaller image");
+                       " bytes (more than 1 GiB); use a smaller image");
   }
   Texture t;
   t.data = std::make_shared<Data>();
