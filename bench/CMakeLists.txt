@@ -5,3 +5,10 @@ target_include_directories(bench_render PRIVATE ${PROJECT_SOURCE_DIR}/examples/r
 target_link_libraries(bench_render PRIVATE smash formats glm::glm)
 target_compile_definitions(bench_render PRIVATE SH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 sh_warnings(bench_render)
+
+# The paper's claim that on-the-fly compilation is fast, as a number: the
+# time from the end of a definition to finished .smb bytes.
+add_executable(bench_compile bench_compile.cpp)
+target_include_directories(bench_compile PRIVATE ${PROJECT_SOURCE_DIR}/tests/sh/listings)
+target_link_libraries(bench_compile PRIVATE sh formats)
+sh_warnings(bench_compile)

@@ -1,0 +1,143 @@
+// Helpers shared by the optimizer passes (internal to libsh/src/passes).
+//
+// The facts every pass needs about an instruction: which components of each
+// source value it reads, whether its destination components are computed
+// independently ("component-wise"), whether it must never be touched
+// (KIL, BRK, matrix ops), and which values are read by instructions whose
+// result depends on other lanes (DDX, DDY, implicit-derivative lookups):
+// such "pinned" values keep every write, and the operands of such readers
+// are never rewritten (a derivative reads the neighbours' registers, which
+// per-lane reasoning does not see).
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <vector>
+
+#include "formats/isa.h"
+#include "sh/ir.h"
+
+namespace sh::passes::util {
+
+using formats::Opcode;
+
+inline bool is_matrix_op(Opcode op) {
+  return op == Opcode::Mmul || op == Opcode::Trn || op == Opcode::Inv || op == Opcode::Adj ||
+         op == Opcode::Det;
+}
+inline bool is_texture(Opcode op) {
+  return op == Opcode::Tex || op == Opcode::Txp || op == Opcode::Txb || op == Opcode::Txd;
+}
+// Results depend on other lanes' registers (quad derivatives).
+inline bool reads_other_lanes(Opcode op) {
+  return op == Opcode::Ddx || op == Opcode::Ddy || op == Opcode::Tex || op == Opcode::Txp ||
+         op == Opcode::Txb;
+}
+// ALU opcodes eval_alu evaluates (NOISE excluded: see fold_constants).
+inline bool is_pure_alu(Opcode op) { return uint8_t(op) >= uint8_t(Opcode::Mov) && uint8_t(op) <= uint8_t(Opcode::Nrm3); }
+
+// d.k depends only on the sources' entries swizzle[k] (and the op is pure).
+inline bool is_componentwise(Opcode op) {
+  switch (op) {
+    case Opcode::Mov: case Opcode::Add: case Opcode::Mul: case Opcode::Mad:
+    case Opcode::Min: case Opcode::Max: case Opcode::Abs: case Opcode::Flr:
+    case Opcode::Frc: case Opcode::Slt: case Opcode::Sge: case Opcode::Seq:
+    case Opcode::Sne: case Opcode::Cmp: case Opcode::Lrp:
+      return true;
+    default:
+      return false;
+  }
+}
+// Every destination component receives the same value (scalar functions
+// and dot products).
+inline bool is_replicating(Opcode op) {
+  return formats::op_info(op).has(formats::kScalar) || op == Opcode::Dp2 || op == Opcode::Dp3 ||
+         op == Opcode::Dp4 || op == Opcode::Dph;
+}
+
+// Bit e set: swizzle entry e of source `i` matters (its component is read).
+inline uint8_t used_entries(const ir::Instr& in, int i) {
+  const Opcode op = in.op;
+  if (is_componentwise(op) || op == Opcode::Ddx || op == Opcode::Ddy) return in.mask & 0xF;
+  if (formats::op_info(op).has(formats::kScalar)) return 0x1;
+  switch (op) {
+    case Opcode::Dp2: return 0x3;
+    case Opcode::Dp3: return 0x7;
+    case Opcode::Dp4: return 0xF;
+    case Opcode::Dph: return i == 0 ? 0x7 : 0xF;
+    case Opcode::Xpd: case Opcode::Nrm3: return 0x7;
+    case Opcode::Noise: return uint8_t((1u << (in.control >= 1 && in.control <= 3 ? in.control : 3)) - 1);
+    case Opcode::Brk: return 0x1;
+    default: return 0xF;  // textures, KIL, matrix ops: everything (conservative)
+  }
+}
+// Bit c set: component c of the source value of operand `i` is read.
+inline uint8_t read_components(const ir::Instr& in, int i) {
+  const uint8_t used = used_entries(in, i);
+  uint8_t m = 0;
+  for (int e = 0; e < 4; ++e)
+    if (used & (1 << e)) m = uint8_t(m | (1 << (in.src[size_t(i)].swizzle[size_t(e)] & 3)));
+  return m;
+}
+inline uint8_t cond_components(const ir::Operand& c) { return uint8_t(1u << (c.swizzle[0] & 3)); }
+
+// Values some instruction reads through another lane (see the top).
+inline std::vector<bool> pinned_values(const ir::Program& p) {
+  std::vector<bool> pinned(p.values.size(), false);
+  ir::for_each_instr(p.body, [&](const ir::Instr& in) {
+    if (!reads_other_lanes(in.op)) return;
+    for (int i = 0; i < in.src_count; ++i)
+      if (in.src[size_t(i)].value < pinned.size()) pinned[in.src[size_t(i)].value] = true;
+  });
+  return pinned;
+}
+
+// Values written anywhere in `b` (recursively), with the union of masks.
+inline void collect_writes(const ir::Block& b, std::vector<uint8_t>& written) {
+  ir::for_each_instr(b, [&](const ir::Instr& in) {
+    if (in.has_dst() && in.dst < written.size()) {
+      uint8_t m = in.mask;
+      if (is_matrix_op(in.op)) m = 0xF;
+      written[in.dst] = uint8_t(written[in.dst] | m);
+    }
+  });
+}
+inline bool block_has_matrix_op(const ir::Block& b) {
+  bool any = false;
+  ir::for_each_instr(b, [&](const ir::Instr& in) { any = any || is_matrix_op(in.op); });
+  return any;
+}
+
+// The value of operand `o` read from a literal (swizzle, abs, negate applied).
+inline formats::Vec4 literal_operand(const ir::Program& p, const ir::Operand& o) {
+  const formats::Vec4& l = p.literals[p.values[o.value].index];
+  formats::Vec4 v{};
+  for (size_t k = 0; k < 4; ++k) {
+    float x = l[o.swizzle[k] & 3];
+    if (o.abs) x = std::fabs(x);  // clears the sign bit (NaN too)
+    if (o.negate) x = -x;
+    v[k] = x;
+  }
+  return v;
+}
+
+// A Constant for `v`, deduplicated bit for bit (Program::add_literal
+// compares with ==, which conflates -0 with +0 and never matches NaN).
+inline ir::ValueId literal_exact(ir::Program& p, const formats::Vec4& v) {
+  for (ir::ValueId id = 0; id < p.values.size(); ++id) {
+    const ir::Value& x = p.values[id];
+    if (x.kind == ir::ValueKind::Constant && x.size == 4 &&
+        std::memcmp(p.literals[x.index].data(), v.data(), sizeof v) == 0)
+      return id;
+  }
+  p.literals.push_back(v);
+  return p.add_value(ir::ValueKind::Constant, 4, uint32_t(p.literals.size() - 1));
+}
+
+inline bool is_kind(const ir::Program& p, ir::ValueId v, ir::ValueKind k) {
+  return v < p.values.size() && p.values[v].kind == k;
+}
+
+}  // namespace sh::passes::util

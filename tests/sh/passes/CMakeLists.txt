@@ -1,0 +1,10 @@
+# libsh passes tests
+sh_lang_machine_test(sh_eval_test eval_test.cpp)
+sh_lang_test(sh_fold_constants_test fold_constants_test.cpp)
+sh_lang_test(sh_simplify_algebra_test simplify_algebra_test.cpp)
+sh_lang_test(sh_propagate_copies_test propagate_copies_test.cpp)
+sh_lang_test(sh_eliminate_cse_test eliminate_cse_test.cpp)
+sh_lang_test(sh_eliminate_dead_code_test eliminate_dead_code_test.cpp)
+sh_lang_test(sh_merge_swizzles_test merge_swizzles_test.cpp)
+sh_lang_test(sh_dead_outputs_test dead_outputs_test.cpp)
+sh_lang_test(sh_optimize_test optimize_test.cpp)
