@@ -9,6 +9,6 @@ sh_warnings(bench_render)
 # The paper's claim that on-the-fly compilation is fast, as a number: the
 # time from the end of a definition to finished .smb bytes.
 add_executable(bench_compile bench_compile.cpp)
-target_include_directories(bench_compile PRIVATE ${PROJECT_SOURCE_DIR}/tests/sh/listings)
+target_include_directories(bench_compile PRIVATE ${PROJECT_SOURCE_DIR}/examples/shaders)
 target_link_libraries(bench_compile PRIVATE sh formats)
 sh_warnings(bench_compile)

@@ -12,5 +12,12 @@ void add_dis_command(CLI::App& app);
 void add_validate_command(CLI::App& app);
 void add_info_command(CLI::App& app);
 void add_render_command(CLI::App& app);
+void add_build_command(CLI::App& app);
+
+// Thrown by a command that has already told the user what went wrong: main()
+// exits with `code` and prints nothing more.
+struct Exit {
+  int code = 1;
+};
 
 }  // namespace shc

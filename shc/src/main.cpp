@@ -18,10 +18,13 @@ int main(int argc, char** argv) {
   shc::add_validate_command(app);
   shc::add_info_command(app);
   shc::add_render_command(app);
+  shc::add_build_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  } catch (const shc::Exit& e) {
+    return e.code;
   } catch (const formats::FormatError& e) {
     std::cerr << "shc: error: " << e.what() << "\n";
     return 1;

@@ -12,3 +12,13 @@ add_test(NAME spec_opcode_table
 add_test(NAME errors_doc
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/gen-errors-doc.py --shc $<TARGET_FILE:shc>
           --check ${PROJECT_SOURCE_DIR}/docs/errors.md)
+
+# shc build: C++ shader sources to artifacts through the stub mainline.
+add_test(NAME shc_build
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/shc_build_test.sh $<TARGET_FILE:shc> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/build_work)
+
+# The CMake package: install, then build examples/cmake-project against it.
+add_test(NAME cmake_project
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cmake_project_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/cmake_project_work ${CMAKE_COMMAND})

@@ -3,6 +3,8 @@
 function(sh_lang_test name)
   sh_test(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE sh)
+  # The paper's listings, shared with the examples.
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/examples/shaders)
 endfunction()
 # Tests that run compiled programs on the machine.
 function(sh_lang_machine_test name)

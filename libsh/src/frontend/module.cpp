@@ -197,7 +197,7 @@ ir::ModuleIR assemble_module(const std::string& name, const std::vector<ShShader
     in.op = v->host.op;
     in.loc = v->loc;
     in.dst = m.host.add_uniform(ir::Uniform{idx, 0}, v->size);
-    in.mask = v->rows == 4 ? 0xF : uint8_t((1u << v->size) - 1);
+    in.mask = uint8_t(v->rows == 4 ? 0xFu : (1u << v->size) - 1u);
     in.src_count = uint8_t(v->host.srcs.size());
     for (size_t i = 0; i < v->host.srcs.size(); ++i) {
       const detail::Ref& r = v->host.srcs[i];

@@ -9,8 +9,15 @@ namespace smash {
 // An indexed triangle mesh; per-vertex arrays of 3 (positions, normals,
 // tangents) and 2 (uvs) floats. Triangles are counter-clockwise seen from
 // outside.
+struct Mesh;
+// Sets m.bitangents to normal x tangent at every vertex (a right-handed
+// tangent frame: tangent, bitangent, normal); empty when either is missing.
+void fill_bitangents(Mesh& m);
+
 struct Mesh {
   std::vector<float> positions, normals, tangents, uvs;
+  // normal x tangent per vertex, where both exist (fill_bitangents)
+  std::vector<float> bitangents;
   std::vector<uint32_t> indices;
   uint32_t vertex_count() const { return uint32_t(positions.size() / 3); }
   uint32_t triangle_count() const { return uint32_t(indices.size() / 3); }

@@ -81,8 +81,8 @@ struct SceneTexture {
 };
 
 // The mesh arrays a level-0 input can read.
-enum class MeshArray : uint8_t { Position, Normal, Tangent, Uv };
-std::string_view mesh_array_name(MeshArray a);  // "position" "normal" "tangent" "uv"
+enum class MeshArray : uint8_t { Position, Normal, Tangent, Uv, Bitangent };
+std::string_view mesh_array_name(MeshArray a);  // "position" "normal" "tangent" "uv" "bitangent"
 
 struct SceneObject {
   std::string kind;  // "sphere" "plane" "quad" "cube" "torus" "obj"

@@ -55,4 +55,18 @@ Mesh make_plane(uint32_t n) {
   return m;
 }
 
+void fill_bitangents(Mesh& m) {
+  m.bitangents.clear();
+  size_t n = m.vertex_count();
+  if (m.normals.size() != 3 * n || m.tangents.size() != 3 * n) return;
+  m.bitangents.resize(3 * n);
+  for (size_t v = 0; v < n; ++v) {
+    const float* a = &m.normals[3 * v];
+    const float* b = &m.tangents[3 * v];
+    m.bitangents[3 * v] = a[1] * b[2] - a[2] * b[1];
+    m.bitangents[3 * v + 1] = a[2] * b[0] - a[0] * b[2];
+    m.bitangents[3 * v + 2] = a[0] * b[1] - a[1] * b[0];
+  }
+}
+
 }  // namespace smash

@@ -50,6 +50,7 @@ std::string_view mesh_array_name(MeshArray a) {
     case MeshArray::Normal: return "normal";
     case MeshArray::Tangent: return "tangent";
     case MeshArray::Uv: return "uv";
+    case MeshArray::Bitangent: return "bitangent";
   }
   return "?";
 }
@@ -65,6 +66,7 @@ const std::vector<float>& mesh_array(const Mesh& m, MeshArray a) {
     case MeshArray::Position: return m.positions;
     case MeshArray::Normal: return m.normals;
     case MeshArray::Tangent: return m.tangents;
+    case MeshArray::Bitangent: return m.bitangents;
     case MeshArray::Uv: break;
   }
   return m.uvs;
@@ -746,7 +748,7 @@ std::vector<MeshArray> parse_inputs(const Parser& p, const formats::Module& modu
           p.fail("/inputs", "level-0 input " + std::to_string(i) + " ('" + d.name + "', a " +
                                 std::string(formats::semantic_name(d.semantic)) +
                                 ") has no mesh array of its semantic; give \"inputs\" as a list naming position, "
-                                "normal, tangent or uv for each input");
+                                "normal, tangent, bitangent or uv for each input");
       }
     }
     return out;
@@ -764,6 +766,7 @@ std::vector<MeshArray> parse_inputs(const Parser& p, const formats::Module& modu
                            std::vector<std::pair<const char*, MeshArray>>{{"position", MeshArray::Position},
                                                                           {"normal", MeshArray::Normal},
                                                                           {"tangent", MeshArray::Tangent},
+                                                                          {"bitangent", MeshArray::Bitangent},
                                                                           {"uv", MeshArray::Uv}},
                            "a mesh array"));
   return out;
@@ -860,6 +863,7 @@ Scene parse_scene(std::string_view text, const std::string& path) {
   for (size_t i = 0; i < g.size(); ++i) {
     std::string at = "/geometry/" + std::to_string(i);
     s.geometry.push_back(parse_object(p, g[i], at));
+    fill_bitangents(s.geometry.back().mesh);
     const Mesh& m = s.geometry.back().mesh;
     const formats::PacketLayout& in = s.module.levels[0].inputs;
     for (size_t k = 0; k < s.inputs.size(); ++k)

@@ -1,4 +1,4 @@
-// The paper's listings (tests/sh/listings/paper_listings.h) through the
+// The paper's listings (examples/shaders/paper_listings.h) through the
 // whole backend, for the default target and for one without NOISE and
 // branching: the artifacts validate and read back.
 #include <gtest/gtest.h>
@@ -7,7 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "../listings/paper_listings.h"
+#include "paper_listings.h"
 #include "formats/smb.h"
 #include "sh/compile.h"
 #include "machine_runner.h"

@@ -28,7 +28,6 @@ V3 add(V3 a, V3 b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
 V3 sub(V3 a, V3 b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
 V3 scale(V3 a, double s) { return {a[0] * s, a[1] * s, a[2] * s}; }
 V3 normalize(V3 a) { return scale(a, 1.0 / std::sqrt(dot3(a, a))); }
-V3 cross(V3 a, V3 b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
 V4 mul(const M4& m, V4 v) {
   V4 r{};
   for (int i = 0; i < 4; ++i) r[size_t(i)] = m[size_t(i * 4)] * v[0] + m[size_t(i * 4 + 1)] * v[1] + m[size_t(i * 4 + 2)] * v[2] + m[size_t(i * 4 + 3)] * v[3];
@@ -357,8 +356,8 @@ TEST(ListingsMachine, BrdfUnrolledAndConditionalAgree) {
   std::vector<uint64_t> lookups;
   for (const sh::Artifact* a : {&unrolled, &conditional}) {
     shtest::MachineRun r(*a);
-    r.set("hf_alpha0", {2.0f});
-    r.set("hf_alpha1", {3.0f});
+    r.set("hf_alpha0", {2.0f, 2.0f, 2.0f});
+    r.set("hf_alpha1", {3.0f, 3.0f, 3.0f});
     r.bind("hf_mat0", shtest::solid(formats::TextureTarget::Tex2D, {1, 0, 0, 1}, 1));
     r.bind("hf_mat1", shtest::solid(formats::TextureTarget::Tex2D, {0, 0, 0, 1}, 1));  // absent
     r.bind("hf_p0", shtest::ramp(formats::TextureTarget::Tex2D, 64), shtest::clamped_linear());

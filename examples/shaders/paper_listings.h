@@ -190,7 +190,9 @@ struct Brdf {
   ShTextureParam1f hf_mat[M] = {ShTexture2DParam1f{"hf_mat0"}, ShTexture2DParam1f{"hf_mat1"}};
   ShTextureColor3f hf_p[M] = {ShTexture2DColor3f{"hf_p0"}, ShTextureCubeColor3f{"hf_p1"}};
   ShTextureColor3f hf_q[M] = {ShTexture2DColor3f{"hf_q0"}, ShTextureCubeColor3f{"hf_q1"}};
-  ShAttributeParam1f hf_alpha[M] = {ShAttributeParam1f{"hf_alpha0"}, ShAttributeParam1f{"hf_alpha1"}};
+  // The scale factors alpha_m of the rescaled factors (one per channel:
+  // the factor tool rescales each RGB channel of p and q to a maximum of 1).
+  ShAttributeColor3f hf_alpha[M] = {ShAttributeColor3f{"hf_alpha0"}, ShAttributeColor3f{"hf_alpha1"}};
 };
 
 inline ShShader brdf_vertex(Globals& g) {
