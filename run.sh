@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # ./run.sh: install what is missing, build into build/, and do the main job:
 # assemble, validate and disassemble the sample SMASH programs into out/,
-# and render the hand-assembled Phong pair through the sm* API.
+# render the hand-assembled Phong pair through the sm* API, and make
+# Figure 1 of the paper from its shaders (scripts/figure1.sh).
 set -euo pipefail
 cd "$(dirname "$0")"
 source scripts/common.sh
@@ -23,3 +24,6 @@ build/examples/phong_sphere out/phong.smb out/phong_sphere.png 512 >/dev/null
 "$shc" render examples/scenes/phong.json --quiet -o out/phong_scene.png
 "$shc" render examples/scenes/julia.json --quiet -o out/julia.png
 echo "out/phong_sphere.png out/phong_scene.png out/julia.png  (rendered)"
+
+# Figure 1 of the paper from the paper's shaders, through shc build.
+SHC="$shc" FACTOR_BRDF=build/examples/tools/factor_brdf scripts/figure1.sh

@@ -1,17 +1,67 @@
 #!/usr/bin/env bash
 # Writes docs/precision.md: the precision modes and the error bounds of the
 # machine's math, with the worst errors measured against MPFR by the dense
-# sweep of the built build/tests/smash_math/smash_math_test (SH_LONG_SWEEP=1).
+# sweeps of the built build/tests/smash_math/smash_math_test (SH_LONG_SWEEP=1):
+# Sweep.* (the math library's functions, accurate and fast) and OpcodeSweep.*
+# (every arithmetic and transcendental opcode through the shader unit, in
+# every mode), joined here with the Vulkan and OpenCL bounds of the same
+# operation (the table `reference_bounds` below, with the spec sections).
 # Builds nothing: build the test first (ninja -C build smash_math_test), ideally
-# in an optimized build (the long sweep takes ~1.5 min in RelWithDebInfo).
+# in an optimized build (the long sweeps take a few minutes).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 test_bin=${SMASH_MATH_TEST:-build/tests/smash_math/smash_math_test}
 [ -x "$test_bin" ] || { echo "build $test_bin first (ninja -C build smash_math_test)"; exit 1; }
 table=$(mktemp)
+optable=$(mktemp)
 log=$(mktemp)
-trap 'rm -f "$table" "$log"' EXIT
-if ! SH_LONG_SWEEP=1 SH_PRECISION_TABLE="$table" "$test_bin" --gtest_filter='Sweep.*:Noise.Range' >"$log" 2>&1; then
+trap 'rm -f "$table" "$optable" "$log"' EXIT
+
+# The bounds the graphics and compute APIs allow for the same operation:
+# opcode <TAB> Vulkan fp32 <TAB> Vulkan fp16 / RelaxedPrecision <TAB> OpenCL.
+#  Vulkan: Vulkan 1.3 specification, appendix "Vulkan Environment for SPIR-V",
+#    section "Precision and Operation of SPIR-V Instructions" (the table of
+#    core instructions and the table of GLSL.std.450 instructions, full and
+#    half precision columns). "inherited" = the bound of the expression named.
+#  OpenCL: OpenCL 1.2 specification (full profile), section 7.4 "Relative
+#    Error as ULPs", table 7.1 (single precision built-ins); the geometric
+#    (6.12.5) and common (6.12.4) functions have no ULP bound there.
+reference_bounds() {
+  cat <<'REF'
+ADD	correctly rounded	correctly rounded	correctly rounded
+MUL	correctly rounded	correctly rounded	correctly rounded
+MAD	inherited: OpFMul + OpFAdd (each correctly rounded)	inherited: OpFMul + OpFAdd	mad: any value allowed (infinite ULP)
+DP2	dot: inherited from OpFMul and OpFAdd	inherited from OpFMul and OpFAdd	dot: no bound (6.12.5)
+DP3	dot: inherited from OpFMul and OpFAdd	inherited from OpFMul and OpFAdd	dot: no bound (6.12.5)
+DP4	dot: inherited from OpFMul and OpFAdd	inherited from OpFMul and OpFAdd	dot: no bound (6.12.5)
+DPH	inherited from OpFMul and OpFAdd	inherited from OpFMul and OpFAdd	no bound
+XPD	cross: inherited from OpFSub and OpFMul	inherited from OpFSub and OpFMul	cross: no bound (6.12.5)
+LRP	mix: inherited from x*(1-a) + y*a	inherited from x*(1-a) + y*a	mix: no bound (6.12.4)
+FRC	fract: inherited from x - floor(x)	inherited from x - floor(x)	fract: correctly rounded
+NRM3	normalize: inherited from x * inversesqrt(dot(x, x))	inherited	normalize: no bound (6.12.5; fast_normalize 8192 ULP)
+RCP	1/x: OpFDiv, 2.5 ULP for \|x\| in [2^-126, 2^126]	2.5 ULP for \|x\| in [2^-14, 2^14]	1.0/x: 2.5 ULP
+RSQ	inversesqrt: 2 ULP	2 ULP	rsqrt: 2 ULP
+SQRT	sqrt: inherited from 1.0 / inversesqrt()	inherited from 1.0 / inversesqrt()	sqrt: 3 ULP
+EX2	exp2: 3 + 2\|x\| ULP	1 + 2\|x\| ULP	exp2: 3 ULP
+LG2	log2: 3 ULP outside [0.5, 2], absolute 2^-21 inside	3 ULP outside [0.5, 2], absolute 2^-7 inside	log2: 3 ULP
+POW	pow: inherited from exp2(y * log2(x))	inherited from exp2(y * log2(x))	pow: 16 ULP
+SIN	sin: absolute 2^-11 inside [-pi, pi]	absolute 2^-7 inside [-pi, pi]	sin: 4 ULP
+COS	cos: absolute 2^-11 inside [-pi, pi]	absolute 2^-7 inside [-pi, pi]	cos: 4 ULP
+MOV	exact	exact	exact
+MIN	fmin: exact	exact	fmin: 0 ULP
+MAX	fmax: exact	exact	fmax: 0 ULP
+ABS	fabs: exact	exact	fabs: 0 ULP
+FLR	floor: exact	exact	floor: correctly rounded
+CMP	exact (a select)	exact	select: exact
+SLT	exact (a comparison)	exact	isless: exact
+SGE	exact (a comparison)	exact	isgreaterequal: exact
+SEQ	exact (a comparison)	exact	isequal: exact
+SNE	exact (a comparison)	exact	isnotequal: exact
+REF
+}
+
+if ! SH_LONG_SWEEP=1 SH_PRECISION_TABLE="$table" SH_OPCODE_TABLE="$optable" "$test_bin" \
+    --gtest_filter='Sweep.*:OpcodeSweep.*:Noise.Range' >"$log" 2>&1; then
   cat "$log"
   echo "the sweep failed: docs/precision.md not written" >&2
   exit 1
@@ -30,7 +80,7 @@ enforces these numbers is `tests/smash_math/`.
 ## Modes
 
 - **reference**: every operation in fp64 with the host's libm (the ground
-  truth; not bit-reproducible across hosts, not covered here).
+  truth; not bit-reproducible across hosts), results rounded to float once.
 - **accurate**: fp32 registers. `rcp` (1/x) and `sqrt` are single correctly
   rounded IEEE operations; `rsqrt`, `exp2`, `log2`, `pow`, `sin`, `cos` are
   computed in IEEE double internally (no libm: polynomials, bit manipulation,
@@ -41,7 +91,8 @@ enforces these numbers is `tests/smash_math/`.
   series to s^9, sin/cos degree 7/8 on [-pi/4, pi/4] after a float
   Cody-Waite reduction up to |x| = 4096, the accurate reduction beyond),
   `rsqrt` as 1/sqrt in float, `pow` as exp2(y * log2 x) in float (as GPUs
-  do). Denormal inputs and results are flushed to zero, keeping the sign.
+  do). Denormal inputs and constants (as they are loaded) and results are
+  flushed to zero, keeping the sign.
 - **half**: fp16 storage of temporaries and outputs: every stored value goes
   through `round_to_half` (binary16, round to nearest even, subnormal halfs
   kept, |x| >= 65520 becomes inf, NaN stays NaN), exact; checked on all 65536
@@ -92,8 +143,42 @@ echo "is ${noise_max}."
 echo
 echo "## Measured bounds"
 echo
-echo "Measured on $(date -u +%Y-%m-%d) on $(uname -m) ($(uname -sr)), about ${samples:-?} samples per row."
+echo "Measured on $(date -u +%Y-%m-%d) on $(uname -m) ($(uname -sr))."
+echo "The per-opcode rows have the samples given; the function rows about ${samples:-?} each."
 echo "The test fails when a measured error exceeds the enforced bound."
+echo
+echo "### Per opcode and mode"
+echo
+echo "Every arithmetic and transcendental opcode, run through the shader unit"
+echo "(\`OpcodeSweep.*\` in \`tests/smash_math/opcode_sweep_test.cpp\`) in each mode on"
+echo "random inputs of the domain (fixed seeds); the error of component x against"
+echo "MPFR at 256 bits of SPEC's formula on the inputs the machine saw (flushed in"
+echo "fast). **ULP** is the float ULP in reference, accurate and fast and the"
+echo "**half ULP** (2^(e-10), 2^-24 below 2^-14) in half, whose results are"
+echo "binary16; half rows take domains whose results stay inside binary16's"
+echo "range (overflow to inf and the other extremes: docs/extremes.md). **abs** is"
+echo "the absolute error, used where results cross zero and ULP means nothing"
+echo "(FRC, XPD, NRM3, LG2 near 1, SIN/COS). Reference is the host's libm in fp64"
+echo "rounded once to float (not bit-reproducible across hosts). The exact"
+echo "opcodes are compared bit for bit. Vulkan: Vulkan 1.3, appendix \"Vulkan"
+echo "Environment for SPIR-V\", \"Precision and Operation of SPIR-V Instructions\""
+echo "(the fp16 / RelaxedPrecision column for half rows). OpenCL: OpenCL 1.2 full"
+echo "profile, section 7.4, table 7.1 (single precision)."
+echo
+echo "| opcode | mode | domain | measured worst | at input | enforced bound | Vulkan | OpenCL 1.2 | samples |"
+echo "|---|---|---|---|---|---|---|---|---|"
+awk -F'\t' 'NR == FNR { v32[$1] = $2; v16[$1] = $3; cl[$1] = $4; next }
+  { vk = ($2 == "half") ? v16[$1] : v32[$1];
+    if (vk == "") vk = "?";
+    c = cl[$1]; if (c == "") c = "?";
+    printf "| %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", $1, $2, $3, $4, $5, $6, vk, c, $7 }' \
+  <(reference_bounds) "$optable"
+echo
+echo "### Math library functions (accurate and fast)"
+echo
+echo "The functions of \`libsmash/src/math/\` that the accurate, fast and half"
+echo "modes call, swept densely including the extremes (\`Sweep.*\` in"
+echo "\`tests/smash_math/sweep_test.cpp\`):"
 echo
 cat "$table"
 } > docs/precision.md

@@ -13,6 +13,7 @@ void add_validate_command(CLI::App& app);
 void add_info_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_build_command(CLI::App& app);
+void add_bench_command(CLI::App& app);
 
 // Thrown by a command that has already told the user what went wrong: main()
 // exits with `code` and prints nothing more.

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   shc::add_validate_command(app);
   shc::add_info_command(app);
   shc::add_render_command(app);
+  shc::add_bench_command(app);
   shc::add_build_command(app);
   try {
     app.parse(argc, argv);

@@ -22,3 +22,8 @@ add_test(NAME shc_build
 add_test(NAME cmake_project
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cmake_project_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/cmake_project_work ${CMAKE_COMMAND})
+
+# shc bench: the speed/accuracy table, CSV, JSON and plot.
+add_test(NAME shc_bench
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/shc_bench_test.sh $<TARGET_FILE:shc> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/bench_work ${Python3_EXECUTABLE})

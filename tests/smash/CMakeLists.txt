@@ -5,6 +5,7 @@ add_executable(smash_unit_test
   shader_unit_test.cpp
   control_flow_test.cpp
   host_program_test.cpp
+  extremes_test.cpp
 )
 target_link_libraries(smash_unit_test PRIVATE smash formats GTest::gtest_main)
 target_include_directories(smash_unit_test PRIVATE ${PROJECT_SOURCE_DIR}/libsmash/src/math)

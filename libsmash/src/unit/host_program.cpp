@@ -1,8 +1,10 @@
 // The host program interpreter (see smash/host_program.h): one lane, fp64.
 #include "smash/host_program.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "formats/text.h"
@@ -129,8 +131,24 @@ class Host {
       case Opcode::Xpd:
         put(in.dst, D4{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0], 0.0});
         break;
-      case Opcode::Min: put(in.dst, map(a, b, c, [](double x, double y, double) { return y < x ? y : x; })); break;
-      case Opcode::Max: put(in.dst, map(a, b, c, [](double x, double y, double) { return x < y ? y : x; })); break;
+      // SPEC 7.2: exactly one NaN gives the other operand; min of the two
+      // zeros is -0, max +0.
+      case Opcode::Min:
+        put(in.dst, map(a, b, c, [](double x, double y, double) {
+              if (x != x) return y;
+              if (y != y) return x;
+              if (x == y) return std::signbit(x) ? x : y;
+              return y < x ? y : x;
+            }));
+        break;
+      case Opcode::Max:
+        put(in.dst, map(a, b, c, [](double x, double y, double) {
+              if (x != x) return y;
+              if (y != y) return x;
+              if (x == y) return std::signbit(x) ? y : x;
+              return x < y ? y : x;
+            }));
+        break;
       case Opcode::Abs: put(in.dst, map(a, b, c, [](double x, double, double) { return std::fabs(x); })); break;
       case Opcode::Flr: put(in.dst, map(a, b, c, [](double x, double, double) { return std::floor(x); })); break;
       case Opcode::Frc:
@@ -190,6 +208,25 @@ class Host {
         }
         for (auto& r : adj)
           for (double& v : r) v *= scale;
+        if (det != 0.0) {
+          // Conditioning: kappa = |M|inf |M^-1|inf (max row sums). Above 2^24
+          // the float inverse has no significant digit left.
+          auto norm = [](const M4& mm) {
+            double n = 0.0;
+            for (const auto& row : mm)
+              n = std::max(n, std::fabs(row[0]) + std::fabs(row[1]) + std::fabs(row[2]) + std::fabs(row[3]));
+            return n;
+          };
+          const double kappa = norm(x) * norm(adj);
+          if (!(kappa <= 16777216.0)) {
+            char buf[32];
+            std::snprintf(buf, sizeof buf, "%.3g", kappa);
+            res.warnings.push_back("host instruction #" + std::to_string(pc) + " (" +
+                                   formats::format_instruction(in) +
+                                   "): the matrix is ill-conditioned (condition number " + buf +
+                                   "); its inverse has no significant float digits");
+          }
+        }
         put_mat(in.dst, adj);
         break;
       }

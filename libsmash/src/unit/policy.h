@@ -16,6 +16,8 @@ struct ReferencePolicy {
   using T = double;
   static constexpr bool kStoreTransform = false;
   static T store(T x) { return x; }
+  // Applied to inputs and constants as they are loaded into registers.
+  static T load(T x) { return x; }
   static T rcp(T x) { return 1.0 / x; }
   static T rsq(T x) { return 1.0 / std::sqrt(x); }
   static T sqrt(T x) { return std::sqrt(x); }
@@ -36,6 +38,7 @@ struct AccuratePolicy {
   using T = float;
   static constexpr bool kStoreTransform = false;
   static T store(T x) { return x; }
+  static T load(T x) { return x; }
   static T rcp(T x) { return 1.0f / x; }
   static T rsq(T x) { return math::rsqrt_accurate(x); }
   static T sqrt(T x) { return std::sqrt(x); }
@@ -59,6 +62,9 @@ struct FastPolicy {
   using T = float;
   static constexpr bool kStoreTransform = true;
   static T store(T x) { return flush_denormal_inline(x); }
+  // SPEC 7.1: in a flush-to-zero mode a subnormal input counts as a zero of
+  // the same sign, so subnormal inputs and constants are flushed on load.
+  static T load(T x) { return flush_denormal_inline(x); }
   static T rcp(T x) { return math::rcp_fast(x); }
   static T rsq(T x) { return math::rsqrt_fast(x); }
   static T sqrt(T x) { return math::sqrt_fast(x); }

@@ -291,7 +291,7 @@ class Executor final : public ExecBase {
                          " does texture lookups, but no texture units were given to run it");
     for (uint32_t k = 0; k < nc_; ++k)
       for (uint32_t c = 0; c < 4; ++c) {
-        T v = static_cast<T>(constants[consts_[k]][c]);
+        T v = P::load(static_cast<T>(constants[consts_[k]][c]));
         T* r = regs_.data() + size_t(const_row_ + 4 * k + c) * W;
         for (uint32_t l = 0; l < W; ++l) r[l] = v;
       }
@@ -506,7 +506,7 @@ class Executor final : public ExecBase {
     for (uint32_t r = 0; r < 4 * ni_; ++r) {
       T* d = row(in_row_ + r);
       const float* s = b.inputs.data() + size_t(r) * b.count + base;
-      for (uint32_t l = 0; l < n; ++l) d[l] = static_cast<T>(s[l]);
+      for (uint32_t l = 0; l < n; ++l) d[l] = P::load(static_cast<T>(s[l]));
       for (uint32_t l = n; l < W; ++l) d[l] = T(0);
     }
     std::fill(row(out_row_), row(const_row_), T(0));
@@ -551,8 +551,24 @@ class Executor final : public ExecBase {
           store(I, false);
           break;
         }
-        case Opcode::Min: map2(I, [](T x, T y) { return y < x ? y : x; }); break;
-        case Opcode::Max: map2(I, [](T x, T y) { return x < y ? y : x; }); break;
+        // SPEC 7.2: exactly one NaN gives the other operand; min(+-0, -+0) = -0,
+        // max(+-0, -+0) = +0.
+        case Opcode::Min:
+          map2(I, [](T x, T y) {
+            if (x != x) return y;
+            if (y != y) return x;
+            if (x == y) return std::signbit(x) ? x : y;
+            return y < x ? y : x;
+          });
+          break;
+        case Opcode::Max:
+          map2(I, [](T x, T y) {
+            if (x != x) return y;
+            if (y != y) return x;
+            if (x == y) return std::signbit(x) ? y : x;
+            return x < y ? y : x;
+          });
+          break;
         case Opcode::Abs: map1(I, [](T x) { return std::fabs(x); }); break;
         case Opcode::Flr: map1(I, [](T x) { return std::floor(x); }); break;
         case Opcode::Frc: map1(I, [](T x) { return x - std::floor(x); }); break;

@@ -1,0 +1,280 @@
+// shc bench: the speed-against-accuracy trade of one scene, measured.
+//
+// Renders the scene in each precision mode and, in the default mode
+// (accurate), in each storage variant that applies: textures stored as u8,
+// f16 or f32, and the interpolated vertex parameters (level-0 outputs but
+// the position, and the matching level-1 inputs) packed as u8, u16 or f32,
+// the paper's bandwidth trade (section 3). Every variant is compared with
+// the `reference` render (fp64 shading, the scene as written).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <limits>
+#include <optional>
+#include <sstream>
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "formats/packet.h"
+#include "formats/smb.h"
+#include "smash/context.h"
+#include "smash/scene.h"
+
+namespace shc {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Variant {
+  std::string name;
+  smash::Precision precision = smash::Precision::Accurate;
+  std::optional<smash::TexelFormat> textures;  // empty: as the scene has them
+  std::optional<formats::Storage> packets;     // empty: as the artifact has them
+};
+
+struct Result {
+  Variant variant;
+  double median_ms = 0;
+  uint32_t vertex_bytes = 0, fragment_bytes = 0;
+  double max_abs = 0, rmse = 0, psnr = 0, bad_share = 0;
+};
+
+smash::Texture convert(const smash::Texture& t, smash::TexelFormat f) {
+  smash::Texture out = smash::Texture::create(t.target(), f, t.channels(), t.width(), t.height(), t.depth());
+  for (uint32_t z = 0; z < t.depth(); ++z)
+    for (uint32_t y = 0; y < t.height(); ++y)
+      for (uint32_t x = 0; x < t.width(); ++x) out.set_texel(x, y, z, t.texel(x, y, z));
+  return out;
+}
+
+uint32_t packet_bytes(const formats::PacketLayout& l) { return 4 * (1 + formats::plan_layout(l).words); }
+
+// The scene with the variant's storage. The module is re-encoded and read
+// back, so a variant the format refuses is an error, not a wrong render.
+smash::Scene apply(const smash::Scene& base, const Variant& v) {
+  smash::Scene s = base;
+  if (v.textures)
+    for (auto& t : s.textures) t.texture = convert(t.texture, *v.textures);
+  if (v.packets && s.module.levels.size() == 2) {
+    auto& out0 = s.module.levels[0].outputs.params;
+    auto& in1 = s.module.levels[1].inputs.params;
+    for (size_t k = 0; k + 1 < out0.size() && k < in1.size(); ++k) {
+      out0[k].storage = in1[k].storage = *v.packets;
+      out0[k].normalized = in1[k].normalized = true;
+    }
+    s.module = formats::read_smb(formats::write_smb(s.module, base.artifact));
+  }
+  return s;
+}
+
+struct Image {
+  uint32_t width = 0, height = 0;
+  std::vector<float> rgba;
+};
+
+Image render(const smash::Scene& s, smash::Precision p, uint32_t threads, int runs, double& median_ms) {
+  smash::ContextOptions o;
+  o.precision = p;
+  o.threads = threads;
+  smash::Context ctx(o);
+  std::vector<double> ms;
+  for (int i = 0; i < runs; ++i) {
+    auto a = std::chrono::steady_clock::now();
+    smash::render_scene(s, ctx);
+    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a).count());
+  }
+  std::sort(ms.begin(), ms.end());
+  median_ms = ms[ms.size() / 2];
+  return {ctx.framebuffer().width(), ctx.framebuffer().height(), ctx.framebuffer().color()};
+}
+
+float clamp01(float v) { return v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f; }  // as images store it; NaN -> 0
+
+void compare(const Image& ref, const Image& img, Result& r) {
+  double sum = 0, max_abs = 0;
+  size_t bad = 0, pixels = size_t(ref.width) * ref.height;
+  for (size_t p = 0; p < pixels; ++p) {
+    bool differs = false;
+    for (size_t c = 0; c < 3; ++c) {
+      double d = std::fabs(double(clamp01(ref.rgba[p * 4 + c])) - double(clamp01(img.rgba[p * 4 + c])));
+      sum += d * d;
+      max_abs = std::max(max_abs, d);
+      differs |= d > 1.0 / 255.0;
+    }
+    bad += differs;
+  }
+  r.max_abs = max_abs;
+  r.rmse = std::sqrt(sum / double(pixels * 3));
+  r.psnr = r.rmse > 0 ? 20.0 * std::log10(1.0 / r.rmse) : std::numeric_limits<double>::infinity();
+  r.bad_share = double(bad) / double(pixels);
+}
+
+std::string fixed(double v, int digits) {
+  if (std::isinf(v)) return "inf";
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(digits) << v;
+  return o.str();
+}
+
+void write_text(const std::string& path, const std::string& text) {
+  formats::write_file_atomic(path, std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(text.data()), text.size()));
+}
+
+// Error against time: one point per variant, PSNR (dB, up) over median ms
+// (right), drawn with OpenImageIO.
+void plot(const std::string& path, const std::vector<Result>& rs, const std::string& title) {
+  const int W = 900, H = 560, L = 90, R = 260, T = 50, B = 70;
+  OIIO::ImageBuf img(OIIO::ImageSpec(W, H, 3, OIIO::TypeDesc::FLOAT));
+  const float bg[3] = {1, 1, 1}, ink[3] = {0.1f, 0.1f, 0.1f}, grid[3] = {0.85f, 0.85f, 0.85f};
+  OIIO::ImageBufAlgo::fill(img, bg);
+  double tmax = 0, pmin = 1e9, pmax = 0;
+  const double kCap = 100;  // identical images: plotted at the cap
+  for (const auto& r : rs) {
+    tmax = std::max(tmax, r.median_ms);
+    double p = std::min(r.psnr, kCap);
+    pmin = std::min(pmin, p);
+    pmax = std::max(pmax, p);
+  }
+  tmax *= 1.1;
+  pmin = std::floor(pmin / 10) * 10 - 5;
+  pmax = std::ceil(pmax / 10) * 10 + 5;
+  auto X = [&](double ms) { return L + int((W - L - R) * ms / tmax); };
+  auto Y = [&](double db) { return H - B - int((H - T - B) * (std::min(db, kCap) - pmin) / (pmax - pmin)); };
+  for (double db = pmin + 5; db < pmax; db += 10) {
+    OIIO::ImageBufAlgo::render_line(img, L, Y(db), W - R, Y(db), grid);
+    OIIO::ImageBufAlgo::render_text(img, 8, Y(db) + 6, fixed(db, 0) + " dB", 16, "DejaVuSans", ink);
+  }
+  OIIO::ImageBufAlgo::render_line(img, L, H - B, W - R, H - B, ink);
+  OIIO::ImageBufAlgo::render_line(img, L, T, L, H - B, ink);
+  for (int k = 0; k <= 4; ++k) {
+    double ms = tmax * k / 4;
+    OIIO::ImageBufAlgo::render_text(img, X(ms) - 10, H - B + 24, fixed(ms, 0), 16, "DejaVuSans", ink);
+  }
+  OIIO::ImageBufAlgo::render_text(img, L + 120, H - 18, "median ms per frame (PSNR of identical images drawn at 100 dB)", 16,
+                                  "DejaVuSans", ink);
+  OIIO::ImageBufAlgo::render_text(img, L, 32, title, 20, "DejaVuSans", ink);
+  const float colors[4][3] = {{0.8f, 0.1f, 0.1f}, {0.1f, 0.4f, 0.8f}, {0.1f, 0.6f, 0.2f}, {0.6f, 0.3f, 0.7f}};
+  int legend = T + 10;
+  for (size_t i = 0; i < rs.size(); ++i) {
+    const float* c = colors[i % 4];
+    int x = X(rs[i].median_ms), y = Y(rs[i].psnr);
+    OIIO::ImageBufAlgo::render_box(img, x - 5, y - 5, x + 5, y + 5, OIIO::cspan<float>(c, 3), true);
+    OIIO::ImageBufAlgo::render_text(img, x + 8, y - 6, std::to_string(i + 1), 14, "DejaVuSans", OIIO::cspan<float>(c, 3));
+    OIIO::ImageBufAlgo::render_text(img, W - R + 20, legend, std::to_string(i + 1) + " " + rs[i].variant.name, 15, "DejaVuSans",
+                                    OIIO::cspan<float>(c, 3));
+    legend += 22;
+  }
+  std::string tmp = path + ".tmp.png";
+  if (!img.write(tmp)) throw std::runtime_error(path + ": cannot write the plot: " + img.geterror());
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    fs::remove(tmp);
+    throw std::runtime_error(path + ": cannot write the plot: " + ec.message());
+  }
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("bench", "Measure speed against accuracy for a scene: every precision mode and storage variant");
+  struct Args {
+    std::string scene, modes = "reference,accurate,fast,half", csv, json, plot, size;
+    int runs = 3, threads = 1;
+    bool no_storage = false;
+  };
+  auto a = std::make_shared<Args>();
+  cmd->add_option("scene", a->scene, "Scene file (JSON)")->required();
+  cmd->add_option("--modes", a->modes, "Precision modes to measure, comma-separated")->capture_default_str();
+  cmd->add_option("--runs", a->runs, "Renders per variant (the median is reported)")->check(CLI::Range(1, 1000))->capture_default_str();
+  cmd->add_option("--threads", a->threads, "Threads to shade with (0 = the cores available)")->check(CLI::Range(0, 64))->capture_default_str();
+  cmd->add_option("--size", a->size, "Resolution WIDTHxHEIGHT (overrides the scene)");
+  cmd->add_option("--csv", a->csv, "Write the table as CSV");
+  cmd->add_option("--json", a->json, "Write the table as JSON");
+  cmd->add_option("--plot", a->plot, "Write a plot of error against time (PNG)");
+  cmd->add_flag("--no-storage", a->no_storage, "Measure only the precision modes");
+  cmd->callback([a] {
+    smash::Scene base = smash::load_scene(a->scene);
+    if (!a->size.empty()) {
+      size_t x = a->size.find('x');
+      try {
+        if (x == std::string::npos) throw std::invalid_argument("x");
+        base.width = uint32_t(std::stoul(a->size.substr(0, x)));
+        base.height = uint32_t(std::stoul(a->size.substr(x + 1)));
+      } catch (const std::exception&) {
+        throw std::runtime_error("--size '" + a->size + "': expected WIDTHxHEIGHT, e.g. 256x256");
+      }
+      if (base.width < 1 || base.height < 1 || base.width > 16384 || base.height > 16384)
+        throw std::runtime_error("--size '" + a->size + "': each size must be 1 to 16384");
+    }
+    std::vector<Variant> variants{{"reference", smash::Precision::Reference, {}, {}}};
+    std::stringstream ms(a->modes);
+    for (std::string m; std::getline(ms, m, ',');) {
+      auto p = smash::precision_from_name(m);
+      if (!p) throw std::runtime_error("--modes: '" + m + "' is not a precision mode; use reference, accurate, fast or half");
+      if (*p != smash::Precision::Reference) variants.push_back({m, *p, {}, {}});
+    }
+    if (!a->no_storage) {
+      if (!base.textures.empty())
+        for (auto [name, f] : {std::pair{"u8", smash::TexelFormat::U8}, std::pair{"f16", smash::TexelFormat::F16},
+                               std::pair{"f32", smash::TexelFormat::F32}})
+          variants.push_back({std::string("accurate, textures ") + name, smash::Precision::Accurate, f, {}});
+      if (base.module.levels.size() == 2 && base.module.levels[0].outputs.params.size() > 1)
+        for (auto [name, s] : {std::pair{"u8", formats::Storage::U8}, std::pair{"u16", formats::Storage::U16},
+                               std::pair{"f32", formats::Storage::F32}})
+          variants.push_back({std::string("accurate, parameters ") + name, smash::Precision::Accurate, {}, s});
+    }
+    std::vector<Result> results;
+    Image reference;
+    for (const Variant& v : variants) {
+      smash::Scene s = apply(base, v);
+      Result r;
+      r.variant = v;
+      Image img = render(s, v.precision, uint32_t(a->threads), a->runs, r.median_ms);
+      if (results.empty()) reference = img;
+      compare(reference, img, r);
+      r.vertex_bytes = packet_bytes(s.module.levels[0].outputs);
+      r.fragment_bytes = s.module.levels.size() > 1 ? packet_bytes(s.module.levels[1].inputs) : 0;
+      results.push_back(r);
+    }
+    const double base_ms = results.front().median_ms;
+    const double mpix = double(base.width) * base.height / 1e6;
+    std::cout << a->scene << ": " << base.width << "x" << base.height << ", " << a->runs << " runs per variant, "
+              << a->threads << " thread(s); errors against the reference render\n";
+    std::cout << std::left << std::setw(30) << "variant" << std::right << std::setw(10) << "ms" << std::setw(10)
+              << "Mpix/s" << std::setw(9) << "speedup" << std::setw(8) << "B/vtx" << std::setw(8) << "B/frag"
+              << std::setw(10) << "max abs" << std::setw(11) << "RMSE" << std::setw(9) << "PSNR" << std::setw(9)
+              << ">1/255" << "\n";
+    std::ostringstream csv;
+    csv << "variant,median_ms,mpixels_per_s,speedup,bytes_per_vertex_packet,bytes_per_fragment_packet,max_abs,rmse,psnr_db,"
+           "share_over_1_255\n";
+    nlohmann::json js = nlohmann::json::array();
+    for (const Result& r : results) {
+      double speedup = base_ms / r.median_ms;
+      std::cout << std::left << std::setw(30) << r.variant.name << std::right << std::setw(10) << fixed(r.median_ms, 1)
+                << std::setw(10) << fixed(mpix / (r.median_ms / 1e3), 2) << std::setw(8) << fixed(speedup, 2) << "x"
+                << std::setw(8) << r.vertex_bytes << std::setw(8) << r.fragment_bytes << std::setw(10)
+                << fixed(r.max_abs, 4) << std::setw(11) << fixed(r.rmse, 6) << std::setw(9) << fixed(r.psnr, 1)
+                << std::setw(8) << fixed(100 * r.bad_share, 2) << "%\n";
+      csv << '"' << r.variant.name << "\"," << r.median_ms << "," << mpix / (r.median_ms / 1e3) << "," << speedup << ","
+          << r.vertex_bytes << "," << r.fragment_bytes << "," << r.max_abs << "," << r.rmse << ","
+          << (std::isinf(r.psnr) ? std::string("inf") : std::to_string(r.psnr)) << "," << r.bad_share << "\n";
+      js.push_back({{"variant", r.variant.name}, {"median_ms", r.median_ms}, {"speedup", speedup},
+                    {"bytes_per_vertex_packet", r.vertex_bytes}, {"bytes_per_fragment_packet", r.fragment_bytes},
+                    {"max_abs", r.max_abs}, {"rmse", r.rmse}, {"psnr_db", std::isinf(r.psnr) ? nlohmann::json(nullptr) : nlohmann::json(r.psnr)},
+                    {"share_over_1_255", r.bad_share}});
+    }
+    if (!a->csv.empty()) write_text(a->csv, csv.str());
+    if (!a->json.empty()) write_text(a->json, js.dump(2) + "\n");
+    if (!a->plot.empty()) plot(a->plot, results, fs::path(a->scene).filename().string() + ": error against time");
+  });
+}
+
+}  // namespace shc

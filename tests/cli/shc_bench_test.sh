@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# shc_bench_test.sh SHC SOURCE_DIR WORK_DIR PYTHON
+# shc bench on the hand-assembled Julia set (a tiny render): the table has
+# a row per mode and storage variant, the reference row is exact, half is
+# not, and the CSV, JSON and plot are written; bad options fail clearly.
+set -u
+shc=$1 src=$2 work=$3 python=$4
+rm -rf "$work" && mkdir -p "$work"
+source "$src/tests/lib/cli_checks.sh"
+
+"$shc" asm "$src/examples/asm/julia.sasm" -o "$work/julia.smb" >/dev/null
+sed -e 's|"artifact": "../../out/julia.smb"|"artifact": "julia.smb"|' -e 's|"julia_max_iter": 256|"julia_max_iter": 64|' \
+  "$src/examples/scenes/julia.json" > "$work/julia.json"
+
+check "bench runs" "$shc" bench "$work/julia.json" --size 32x32 --runs 1 --csv "$work/t.csv" --json "$work/t.json" \
+  --plot "$work/t.png"
+cp "$work/out.txt" "$work/table.txt"
+check "the table has every mode" bash -c "for m in reference accurate fast half; do grep -q \"^\$m \" '$work/table.txt' || exit 1; done"
+check "texture storage variants" grep -q "accurate, textures f16" "$work/table.txt"
+check "the reference row is exact" bash -c "grep '^reference ' '$work/table.txt' | grep -q ' inf '"
+check "csv: header and 10 rows" bash -c "[ \$(wc -l < '$work/t.csv') -eq 11 ] && head -1 '$work/t.csv' | grep -q '^variant,median_ms'"
+check "json: half differs from reference" "$python" -c "
+import json, sys
+rows = {r['variant']: r for r in json.load(open('$work/t.json'))}
+assert rows['reference']['psnr_db'] is None and rows['reference']['speedup'] == 1.0
+assert rows['half']['rmse'] > 0, rows['half']
+assert rows['accurate']['bytes_per_vertex_packet'] > 0
+"
+check "the plot is a PNG" bash -c "head -c 8 '$work/t.png' | od -An -c | grep -q 'P   N   G'"
+check "no temporary files left" bash -c "! ls '$work' | grep -q tmp"
+
+"$shc" bench "$work/julia.json" --modes accurate,turbo --runs 1 >"$work/out.txt" 2>"$work/err.txt"
+if [ $? -ne 0 ] && grep -q "'turbo' is not a precision mode" "$work/err.txt"; then passed=$((passed + 1)); else
+  failed=$((failed + 1)); echo "FAILED: an unknown mode is refused"; cat "$work/err.txt"; fi
+"$shc" bench "$work/julia.json" --size 32by32 >"$work/out.txt" 2>"$work/err.txt"
+if [ $? -ne 0 ] && grep -q "expected WIDTHxHEIGHT" "$work/err.txt"; then passed=$((passed + 1)); else
+  failed=$((failed + 1)); echo "FAILED: a bad size is refused"; cat "$work/err.txt"; fi
+summary "shc bench"
