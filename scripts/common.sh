@@ -5,7 +5,7 @@ SH_APT_PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libglm-dev libopenimageio-dev openimageio-tools libcli11-dev nlohmann-json3-dev libgtest-dev
   libssl-dev zlib1g-dev
-  python3 python3-jsonschema python3-numpy python3-pytest python3-pip python3-venv libtinyobjloader-dev
+  python3 python3-jsonschema python3-numpy python3-pytest python3-pip python3-venv python3-wheel libtinyobjloader-dev
   clang libclang-rt-14-dev libmpfr-dev libeigen3-dev fonts-dejavu-core
 )
 

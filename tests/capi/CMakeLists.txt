@@ -75,3 +75,9 @@ set_tests_properties(capi_hosts_identical PROPERTIES ENVIRONMENT "${capi_python_
 add_test(NAME capi_python
   COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
 set_tests_properties(capi_python PROPERTIES ENVIRONMENT "${capi_python_env}" TIMEOUT 300)
+
+# (e) pip install ./python works (into a fresh venv, offline).
+add_test(NAME capi_pip_install
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pip_install_test.sh ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/pip_install $<TARGET_FILE:smash_c>)
+set_tests_properties(capi_pip_install PROPERTIES TIMEOUT 300)

@@ -139,6 +139,32 @@ TEST(Language, OutsideDefinitionsExpressionsEvaluateAtOnce) {
   EXPECT_FLOAT_EQ(minv.value()[3], -5.0f);
 }
 
+TEST(Language, TransposeAndAdjointOfMatrices) {
+  ShAttributeMatrix4x4f m("m");
+  m.set({2, 0, 0, 1, 0, 4, 0, 2, 0, 0, 8, 3, 0, 0, 0, 1});
+  // Outside definitions: evaluated at once.
+  auto t = transpose(m).value();
+  EXPECT_FLOAT_EQ(t[3 * 4 + 0], 1.0f);  // row 3 of the transpose is column 3
+  EXPECT_FLOAT_EQ(t[0 * 4 + 3], 0.0f);
+  auto adj = adjoint(m).value();  // det(m) * inverse(m); det = 64
+  EXPECT_FLOAT_EQ(adj[0], 32.0f);
+  EXPECT_FLOAT_EQ(adj[3], -32.0f);
+  // Inside: hidden attributes computed by the host program.
+  ShShader s = vertex([&] {
+    ShInputPoint4f p;
+    ShOutputPoint4f a, b;
+    a = transpose(m) * p;
+    b = adjoint(m) * p;
+  });
+  ir::ModuleIR mod = sh::assemble_module("mat", {s});
+  EXPECT_EQ(count_op(mod.host, Opcode::Trn), 1);
+  EXPECT_EQ(count_op(mod.host, Opcode::Adj), 1);
+  std::vector<std::string> names;
+  for (const auto& a : mod.attributes) names.push_back(a.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"m", "transpose(m)", "adjoint(m)"}));
+  EXPECT_FLOAT_EQ(mod.attributes[2].value[0], 32.0f);
+}
+
 TEST(Language, AttributesSetOutsideReadOnlyInside) {
   ShAttributeColor3f c("c");
   c = ShColor3f(0.1, 0.2, 0.3);
