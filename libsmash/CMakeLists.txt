@@ -8,7 +8,7 @@ add_library(smash_math STATIC
   src/math/noise.cpp
   src/math/half.cpp
 )
-target_include_directories(smash_math PUBLIC src/math)
+target_include_directories(smash_math PUBLIC src/math PRIVATE ${PROJECT_SOURCE_DIR}/formats/include)  # the NOISE permutation
 target_compile_options(smash_math PRIVATE -ffp-contract=off -fno-fast-math)
 set_target_properties(smash_math PROPERTIES POSITION_INDEPENDENT_CODE ON)
 sh_warnings(smash_math)
