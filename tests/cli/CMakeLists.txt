@@ -11,7 +11,7 @@ add_test(NAME spec_opcode_table
 # docs/errors.md lists every message with its trigger; this runs them all.
 add_test(NAME errors_doc
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/gen-errors-doc.py --shc $<TARGET_FILE:shc>
-          --check ${PROJECT_SOURCE_DIR}/docs/errors.md)
+          --sh-errors $<TARGET_FILE:sh_error_catalogue> --check ${PROJECT_SOURCE_DIR}/docs/errors.md)
 
 # shc build: C++ shader sources to artifacts through the stub mainline.
 add_test(NAME shc_build
