@@ -9,9 +9,13 @@ add_test(NAME spec_opcode_table
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/gen-spec-opcodes.py --check ${PROJECT_SOURCE_DIR}/formats/SPEC.md)
 
 # docs/errors.md lists every message with its trigger; this runs them all.
-add_test(NAME errors_doc
-  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/gen-errors-doc.py --shc $<TARGET_FILE:shc>
-          --sh-errors $<TARGET_FILE:sh_error_catalogue> --check ${PROJECT_SOURCE_DIR}/docs/errors.md)
+# It checks text, not memory safety, and its shc build triggers compile
+# generators (slow with sanitizer flags): the plain build runs it.
+if(NOT SH_SANITIZE)
+  add_test(NAME errors_doc
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/gen-errors-doc.py --shc $<TARGET_FILE:shc>
+            --sh-errors $<TARGET_FILE:sh_error_catalogue> --check ${PROJECT_SOURCE_DIR}/docs/errors.md)
+endif()
 
 # shc build: C++ shader sources to artifacts through the stub mainline.
 add_test(NAME shc_build
