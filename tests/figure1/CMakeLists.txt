@@ -1,0 +1,30 @@
+# Figure 1 end to end (docs/figure1-tests.md): the five panels built and
+# rendered at 128x128 by the shc and factor_brdf under test, compared with
+# tests/golden/figure1/ (idiff), and the Phong and Julia panels checked
+# against a plain GLM evaluation of the paper's formulas (independent_check).
+#
+# Not registered under SH_SANITIZE: the whole pipeline at once would be slow
+# there, and its parts are covered under the sanitizers by their own tests
+# (shc build: tests/cli and tests/sh; factor_brdf: tests/tools; shc render and
+# scenes: tests/scene; the rasterizer and texturing: tests/smash_*).
+if(NOT SH_SANITIZE)
+  # The check links nothing of ours: only GLM, OpenImageIO and nlohmann-json.
+  add_executable(figure1_independent_check ${CMAKE_CURRENT_LIST_DIR}/independent_check.cpp)
+  target_link_libraries(figure1_independent_check PRIVATE glm::glm OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)
+  sh_warnings(figure1_independent_check)
+
+  set(_work ${CMAKE_CURRENT_BINARY_DIR}/work)
+  # 1. Build the artifacts and factors, render the five panels (the setup).
+  add_test(NAME figure1_render
+    COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/figure1_test.sh render $<TARGET_FILE:shc> $<TARGET_FILE:factor_brdf>
+            ${PROJECT_SOURCE_DIR} ${_work})
+  set_tests_properties(figure1_render PROPERTIES TIMEOUT 900 FIXTURES_SETUP figure1_panels)
+  # 2. The panels against the golden images.
+  add_test(NAME figure1_golden
+    COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/figure1_test.sh golden ${PROJECT_SOURCE_DIR} ${_work})
+  set_tests_properties(figure1_golden PROPERTIES TIMEOUT 120 FIXTURES_REQUIRED figure1_panels)
+  # 3. Phong and Julia against the paper's equations, evaluated per pixel.
+  add_test(NAME figure1_independent
+    COMMAND figure1_independent_check ${PROJECT_SOURCE_DIR} ${_work})
+  set_tests_properties(figure1_independent PROPERTIES TIMEOUT 120 FIXTURES_REQUIRED figure1_panels)
+endif()
