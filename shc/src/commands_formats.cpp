@@ -19,8 +19,59 @@ std::string read_text(const std::string& path) {
   return std::string(bytes.begin(), bytes.end());
 }
 
+// The reader's limits (docs/limits.md), changed with --limit NAME=VALUE.
+formats::Limits& limits() {
+  static formats::Limits l;
+  return l;
+}
+
+struct LimitField {
+  const char* name;
+  uint64_t formats::Limits::*wide = nullptr;
+  uint32_t formats::Limits::*narrow = nullptr;
+};
+const LimitField kLimitFields[] = {
+    {"max_file_bytes", &formats::Limits::max_file_bytes, nullptr},
+    {"max_section_bytes", nullptr, &formats::Limits::max_section_bytes},
+    {"max_instructions", nullptr, &formats::Limits::max_instructions},
+    {"max_temps", nullptr, &formats::Limits::max_temps},
+    {"max_constants", nullptr, &formats::Limits::max_constants},
+    {"max_texture_units", nullptr, &formats::Limits::max_texture_units},
+    {"max_string_bytes", nullptr, &formats::Limits::max_string_bytes},
+    {"max_attributes", nullptr, &formats::Limits::max_attributes},
+    {"max_debug_entries", nullptr, &formats::Limits::max_debug_entries},
+};
+
+void set_limit(const std::string& text) {
+  size_t eq = text.find('=');
+  std::string names;
+  for (const auto& f : kLimitFields) names += std::string(names.empty() ? "" : ", ") + f.name;
+  if (eq == std::string::npos) throw std::runtime_error("--limit '" + text + "': expected NAME=VALUE; the limits are " + names);
+  std::string name = text.substr(0, eq), value = text.substr(eq + 1);
+  for (const auto& f : kLimitFields) {
+    if (name != f.name) continue;
+    uint64_t max = f.wide ? (uint64_t(1) << 40) : 0xFFFFFFFFu;
+    if (value.empty() || value.size() > 13 || value.find_first_not_of("0123456789") != std::string::npos ||
+        std::stoull(value) < 1 || std::stoull(value) > max)
+      throw std::runtime_error("--limit " + name + "=" + value + ": the value must be a whole number from 1 to " +
+                               std::to_string(max));
+    if (f.wide) limits().*f.wide = std::stoull(value);
+    else limits().*f.narrow = uint32_t(std::stoull(value));
+    return;
+  }
+  throw std::runtime_error("--limit: unknown limit '" + name + "'; the limits are " + names + " (docs/limits.md)");
+}
+
+void add_limit_option(CLI::App* cmd) {
+  cmd->add_option_function<std::vector<std::string>>(
+         "--limit", [](const std::vector<std::string>& v) { for (const auto& t : v) set_limit(t); },
+         "Change a reader limit, NAME=VALUE (docs/limits.md), e.g. max_file_bytes=268435456 (repeatable)")
+      ->take_all();
+}
+
 formats::Module load_smb(const std::string& path, std::vector<uint8_t>* bytes_out = nullptr) {
   formats::ReadOptions options;
+  options.limits = limits();
   options.source_name = path;
   std::vector<uint8_t> bytes = formats::read_file_bytes(path, options.limits.max_file_bytes);
   formats::Module m = formats::read_smb(bytes, options);
@@ -107,6 +158,7 @@ void add_dis_command(CLI::App& app) {
   auto output = std::make_shared<std::string>();
   cmd->add_option("input", *input, "Artifact to disassemble")->required()->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", *output, "Write the text here instead of standard output");
+  add_limit_option(cmd);
   cmd->callback([=] {
     std::string text = formats::disassemble(load_smb(*input));
     if (output->empty())
@@ -123,6 +175,7 @@ void add_validate_command(CLI::App& app) {
   auto manifest = std::make_shared<std::string>();
   cmd->add_option("input", *input, "Artifact to check")->required()->check(CLI::ExistingFile);
   cmd->add_option("--manifest", *manifest, "Manifest to check against the artifact (default: the artifact with .json, if present)");
+  add_limit_option(cmd);
   cmd->callback([=] {
     std::vector<uint8_t> bytes;
     formats::Module m = load_smb(*input, &bytes);
@@ -147,6 +200,7 @@ void add_info_command(CLI::App& app) {
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_flag("--json", *json, "Print the manifest as JSON instead of tables");
+  add_limit_option(cmd);
   cmd->callback([=] {
     nlohmann::json j;
     if (fs::path(*input).extension() == ".json") {

@@ -71,4 +71,14 @@ check "manifest_test writes its manifests" env SH_MANIFEST_OUT_DIR="$work/manife
 check "manifests match formats/manifest.schema.json" "$python" "$src/tests/formats/check_manifests.py" \
   "$src/formats/manifest.schema.json" "$work" "$src/tests/golden"
 
+# --limit changes the reader's limits (docs/limits.md).
+"$shc" asm "$src/examples/asm/julia.sasm" -o "$work/limits.smb" >/dev/null
+fails_with "--limit below the program's size" "instruction count is [0-9]+; the limit is 5 .*\[limit-exceeded\]" \
+  "$shc" validate "$work/limits.smb" --limit max_instructions=5
+check "--limit above it" "$shc" validate "$work/limits.smb" --limit max_instructions=500 --limit max_file_bytes=100000
+fails_with "--limit file size" "limit" "$shc" info "$work/limits.smb" --limit max_file_bytes=16
+fails_with "--limit unknown name" "unknown limit 'bogus'; the limits are max_file_bytes" \
+  "$shc" dis "$work/limits.smb" --limit bogus=1
+fails_with "--limit bad value" "must be a whole number" "$shc" validate "$work/limits.smb" --limit max_temps=x
+
 summary
