@@ -1,18 +1,21 @@
 #!/usr/bin/env python3
 """Generates docs/errors.md: every user-facing error of the formats layer,
-of shc, and of the shading language's definitions, each with the trigger that
-produces it and the exact message.
+of shc, of the shading language's definitions and of the runtime (scenes,
+the machine API, the C ABI), each with the trigger that produces it and the
+exact message.
 
   gen-errors-doc.py --shc build/shc/shc \
-      --sh-errors build/tests/sh/frontend/sh_error_catalogue --write docs/errors.md
+      --sh-errors build/tests/sh/frontend/sh_error_catalogue \
+      --runtime-errors build/tests/capi/smash_error_catalogue --write docs/errors.md
   gen-errors-doc.py --shc build/shc/shc \
-      --sh-errors build/tests/sh/frontend/sh_error_catalogue --check docs/errors.md
+      --sh-errors build/tests/sh/frontend/sh_error_catalogue \
+      --runtime-errors build/tests/capi/smash_error_catalogue --check docs/errors.md
 
 Every trigger is run for real (shc on a crafted input; the definition errors
-by the trigger program tests/sh/frontend/error_catalogue.cpp, which prints
-`ID<TAB>message` per trigger), so --check fails when a documented message is
-no longer what its trigger produces. Messages of the machine API
-(smash::ApiError, the C ABI) are checked by their own tests.
+by the trigger program tests/sh/frontend/error_catalogue.cpp, the runtime
+errors by tests/capi/error_catalogue.cpp, which print `ID<TAB>message` per
+trigger), so --check fails when a documented message is no longer what its
+trigger produces.
 """
 import argparse
 import difflib
@@ -187,6 +190,239 @@ BUILD_RUNS = [
      "Give -o a directory that can be created and written."),
 ]
 
+# The runtime errors of libsmash, by the id the trigger program
+# tests/capi/error_catalogue.cpp prints: (group, what triggers it, what to
+# do). As for SH_ERRORS, the program's ids and these must be the same.
+# Scene triggers change a scene that loads (phong.smb, with its manifest
+# beside it; both textures as constants; a sphere) as shown.
+RUNTIME_GROUPS = [
+    ("scene", "Scenes",
+     "A `smash::SceneError`, raised by `smash::load_scene` / `smash::parse_scene` (`shc render SCENE.json`, "
+     "`docs/scene.md`). It reads `FILE: PATH: DETAIL`, where PATH is the JSON pointer of the value at fault (none "
+     "for the file as a whole). Trigger: a scene `scene.json` that loads (it names `phong.smb`, which has its "
+     "manifest beside it, gives both textures as constants and draws a sphere), changed as shown; files are shown "
+     "by their basenames."),
+    ("api", "The machine API (C++)",
+     "A `smash::ApiError`, thrown by `smash::Context` and the `sm*` calls of `smash/sm.h` (on the calling "
+     "thread's current context). The context stays usable. Trigger: the calls shown, on a context with "
+     "`phong.smb` bound (as `\"phong.smb\"`) unless said otherwise."),
+    ("capi", "The C ABI",
+     "Every function of `smash.h` returns a status; the message is `smash_last_error(ctx)` (for a NULL or dead "
+     "handle, and for calls with no context, the thread's: `smash_last_global_error()`). It begins with the "
+     "function's name. After an error the context is usable, in the state it had before. Trigger: the calls "
+     "shown, on a fresh context (`smash_context_create(NULL, &ctx)`); `load` stands for "
+     "`smash_load(ctx, \"phong.smb\", NULL)`, which checks `phong.json` beside it."),
+]
+RUNTIME_ERRORS = {
+    # ---- scenes
+    "scene-malformed-json": ("scene", "the text `{\"artifact\": \"phong.smb\", }`",
+        "Fix the JSON at the line and column named (no trailing commas, keys in double quotes)."),
+    "scene-unreadable-json": ("scene", "the text `{\"resolution\": [1e999, 1]}`",
+        "Write numbers a double can hold."),
+    "scene-not-an-object": ("scene", "the text `[\"phong.smb\"]`",
+        "Write the scene as a JSON object: `{\"artifact\": ..., \"geometry\": [...]}`."),
+    "scene-unknown-key": ("scene", "`\"colour\": [1, 0, 0]` added",
+        "Fix the spelling: the message lists the keys allowed at that place (`docs/scene.md` documents them)."),
+    "scene-missing-artifact": ("scene", "`\"artifact\"` removed",
+        "Name the `.smb` to render, relative to the scene file."),
+    "scene-wrong-type": ("scene", "`\"artifact\": 42`",
+        "Give the value the type the message names."),
+    "scene-artifact-not-found": ("scene", "`\"artifact\": \"sphere.smb\"`, which does not exist",
+        "Fix the path (relative to the scene file's folder), or build the artifact first."),
+    "scene-artifact-invalid": ("scene", "`\"artifact\": \"notes.smb\"`, a text file",
+        "Name an artifact written by shc; the bracketed rule is described in `formats/SPEC.md` (see "
+        "\"Artifact validation\" above)."),
+    "scene-artifact-vertex-only": ("scene", "`\"artifact\": \"vertex_only.smb\"`, a valid artifact with a vertex "
+        "level only",
+        "Render an artifact with a fragment level (level 1)."),
+    "scene-manifest-mismatch": ("scene", "`\"artifact\": \"other.smb\"`, beside which `other.json` describes "
+        "another artifact",
+        "Rebuild the pair (the `.smb` and the `.json` beside it) together, or remove the stale manifest."),
+    "scene-unknown-attribute": ("scene", "`\"attributes\": {\"light_colour\": [1, 1, 1]}`",
+        "Use an attribute the message lists (`shc info` lists them too)."),
+    "scene-hidden-attribute": ("scene", "`\"attributes\": {\"inverse(modelview)\": [16 values]}`",
+        "Set the attributes it is computed from (here `modelview`) instead."),
+    "scene-attribute-value-count": ("scene", "`\"attributes\": {\"light_color\": [1, 1]}`",
+        "Give as many values as the attribute has components."),
+    "scene-matrix-value-count": ("scene", "`\"attributes\": {\"perspective\": [12 values]}`",
+        "Give a matrix attribute 16 values row-major (12 for an affine one), rows of 4, or matrix helpers."),
+    "scene-attribute-value-type": ("scene", "`\"attributes\": {\"light_color\": \"white\"}`",
+        "Give a number, an array of numbers, or matrix helpers (for matrices)."),
+    "scene-number-out-of-range": ("scene", "`\"attributes\": {\"phong_exp\": 1e39}`",
+        "Give a value within the range of a 32-bit float (about 3.4e38)."),
+    "scene-helper-on-tuple": ("scene", "`\"attributes\": {\"light_position\": {\"translate\": [0, 0, 5]}}`",
+        "Give a tuple its components as numbers; helpers build matrices."),
+    "scene-unknown-matrix-step": ("scene", "`\"attributes\": {\"modelview\": {\"shear\": [1, 0, 0]}}`",
+        "Use one of the steps the message lists."),
+    "scene-matrix-step-keys": ("scene", "`\"modelview\": {\"translate\": [0, 0, -5], \"scale\": 2}`",
+        "Give one step per object, and several steps as a list: `[{\"translate\": ...}, {\"scale\": 2}]`."),
+    "scene-lookat-missing-key": ("scene", "`\"modelview\": {\"lookat\": {\"eye\": [0, 0, 5], \"center\": [0, 0, 0]}}`",
+        "Give `eye`, `center` and `up`."),
+    "scene-lookat-no-direction": ("scene", "a `lookat` whose `eye` and `center` are both `[0, 0, 5]`",
+        "Put the eye somewhere else than the point it looks at."),
+    "scene-rotate-angle": ("scene", "`\"modelview\": {\"rotate\": {\"axis\": [0, 1, 0]}}`",
+        "Give the angle as `degrees` or as `radians` (one of them)."),
+    "scene-rotate-zero-axis": ("scene", "a `rotate` with `\"axis\": [0, 0, 0]`",
+        "Give a nonzero axis."),
+    "scene-perspective-fovy": ("scene", "`\"perspective\": {\"perspective\": {\"fovy\": 180, \"near\": 0.1, "
+        "\"far\": 10}}`",
+        "Give the vertical field of view in degrees, above 0 and below 180."),
+    "scene-perspective-planes": ("scene", "a `perspective` with `\"near\": 10, \"far\": 1`",
+        "Give 0 < near < far."),
+    "scene-unknown-texture": ("scene", "`\"textures\": {\"phong_kx\": {\"constant\": [1, 1, 1]}}` added",
+        "Use a texture the message lists."),
+    "scene-texture-not-given": ("scene", "the texture `phong_ks` removed",
+        "Give every texture the program samples, from a file or procedural, as the message shows."),
+    "scene-texture-sources": ("scene", "`\"phong_kd\": {\"checkerboard\": {}, \"gradient\": {}}`",
+        "Give one of `file`, `checkerboard`, `gradient` or `constant`."),
+    "scene-texture-target": ("scene", "`\"target\": \"cube\"` added to `phong_kd`",
+        "Leave `target` out, or give the target the program samples."),
+    "scene-texture-file-not-found": ("scene", "`\"phong_kd\": {\"file\": \"wood.png\"}`, which does not exist",
+        "Fix the path (relative to the scene file's folder)."),
+    "scene-bad-enum-value": ("scene", "`\"sampler\": {\"wrap\": \"repeated\"}` added to `phong_kd`",
+        "Use one of the names the message lists (the same for filters, depth tests, cull modes, ...)."),
+    "scene-texture-color-channels": ("scene", "a `checkerboard` with `\"colors\": [[1, 1, 1], [0, 0, 0, 1]]`",
+        "Give every color of a texture the same number of components."),
+    "scene-missing-geometry": ("scene", "`\"geometry\"` removed",
+        "List the shapes to draw, e.g. `[{\"sphere\": {}}]`."),
+    "scene-unknown-shape": ("scene", "`\"geometry\": [{\"teapot\": {}}]`",
+        "Use one of the shapes the message lists; an OBJ file for other meshes."),
+    "scene-shape-parameter-range": ("scene", "`\"geometry\": [{\"sphere\": {\"slices\": 2}}]`",
+        "Give a whole number in the range the message names."),
+    "scene-torus-radii": ("scene", "`\"geometry\": [{\"torus\": {\"major\": 0.5, \"minor\": 1}}]`",
+        "Give a tube radius (`minor`) above 0 and below the ring radius (`major`)."),
+    "scene-too-many-vertices": ("scene", "`\"geometry\": [{\"plane\": {\"n\": 4096}}]`",
+        "Use fewer segments (`docs/limits.md`), or an OBJ file."),
+    "scene-obj-not-found": ("scene", "`\"geometry\": [{\"obj\": \"bunny.obj\"}]`, which does not exist",
+        "Fix the path (relative to the scene file's folder)."),
+    "scene-mesh-array-missing": ("scene", "`\"geometry\": [{\"obj\": \"triangle.obj\"}]`, an OBJ file with "
+        "positions only",
+        "Draw a mesh that has the arrays the program's inputs read (an OBJ file with `vt` and `vn`), or map the "
+        "inputs to other arrays with `\"inputs\"`."),
+    "scene-inputs-count": ("scene", "`\"inputs\": [\"uv\", \"position\"]`",
+        "Name one mesh array per level-0 input, in order (or leave `\"inputs\"` out: `\"auto\"`)."),
+    "scene-inputs-array-name": ("scene", "`\"inputs\": [\"uv\", \"normal\", \"vertex\"]`",
+        "Use one of the mesh arrays the message lists."),
+    "scene-resolution": ("scene", "`\"resolution\": 512`",
+        "Give `[width, height]`."),
+    "scene-clear-value-count": ("scene", "`\"clear\": [0, 0]`",
+        "Give an RGB or RGBA color."),
+    "scene-precision": ("scene", "`\"precision\": \"double\"`",
+        "Use one of the precision modes the message lists."),
+    "scene-threads": ("scene", "`\"threads\": 100`",
+        "Give 0 (every core) to 64."),
+    "scene-file-not-found": ("scene", "`smash::load_scene(\"missing.json\")`, which does not exist",
+        "Check the path of the scene file."),
+    # ---- the C++ API
+    "api-no-current-context": ("api", "`smBegin(SM_TRIANGLES)` with no `smMakeCurrent` on the thread",
+        "Call `smMakeCurrent(&context)` on each thread before its `sm*` calls."),
+    "api-no-program": ("api", "`smBegin(SM_TRIANGLES)` on a context with no program bound",
+        "Bind an artifact first (`Context::bind_program`)."),
+    "api-unknown-primitive": ("api", "`smBegin(SmPrimitive(7))`",
+        "Use `SM_TRIANGLES`, `SM_TRIANGLE_STRIP` or `SM_TRIANGLE_FAN`."),
+    "api-null-pointer": ("api", "`smVertex3fv(nullptr)` between `smBegin` and `smEnd`",
+        "Pass a pointer to the values."),
+    "api-unknown-attribute": ("api", "`ctx.set_attribute(\"light_colour\", {1, 1, 1})`",
+        "Use a name the artifact declares (`shc info` lists them)."),
+    "api-hidden-attribute": ("api", "`ctx.set_attribute(\"inverse(modelview)\", 16 values)`",
+        "Set the attributes it is computed from (here `modelview`)."),
+    "api-attribute-value-count": ("api", "`ctx.set_attribute(\"light_color\", {1, 1})`",
+        "Give as many values as the attribute has components."),
+    "api-matrix-value-count": ("api", "`ctx.set_attribute(\"perspective\", 9 values)`",
+        "Give 16 values row-major (12 for an affine matrix)."),
+    "api-unknown-texture": ("api", "`ctx.bind_texture(\"phong_kx\", texture)`",
+        "Use a texture name the artifact declares."),
+    "api-texture-target": ("api", "`ctx.bind_texture(\"phong_kd\", a 3D texture)`",
+        "Bind a texture of the target the program samples."),
+    "api-framebuffer-size": ("api", "`ctx.set_framebuffer(0, 480)` (no program needed)",
+        "Give a width and a height from 1 to 16384."),
+    "api-no-framebuffer": ("api", "`smBegin(SM_TRIANGLES); smEnd();` with no framebuffer set",
+        "Call `set_framebuffer` before drawing."),
+    "api-no-fragment-level": ("api", "`smBegin(SM_TRIANGLES); smEnd();` with `vertex_only.smb` (a vertex level "
+        "only) bound",
+        "Bind an artifact with a fragment level."),
+    "api-begin-inside-begin": ("api", "`smBegin` twice with no `smEnd` between",
+        "End each primitive with `smEnd` before beginning the next."),
+    "api-end-without-begin": ("api", "`smEnd()` with no `smBegin`",
+        "Remove it, or add the missing `smBegin`."),
+    "api-param-outside-begin": ("api", "`smTexCoord2fv(uv)` with no `smBegin`",
+        "Send vertex parameters between `smBegin` and `smEnd`."),
+    "api-bind-inside-begin": ("api", "`ctx.bind_program(...)` between `ctx.begin(...)` and `ctx.end()`",
+        "Bind programs between primitives."),
+    "api-vertex-parameter-count": ("api", "`smVertex3fv(p)` alone, in debug mode (`ContextOptions::debug`)",
+        "Send every input the vertex program declares, in order, before the position (`smVertex*`)."),
+    "api-vertex-parameter-semantic": ("api", "`smColor3fv(c); smNormal3fv(n); smVertex3fv(p);` in debug mode, "
+        "where the first input is a texture coordinate",
+        "Send each parameter with the call of its declared type (here `smTexCoord2fv`), or with `smParam*fv`."),
+    "api-index-past-end": ("api", "`ctx.draw_elements(...)` with 3 vertices per array and the index 3",
+        "Keep every index below the number of vertices in the arrays."),
+    # ---- the C ABI
+    "capi-null-handle": ("capi", "`smash_set_framebuffer(NULL, 64, 64)`",
+        "Pass the context from `smash_context_create` (and check that call's status)."),
+    "capi-destroyed-handle": ("capi", "`smash_set_framebuffer(ctx, 64, 64)` after `smash_context_destroy(ctx)`",
+        "Use handles only until they are destroyed; create a new context."),
+    "capi-wrong-kind-handle": ("capi", "a texture handle passed as the context of `smash_set_framebuffer`",
+        "Pass a handle of the kind the function takes."),
+    "capi-null-argument": ("capi", "`smash_load(ctx, NULL, NULL)`",
+        "Pass the argument the message names."),
+    "capi-bad-enum-value": ("capi", "`smash_set_depth_test(ctx, 9)`",
+        "Use a value of the enum listed in `smash.h`."),
+    "capi-smb-not-found": ("capi", "`smash_load(ctx, \"sphere.smb\", NULL)`, which does not exist",
+        "Check the path (relative to the working directory)."),
+    "capi-smb-malformed": ("capi", "`smash_load(ctx, \"notes.smb\", NULL)`, a text file",
+        "Load an artifact written by shc; the bracketed rule is described in `formats/SPEC.md`."),
+    "capi-manifest-not-found": ("capi", "`smash_load(ctx, \"phong.smb\", \"phong-manifest.json\")`, which does "
+        "not exist",
+        "Pass the manifest written with the artifact, or NULL to use the `.json` beside it when there is one."),
+    "capi-manifest-malformed": ("capi", "`smash_load(ctx, \"phong.smb\", \"broken.json\")`, holding `{ not json`",
+        "Pass the manifest shc wrote (rebuild the pair)."),
+    "capi-manifest-mismatch": ("capi", "`smash_load(ctx, \"phong.smb\", \"julia.json\")`",
+        "Pass the manifest written together with the artifact (rebuild both)."),
+    "capi-no-program": ("capi", "`smash_set_attribute(ctx, \"light_color\", v, 3)` before any `smash_load`",
+        "Load an artifact first; check `smash_load`'s status."),
+    "capi-unknown-attribute": ("capi", "`load`, then `smash_set_attribute(ctx, \"light_colour\", v, 3)`",
+        "Use a name the message lists (`smash_attribute_info` enumerates them)."),
+    "capi-hidden-attribute": ("capi", "`load`, then `smash_set_attribute(ctx, \"inverse(modelview)\", v, 16)`",
+        "Set the attributes it is computed from (`smash_attribute_info` reports `hidden`)."),
+    "capi-attribute-value-count": ("capi", "`load`, then `smash_set_attribute(ctx, \"light_color\", v, 4)`",
+        "Pass the value count `smash_attribute_info` reports."),
+    "capi-matrix-value-count": ("capi", "`load`, then `smash_set_attribute(ctx, \"modelview\", v, 9)`",
+        "Pass 16 values row-major (12 for an affine matrix)."),
+    "capi-attribute-buffer-small": ("capi", "`load`, then `smash_get_attribute(ctx, \"perspective\", v, 4, &n)`",
+        "Query the count first (`out` NULL, `capacity` 0) and pass a buffer that large."),
+    "capi-unknown-texture": ("capi", "`load`, then `smash_bind_texture(ctx, \"phong_kx\", tex, NULL)`",
+        "Use a name the message lists (`smash_texture_binding_info` enumerates them)."),
+    "capi-texture-target": ("capi", "`load`, then `smash_bind_texture(ctx, \"phong_kd\", tex, NULL)` with a 1D "
+        "texture",
+        "Bind a texture of the target `smash_texture_binding_info` reports."),
+    "capi-texture-file-not-found": ("capi", "`smash_texture_load(\"wood.png\", SMASH_TEXTURE_2D, &tex)`, which "
+        "does not exist",
+        "Check the path of the image."),
+    "capi-texel-count": ("capi", "`smash_texture_write(tex, v, 4)` on a 2x2 texture of 3 channels",
+        "Pass width x height x depth x channels values."),
+    "capi-framebuffer-size": ("capi", "`smash_set_framebuffer(ctx, 64, 0)`",
+        "Give a width and a height from 1 to 16384."),
+    "capi-draw-without-program": ("capi", "`smash_draw_arrays(...)` before any `smash_load`",
+        "Load an artifact first."),
+    "capi-draw-without-framebuffer": ("capi", "`load`, then `smash_draw_arrays(...)` with no framebuffer",
+        "Call `smash_set_framebuffer` before drawing."),
+    "capi-draw-array-count": ("capi", "`load`, then `smash_draw_arrays(ctx, SMASH_TRIANGLES, 2, ...)`",
+        "Pass one array per input of the vertex program, the position last."),
+    "capi-draw-components": ("capi", "`load`, then `smash_draw_arrays(...)` with `components[1] = 5`",
+        "Give each array 1 to 4 components per vertex."),
+    "capi-draw-index-range": ("capi", "`load`, then `smash_draw_elements(...)` with 3 vertices and the index 3",
+        "Keep every index below `vertex_count`."),
+    "capi-instruction-budget": ("capi", "`load`, `smash_set_instruction_budget(ctx, 4)`, then a draw",
+        "Raise the budget (`smash_set_instruction_budget`) if the program is meant to run longer; otherwise fix "
+        "the loop that never ends."),
+    "capi-read-framebuffer-size": ("capi", "`smash_read_framebuffer(ctx, buf, 64 * 48 * 3)` on a 64x48 framebuffer",
+        "Pass exactly width x height x 4 bytes (floats for `smash_read_framebuffer_float`)."),
+    "capi-read-without-framebuffer": ("capi", "`smash_read_framebuffer_float(ctx, buf, 16)` with no framebuffer",
+        "Call `smash_set_framebuffer` (and draw) first."),
+    "capi-image-channels": ("capi", "`smash_write_image_channels(ctx, \"out.png\", 2)`",
+        "Write 3 (RGB) or 4 (RGBA) channels."),
+}
+
 
 def run(shc, args, cwd):
     p = subprocess.run([shc] + args, cwd=cwd, capture_output=True, text=True)
@@ -215,15 +451,16 @@ def md(s):
     return s.replace("|", "\\|").replace("\n", " ")
 
 
-def generate(shc, sh_errors):
+def generate(shc, sh_errors, runtime_errors):
     out = []
     work = tempfile.mkdtemp(prefix="errors-doc-")
     try:
         golden = open(os.path.join(ROOT, "tests/golden/phong.smb"), "rb").read()
 
         out.append("# Errors\n")
-        out.append("Every user-facing error of the artifact format, of `shc` and of shader definitions, with the input that")
-        out.append("triggers it and the exact message. Generated by `scripts/gen-errors-doc.py`;")
+        out.append("Every user-facing error of the artifact format, of `shc`, of shader definitions and of the runtime")
+        out.append("(scenes, the machine API, the C ABI), with the input that triggers it and the exact message.")
+        out.append("Generated by `scripts/gen-errors-doc.py`;")
         out.append("the `errors_doc` test runs every trigger again and fails if a message changed.")
         out.append("Each message names what went wrong, where (file and byte offset, or line and")
         out.append("column) and the rule id in brackets, which `formats/SPEC.md` describes.\n")
@@ -302,6 +539,7 @@ def generate(shc, sh_errors):
 
         out.extend(sh_sections(sh_errors))
         out.extend(build_section(shc, work))
+        out.extend(runtime_sections(runtime_errors))
     finally:
         shutil.rmtree(work)
     return "\n".join(out) + "\n"
@@ -346,6 +584,46 @@ def sh_sections(sh_errors):
     return out
 
 
+def runtime_sections(runtime_errors):
+    """Scenes, the C++ API and the C ABI, from the trigger program's lines:
+    `ID<TAB>message`, or `ID<TAB>STATUS<TAB>message` for the C ABI."""
+    p = subprocess.run([runtime_errors, ROOT], capture_output=True, text=True)
+    if p.returncode != 0:
+        raise SystemExit(f"{runtime_errors} failed (exit {p.returncode}):\n{p.stderr}")
+    printed = {}
+    for line in p.stdout.splitlines():
+        ident, _, rest = line.partition("\t")
+        status = None
+        if RUNTIME_ERRORS.get(ident, ("",))[0] == "capi":
+            status, _, rest = rest.partition("\t")
+        printed[ident] = (status, rest.replace("\\n", "\n"))
+    unknown = sorted(set(printed) - set(RUNTIME_ERRORS))
+    missing = sorted(set(RUNTIME_ERRORS) - set(printed))
+    if unknown or missing:
+        raise SystemExit("the trigger program and RUNTIME_ERRORS in scripts/gen-errors-doc.py differ:"
+                         + "".join(f"\n  printed but not described: {i}" for i in unknown)
+                         + "".join(f"\n  described but not printed: {i}" for i in missing))
+    out = []
+    for group, title, intro in RUNTIME_GROUPS:
+        out.append(f"\n## {title}\n")
+        out.append(intro + "\n")
+        if group == "capi":
+            out.append("| id | trigger | status | message | what to do |")
+            out.append("| --- | --- | --- | --- | --- |")
+        else:
+            out.append("| id | trigger | message | what to do |")
+            out.append("| --- | --- | --- | --- |")
+        for ident, (status, msg) in printed.items():
+            g, trigger, todo = RUNTIME_ERRORS[ident]
+            if g != group:
+                continue
+            if group == "capi":
+                out.append(f"| {ident} | {md(trigger)} | `{status}` | {code_lines(msg)} | {md(todo)} |")
+            else:
+                out.append(f"| {ident} | {md(trigger)} | {code_lines(msg)} | {md(todo)} |")
+    return out
+
+
 def build_section(shc, work):
     """shc build on the tiny sources of tests/cli/build_inputs/errors."""
     src = os.path.join(ROOT, "tests/cli/build_inputs/errors")
@@ -374,11 +652,13 @@ def main():
     ap.add_argument("--shc", required=True)
     ap.add_argument("--sh-errors", required=True, help="the trigger program of the definition errors "
                     "(tests/sh/frontend/error_catalogue.cpp, target sh_error_catalogue)")
+    ap.add_argument("--runtime-errors", required=True, help="the trigger program of the runtime errors: scenes, "
+                    "the C++ API, the C ABI (tests/capi/error_catalogue.cpp, target smash_error_catalogue)")
     g = ap.add_mutually_exclusive_group(required=True)
     g.add_argument("--write")
     g.add_argument("--check")
     a = ap.parse_args()
-    text = generate(os.path.abspath(a.shc), os.path.abspath(a.sh_errors))
+    text = generate(os.path.abspath(a.shc), os.path.abspath(a.sh_errors), os.path.abspath(a.runtime_errors))
     if a.write:
         open(a.write, "w").write(text)
         return 0

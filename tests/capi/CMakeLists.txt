@@ -81,3 +81,11 @@ add_test(NAME capi_pip_install
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pip_install_test.sh ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/pip_install $<TARGET_FILE:smash_c>)
 set_tests_properties(capi_pip_install PROPERTIES TIMEOUT 300)
+
+# (f) The triggers of docs/errors.md's runtime sections (scenes, the C++
+# API, the C ABI): prints `ID<TAB>message` per error; run by the errors_doc
+# test (scripts/gen-errors-doc.py --runtime-errors).
+add_executable(smash_error_catalogue error_catalogue.cpp)
+target_link_libraries(smash_error_catalogue PRIVATE smash_c smash)
+target_compile_definitions(smash_error_catalogue PRIVATE SMASH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+sh_warnings(smash_error_catalogue)

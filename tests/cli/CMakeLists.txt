@@ -14,7 +14,8 @@ add_test(NAME spec_opcode_table
 if(NOT SH_SANITIZE)
   add_test(NAME errors_doc
     COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/gen-errors-doc.py --shc $<TARGET_FILE:shc>
-            --sh-errors $<TARGET_FILE:sh_error_catalogue> --check ${PROJECT_SOURCE_DIR}/docs/errors.md)
+            --sh-errors $<TARGET_FILE:sh_error_catalogue> --runtime-errors $<TARGET_FILE:smash_error_catalogue>
+            --check ${PROJECT_SOURCE_DIR}/docs/errors.md)
 endif()
 
 # shc build: C++ shader sources to artifacts through the stub mainline.
