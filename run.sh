@@ -9,6 +9,7 @@ source scripts/common.sh
 
 sh_ensure_packages
 sh_build build
+if [ "${1:-}" = bench ]; then build/bench/bench_peers "${@:2}"; exit; fi
 
 shc=build/shc/shc
 mkdir -p out

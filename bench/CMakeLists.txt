@@ -12,3 +12,20 @@ add_executable(bench_compile bench_compile.cpp)
 target_include_directories(bench_compile PRIVATE ${PROJECT_SOURCE_DIR}/examples/shaders)
 target_link_libraries(bench_compile PRIVATE sh formats)
 sh_warnings(bench_compile)
+
+# The peer benchmark (issue 8): our pipeline against Mesa's softpipe and
+# llvmpipe (EGL surfaceless, GL 3.3 core) and a plain C++ loop. Without
+# EGL/OpenGL development files it builds without the Mesa rows.
+add_executable(bench_peers bench_peers.cpp)
+target_link_libraries(bench_peers PRIVATE smash formats glm::glm Threads::Threads)
+target_compile_definitions(bench_peers PRIVATE SH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set(OpenGL_GL_PREFERENCE GLVND)
+find_package(OpenGL COMPONENTS OpenGL EGL)
+if(OpenGL_OpenGL_FOUND AND OpenGL_EGL_FOUND)
+  target_link_libraries(bench_peers PRIVATE OpenGL::OpenGL OpenGL::EGL)
+  target_compile_definitions(bench_peers PRIVATE SH_HAVE_MESA=1)
+else()
+  target_compile_definitions(bench_peers PRIVATE SH_HAVE_MESA=0)
+  message(STATUS "bench_peers: EGL/OpenGL (libegl-dev, libgl-dev) not found: building it without the Mesa peers")
+endif()
+sh_warnings(bench_peers)

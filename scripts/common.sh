@@ -7,6 +7,7 @@ SH_APT_PACKAGES=(
   libssl-dev zlib1g-dev
   python3 python3-jsonschema python3-numpy python3-pytest python3-pip python3-venv python3-wheel libtinyobjloader-dev
   clang libclang-rt-14-dev libmpfr-dev libeigen3-dev fonts-dejavu-core
+  libegl-dev libgl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri  # bench_peers: Mesa softpipe/llvmpipe over EGL
 )
 
 sh_log() { printf '%s\n' "$*"; }
