@@ -5,6 +5,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "formats/limits.h"
+
 namespace shc {
 
 void add_asm_command(CLI::App& app);
@@ -14,6 +16,11 @@ void add_info_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_build_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
+
+// The .smb reader's limits (docs/limits.md), as --limit NAME=VALUE sets them.
+formats::Limits& reader_limits();
+void set_limit(const std::string& name_eq_value);
+void add_limit_option(CLI::App* cmd);
 
 // Thrown by a command that has already told the user what went wrong: main()
 // exits with `code` and prints nothing more.

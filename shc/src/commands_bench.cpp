@@ -200,8 +200,9 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--json", a->json, "Write the table as JSON");
   cmd->add_option("--plot", a->plot, "Write a plot of error against time (PNG)");
   cmd->add_flag("--no-storage", a->no_storage, "Measure only the precision modes");
+  add_limit_option(cmd);
   cmd->callback([a] {
-    smash::Scene base = smash::load_scene(a->scene);
+    smash::Scene base = smash::load_scene(a->scene, reader_limits());
     if (!a->size.empty()) {
       size_t x = a->size.find('x');
       try {

@@ -10,21 +10,14 @@
 #include "formats/text.h"
 
 namespace shc {
-namespace {
-
-namespace fs = std::filesystem;
-
-std::string read_text(const std::string& path) {
-  std::vector<uint8_t> bytes = formats::read_file_bytes(path, 64u << 20);
-  return std::string(bytes.begin(), bytes.end());
-}
 
 // The reader's limits (docs/limits.md), changed with --limit NAME=VALUE.
-formats::Limits& limits() {
+formats::Limits& reader_limits() {
   static formats::Limits l;
   return l;
 }
 
+namespace {
 struct LimitField {
   const char* name;
   uint64_t formats::Limits::*wide = nullptr;
@@ -42,6 +35,8 @@ const LimitField kLimitFields[] = {
     {"max_debug_entries", nullptr, &formats::Limits::max_debug_entries},
 };
 
+}  // namespace
+
 void set_limit(const std::string& text) {
   size_t eq = text.find('=');
   std::string names;
@@ -55,8 +50,8 @@ void set_limit(const std::string& text) {
         std::stoull(value) < 1 || std::stoull(value) > max)
       throw std::runtime_error("--limit " + name + "=" + value + ": the value must be a whole number from 1 to " +
                                std::to_string(max));
-    if (f.wide) limits().*f.wide = std::stoull(value);
-    else limits().*f.narrow = uint32_t(std::stoull(value));
+    if (f.wide) reader_limits().*f.wide = std::stoull(value);
+    else reader_limits().*f.narrow = uint32_t(std::stoull(value));
     return;
   }
   throw std::runtime_error("--limit: unknown limit '" + name + "'; the limits are " + names + " (docs/limits.md)");
@@ -69,9 +64,18 @@ void add_limit_option(CLI::App* cmd) {
       ->take_all();
 }
 
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string read_text(const std::string& path) {
+  std::vector<uint8_t> bytes = formats::read_file_bytes(path, 64u << 20);
+  return std::string(bytes.begin(), bytes.end());
+}
+
 formats::Module load_smb(const std::string& path, std::vector<uint8_t>* bytes_out = nullptr) {
   formats::ReadOptions options;
-  options.limits = limits();
+  options.limits = reader_limits();
   options.source_name = path;
   std::vector<uint8_t> bytes = formats::read_file_bytes(path, options.limits.max_file_bytes);
   formats::Module m = formats::read_smb(bytes, options);

@@ -134,8 +134,9 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--size", a->size, "Resolution WIDTHxHEIGHT (overrides the scene)");
   cmd->add_flag("--stats", a->stats, "Print what the machine modeled and measured");
   cmd->add_flag("--quiet", a->quiet, "Print nothing but errors");
+  add_limit_option(cmd);
   cmd->callback([a] {
-    smash::Scene scene = smash::load_scene(a->scene);
+    smash::Scene scene = smash::load_scene(a->scene, reader_limits());
     if (!a->precision.empty()) {
       scene.precision = smash::precision_from_name(a->precision);
       if (!scene.precision)

@@ -80,5 +80,10 @@ fails_with "--limit file size" "limit" "$shc" info "$work/limits.smb" --limit ma
 fails_with "--limit unknown name" "unknown limit 'bogus'; the limits are max_file_bytes" \
   "$shc" dis "$work/limits.smb" --limit bogus=1
 fails_with "--limit bad value" "must be a whole number" "$shc" validate "$work/limits.smb" --limit max_temps=x
+sed 's|"artifact": "../../out/julia.smb"|"artifact": "limits.smb"|' "$src/examples/scenes/julia.json" > "$work/limits.json"
+fails_with "render --limit" "/artifact: .*the limit is 5 .*\[limit-exceeded\]" \
+  "$shc" render "$work/limits.json" -o "$work/limits.png" --size 8x8 --limit max_instructions=5
+check "render --limit above the program" "$shc" render "$work/limits.json" -o "$work/limits.png" --size 8x8 \
+  --limit max_instructions=500 --quiet
 
 summary

@@ -21,6 +21,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "formats/limits.h"
 #include "formats/module.h"
 #include "smash/context.h"
 #include "smash/geometry.h"
@@ -115,10 +116,11 @@ struct Scene {
 };
 
 // Reads and checks a scene file. Throws SceneError.
-Scene load_scene(const std::string& path);
+// `limits` bound the artifact it reads (docs/limits.md).
+Scene load_scene(const std::string& path, const formats::Limits& limits = {});
 // The same from text already read; `path` names the file in messages and
 // relative paths resolve against its folder.
-Scene parse_scene(std::string_view text, const std::string& path);
+Scene parse_scene(std::string_view text, const std::string& path, const formats::Limits& limits = {});
 
 // Binds the scene's program to `ctx` (with the scene's precision and
 // threads, when given), sets the framebuffer, render state, attributes and

@@ -783,7 +783,7 @@ std::string read_text(const std::string& file) {
 
 }  // namespace
 
-Scene parse_scene(std::string_view text, const std::string& path) {
+Scene parse_scene(std::string_view text, const std::string& path, const formats::Limits& limits) {
   json j;
   try {
     j = json::parse(text.begin(), text.end());
@@ -814,6 +814,7 @@ Scene parse_scene(std::string_view text, const std::string& path) {
   std::vector<uint8_t> bytes;
   try {
     formats::ReadOptions ro;
+    ro.limits = limits;
     ro.source_name = s.artifact;
     bytes = formats::read_file_bytes(s.artifact, ro.limits.max_file_bytes);
     s.module = formats::read_smb(bytes, ro);
@@ -914,7 +915,9 @@ Scene parse_scene(std::string_view text, const std::string& path) {
   return s;
 }
 
-Scene load_scene(const std::string& path) { return parse_scene(read_text(path), path); }
+Scene load_scene(const std::string& path, const formats::Limits& limits) {
+  return parse_scene(read_text(path), path, limits);
+}
 
 void render_scene(const Scene& s, Context& ctx) {
   if (s.precision) ctx.options().precision = *s.precision;
