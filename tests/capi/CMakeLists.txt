@@ -81,6 +81,11 @@ add_test(NAME capi_pip_install
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pip_install_test.sh ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/pip_install $<TARGET_FILE:smash_c>)
 set_tests_properties(capi_pip_install PROPERTIES TIMEOUT 300)
+if(SH_SANITIZE)
+  # Only the final import loads the instrumented library: preload there.
+  set_tests_properties(capi_pip_install PROPERTIES
+    ENVIRONMENT "SH_TEST_PRELOAD=${capi_libasan}:${capi_libstdcxx};ASAN_OPTIONS=detect_leaks=0")
+endif()
 
 # (f) The triggers of docs/errors.md's runtime sections (scenes, the C++
 # API, the C ABI): prints `ID<TAB>message` per error; run by the errors_doc

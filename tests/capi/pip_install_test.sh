@@ -11,7 +11,8 @@ rm -rf "$work" && mkdir -p "$work"
 mkdir -p "$work/pkg" && cp -r "$src/python/pyproject.toml" "$src/python/README.md" "$src/python/src" "$work/pkg/"
 "$work/venv/bin/pip" install -q --no-build-isolation --no-index "$work/pkg"
 cd "$work"  # not the source tree: the installed copy must be the one imported
-SMASH_LIBRARY="$lib" "$work/venv/bin/python" - <<PY
+# Under sanitizers the test sets SH_TEST_PRELOAD (the ASan runtime).
+env ${SH_TEST_PRELOAD:+LD_PRELOAD=$SH_TEST_PRELOAD} SMASH_LIBRARY="$lib" "$work/venv/bin/python" - <<PY
 import smash, os
 assert os.path.realpath(smash.__file__).startswith(os.path.realpath("$work/venv")), smash.__file__
 v = smash.version()
