@@ -59,7 +59,13 @@ rm -f out/figure1.tmp.png out/labels.tmp.png
 # 4. What the variants change, measured.
 compare() {  # compare NAME A B
   echo "== $1" >> "$report.tmp"
-  { idiff "$2" "$3" 2>&1 || true; } | grep -E "Mean error|RMS error|Peak SNR|Max error|pixels" | sed -n 1,5p >> "$report.tmp"
+  local out
+  out=$(idiff "$2" "$3" 2>&1 || true)  # idiff exits non-zero when the images differ
+  if grep -qE "Mean error" <<<"$out"; then
+    grep -E "Mean error|RMS error|Peak SNR|Max error|pixels" <<<"$out" | sed -n 1,5p >> "$report.tmp"
+  else
+    echo "  identical" >> "$report.tmp"
+  fi
 }
 for mode in reference accurate fast half; do
   "$shc" render examples/scenes/figure1/julia.json --precision "$mode" -o "out/julia/julia_$mode.png" --quiet
