@@ -37,24 +37,7 @@ constexpr std::array<int, 512> make_p() {
 }
 constexpr std::array<int, 512> kP = make_p();
 
-template <class T> struct Lattice;
-template <> struct Lattice<float> {
-  static constexpr float kIntegral = 0x1p23f;  // every float at or above is an integer
-  static float trunc(float x) { return static_cast<float>(static_cast<std::int32_t>(x)); }
-};
-template <> struct Lattice<double> {
-  static constexpr double kIntegral = 0x1p52;
-  static double trunc(double x) { return static_cast<double>(static_cast<std::int64_t>(x)); }
-};
-
 template <class T> bool finite(T x) { return x - x == x - x; }  // false for NaN and inf
-
-template <class T> T floor_exact(T x) {  // x finite
-  const T ax = x < 0 ? -x : x;
-  if (!(ax < Lattice<T>::kIntegral)) return x;
-  const T t = Lattice<T>::trunc(x);
-  return t > x ? t - 1 : t;
-}
 
 template <class T> int mod256(T fl) {  // fl integer-valued: fl mod 256 in [0, 255], exact
   const T q = floor_exact(fl * static_cast<T>(1.0 / 256));

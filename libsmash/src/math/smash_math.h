@@ -8,9 +8,25 @@
 // `reference` mode uses the host's double-precision libm instead.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 
 namespace smash::math {
+
+// floor(x), bit for bit (-0 stays -0, NaN and +-inf come back unchanged),
+// inline and branch-free: baseline x86-64 has no rounding instruction, so
+// std::floor is a libm call per element, and this form vectorizes. Values
+// of magnitude >= 2^23 (float) or 2^52 (double) are integers already.
+inline float floor_exact(float x) {
+  const float t = static_cast<float>(static_cast<int32_t>(std::fabs(x) < 8388608.0f ? x : 0.0f));
+  const float f = t > x ? t - 1.0f : t;
+  return std::fabs(x) < 8388608.0f && f != x ? f : x;
+}
+inline double floor_exact(double x) {
+  const double t = static_cast<double>(static_cast<int64_t>(std::fabs(x) < 4503599627370496.0 ? x : 0.0));
+  const double f = t > x ? t - 1.0 : t;
+  return std::fabs(x) < 4503599627370496.0 && f != x ? f : x;
+}
 
 // Accurate mode (measured against MPFR by tests/smash_math, enforced there):
 // rcp (1/x) and sqrt are correctly rounded (<= 0.5 ULP); rsqrt, exp2, log2,

@@ -8,6 +8,7 @@
 //   fragment stage FragmentBatch -> level-1 ShaderUnit inputs -> outputs
 //   compositor     depth test and framebuffer write, in primitive order
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -18,6 +19,7 @@
 #include "smash/context.h"
 #include "smash/host_program.h"
 #include "smash/shader_unit.h"
+#include "smash_math.h"
 
 namespace smash {
 
@@ -139,6 +141,8 @@ class Context::Impl {
   std::vector<formats::Semantic> current_semantics;
   PacketStream host;
   uint64_t vertices_in_primitive = 0;
+  LayoutPlan vertex_in_plan;          // of level 0's inputs, made at bind
+  std::vector<uint32_t> vertex_words;  // send_vertex's packet payload
 
   uint32_t thread_count() const {
     uint32_t t = options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency());
@@ -211,10 +215,9 @@ class Context::Impl {
       }
     }
     current.resize(in.params.size(), Vec4{0, 0, 0, 1});  // trusted mode: missing values read as (0,0,0,1)
-    LayoutPlan plan = formats::plan_layout(in);
-    std::vector<uint32_t> words(plan.words);
-    formats::pack_packet(in, plan, current, words);
-    host.push({PacketType::Vertex, uint8_t(words.size()), false, 0}, words);
+    vertex_words.resize(vertex_in_plan.words);
+    formats::pack_packet(in, vertex_in_plan, current, vertex_words);
+    host.push({PacketType::Vertex, uint8_t(vertex_words.size()), false, 0}, vertex_words);
     current.clear();
     current_semantics.clear();
     ++vertices_in_primitive;
@@ -251,11 +254,24 @@ class Context::Impl {
     std::vector<uint32_t> out_words(trace_out ? size_t(n) * out_plan.words : 0);
     uint32_t chunks = (n + kVertexChunk - 1) / kVertexChunk;
     std::vector<Stats> unit_stats(pool->size());
+    // All-f32 layouts (the common case) move words as they are: packing an
+    // f32 is its bit pattern, and unpacking gives the missing components
+    // (0, 0, 0, 1), which is all the round trip through a packet changes.
+    const bool in_f32 = all_f32(l0.inputs, 0, nin), out_f32 = all_f32(l0.outputs, 0, nout) && !trace_out;
     pool->parallel_for(chunks, [&](uint32_t chunk, uint32_t worker) {
       uint32_t first = chunk * kVertexChunk, count = std::min(kVertexChunk, n - first);
       Batch b(count, nin, nout);
       std::vector<Vec4> values(nin);
       for (uint32_t v = 0; v < count; ++v) {
+        if (in_f32) {
+          const uint32_t* words = packets[first + v];
+          for (uint32_t r = 0; r < nin; ++r) {
+            const uint32_t comps = l0.inputs.params[r].components, at = in_plan.params[r].byte_offset / 4;
+            for (uint32_t c = 0; c < 4; ++c)
+              b.in(r, c, v) = c < comps ? std::bit_cast<float>(words[at + c]) : (c == 3 ? 1.0f : 0.0f);
+          }
+          continue;
+        }
         formats::unpack_packet(l0.inputs, in_plan, std::span(packets[first + v], in_plan.words), values);
         for (uint32_t r = 0; r < nin; ++r)
           for (uint32_t c = 0; c < 4; ++c) b.in(r, c, v) = values[r][c];
@@ -264,13 +280,20 @@ class Context::Impl {
       std::vector<Vec4> outs(nout);
       std::vector<uint32_t> words(out_plan.words);
       for (uint32_t v = 0; v < count; ++v) {
+        float* dst = &out_regs[(size_t(first) + v) * nout * 4];
+        if (out_f32) {
+          for (uint32_t r = 0; r < nout; ++r) {
+            const uint32_t comps = l0.outputs.params[r].components;
+            for (uint32_t c = 0; c < 4; ++c) dst[4 * r + c] = c < comps ? b.out(r, c, v) : (c == 3 ? 1.0f : 0.0f);
+          }
+          continue;
+        }
         for (uint32_t r = 0; r < nout; ++r)
           for (uint32_t c = 0; c < 4; ++c) outs[r][c] = b.out(r, c, v);
         // Through the packet the rasterizer receives (storage quantization).
         formats::pack_packet(l0.outputs, out_plan, outs, words);
         formats::unpack_packet(l0.outputs, out_plan, words, outs);
         if (trace_out) std::copy(words.begin(), words.end(), out_words.begin() + (size_t(first) + v) * out_plan.words);
-        float* dst = &out_regs[(size_t(first) + v) * nout * 4];
         for (uint32_t r = 0; r < nout; ++r) std::memcpy(dst + 4 * r, outs[r].data(), 16);
       }
     });
@@ -399,8 +422,8 @@ class Context::Impl {
         continue;
       }
       Vec4 xy = xy_through({b.out(nout - 1, 0, lane), b.out(nout - 1, 1, lane), 0, 1});
-      float fx = xy_normalized ? std::floor(xy[0] * float(w)) : std::floor(xy[0] + 0.5f);
-      float fy = xy_normalized ? std::floor(xy[1] * float(h)) : std::floor(xy[1] + 0.5f);
+      float fx = xy_normalized ? math::floor_exact(xy[0] * float(w)) : math::floor_exact(xy[0] + 0.5f);
+      float fy = xy_normalized ? math::floor_exact(xy[1] * float(h)) : math::floor_exact(xy[1] + 0.5f);
       if (!(fx >= 0 && fy >= 0 && fx < float(w) && fy < float(h))) continue;  // also drops NaN
       uint32_t px = uint32_t(fx), py = uint32_t(fy);
       float z = z_through({b.out(nout - 2, 0, lane), 0, 0, 1})[0];
@@ -506,6 +529,7 @@ void Context::bind_program(const formats::Module& module, std::string name) {
   if (s.in_primitive) throw ApiError("bind_program: called between begin and end");
   s.name = std::move(name);
   s.module = module;
+  s.vertex_in_plan = s.module.levels.empty() ? LayoutPlan{} : formats::plan_layout(s.module.levels[0].inputs);
   s.download(module);
   s.constants = module.constants;
   s.attribute_index.clear();

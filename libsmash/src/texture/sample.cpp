@@ -62,6 +62,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "smash_math.h"
 #include "texture/texture_data.h"
 
 namespace smash {
@@ -75,9 +76,14 @@ struct Axis {
   float a = 0.0f;  // weight of i1
 };
 
+// Indices inside the level (every tap of a reduced coordinate but the ones
+// past an edge) take the early return: the modulo is for the rest.
 uint32_t wrap_index(int64_t i, int64_t n, Wrap w) {
+  if (i >= 0 && i < n) return static_cast<uint32_t>(i);
   switch (w) {
-    case Wrap::Repeat: return static_cast<uint32_t>(((i % n) + n) % n);
+    case Wrap::Repeat:
+      if (i < 0 && i >= -n) return static_cast<uint32_t>(i + n);
+      return static_cast<uint32_t>(((i % n) + n) % n);
     case Wrap::Clamp: return static_cast<uint32_t>(std::clamp<int64_t>(i, 0, n - 1));
     case Wrap::Mirror: {
       const int64_t m = ((i % (2 * n)) + 2 * n) % (2 * n);
@@ -95,13 +101,13 @@ Axis make_axis(float coord, uint32_t size, Wrap w, Filter f) {
   switch (w) {
     case Wrap::Repeat:
       if (!std::isfinite(s)) s = 0.0;
-      s -= std::floor(s);
+      s -= math::floor_exact(s);
       if (!(s < 1.0)) s = 0.0;  // s = -tiny rounds to 1
       break;
     case Wrap::Clamp: s = std::clamp(s, 0.0, 1.0); break;
     case Wrap::Mirror:
       if (!std::isfinite(s)) s = 0.0;
-      s -= 2.0 * std::floor(s * 0.5);
+      s -= 2.0 * math::floor_exact(s * 0.5);
       if (!(s < 2.0) || s < 0.0) s = 0.0;  // -tiny rounds to 2, which mirrors to 0
       break;
   }
@@ -109,11 +115,11 @@ Axis make_axis(float coord, uint32_t size, Wrap w, Filter f) {
   const double u = s * static_cast<double>(size);
   Axis ax;
   if (f == Filter::Nearest) {
-    ax.i0 = ax.i1 = wrap_index(static_cast<int64_t>(std::floor(u)), n, w);
+    ax.i0 = ax.i1 = wrap_index(static_cast<int64_t>(math::floor_exact(u)), n, w);
     return ax;
   }
   const double v = u - 0.5;
-  const double fl = std::floor(v);
+  const double fl = math::floor_exact(v);
   const auto i = static_cast<int64_t>(fl);
   ax.i0 = wrap_index(i, n, w);
   ax.i1 = wrap_index(i + 1, n, w);
@@ -214,6 +220,9 @@ void sample_impl(Texture::Data& data, const Sampler& smp, const LookupArgs& args
   const double size[3] = {static_cast<double>(data.base.width), static_cast<double>(data.base.height),
                           static_cast<double>(data.base.depth)};
   const uint32_t channels = data.channels;
+  // Without a MIP filter and with one filter for both cases, every lambda
+  // reads the same level the same way: the LOD need not be computed.
+  const bool lod_matters = smp.mip != MipFilter::None || smp.min != smp.mag;
 
   for (uint32_t l = 0; l < args.lanes; ++l) {
     if (args.active && args.active[l] == 0) continue;
@@ -236,7 +245,7 @@ void sample_impl(Texture::Data& data, const Sampler& smp, const LookupArgs& args
     }
 
     double lambda = args.bias ? static_cast<double>(args.bias[l]) : 0.0;
-    if (have_derivs) {
+    if (have_derivs && lod_matters) {
       double len2[2] = {0.0, 0.0};
       for (int k = 0; k < 2; ++k) {
         for (int c = 0; c < dims; ++c) {
@@ -265,8 +274,8 @@ void sample_impl(Texture::Data& data, const Sampler& smp, const LookupArgs& args
       } else if (lam >= static_cast<double>(q)) {
         lookup_level<F>(data.level(q), channels, dims, st, wrap, smp.min, face, acc);
       } else {
-        const auto d1 = static_cast<uint32_t>(std::floor(lam));
-        const auto f = static_cast<float>(lam - std::floor(lam));
+        const auto d1 = static_cast<uint32_t>(math::floor_exact(lam));
+        const auto f = static_cast<float>(lam - math::floor_exact(lam));
         float a1[4] = {0.0f, 0.0f, 0.0f, 0.0f};
         float a2[4] = {0.0f, 0.0f, 0.0f, 0.0f};
         lookup_level<F>(data.level(d1), channels, dims, st, wrap, smp.min, face, a1);

@@ -4,18 +4,20 @@
 // The executor decodes the program once into Ins records whose operands are
 // resolved pointers into its own structure-of-arrays register file (one row
 // of kBatchWidth lanes per register component; constants the program reads
-// are broadcast into rows once per run). Each instruction is then a few
-// loops over kBatchWidth lanes. Results go to a scratch row set and are
-// stored under the write mask and the execution mask; when every lane is
-// active, the mode needs no rounding on store and the instruction cannot
-// read what it writes, per-component operations write their destination
-// directly.
+// are broadcast into rows once per run). Each instruction is a kernel over
+// lane ranges of a compile-time length: the whole chunk when every lane is
+// active, else only the groups of G lanes that still hold an active lane.
+// A kernel loads its operands into local arrays, computes, and writes the
+// result back under the write mask and the execution mask, so its loops
+// have fixed trip counts and no aliasing and the compiler vectorizes them.
 #include "smash/shader_unit.h"
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <stdexcept>
+#include <type_traits>
 #include <utility>
 
 #include "formats/text.h"
@@ -31,19 +33,22 @@ using formats::RegFile;
 using formats::SrcOperand;
 using formats::Vec4;
 
+// The per-lane-range helpers below must inline into their kernels: a call
+// per group of lanes costs more than the group's arithmetic.
+#if defined(__GNUC__)
+#define SMASH_INLINE [[gnu::always_inline]] inline
+#define SMASH_INLINE_LAMBDA __attribute__((always_inline))
+#else
+#define SMASH_INLINE inline
+#define SMASH_INLINE_LAMBDA
+#endif
+
 constexpr uint32_t W = kBatchWidth;
+// Lanes per group: two quads, and one AVX register of floats.
+constexpr uint32_t G = 8;
+static_assert(W % G == 0 && W / G <= 32 && G % 4 == 0);
 using Mask = std::array<uint32_t, W>;
 
-bool any_lane(const Mask& m) {
-  uint32_t acc = 0;
-  for (uint32_t l = 0; l < W; ++l) acc |= m[l];
-  return acc != 0;
-}
-bool all_lanes(const Mask& m) {
-  uint32_t acc = 1;
-  for (uint32_t l = 0; l < W; ++l) acc &= m[l];
-  return acc != 0;
-}
 uint64_t count_lanes(const Mask& m) {
   uint64_t n = 0;
   for (uint32_t l = 0; l < W; ++l) n += m[l];
@@ -51,10 +56,10 @@ uint64_t count_lanes(const Mask& m) {
 }
 
 // Quad derivatives: lanes 4q..4q+3 = top-left, top-right, bottom-left,
-// bottom-right. Works for float and double rows.
-template <class T, class U>
+// bottom-right. Works for float and double rows; n lanes, a multiple of 4.
+template <uint32_t N, class T, class U>
 void quad_ddx(const T* a, U* out) {
-  for (uint32_t q = 0; q < W; q += 4) {
+  for (uint32_t q = 0; q < N; q += 4) {
     U top = static_cast<U>(a[q + 1] - a[q]);
     U bottom = static_cast<U>(a[q + 3] - a[q + 2]);
     out[q] = top;
@@ -63,9 +68,9 @@ void quad_ddx(const T* a, U* out) {
     out[q + 3] = bottom;
   }
 }
-template <class T, class U>
+template <uint32_t N, class T, class U>
 void quad_ddy(const T* a, U* out) {
-  for (uint32_t q = 0; q < W; q += 4) {
+  for (uint32_t q = 0; q < N; q += 4) {
     U left = static_cast<U>(a[q + 2] - a[q]);
     U right = static_cast<U>(a[q + 3] - a[q + 1]);
     out[q] = left;
@@ -100,6 +105,7 @@ namespace {
 template <class P>
 class Executor final : public ExecBase {
   using T = typename P::T;
+  using Bits = std::conditional_t<sizeof(T) == 8, uint64_t, uint32_t>;  // T's bits
 
   struct Src {
     const T* p[4] = {};   // per swizzled component
@@ -111,7 +117,6 @@ class Executor final : public ExecBase {
     Opcode op = Opcode::Mov;
     uint8_t control = 0;
     uint8_t mask = 0xF;
-    bool direct = false;  // may write dst in place when every lane is active
     T* dst[4] = {};
     Src s[3];
     uint8_t nsrc = 0;
@@ -205,7 +210,6 @@ class Executor final : public ExecBase {
         for (uint32_t c = 0; c < 4; ++c) I.dst[c] = row(r + c);
       }
       int ns = in.src_count();
-      bool hazard = false;
       for (int i = 0; i < ns; ++i) {
         const SrcOperand& o = in.src[i];
         if (o.file == RegFile::TexUnit) {
@@ -226,15 +230,8 @@ class Executor final : public ExecBase {
           s.need = in.dst.mask;
         else
           s.need = 0xF;
-        bool same = info.has_dst() && o.file == in.dst.file && o.index == in.dst.index;
-        if (same && !s.neg && !s.abs)
-          for (int c = 0; c < 4; ++c) {
-            int sc = formats::swizzle_component(o.swizzle, c);
-            if ((in.dst.mask >> c & 1) && sc != c && (in.dst.mask >> sc & 1)) hazard = true;
-          }
         ++I.nsrc;
       }
-      I.direct = per_component(in.op) && !hazard && !P::kStoreTransform;
       if (info.has(formats::kTexture)) uses_textures_ = true;
 
       switch (in.op) {
@@ -308,108 +305,165 @@ class Executor final : public ExecBase {
  private:
   T* row(uint32_t r) { return regs_.data() + size_t(r) * W; }
 
+  // Lane groups. Arithmetic runs over lane ranges of a compile-time length L:
+  // the whole chunk (L = W) when every lane is active, else each group of G
+  // lanes that holds an active lane, so a loop that most lanes have left
+  // costs only the groups still in it. Every kernel loads its operands into
+  // local arrays, computes, then writes back, so it cannot read what it
+  // writes (no aliasing for the vectorizer to fear, no swizzle hazards).
+  template <class K>
+  SMASH_INLINE void for_lanes(K&& k) {
+    if (all_active_) {
+      k(0u, std::integral_constant<uint32_t, W>{});
+      return;
+    }
+    for (uint32_t g = groups_; g; g &= g - 1)
+      k(uint32_t(std::countr_zero(g)) * G, std::integral_constant<uint32_t, G>{});
+  }
+
+  // Component c of source s at lanes [l0, l0 + L), modifiers applied: the
+  // register row itself when there are none, else a copy in buf.
+  template <uint32_t L>
+  SMASH_INLINE static const T* load(const Src& s, int c, uint32_t l0, T* buf) {
+    const T* x = s.p[c] + l0;
+    if (!s.abs && !s.neg) return x;
+    for (uint32_t i = 0; i < L; ++i) buf[i] = x[i];
+    if (s.abs)
+      for (uint32_t i = 0; i < L; ++i) buf[i] = std::fabs(buf[i]);
+    if (s.neg)
+      for (uint32_t i = 0; i < L; ++i) buf[i] = -buf[i];
+    return buf;
+  }
+
+  // Writes result r into component c of the destination at [l0, l0 + L),
+  // under the execution mask (L == W only runs when every lane is active).
+  template <uint32_t L>
+  SMASH_INLINE void write(const Ins& I, uint32_t c, uint32_t l0, const T* r) {
+    T* d = I.dst[c] + l0;
+    if constexpr (L == W) {
+      for (uint32_t i = 0; i < L; ++i) d[i] = P::store(r[i]);
+    } else {
+      // A bitwise blend: the form of a select the vectorizer always takes.
+      const Bits* m = select_.data() + l0;
+      for (uint32_t i = 0; i < L; ++i) {
+        const Bits v = std::bit_cast<Bits>(P::store(r[i])), old = std::bit_cast<Bits>(d[i]);
+        d[i] = std::bit_cast<T>((v & m[i]) | (old & ~m[i]));
+      }
+    }
+  }
+  template <uint32_t L>
+  SMASH_INLINE void write_all(const Ins& I, uint32_t l0, const T (*res)[L]) {
+    for (uint32_t c = 0; c < 4; ++c)
+      if (I.mask >> c & 1) write<L>(I, c, l0, res[c]);
+  }
+  // Scalar results: r into every component of the write mask.
+  template <uint32_t L>
+  SMASH_INLINE void write_replicated(const Ins& I, uint32_t l0, const T* r) {
+    for (uint32_t c = 0; c < 4; ++c)
+      if (I.mask >> c & 1) write<L>(I, c, l0, r);
+  }
+
+  // Per-component operation of NS sources: dst.c = f(s0.c, s1.c, s2.c).
+  template <int NS, class F>
+  void percomp(const Ins& I, F f) {
+    for_lanes([&](uint32_t l0, auto len) SMASH_INLINE_LAMBDA {
+      constexpr uint32_t L = decltype(len)::value;
+      T res[4][L];
+      for (uint32_t c = 0; c < 4; ++c) {
+        if (!(I.mask >> c & 1)) continue;
+        T buf[NS][L];
+        const T* a[NS];
+        for (int k = 0; k < NS; ++k) a[k] = load<L>(I.s[k], int(c), l0, buf[k]);
+        T* r = res[c];
+        if constexpr (NS == 1)
+          for (uint32_t i = 0; i < L; ++i) r[i] = f(a[0][i]);
+        else if constexpr (NS == 2)
+          for (uint32_t i = 0; i < L; ++i) r[i] = f(a[0][i], a[1][i]);
+        else
+          for (uint32_t i = 0; i < L; ++i) r[i] = f(a[0][i], a[1][i], a[2][i]);
+      }
+      write_all<L>(I, l0, res);
+    });
+  }
+  // Scalar operation of NS sources' x components, replicated.
+  template <int NS, class F>
+  void scalar(const Ins& I, F f) {
+    for_lanes([&](uint32_t l0, auto len) SMASH_INLINE_LAMBDA {
+      constexpr uint32_t L = decltype(len)::value;
+      T buf[NS][L], r[L];
+      const T* a[NS];
+      for (int k = 0; k < NS; ++k) a[k] = load<L>(I.s[k], 0, l0, buf[k]);
+      if constexpr (NS == 1)
+        for (uint32_t i = 0; i < L; ++i) r[i] = f(a[0][i]);
+      else
+        for (uint32_t i = 0; i < L; ++i) r[i] = f(a[0][i], a[1][i]);
+      write_replicated<L>(I, l0, r);
+    });
+  }
+  void dot(const Ins& I, int n, bool homogeneous) {
+    for_lanes([&](uint32_t l0, auto len) SMASH_INLINE_LAMBDA {
+      constexpr uint32_t L = decltype(len)::value;
+      T abuf[L], bbuf[L], r[L];
+      const T* a = load<L>(I.s[0], 0, l0, abuf);
+      const T* b = load<L>(I.s[1], 0, l0, bbuf);
+      for (uint32_t i = 0; i < L; ++i) r[i] = a[i] * b[i];
+      for (int c = 1; c < n; ++c) {
+        a = load<L>(I.s[0], c, l0, abuf);
+        b = load<L>(I.s[1], c, l0, bbuf);
+        for (uint32_t i = 0; i < L; ++i) r[i] = r[i] + a[i] * b[i];
+      }
+      if (homogeneous) {
+        b = load<L>(I.s[1], 3, l0, bbuf);
+        for (uint32_t i = 0; i < L; ++i) r[i] = r[i] + b[i];
+      }
+      write_replicated<L>(I, l0, r);
+    });
+  }
+  // Operations that need every component of their sources: f(a, b, res)
+  // fills res[4][L] from the component rows a[4] (and b[4] when NS == 2).
+  template <int NS, class F>
+  void vector_op(const Ins& I, F f) {
+    for_lanes([&](uint32_t l0, auto len) SMASH_INLINE_LAMBDA {
+      constexpr uint32_t L = decltype(len)::value;
+      T buf[NS][4][L], res[4][L];
+      const T* a[NS][4];
+      for (int k = 0; k < NS; ++k)
+        for (int c = 0; c < 4; ++c)
+          a[k][c] = I.s[k].need >> c & 1 ? load<L>(I.s[k], c, l0, buf[k][c]) : I.s[k].p[c] + l0;
+      if constexpr (NS == 1)
+        f(a[0], a[0], res, std::integral_constant<uint32_t, L>{});
+      else
+        f(a[0], a[1], res, std::integral_constant<uint32_t, L>{});
+      write_all<L>(I, l0, res);
+    });
+  }
+
+  // Whole-chunk source access with modifiers applied into scratch rows
+  // (control flow, KIL and texture lookups: W lanes, no write-back).
   void fetch(const Src& s, const T* out[4]) {
     if (!s.neg && !s.abs) {
       for (int c = 0; c < 4; ++c) out[c] = s.p[c];
       return;
     }
     for (int c = 0; c < 4; ++c) {
-      out[c] = s.scratch[c];
-      if (!(s.need >> c & 1)) continue;
-      const T* x = s.p[c];
-      T* o = s.scratch[c];
-      if (s.abs && s.neg)
-        for (uint32_t l = 0; l < W; ++l) o[l] = -std::fabs(x[l]);
-      else if (s.abs)
-        for (uint32_t l = 0; l < W; ++l) o[l] = std::fabs(x[l]);
-      else
-        for (uint32_t l = 0; l < W; ++l) o[l] = -x[l];
+      out[c] = s.need >> c & 1 ? load<W>(s, c, 0, s.scratch[c]) : s.scratch[c];
     }
   }
 
-  // Stores the result rows under the write mask and the execution mask;
-  // `replicate` stores result row 0 into every masked component.
-  void store(const Ins& I, bool replicate) {
-    for (uint32_t c = 0; c < 4; ++c) {
-      if (!(I.mask >> c & 1)) continue;
-      const T* r = row(res_row_ + (replicate ? 0 : c));
-      T* d = I.dst[c];
-      if (all_active_) {
-        for (uint32_t l = 0; l < W; ++l) d[l] = P::store(r[l]);
-      } else {
-        for (uint32_t l = 0; l < W; ++l) d[l] = mask_[l] ? P::store(r[l]) : d[l];
+  void update_mask() {
+    uint32_t all = 1, groups = 0;
+    for (uint32_t g = 0; g < W / G; ++g) {
+      uint32_t any = 0;
+      for (uint32_t i = 0; i < G; ++i) {
+        any |= mask_[g * G + i];
+        all &= mask_[g * G + i];
       }
+      groups |= (any ? 1u : 0u) << g;
     }
+    all_active_ = all != 0;
+    groups_ = groups;
+    for (uint32_t l = 0; l < W; ++l) select_[l] = Bits(0) - Bits(mask_[l]);
   }
-
-  template <class F>
-  void map1(const Ins& I, F f) {
-    const T* a[4];
-    fetch(I.s[0], a);
-    bool direct = I.direct && all_active_;
-    for (uint32_t c = 0; c < 4; ++c) {
-      if (!(I.mask >> c & 1)) continue;
-      T* o = direct ? I.dst[c] : row(res_row_ + c);
-      const T* x = a[c];
-      for (uint32_t l = 0; l < W; ++l) o[l] = f(x[l]);
-    }
-    if (!direct) store(I, false);
-  }
-  template <class F>
-  void map2(const Ins& I, F f) {
-    const T *a[4], *b[4];
-    fetch(I.s[0], a);
-    fetch(I.s[1], b);
-    bool direct = I.direct && all_active_;
-    for (uint32_t c = 0; c < 4; ++c) {
-      if (!(I.mask >> c & 1)) continue;
-      T* o = direct ? I.dst[c] : row(res_row_ + c);
-      const T* x = a[c];
-      const T* y = b[c];
-      for (uint32_t l = 0; l < W; ++l) o[l] = f(x[l], y[l]);
-    }
-    if (!direct) store(I, false);
-  }
-  template <class F>
-  void map3(const Ins& I, F f) {
-    const T *a[4], *b[4], *cc[4];
-    fetch(I.s[0], a);
-    fetch(I.s[1], b);
-    fetch(I.s[2], cc);
-    bool direct = I.direct && all_active_;
-    for (uint32_t c = 0; c < 4; ++c) {
-      if (!(I.mask >> c & 1)) continue;
-      T* o = direct ? I.dst[c] : row(res_row_ + c);
-      const T* x = a[c];
-      const T* y = b[c];
-      const T* z = cc[c];
-      for (uint32_t l = 0; l < W; ++l) o[l] = f(x[l], y[l], z[l]);
-    }
-    if (!direct) store(I, false);
-  }
-  // Scalar ops: f(a.x[, b.x]) replicated.
-  template <class F>
-  void scalar1(const Ins& I, F f) {
-    const T* a[4];
-    fetch(I.s[0], a);
-    T* o = row(res_row_);
-    const T* x = a[0];
-    for (uint32_t l = 0; l < W; ++l) o[l] = f(x[l]);
-    store(I, true);
-  }
-  void dot(const Ins& I, int n, bool homogeneous) {
-    const T *a[4], *b[4];
-    fetch(I.s[0], a);
-    fetch(I.s[1], b);
-    T* o = row(res_row_);
-    for (uint32_t l = 0; l < W; ++l) o[l] = a[0][l] * b[0][l];
-    for (int c = 1; c < n; ++c)
-      for (uint32_t l = 0; l < W; ++l) o[l] = o[l] + a[c][l] * b[c][l];
-    if (homogeneous)
-      for (uint32_t l = 0; l < W; ++l) o[l] = o[l] + b[3][l];
-    store(I, true);
-  }
-  void update_all_active() { all_active_ = all_lanes(mask_); }
 
   // After a BRK or an ENDIF inside a loop left no lane active: go to the
   // enclosing IF's ELSE/ENDIF if lanes remain in the loop, else to ENDLOOP.
@@ -477,8 +531,8 @@ class Executor final : public ExecBase {
       args.explicit_derivatives = true;
     } else if (fragment_) {
       for (uint32_t c = 0; c < 4; ++c) {
-        quad_ddx(coord[c], ddx[c]);
-        quad_ddy(coord[c], ddy[c]);
+        quad_ddx<W>(coord[c], ddx[c]);
+        quad_ddy<W>(coord[c], ddy[c]);
       }
     }
     if (I.op == Opcode::Txd || fragment_)
@@ -493,11 +547,13 @@ class Executor final : public ExecBase {
       args.bias = bias;
     }
     tex->sample(I.tex_unit, target, args);
-    for (uint32_t c = 0; c < 4; ++c) {
-      T* o = row(res_row_ + c);
-      for (uint32_t l = 0; l < W; ++l) o[l] = static_cast<T>(out[c][l]);
-    }
-    store(I, false);
+    for_lanes([&](uint32_t l0, auto len) SMASH_INLINE_LAMBDA {
+      constexpr uint32_t L = decltype(len)::value;
+      T res[4][L];
+      for (uint32_t c = 0; c < 4; ++c)
+        for (uint32_t i = 0; i < L; ++i) res[c][i] = static_cast<T>(out[c][l0 + i]);
+      write_all<L>(I, l0, res);
+    });
   }
 
   template <bool kStats>
@@ -515,7 +571,7 @@ class Executor final : public ExecBase {
       live_[l] = (l < n && (b.live.empty() || b.live[base + l] != 0)) ? 1u : 0u;
       killed_[l] = 0;
     }
-    all_active_ = n == W;
+    update_mask();
 
     const size_t size = ins_.size();
     const uint64_t budget = options_.instruction_budget;
@@ -529,105 +585,91 @@ class Executor final : public ExecBase {
         st->lane_instructions += count_lanes(mask_);
       }
       switch (I.op) {
-        case Opcode::Mov: map1(I, [](T x) { return x; }); break;
-        case Opcode::Add: map2(I, [](T x, T y) { return x + y; }); break;
-        case Opcode::Mul: map2(I, [](T x, T y) { return x * y; }); break;
-        case Opcode::Mad: map3(I, [](T x, T y, T z) { T p = x * y; return p + z; }); break;
+        case Opcode::Mov: percomp<1>(I, [](T x) { return x; }); break;
+        case Opcode::Add: percomp<2>(I, [](T x, T y) { return x + y; }); break;
+        case Opcode::Mul: percomp<2>(I, [](T x, T y) { return x * y; }); break;
+        case Opcode::Mad: percomp<3>(I, [](T x, T y, T z) { T p = x * y; return p + z; }); break;
         case Opcode::Dp2: dot(I, 2, false); break;
         case Opcode::Dp3: dot(I, 3, false); break;
         case Opcode::Dp4: dot(I, 4, false); break;
         case Opcode::Dph: dot(I, 3, true); break;
-        case Opcode::Xpd: {
-          const T *a[4], *bb[4];
-          fetch(I.s[0], a);
-          fetch(I.s[1], bb);
-          T* o = row(res_row_);
-          for (uint32_t l = 0; l < W; ++l) {
-            o[l] = a[1][l] * bb[2][l] - a[2][l] * bb[1][l];
-            o[W + l] = a[2][l] * bb[0][l] - a[0][l] * bb[2][l];
-            o[2 * W + l] = a[0][l] * bb[1][l] - a[1][l] * bb[0][l];
-            o[3 * W + l] = T(0);
-          }
-          store(I, false);
+        case Opcode::Xpd:
+          vector_op<2>(I, [](const auto& a, const auto& bb, auto& o, auto len) {
+            for (uint32_t l = 0; l < len; ++l) {
+              o[0][l] = a[1][l] * bb[2][l] - a[2][l] * bb[1][l];
+              o[1][l] = a[2][l] * bb[0][l] - a[0][l] * bb[2][l];
+              o[2][l] = a[0][l] * bb[1][l] - a[1][l] * bb[0][l];
+              o[3][l] = T(0);
+            }
+          });
           break;
-        }
         // SPEC 7.2: exactly one NaN gives the other operand; min(+-0, -+0) = -0,
-        // max(+-0, -+0) = +0.
+        // max(+-0, -+0) = +0. Written as selects so the loops vectorize.
         case Opcode::Min:
-          map2(I, [](T x, T y) {
-            if (x != x) return y;
-            if (y != y) return x;
-            if (x == y) return std::signbit(x) ? x : y;
-            return y < x ? y : x;
+          percomp<2>(I, [](T x, T y) {
+            T r = y < x ? y : x;
+            r = x == y ? (std::signbit(x) ? x : y) : r;
+            r = y != y ? x : r;
+            return x != x ? y : r;
           });
           break;
         case Opcode::Max:
-          map2(I, [](T x, T y) {
-            if (x != x) return y;
-            if (y != y) return x;
-            if (x == y) return std::signbit(x) ? y : x;
-            return x < y ? y : x;
+          percomp<2>(I, [](T x, T y) {
+            T r = x < y ? y : x;
+            r = x == y ? (std::signbit(x) ? y : x) : r;
+            r = y != y ? x : r;
+            return x != x ? y : r;
           });
           break;
-        case Opcode::Abs: map1(I, [](T x) { return std::fabs(x); }); break;
-        case Opcode::Flr: map1(I, [](T x) { return std::floor(x); }); break;
-        case Opcode::Frc: map1(I, [](T x) { return x - std::floor(x); }); break;
-        case Opcode::Slt: map2(I, [](T x, T y) { return x < y ? T(1) : T(0); }); break;
-        case Opcode::Sge: map2(I, [](T x, T y) { return x >= y ? T(1) : T(0); }); break;
-        case Opcode::Seq: map2(I, [](T x, T y) { return x == y ? T(1) : T(0); }); break;
-        case Opcode::Sne: map2(I, [](T x, T y) { return x != y ? T(1) : T(0); }); break;
-        case Opcode::Cmp: map3(I, [](T x, T y, T z) { return x < T(0) ? y : z; }); break;
+        case Opcode::Abs: percomp<1>(I, [](T x) { return std::fabs(x); }); break;
+        case Opcode::Flr: percomp<1>(I, [](T x) { return math::floor_exact(x); }); break;
+        case Opcode::Frc: percomp<1>(I, [](T x) { return x - math::floor_exact(x); }); break;
+        case Opcode::Slt: percomp<2>(I, [](T x, T y) { return x < y ? T(1) : T(0); }); break;
+        case Opcode::Sge: percomp<2>(I, [](T x, T y) { return x >= y ? T(1) : T(0); }); break;
+        case Opcode::Seq: percomp<2>(I, [](T x, T y) { return x == y ? T(1) : T(0); }); break;
+        case Opcode::Sne: percomp<2>(I, [](T x, T y) { return x != y ? T(1) : T(0); }); break;
+        case Opcode::Cmp: percomp<3>(I, [](T x, T y, T z) { return x < T(0) ? y : z; }); break;
         case Opcode::Lrp:
-          map3(I, [](T x, T y, T z) {
+          percomp<3>(I, [](T x, T y, T z) {
             T p = x * y;
             T q = (T(1) - x) * z;
             return p + q;
           });
           break;
-        case Opcode::Rcp: scalar1(I, [](T x) { return P::rcp(x); }); break;
-        case Opcode::Rsq: scalar1(I, [](T x) { return P::rsq(x); }); break;
-        case Opcode::Sqrt: scalar1(I, [](T x) { return P::sqrt(x); }); break;
-        case Opcode::Ex2: scalar1(I, [](T x) { return P::ex2(x); }); break;
-        case Opcode::Lg2: scalar1(I, [](T x) { return P::lg2(x); }); break;
-        case Opcode::Sin: scalar1(I, [](T x) { return P::sin(x); }); break;
-        case Opcode::Cos: scalar1(I, [](T x) { return P::cos(x); }); break;
-        case Opcode::Pow: {
-          const T *a[4], *bb[4];
-          fetch(I.s[0], a);
-          fetch(I.s[1], bb);
-          T* o = row(res_row_);
-          for (uint32_t l = 0; l < W; ++l) o[l] = P::pow(a[0][l], bb[0][l]);
-          store(I, true);
+        case Opcode::Rcp: scalar<1>(I, [](T x) { return P::rcp(x); }); break;
+        case Opcode::Rsq: scalar<1>(I, [](T x) { return P::rsq(x); }); break;
+        case Opcode::Sqrt: scalar<1>(I, [](T x) { return P::sqrt(x); }); break;
+        case Opcode::Ex2: scalar<1>(I, [](T x) { return P::ex2(x); }); break;
+        case Opcode::Lg2: scalar<1>(I, [](T x) { return P::lg2(x); }); break;
+        case Opcode::Sin: scalar<1>(I, [](T x) { return P::sin(x); }); break;
+        case Opcode::Cos: scalar<1>(I, [](T x) { return P::cos(x); }); break;
+        case Opcode::Pow: scalar<2>(I, [](T x, T y) { return P::pow(x, y); }); break;
+        case Opcode::Nrm3:
+          vector_op<1>(I, [](const auto& a, const auto&, auto& o, auto len) {
+            for (uint32_t l = 0; l < len; ++l) {
+              T d = a[0][l] * a[0][l];
+              d = d + a[1][l] * a[1][l];
+              d = d + a[2][l] * a[2][l];
+              o[0][l] = P::nrm(a[0][l], d);
+              o[1][l] = P::nrm(a[1][l], d);
+              o[2][l] = P::nrm(a[2][l], d);
+              o[3][l] = T(0);
+            }
+          });
           break;
-        }
-        case Opcode::Nrm3: {
-          const T* a[4];
-          fetch(I.s[0], a);
-          T* o = row(res_row_);
-          for (uint32_t l = 0; l < W; ++l) {
-            T d = a[0][l] * a[0][l];
-            d = d + a[1][l] * a[1][l];
-            d = d + a[2][l] * a[2][l];
-            o[l] = P::nrm(a[0][l], d);
-            o[W + l] = P::nrm(a[1][l], d);
-            o[2 * W + l] = P::nrm(a[2][l], d);
-            o[3 * W + l] = T(0);
-          }
-          store(I, false);
-          break;
-        }
         case Opcode::Ddx:
         case Opcode::Ddy: {
-          const T* a[4];
-          fetch(I.s[0], a);
-          for (uint32_t c = 0; c < 4; ++c) {
-            if (!(I.mask >> c & 1)) continue;
-            if (I.op == Opcode::Ddx)
-              quad_ddx(a[c], row(res_row_ + c));
-            else
-              quad_ddy(a[c], row(res_row_ + c));
-          }
-          store(I, false);
+          const bool ddx = I.op == Opcode::Ddx;
+          vector_op<1>(I, [&](const auto& a, const auto&, auto& o, auto len) {
+            constexpr uint32_t L = decltype(len)::value;
+            for (uint32_t c = 0; c < 4; ++c) {
+              if (!(I.mask >> c & 1)) continue;
+              if (ddx)
+                quad_ddx<L>(a[c], o[c]);
+              else
+                quad_ddy<L>(a[c], o[c]);
+            }
+          });
           break;
         }
         case Opcode::Tex:
@@ -638,21 +680,19 @@ class Executor final : public ExecBase {
           texture(I, tex);
           break;
         case Opcode::Noise: {
-          const T* a[4];
-          fetch(I.s[0], a);
           const int dims = I.control;
-          for (uint32_t c = 0; c < 4; ++c) {
-            if (!(I.mask >> c & 1)) continue;
-            T s = T(1u << c);
-            T* o = row(res_row_ + c);
-            for (uint32_t l = 0; l < W; ++l) {
-              T x = s * a[0][l];
-              T y = dims >= 2 ? s * a[1][l] : T(0);
-              T z = dims >= 3 ? s * a[2][l] : T(0);
-              o[l] = P::noise(x, y, z);
+          vector_op<1>(I, [&](const auto& a, const auto&, auto& o, auto len) {
+            for (uint32_t c = 0; c < 4; ++c) {
+              if (!(I.mask >> c & 1)) continue;
+              T s = T(1u << c);
+              for (uint32_t l = 0; l < len; ++l) {
+                T x = s * a[0][l];
+                T y = dims >= 2 ? s * a[1][l] : T(0);
+                T z = dims >= 3 ? s * a[2][l] : T(0);
+                o[c][l] = P::noise(x, y, z);
+              }
             }
-          }
-          store(I, false);
+          });
           break;
         }
         case Opcode::Kil: {
@@ -671,8 +711,8 @@ class Executor final : public ExecBase {
           f.saved = mask_;
           for (uint32_t l = 0; l < W; ++l) f.cond[l] = mask_[l] & (a[0][l] != T(0) ? 1u : 0u);
           mask_ = f.cond;
-          update_all_active();
-          if (!any_lane(mask_)) {
+          update_mask();
+          if (!groups_) {
             pc = I.jump;  // run the ELSE or ENDIF
             continue;
           }
@@ -686,8 +726,8 @@ class Executor final : public ExecBase {
           } else {
             for (uint32_t l = 0; l < W; ++l) mask_[l] = f.saved[l] & ~f.cond[l] & 1u;
           }
-          update_all_active();
-          if (!any_lane(mask_)) {
+          update_mask();
+          if (!groups_) {
             pc = I.jump;  // run the ENDIF
             continue;
           }
@@ -698,14 +738,14 @@ class Executor final : public ExecBase {
           if (I.loop_frame >= 0) {
             const Mask& gone = stack_[size_t(I.loop_frame)].cond;
             for (uint32_t l = 0; l < W; ++l) mask_[l] = f.saved[l] & ~gone[l] & 1u;
-            update_all_active();
-            if (!any_lane(mask_)) {
+            update_mask();
+            if (!groups_) {
               pc = skip_empty(I);
               continue;
             }
           } else {
             mask_ = f.saved;
-            update_all_active();
+            update_mask();
           }
           break;
         }
@@ -724,20 +764,20 @@ class Executor final : public ExecBase {
             gone[l] |= leave;
             mask_[l] &= ~leave;
           }
-          update_all_active();
-          if (!any_lane(mask_)) {
+          update_mask();
+          if (!groups_) {
             pc = skip_empty(I);
             continue;
           }
           break;
         }
         case Opcode::Endloop: {
-          if (any_lane(mask_)) {
+          if (groups_) {
             pc = I.jump;
             continue;
           }
           mask_ = stack_[size_t(I.frame)].saved;
-          update_all_active();
+          update_mask();
           break;
         }
         default:  // host-only opcodes never reach a validated level program
@@ -780,6 +820,8 @@ class Executor final : public ExecBase {
   std::vector<Frame> stack_;
   Mask mask_{}, live_{}, killed_{};
   bool all_active_ = false;
+  uint32_t groups_ = 0;  // bit g: group g (lanes gG .. gG+G-1) has an active lane
+  std::array<Bits, W> select_{};  // mask_ as all-ones / all-zeros words of T's width
 };
 
 }  // namespace
