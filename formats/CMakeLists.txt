@@ -9,6 +9,7 @@ add_library(formats
   src/text.cpp
   src/manifest.cpp
   src/file_io.cpp
+  src/limits.cpp
 )
 target_include_directories(formats PUBLIC include)
 target_link_libraries(formats PUBLIC nlohmann_json::nlohmann_json PRIVATE OpenSSL::Crypto ZLIB::ZLIB)

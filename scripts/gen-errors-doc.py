@@ -378,6 +378,14 @@ RUNTIME_ERRORS = {
         "Pass the manifest shc wrote (rebuild the pair)."),
     "capi-manifest-mismatch": ("capi", "`smash_load(ctx, \"phong.smb\", \"julia.json\")`",
         "Pass the manifest written together with the artifact (rebuild both)."),
+    "capi-limit-exceeded": ("capi", "`smash_set_limit(ctx, \"max_file_bytes\", 64)`, then `load`",
+        "If the file is trusted, raise the limit the message names with `smash_set_limit` (`docs/limits.md` lists "
+        "the limits); otherwise refuse the file."),
+    "capi-unknown-limit": ("capi", "`smash_set_limit(ctx, \"max_instruction\", 10)`",
+        "Use a name the message lists (`smash_limit_name` enumerates them; they are the names of "
+        "`shc --limit`)."),
+    "capi-limit-value": ("capi", "`smash_set_limit(ctx, \"max_temps\", 0)`",
+        "Give a value in the range the message names."),
     "capi-no-program": ("capi", "`smash_set_attribute(ctx, \"light_color\", v, 3)` before any `smash_load`",
         "Load an artifact first; check `smash_load`'s status."),
     "capi-unknown-attribute": ("capi", "`load`, then `smash_set_attribute(ctx, \"light_colour\", v, 3)`",

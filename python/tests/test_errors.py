@@ -119,3 +119,36 @@ def test_bad_options():
         smash.Context(precision="quad")
     with pytest.raises(smash.InvalidArgumentError):
         smash.Context(instruction_budget=0)
+
+
+def test_limits(artifacts):
+    names = smash.limit_names()
+    assert names[0] == "max_file_bytes" and "max_instructions" in names and len(names) == 9
+    with smash.Context() as c:
+        assert c.limits["max_file_bytes"] == 64 << 20  # the documented default
+        size = (artifacts / "phong.smb").stat().st_size
+        c.set_limit("max_file_bytes", size - 1)
+        assert c.limit("max_file_bytes") == size - 1
+        with pytest.raises(smash.FormatError) as e:
+            c.load(artifacts / "phong.smb")
+        assert f"the limit is {size - 1} [limit-exceeded]" in e.value.message
+        assert "smash_set_limit" in e.value.message
+        c.set_limit("max_file_bytes", size)
+        c.load(artifacts / "phong.smb")  # raised again: loads
+        with pytest.raises(smash.UnknownNameError) as e:
+            c.set_limit("max_instruction", 10)
+        assert "unknown limit 'max_instruction'; the limits are max_file_bytes" in e.value.message
+        with pytest.raises(smash.UnknownNameError):
+            c.limit("bogus")
+        with pytest.raises(smash.InvalidArgumentError, match="from 1 to 4294967295"):
+            c.set_limit("max_temps", 0)
+        for bad in (-1, 1 << 64, 2.5, "10"):
+            with pytest.raises(smash.InvalidArgumentError):
+                c.set_limit("max_temps", bad)
+        assert c.limit("max_temps") == 4096  # unchanged by the failures
+        assert_usable_after_load(c, artifacts)
+
+
+def assert_usable_after_load(ctx, artifacts):
+    ctx.load(artifacts / "phong.smb", artifacts / "phong.json")
+    assert_usable(ctx)

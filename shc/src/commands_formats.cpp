@@ -1,10 +1,12 @@
 // shc asm, dis, validate, info: the tools over artifacts of the formats layer.
+#include <charconv>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
 
 #include "commands.h"
+#include "formats/limits.h"
 #include "formats/manifest.h"
 #include "formats/smb.h"
 #include "formats/text.h"
@@ -17,44 +19,26 @@ formats::Limits& reader_limits() {
   return l;
 }
 
-namespace {
-struct LimitField {
-  const char* name;
-  uint64_t formats::Limits::*wide = nullptr;
-  uint32_t formats::Limits::*narrow = nullptr;
-};
-const LimitField kLimitFields[] = {
-    {"max_file_bytes", &formats::Limits::max_file_bytes, nullptr},
-    {"max_section_bytes", nullptr, &formats::Limits::max_section_bytes},
-    {"max_instructions", nullptr, &formats::Limits::max_instructions},
-    {"max_temps", nullptr, &formats::Limits::max_temps},
-    {"max_constants", nullptr, &formats::Limits::max_constants},
-    {"max_texture_units", nullptr, &formats::Limits::max_texture_units},
-    {"max_string_bytes", nullptr, &formats::Limits::max_string_bytes},
-    {"max_attributes", nullptr, &formats::Limits::max_attributes},
-    {"max_debug_entries", nullptr, &formats::Limits::max_debug_entries},
-};
-
-}  // namespace
-
+// The text NAME=VALUE; the names, ranges and messages are formats' table
+// (formats/limits.h), which the C ABI's smash_set_limit shares.
 void set_limit(const std::string& text) {
   size_t eq = text.find('=');
-  std::string names;
-  for (const auto& f : kLimitFields) names += std::string(names.empty() ? "" : ", ") + f.name;
-  if (eq == std::string::npos) throw std::runtime_error("--limit '" + text + "': expected NAME=VALUE; the limits are " + names);
+  if (eq == std::string::npos)
+    throw std::runtime_error("--limit '" + text + "': expected NAME=VALUE; the limits are " +
+                             formats::limit_names_list());
   std::string name = text.substr(0, eq), value = text.substr(eq + 1);
-  for (const auto& f : kLimitFields) {
-    if (name != f.name) continue;
-    uint64_t max = f.wide ? (uint64_t(1) << 40) : 0xFFFFFFFFu;
-    if (value.empty() || value.size() > 13 || value.find_first_not_of("0123456789") != std::string::npos ||
-        std::stoull(value) < 1 || std::stoull(value) > max)
+  try {
+    uint64_t max = formats::max_limit_value(name);  // an unknown name is reported first
+    uint64_t v = 0;
+    auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), v);
+    if (value.empty() || ec != std::errc() || end != value.data() + value.size())
       throw std::runtime_error("--limit " + name + "=" + value + ": the value must be a whole number from 1 to " +
                                std::to_string(max));
-    if (f.wide) reader_limits().*f.wide = std::stoull(value);
-    else reader_limits().*f.narrow = uint32_t(std::stoull(value));
-    return;
+    formats::set_limit(reader_limits(), name, v);
+  } catch (const formats::LimitError& e) {
+    throw std::runtime_error(std::string(e.kind() == formats::LimitError::Kind::UnknownName ? "--limit: " : "--limit ") +
+                             e.what());
   }
-  throw std::runtime_error("--limit: unknown limit '" + name + "'; the limits are " + names + " (docs/limits.md)");
 }
 
 void add_limit_option(CLI::App* cmd) {
@@ -150,8 +134,14 @@ void add_asm_command(CLI::App& app) {
     formats::Module m = formats::assemble(read_text(*input), *input);
     std::vector<uint8_t> bytes = formats::write_smb(m, *input + " (as assembled)");
     nlohmann::json j = formats::make_manifest(m, bytes, fs::path(out).filename().string());
-    formats::write_file_atomic(out, bytes);
-    write_text_atomic(man, j.dump(2) + "\n");
+    // One step (formats::write_files_atomic): both files are staged whole
+    // before either replaces its old version, and the .smb is renamed first,
+    // so a crash between the two renames leaves a new .smb beside an old
+    // .json, which every pair check refuses (manifest-hash-mismatch).
+    std::string text = j.dump(2) + "\n";
+    const formats::FileToWrite files[] = {
+        {out, bytes}, {man, std::span(reinterpret_cast<const uint8_t*>(text.data()), text.size())}};
+    formats::write_files_atomic(files);
     std::cout << "wrote " << out << " (" << bytes.size() << " bytes) and " << man << "\n";
   });
 }

@@ -158,13 +158,11 @@ std::vector<uint8_t> pfm_bytes(const sh::GeneratedTexture& t) {
   return out;
 }
 
-struct Staged {
-  std::string staged, final_path;
-};
-
-// Writes every file of one artifact under a staging name (each through
-// write_file_atomic), then renames them all into place; on any failure the
-// staged files are removed and nothing of the module is left.
+// Writes every file of one artifact as one step (formats::write_files_atomic:
+// all staged and flushed before the first rename; on a failure before the
+// renames nothing of the module is left). The textures and the .smb come
+// before the .json that describes them, so an interrupted rename leaves a
+// stale manifest that the pair check refuses, never one that is trusted.
 std::vector<std::string> write_artifact(const std::string& dir, const sh::Artifact& a) {
   std::vector<std::pair<std::string, std::vector<uint8_t>>> files;
   for (const sh::GeneratedTexture& t : a.generated_textures)
@@ -173,27 +171,14 @@ std::vector<std::string> write_artifact(const std::string& dir, const sh::Artifa
   std::string json = a.manifest.dump(2) + "\n";
   files.emplace_back(a.name + ".json", std::vector<uint8_t>(json.begin(), json.end()));
 
-  std::vector<Staged> staged;
-  std::string suffix = ".staged." + std::to_string(::getpid());
-  try {
-    for (const auto& [name, bytes] : files) {
-      std::string final_path = (fs::path(dir) / name).string();
-      Staged s{final_path + suffix, final_path};
-      formats::write_file_atomic(s.staged, bytes);
-      staged.push_back(s);
-    }
-    std::vector<std::string> written;
-    for (const Staged& s : staged) {
-      std::error_code ec;
-      fs::rename(s.staged, s.final_path, ec);
-      if (ec) throw formats::FormatError("file-write", s.final_path, "cannot rename into place: " + ec.message());
-      written.push_back(s.final_path);
-    }
-    return written;
-  } catch (...) {
-    for (const Staged& s : staged) ::unlink(s.staged.c_str());
-    throw;
+  std::vector<formats::FileToWrite> to_write;
+  std::vector<std::string> written;
+  for (const auto& [name, bytes] : files) {
+    to_write.push_back({(fs::path(dir) / name).string(), bytes});
+    written.push_back(to_write.back().path);
   }
+  formats::write_files_atomic(to_write);
+  return written;
 }
 
 void prepare_out_dir(const std::string& dir) {

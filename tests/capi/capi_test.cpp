@@ -180,6 +180,8 @@ std::vector<std::pair<const char*, std::function<smash_status(smash_context*)>>>
   static const uint32_t comps[3] = {2, 3, 3};
   return {
       {"load", [](smash_context* c) { return smash_load(c, kPhong.c_str(), nullptr); }},
+      {"set_limit", [](smash_context* c) { return smash_set_limit(c, "max_temps", 100); }},
+      {"get_limit", [](smash_context* c) { uint64_t v; return smash_get_limit(c, "max_temps", &v); }},
       {"attribute_count", [](smash_context* c) { uint32_t n; return smash_attribute_count(c, &n); }},
       {"attribute_info",
        [](smash_context* c) {
@@ -321,6 +323,114 @@ TEST(CApi, LoadErrorsKeepThePreviousProgram) {
   size_t n = 0;
   ASSERT_EQ(smash_get_attribute(ctx, "phong_exp", out, 1, &n), SMASH_OK) << ctx.error();
   EXPECT_EQ(out[0], 7);
+}
+
+// ---- the limits of a context's loads ---------------------------------------------------
+
+uint64_t limit(smash_context* ctx, const char* name) {
+  uint64_t v = 0;
+  EXPECT_EQ(smash_get_limit(ctx, name, &v), SMASH_OK) << smash_last_error(ctx);
+  return v;
+}
+
+TEST(CApi, LimitNames) {
+  Ctx ctx;
+  std::vector<std::string> names;
+  for (uint32_t i = 0; smash_limit_name(i); ++i) names.push_back(smash_limit_name(i));
+  EXPECT_EQ(names, (std::vector<std::string>{"max_file_bytes", "max_section_bytes", "max_instructions", "max_temps",
+                                             "max_constants", "max_texture_units", "max_string_bytes",
+                                             "max_attributes", "max_debug_entries"}));
+  EXPECT_EQ(smash_limit_name(uint32_t(names.size())), nullptr);
+  EXPECT_EQ(smash_limit_name(0xFFFFFFFFu), nullptr);
+  // The documented defaults (docs/limits.md); every name can be set and read back.
+  EXPECT_EQ(limit(ctx, "max_file_bytes"), uint64_t(64) << 20);
+  EXPECT_EQ(limit(ctx, "max_instructions"), 65536u);
+  EXPECT_EQ(limit(ctx, "max_debug_entries"), uint64_t(1) << 20);
+  for (size_t i = 0; i < names.size(); ++i) {
+    ASSERT_EQ(smash_set_limit(ctx, names[i].c_str(), 1000 + i), SMASH_OK) << ctx.error();
+    EXPECT_EQ(limit(ctx, names[i].c_str()), 1000 + i) << names[i];
+  }
+  EXPECT_EQ(smash_set_limit(ctx, "max_file_bytes", uint64_t(1) << 40), SMASH_OK) << ctx.error();
+  EXPECT_EQ(limit(ctx, "max_file_bytes"), uint64_t(1) << 40);
+}
+
+TEST(CApi, LimitLoweredBelowAnArtifactRefusesItsLoad) {
+  Ctx ctx;
+  ASSERT_EQ(smash_load(ctx, kPhong.c_str(), nullptr), SMASH_OK) << ctx.error();
+  const float e[1] = {7};
+  ASSERT_EQ(smash_set_attribute(ctx, "phong_exp", e, 1), SMASH_OK);
+  uint64_t size = std::filesystem::file_size(kPhong);
+
+  // One byte short of the file: refused before it is read, naming the limit.
+  ASSERT_EQ(smash_set_limit(ctx, "max_file_bytes", size - 1), SMASH_OK) << ctx.error();
+  EXPECT_EQ(smash_load(ctx, kPhong.c_str(), nullptr), SMASH_ERROR_FORMAT);
+  std::string msg = ctx.error();
+  EXPECT_TRUE(contains(msg, "smash_load: " + kPhong + ": the file is " + std::to_string(size) +
+                                " bytes; the limit is " + std::to_string(size - 1) + " [limit-exceeded]"))
+      << msg;
+  EXPECT_TRUE(contains(msg, "raise max_file_bytes with smash_set_limit")) << msg;  // how to load it anyway
+  // Another context keeps its own (default) limits.
+  {
+    Ctx other;
+    EXPECT_EQ(smash_load(other, kPhong.c_str(), nullptr), SMASH_OK) << other.error();
+  }
+  // Exactly the file's size is enough.
+  ASSERT_EQ(smash_set_limit(ctx, "max_file_bytes", size), SMASH_OK);
+  EXPECT_EQ(smash_load(ctx, kPhong.c_str(), nullptr), SMASH_OK) << ctx.error();
+
+  // A limit inside the file: the Phong fragment program has more than 4
+  // instructions.
+  ASSERT_EQ(smash_set_attribute(ctx, "phong_exp", e, 1), SMASH_OK);
+  ASSERT_EQ(smash_set_limit(ctx, "max_instructions", 4), SMASH_OK);
+  EXPECT_EQ(smash_load(ctx, kPhong.c_str(), kPhongJson.c_str()), SMASH_ERROR_FORMAT);
+  EXPECT_TRUE(contains(ctx.error(), "instruction count is")) << ctx.error();
+  EXPECT_TRUE(contains(ctx.error(), "the limit is 4")) << ctx.error();
+  EXPECT_TRUE(contains(ctx.error(), "[limit-exceeded]")) << ctx.error();
+  EXPECT_TRUE(contains(ctx.error(), "smash_set_limit")) << ctx.error();
+  // The program bound before stays, with its attribute values.
+  float out[1] = {0};
+  size_t n = 0;
+  ASSERT_EQ(smash_get_attribute(ctx, "phong_exp", out, 1, &n), SMASH_OK) << ctx.error();
+  EXPECT_EQ(out[0], 7);
+  ASSERT_EQ(smash_set_limit(ctx, "max_instructions", 65536), SMASH_OK);
+  EXPECT_EQ(smash_load(ctx, kPhong.c_str(), kPhongJson.c_str()), SMASH_OK) << ctx.error();
+
+  // A string limit below the length of the program's names.
+  ASSERT_EQ(smash_set_limit(ctx, "max_string_bytes", 2), SMASH_OK);
+  EXPECT_EQ(smash_load(ctx, kPhong.c_str(), nullptr), SMASH_ERROR_FORMAT);
+  EXPECT_TRUE(contains(ctx.error(), "[string-length]; to load it anyway, raise max_string_bytes")) << ctx.error();
+  ASSERT_EQ(smash_set_limit(ctx, "max_string_bytes", 4096), SMASH_OK);
+  EXPECT_EQ(smash_load(ctx, kPhong.c_str(), nullptr), SMASH_OK) << ctx.error();
+}
+
+TEST(CApi, LimitMisuse) {
+  Ctx ctx;
+  EXPECT_EQ(smash_set_limit(ctx, "max_instruction", 10), SMASH_ERROR_UNKNOWN_NAME);
+  std::string msg = ctx.error();
+  EXPECT_TRUE(contains(msg, "smash_set_limit: unknown limit 'max_instruction'; the limits are max_file_bytes, "
+                            "max_section_bytes, max_instructions, max_temps, max_constants, max_texture_units, "
+                            "max_string_bytes, max_attributes, max_debug_entries"))
+      << msg;
+  uint64_t v = 0;
+  EXPECT_EQ(smash_get_limit(ctx, "bogus", &v), SMASH_ERROR_UNKNOWN_NAME);
+  EXPECT_TRUE(contains(ctx.error(), "unknown limit 'bogus'")) << ctx.error();
+  EXPECT_EQ(smash_set_limit(ctx, "", 10), SMASH_ERROR_UNKNOWN_NAME);
+
+  EXPECT_EQ(smash_set_limit(ctx, "max_temps", 0), SMASH_ERROR_INVALID_ARGUMENT);
+  EXPECT_TRUE(contains(ctx.error(), "max_temps=0: the value must be a whole number from 1 to 4294967295"))
+      << ctx.error();
+  EXPECT_EQ(smash_set_limit(ctx, "max_temps", uint64_t(1) << 32), SMASH_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(smash_set_limit(ctx, "max_file_bytes", (uint64_t(1) << 40) + 1), SMASH_ERROR_INVALID_ARGUMENT);
+  EXPECT_TRUE(contains(ctx.error(), "from 1 to 1099511627776")) << ctx.error();
+  EXPECT_EQ(smash_set_limit(ctx, nullptr, 10), SMASH_ERROR_INVALID_ARGUMENT);
+  EXPECT_TRUE(contains(ctx.error(), "name is NULL")) << ctx.error();
+  EXPECT_EQ(smash_get_limit(ctx, "max_temps", nullptr), SMASH_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(smash_get_limit(ctx, nullptr, &v), SMASH_ERROR_INVALID_ARGUMENT);
+
+  // Nothing changed, and the context is usable.
+  EXPECT_EQ(limit(ctx, "max_temps"), 4096u);
+  EXPECT_EQ(limit(ctx, "max_file_bytes"), uint64_t(64) << 20);
+  EXPECT_EQ(smash_load(ctx, kPhong.c_str(), nullptr), SMASH_OK) << ctx.error();
 }
 
 // ---- attributes -------------------------------------------------------------------

@@ -420,6 +420,13 @@ const std::vector<CapiTrigger>& capi_triggers() {
        [](smash_context*& ctx) { return smash_load(ctx, path("phong.smb").c_str(), path("broken.json").c_str()); }},
       {"capi-manifest-mismatch",
        [](smash_context*& ctx) { return smash_load(ctx, path("phong.smb").c_str(), path("julia.json").c_str()); }},
+      {"capi-limit-exceeded",
+       [](smash_context*& ctx) {
+         smash_set_limit(ctx, "max_file_bytes", 64);
+         return load_phong(ctx);
+       }},
+      {"capi-unknown-limit", [](smash_context*& ctx) { return smash_set_limit(ctx, "max_instruction", 10); }},
+      {"capi-limit-value", [](smash_context*& ctx) { return smash_set_limit(ctx, "max_temps", 0); }},
       {"capi-no-program",
        [](smash_context*& ctx) {
          float v[3] = {1, 1, 1};

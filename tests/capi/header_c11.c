@@ -8,7 +8,13 @@ int smash_header_c11_check(void) {
   smash_options options;
   smash_sampler sampler;
   smash_status st = SMASH_OK;
+  /* The limit functions have the signatures smash.h documents. */
+  smash_status (*set_limit)(smash_context*, const char*, uint64_t) = smash_set_limit;
+  smash_status (*get_limit)(smash_context*, const char*, uint64_t*) = smash_get_limit;
+  uint64_t limit = 0;
+  const char* first_limit = smash_limit_name(0);
   smash_options_init(&options);
   smash_sampler_init(&sampler);
-  return (int)st + (int)options.threads + (int)sampler.mag + SMASH_ABI_VERSION;
+  if (first_limit && set_limit(NULL, first_limit, 1) != SMASH_OK) st = get_limit(NULL, first_limit, &limit);
+  return (int)st + (int)options.threads + (int)sampler.mag + (int)(limit & 1u) + SMASH_ABI_VERSION;
 }

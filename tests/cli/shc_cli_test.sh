@@ -65,6 +65,40 @@ fails_with "a write past the file size limit" "\[file-write\]" \
 check "the earlier artifact is unchanged" cmp "$work/keep.smb" "$work/keep.before"
 check "no temporary file is left" bash -c "! ls '$work'/keep.smb.tmp* 2>/dev/null | grep -q ."
 
+# shc asm writes the .smb and its .json as one step: both are staged whole
+# before either replaces its old version, so a manifest that cannot be
+# written leaves the old pair as it was, and no temporary file behind.
+no_temporaries() { ! find "$work" \( -name '*.tmp*' -o -name '*.staged*' \) | grep -q .; }
+check "asm writes a pair" "$shc" asm "$src/examples/asm/phong.sasm" -o "$work/pair.smb"
+check "the pair validates" bash -c "'$shc' validate '$work/pair.smb' | grep -q 'manifest .*pair.json matches'"
+cp "$work/pair.smb" "$work/pair.smb.before"
+cp "$work/pair.json" "$work/pair.json.before"
+rm "$work/pair.json" && mkdir "$work/pair.json"
+fails_with "asm where the manifest is a directory" "pair.json: is a directory; .*nothing was written.*\[file-write\]" \
+  "$shc" asm "$src/examples/asm/julia.sasm" -o "$work/pair.smb"
+check "the old .smb is unchanged" cmp "$work/pair.smb" "$work/pair.smb.before"
+check "no temporary file is left (manifest a directory)" no_temporaries
+rmdir "$work/pair.json" && cp "$work/pair.json.before" "$work/pair.json"
+fails_with "asm with a manifest in a missing directory" "no/such/dir/pair.json: cannot create a file here.*\[file-write\]" \
+  "$shc" asm "$src/examples/asm/julia.sasm" -o "$work/pair.smb" --manifest "$work/no/such/dir/pair.json"
+check "the old .smb is unchanged again" cmp "$work/pair.smb" "$work/pair.smb.before"
+check "the old pair still validates" bash -c "'$shc' validate '$work/pair.smb' | grep -q 'manifest .*pair.json matches'"
+check "no temporary file is left (manifest unwritable)" no_temporaries
+if [ "$(id -u)" != 0 ]; then  # root writes into a read-only directory anyway
+  mkdir -p "$work/ro" && chmod 555 "$work/ro"
+  fails_with "asm with a manifest in a read-only directory" "ro/pair.json: cannot create a file here.*\[file-write\]" \
+    "$shc" asm "$src/examples/asm/julia.sasm" -o "$work/pair.smb" --manifest "$work/ro/pair.json"
+  check "the old .smb is unchanged (read-only directory)" cmp "$work/pair.smb" "$work/pair.smb.before"
+  chmod 755 "$work/ro"
+fi
+fails_with "asm with the manifest over the artifact" "is to be written twice.*\[file-write\]" \
+  "$shc" asm "$src/examples/asm/julia.sasm" -o "$work/pair.smb" --manifest "$work/pair.smb"
+check "the old .smb is unchanged (one path twice)" cmp "$work/pair.smb" "$work/pair.smb.before"
+check "asm replaces the pair" "$shc" asm "$src/examples/asm/julia.sasm" -o "$work/pair.smb"
+check "the new .smb replaced the old" bash -c "! cmp -s '$work/pair.smb' '$work/pair.smb.before'"
+check "the new pair validates" bash -c "'$shc' validate '$work/pair.smb' | grep -q 'manifest .*pair.json matches'"
+check "no temporary file is left (pair replaced)" no_temporaries
+
 # Every manifest the project writes validates against the published schema.
 mkdir -p "$work/manifests"
 check "manifest_test writes its manifests" env SH_MANIFEST_OUT_DIR="$work/manifests" "$manifest_test"

@@ -127,3 +127,105 @@ TEST(FileIo, AtomicWriteReplacesAndLeavesNoTemporary) {
   EXPECT_EQ(e.rule(), "file-read");
   fs::remove_all(dir);
 }
+
+TEST(FileIo, FilesWrittenTogetherAreStagedBeforeAnyRename) {
+  namespace fs = std::filesystem;
+  fs::path dir = fs::temp_directory_path() / ("smb_test_pair_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::string smb = (dir / "a.smb").string(), json = (dir / "a.json").string();
+  std::vector<uint8_t> old_smb = {1, 2, 3}, old_json = {'{', '}'}, new_smb = {4, 5}, new_json = {'[', ']'};
+  const FileToWrite first[] = {{smb, old_smb}, {json, old_json}};
+  write_files_atomic(first);
+  EXPECT_TRUE(read_file_bytes(smb, 100) == old_smb);
+  EXPECT_TRUE(read_file_bytes(json, 100) == old_json);
+  auto entries = [&] { return std::distance(fs::directory_iterator(dir), fs::directory_iterator()); };
+  EXPECT_EQ(entries(), 2);
+
+  // The second file cannot be staged (its directory is missing): the first
+  // is not replaced, and no temporary is left.
+  std::string elsewhere = (dir / "missing" / "a.json").string();
+  const FileToWrite unstageable[] = {{smb, new_smb}, {elsewhere, new_json}};
+  auto e = test_util::expect_format_error([&] { write_files_atomic(unstageable); });
+  EXPECT_EQ(e.rule(), "file-write");
+  EXPECT_TRUE(read_file_bytes(smb, 100) == old_smb);
+  EXPECT_EQ(entries(), 2);
+
+  // The second destination is a directory (its rename would fail after the
+  // first one): refused before anything is written.
+  fs::remove(json);
+  fs::create_directory(json);
+  const FileToWrite onto_directory[] = {{smb, new_smb}, {json, new_json}};
+  e = test_util::expect_format_error([&] { write_files_atomic(onto_directory); });
+  EXPECT_EQ(e.rule(), "file-write");
+  EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos) << e.what();
+  EXPECT_TRUE(read_file_bytes(smb, 100) == old_smb);
+  EXPECT_EQ(entries(), 2);
+  fs::remove(json);
+
+  // One path twice would share a temporary.
+  const FileToWrite twice[] = {{smb, new_smb}, {(dir / "." / "a.smb").string(), new_json}};
+  e = test_util::expect_format_error([&] { write_files_atomic(twice); });
+  EXPECT_NE(std::string(e.what()).find("twice"), std::string::npos) << e.what();
+  EXPECT_TRUE(read_file_bytes(smb, 100) == old_smb);
+
+  // And a good pair replaces both.
+  const FileToWrite second[] = {{smb, new_smb}, {json, new_json}};
+  write_files_atomic(second);
+  EXPECT_TRUE(read_file_bytes(smb, 100) == new_smb);
+  EXPECT_TRUE(read_file_bytes(json, 100) == new_json);
+  EXPECT_EQ(entries(), 2);
+  fs::remove_all(dir);
+}
+
+TEST(Limits, EveryFieldByName) {
+  // Each name sets its own field and no other.
+  std::vector<std::string> names(limit_names().begin(), limit_names().end());
+  ASSERT_EQ(names.size(), 9u);
+  EXPECT_EQ(names.front(), "max_file_bytes");
+  for (size_t i = 0; i < names.size(); ++i) {
+    Limits l;
+    set_limit(l, names[i], 7 + i);
+    EXPECT_EQ(get_limit(l, names[i]), 7 + i) << names[i];
+    Limits d;
+    for (size_t j = 0; j < names.size(); ++j) {
+      if (j != i) {
+        EXPECT_EQ(get_limit(l, names[j]), get_limit(d, names[j])) << names[i] << " changed " << names[j];
+      }
+    }
+  }
+  Limits l;
+  set_limit(l, "max_instructions", 5);
+  EXPECT_EQ(l.max_instructions, 5u);
+  set_limit(l, "max_file_bytes", uint64_t(1) << 40);
+  EXPECT_EQ(l.max_file_bytes, uint64_t(1) << 40);
+  EXPECT_EQ(get_limit(Limits{}, "max_temps"), 4096u);
+  EXPECT_EQ(max_limit_value("max_temps"), 0xFFFFFFFFu);
+  EXPECT_EQ(limit_names_list().substr(0, 32), "max_file_bytes, max_section_byte");
+}
+
+TEST(Limits, BadNamesAndValuesChangeNothing) {
+  Limits l;
+  try {
+    set_limit(l, "bogus", 1);
+    ADD_FAILURE() << "no error";
+  } catch (const LimitError& e) {
+    EXPECT_EQ(e.kind(), LimitError::Kind::UnknownName);
+    EXPECT_NE(std::string(e.what()).find("unknown limit 'bogus'; the limits are max_file_bytes, "), std::string::npos)
+        << e.what();
+  }
+  for (auto [name, value] : {std::pair<const char*, uint64_t>{"max_temps", 0},
+                             {"max_temps", uint64_t(1) << 32},
+                             {"max_file_bytes", (uint64_t(1) << 40) + 1}}) {
+    try {
+      set_limit(l, name, value);
+      ADD_FAILURE() << name << "=" << value << ": no error";
+    } catch (const LimitError& e) {
+      EXPECT_EQ(e.kind(), LimitError::Kind::BadValue);
+      EXPECT_NE(std::string(e.what()).find("must be a whole number from 1 to"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(get_limit(l, "max_temp"), LimitError);
+  Limits d;
+  for (std::string_view n : limit_names()) EXPECT_EQ(get_limit(l, n), get_limit(d, n)) << n;
+}

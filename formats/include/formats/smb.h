@@ -64,4 +64,22 @@ uint32_t crc32(std::span<const uint8_t> bytes);
 std::vector<uint8_t> read_file_bytes(const std::string& path, uint64_t max_bytes);
 void write_file_atomic(const std::string& path, std::span<const uint8_t> bytes);
 
+// Writes files that belong together (an artifact and its manifest, with the
+// textures of a module) as one step: every file is first written to
+// PATH.tmp.PID beside its destination and flushed; only when all of them are
+// complete are they renamed into place, in the order given. A failure before
+// the renames (no space, a destination that is a directory, the same path
+// twice) removes the temporaries and leaves every previous file as it was.
+// The renames themselves are not atomic together: a crash, or a rename that
+// fails, between two of them leaves the files renamed first new and the
+// others old (the message of a failed rename names the files it replaced).
+// So give the self-contained file first and the file that describes it last:
+// .smb before .json, whose pair check (a SHA-256 of the .smb) then refuses a
+// stale manifest beside a new artifact instead of trusting it.
+struct FileToWrite {
+  std::string path;
+  std::span<const uint8_t> bytes;
+};
+void write_files_atomic(std::span<const FileToWrite> files);
+
 }  // namespace formats

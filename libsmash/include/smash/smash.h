@@ -73,7 +73,7 @@ typedef enum smash_status {
   SMASH_ERROR_IO = 3,               /* a file cannot be read or written */
   SMASH_ERROR_FORMAT = 4,           /* a malformed .smb, manifest or image */
   SMASH_ERROR_MISMATCH = 5,         /* a manifest that describes another .smb */
-  SMASH_ERROR_UNKNOWN_NAME = 6,     /* no attribute or texture of that name */
+  SMASH_ERROR_UNKNOWN_NAME = 6,     /* no attribute, texture or limit of that name */
   SMASH_ERROR_STATE = 7,            /* e.g. a draw without a program or framebuffer */
   SMASH_ERROR_MACHINE = 8,          /* the program failed at run time (instruction budget...) */
   SMASH_ERROR_INTERNAL = 9,         /* a bug in libsmash (or out of memory): please report it */
@@ -205,6 +205,33 @@ SMASH_API const char* smash_last_error(const smash_context* ctx);
  * a malformed one SMASH_ERROR_FORMAT. Attributes are reset to the
  * artifact's defaults. On failure the previous program stays bound. */
 SMASH_API smash_status smash_load(smash_context* ctx, const char* smb_path, const char* json_path);
+
+/* The limits smash_load enforces on the .smb files it reads (docs/limits.md),
+ * so a hostile file cannot make the library allocate without bound. They
+ * belong to the context: each context starts with the defaults, and a
+ * change applies to its later smash_load calls (the bound program stays).
+ * `name` is a field of formats::Limits, as `shc --limit NAME=VALUE` names it:
+ *   max_file_bytes     the whole .smb (default 64 MiB; 1 to 2^40)
+ *   max_section_bytes  one section's payload (default 16 MiB)
+ *   max_instructions   per program (default 65536)
+ *   max_temps          temporaries per program (default 4096)
+ *   max_constants      constant registers (default 16384)
+ *   max_texture_units  (default 32)
+ *   max_string_bytes   names, producer, file paths (default 4096)
+ *   max_attributes     (default 16384)
+ *   max_debug_entries  debug files and entries (default 2^20)
+ * (the 32-bit ones take 1 to 2^32 - 1). An unknown name gives
+ * SMASH_ERROR_UNKNOWN_NAME, a value out of range
+ * SMASH_ERROR_INVALID_ARGUMENT; the message lists the names (resp. gives
+ * the range) and the limits stay as they were. A file over a limit makes
+ * smash_load fail with SMASH_ERROR_FORMAT and a message naming the rule
+ * [limit-exceeded] (or [string-length]). */
+SMASH_API smash_status smash_set_limit(smash_context* ctx, const char* name, uint64_t value);
+/* The context's current value of the limit `name` (errors as above). */
+SMASH_API smash_status smash_get_limit(smash_context* ctx, const char* name, uint64_t* value);
+/* The name of limit `index`, 0, 1, ... (static storage); NULL past the last:
+ * a host can enumerate the limits without knowing them. */
+SMASH_API const char* smash_limit_name(uint32_t index);
 
 /* The attributes the bound program declares, in declaration order. *name
  * stays valid until the next smash_load or smash_context_destroy. value_count

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "formats/error.h"
+#include "formats/limits.h"
 #include "formats/manifest.h"
 #include "formats/smb.h"
 #include "smash/context.h"
@@ -54,6 +55,7 @@ struct ContextObject {
   std::mutex mutex;  // serializes calls on this context
   smash::Context ctx;
   std::string error;
+  formats::Limits limits;  // what smash_load enforces (smash_set_limit)
 };
 
 struct TextureObject {
@@ -161,16 +163,23 @@ smash_status guard(const char* fn, ContextObject* obj, Body&& body, bool draw = 
 }
 
 // An entry point on a context: finds it (without a context to blame if the
-// handle is bad), locks it, runs body(ctx).
+// handle is bad), locks it, runs body(object) (the C layer's state of the
+// context too: its limits).
 template <class Body>
-smash_status with_context(const char* fn, smash_context* handle, Body&& body, bool draw = false) noexcept {
+smash_status with_context_object(const char* fn, smash_context* handle, Body&& body, bool draw = false) noexcept {
   std::shared_ptr<ContextObject> obj;
   smash_status st = guard(fn, nullptr, [&] { obj = find(handle, Kind::Context, "the context").context; });
   if (st != SMASH_OK) return st;
   std::unique_lock<std::mutex> lock(obj->mutex, std::defer_lock);
   st = guard(fn, obj.get(), [&] { lock.lock(); });
   if (st != SMASH_OK) return st;
-  return guard(fn, obj.get(), [&] { body(obj->ctx); }, draw);
+  return guard(fn, obj.get(), [&] { body(*obj); }, draw);
+}
+
+// The same for the calls that need only the machine: body(ctx).
+template <class Body>
+smash_status with_context(const char* fn, smash_context* handle, Body&& body, bool draw = false) noexcept {
+  return with_context_object(fn, handle, [&](ContextObject& o) { body(o.ctx); }, draw);
 }
 
 template <class Body>
@@ -191,6 +200,16 @@ void need(const void* p, const char* what) {
 std::string need_string(const char* s, const char* what) {
   need(s, what);
   return std::string(s);
+}
+
+// A file over a limit is refused like a malformed one (SMASH_ERROR_FORMAT);
+// the message adds how a host that trusts the file can load it (`limit`:
+// the one exceeded, when the caller knows it).
+[[noreturn]] void fail_limit(const formats::FormatError& e, const char* limit) {
+  fail(SMASH_ERROR_FORMAT, std::string(e.what()) +
+                               (limit ? std::string("; to load it anyway, raise ") + limit + " with smash_set_limit"
+                                      : std::string("; smash_set_limit changes the limits of this context's loads")) +
+                               " (docs/limits.md)");
 }
 
 void require_program(const smash::Context& ctx) {
@@ -407,12 +426,29 @@ SMASH_API const char* smash_last_error(const smash_context* ctx) {
 }
 
 SMASH_API smash_status smash_load(smash_context* ctx, const char* smb_path, const char* json_path) {
-  return with_context("smash_load", ctx, [&](smash::Context& c) {
+  return with_context_object("smash_load", ctx, [&](ContextObject& obj) {
+    smash::Context& c = obj.ctx;
     std::string smb = need_string(smb_path, "smb_path");
     formats::ReadOptions ro;
     ro.source_name = smb;
-    std::vector<uint8_t> bytes = formats::read_file_bytes(smb, ro.limits.max_file_bytes);
-    formats::Module m = formats::read_smb(bytes, ro);
+    ro.limits = obj.limits;
+    std::vector<uint8_t> bytes;
+    try {
+      bytes = formats::read_file_bytes(smb, ro.limits.max_file_bytes);
+    } catch (const formats::FormatError& e) {
+      if (e.rule() == "limit-exceeded") fail_limit(e, "max_file_bytes");
+      throw;
+    }
+    formats::Module m;
+    try {
+      m = formats::read_smb(bytes, ro);
+    } catch (const formats::FormatError& e) {
+      if (e.rule() == "limit-exceeded") fail_limit(e, nullptr);
+      // (string-length also names a string that runs past its section: no limit)
+      if (e.rule() == "string-length" && e.detail().find("the limit is") != std::string::npos)
+        fail_limit(e, "max_string_bytes");
+      throw;
+    }
     std::string json;
     if (json_path) {
       json = json_path;
@@ -430,6 +466,39 @@ SMASH_API smash_status smash_load(smash_context* ctx, const char* smb_path, cons
     }
     c.bind_program(m, smb);
   });
+}
+
+// The limits by name: formats' table (formats/limits.h), the one `shc
+// --limit` uses, so both accept the same names, values and messages.
+
+SMASH_API smash_status smash_set_limit(smash_context* ctx, const char* name, uint64_t value) {
+  return with_context_object("smash_set_limit", ctx, [&](ContextObject& obj) {
+    std::string n = need_string(name, "name");
+    try {
+      formats::set_limit(obj.limits, n, value);  // changes nothing if it throws
+    } catch (const formats::LimitError& e) {
+      fail(e.kind() == formats::LimitError::Kind::UnknownName ? SMASH_ERROR_UNKNOWN_NAME : SMASH_ERROR_INVALID_ARGUMENT,
+           e.what());
+    }
+  });
+}
+
+SMASH_API smash_status smash_get_limit(smash_context* ctx, const char* name, uint64_t* value) {
+  return with_context_object("smash_get_limit", ctx, [&](ContextObject& obj) {
+    std::string n = need_string(name, "name");
+    need(value, "value");
+    try {
+      *value = formats::get_limit(obj.limits, n);
+    } catch (const formats::LimitError& e) {
+      fail(SMASH_ERROR_UNKNOWN_NAME, e.what());
+    }
+  });
+}
+
+SMASH_API const char* smash_limit_name(uint32_t index) {
+  std::span<const std::string_view> names = formats::limit_names();
+  // The views point into string literals: NUL-terminated, static storage.
+  return index < names.size() ? names[index].data() : nullptr;
 }
 
 SMASH_API smash_status smash_attribute_count(smash_context* ctx, uint32_t* count) {

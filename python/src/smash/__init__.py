@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import ctypes
 import enum
+import operator
 import os
 from typing import Any, Dict, Iterable, Optional, Sequence, Tuple, Union
 
@@ -23,7 +24,7 @@ __all__ = [
     "Context", "Texture", "Error", "InvalidHandleError", "InvalidArgumentError", "SmashIOError",
     "FormatError", "MismatchError", "UnknownNameError", "StateError", "MachineError", "InternalError",
     "LibraryNotFound", "Status", "Precision", "Primitive", "DepthTest", "Cull", "TextureTarget", "TexelFormat",
-    "Filter", "MipFilter", "Wrap", "version", "library_path",
+    "Filter", "MipFilter", "Wrap", "version", "library_path", "limit_names",
 ]
 
 PathLike = Union[str, "os.PathLike[str]"]
@@ -218,6 +219,16 @@ def version() -> str:
     return _lib.lib().smash_version().decode()
 
 
+def limit_names() -> Tuple[str, ...]:
+    """The names of the limits Context.set_limit takes (docs/limits.md), in the library's order."""
+    lib, out = _lib.lib(), []
+    while True:
+        name = lib.smash_limit_name(len(out))
+        if name is None:
+            return tuple(out)
+        out.append(name.decode())
+
+
 # ---- textures ----------------------------------------------------------------------
 
 _DTYPE_FORMATS = {np.dtype(np.uint8): (TexelFormat.U8, 255.0), np.dtype(np.uint16): (TexelFormat.U16, 65535.0),
@@ -409,6 +420,31 @@ class Context:
     def load(self, smb: PathLike, manifest: Optional[PathLike] = None) -> None:
         """Loads NAME.smb; checks it against `manifest`, or against NAME.json beside it if that exists."""
         self._call("smash_load", _bytes(smb, "smb"), None if manifest is None else _bytes(manifest, "manifest"))
+
+    def set_limit(self, name: str, value: int) -> None:
+        """Changes a limit of the .smb files this context's later load() calls read (docs/limits.md), by the
+        name `shc --limit` uses, e.g. set_limit("max_file_bytes", 256 << 20). An unknown name raises
+        UnknownNameError, a value out of range InvalidArgumentError; the limits then stay as they were."""
+        try:
+            v = operator.index(value)
+        except TypeError:
+            raise InvalidArgumentError(Status.INVALID_ARGUMENT,
+                                       f"set_limit('{name}'): {value!r} is not a whole number") from None
+        if not 0 <= v < 1 << 64:  # ctypes would wrap it silently
+            raise InvalidArgumentError(Status.INVALID_ARGUMENT,
+                                       f"set_limit('{name}'): {v} is out of range; limits are from 1 up")
+        self._call("smash_set_limit", name.encode(), v)
+
+    def limit(self, name: str) -> int:
+        """The current value of a limit (see set_limit)."""
+        v = ctypes.c_uint64()
+        self._call("smash_get_limit", name.encode(), ctypes.byref(v))
+        return v.value
+
+    @property
+    def limits(self) -> Dict[str, int]:
+        """name -> value of every limit of this context's loads."""
+        return {n: self.limit(n) for n in limit_names()}
 
     @property
     def attributes(self) -> Dict[str, Dict[str, Any]]:
