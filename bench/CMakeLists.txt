@@ -29,3 +29,9 @@ else()
   message(STATUS "bench_peers: EGL/OpenGL (libegl-dev, libgl-dev) not found: building it without the Mesa peers")
 endif()
 sh_warnings(bench_peers)
+
+# How the frame time grows with pixels, triangles, shader length and loop
+# trip count (docs/bench/scaling.md); the plot is drawn with OpenImageIO.
+add_executable(bench_scaling bench_scaling.cpp)
+target_link_libraries(bench_scaling PRIVATE smash formats OpenImageIO::OpenImageIO)
+sh_warnings(bench_scaling)
