@@ -57,6 +57,21 @@ float dequantize(uint32_t code, Storage s, bool normalized) {
   return static_cast<float>(code) / static_cast<float>(storage_max(s));
 }
 
+}  // namespace
+
+float storage_round_trip(float v, Storage s, bool normalized) {
+  if (s == Storage::F32) return v;
+  // Integer codes (pixel coordinates, the common case) come back as they
+  // are, as +0 for -0: the rounding below would give the same.
+  if (!normalized && v >= 0.0f && v <= static_cast<float>(storage_max(s))) {
+    const float code = static_cast<float>(static_cast<uint32_t>(v));
+    if (code == v) return code;
+  }
+  return dequantize(quantize(v, s, normalized), s, normalized);
+}
+
+namespace {
+
 void check_sizes(const PacketLayout& layout, const LayoutPlan& plan, size_t values, size_t words,
                  const char* fn) {
   if (plan.params.size() != layout.params.size())

@@ -66,6 +66,10 @@ inline constexpr int kStorageCount = 3;
 std::string_view storage_name(Storage s);  // "f32" "u16" "u8"
 std::optional<Storage> storage_from_name(std::string_view name);
 uint32_t storage_bytes(Storage s);
+// The value one component reads back after packing v into storage s and
+// unpacking it (f32: v itself; u8/u16: clamped and rounded to the nearest
+// code, NaN to 0), as pack_packet followed by unpack_packet gives it.
+float storage_round_trip(float v, Storage s, bool normalized);
 
 enum class Semantic : uint8_t { Param = 0, Point = 1, Vector = 2, Normal = 3, Color = 4, TexCoord = 5 };
 inline constexpr int kSemanticCount = 6;

@@ -128,6 +128,7 @@ class Rasterizer {
   // Per polygon vertex after the divide: fixed-point window x, y, 1/w, depth.
   std::vector<int64_t> fx_, fy_;
   std::vector<double> inv_w_, depth_;
+  std::vector<double> dvb_, dvc_;  // per triangle: varyings of vertex 1 and 2 minus vertex 0
 };
 
 // Primitive assembly: the triangles of a vertex sequence in a mode, as index

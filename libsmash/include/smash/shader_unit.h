@@ -75,6 +75,17 @@ struct Batch {
     outputs.assign(size_t(outputs_) * 4 * lanes, 0.0f);
     killed.assign(lanes, 0);
   }
+  // As resize, but the values already there stay (only new space is
+  // zeroed): for a caller that writes every input itself and reads only the
+  // outputs of live, surviving lanes, which run() writes.
+  void reshape(uint32_t lanes, uint32_t inputs_, uint32_t outputs_) {
+    count = lanes;
+    input_regs = inputs_;
+    output_regs = outputs_;
+    inputs.resize(size_t(inputs_) * 4 * lanes);
+    outputs.resize(size_t(outputs_) * 4 * lanes);
+    killed.resize(lanes);
+  }
   float& in(uint32_t reg, uint32_t comp, uint32_t lane) {
     return inputs[(size_t(reg) * 4 + comp) * count + lane];
   }

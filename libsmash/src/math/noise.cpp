@@ -28,6 +28,14 @@
 namespace smash::math {
 namespace {
 
+// The helpers are called 8 times per evaluation: inlined, the compiler
+// turns grad's branches into selects.
+#if defined(__GNUC__)
+#define NOISE_INLINE [[gnu::always_inline]] inline
+#else
+#define NOISE_INLINE inline
+#endif
+
 using formats::kNoisePermutation;
 
 constexpr std::array<int, 512> make_p() {
@@ -39,14 +47,14 @@ constexpr std::array<int, 512> kP = make_p();
 
 template <class T> bool finite(T x) { return x - x == x - x; }  // false for NaN and inf
 
-template <class T> int mod256(T fl) {  // fl integer-valued: fl mod 256 in [0, 255], exact
+template <class T> NOISE_INLINE int mod256(T fl) {  // fl integer-valued: fl mod 256 in [0, 255], exact
   const T q = floor_exact(fl * static_cast<T>(1.0 / 256));
   return static_cast<int>(fl - q * static_cast<T>(256));
 }
 
-template <class T> T fade(T t) { return t * t * t * (t * (t * 6 - 15) + 10); }
-template <class T> T lerp(T t, T a, T b) { return a + t * (b - a); }
-template <class T> T grad(int hash, T x, T y, T z) {
+template <class T> NOISE_INLINE T fade(T t) { return t * t * t * (t * (t * 6 - 15) + 10); }
+template <class T> NOISE_INLINE T lerp(T t, T a, T b) { return a + t * (b - a); }
+template <class T> NOISE_INLINE T grad(int hash, T x, T y, T z) {
   const int h = hash & 15;
   const T u = h < 8 ? x : y;
   const T v = h < 4 ? y : (h == 12 || h == 14) ? x : z;

@@ -74,25 +74,22 @@ class ProgramReceiver {
 };
 
 // Quantizes values through one parameter's storage, as packing them into a
-// packet and unpacking them again would. The one-parameter layout and its
-// plan are built once per stage, not per fragment.
+// packet and unpacking them again would: each of its components through
+// the storage, the missing ones (0, 0, 0, 1).
 class StorageRoundTrip {
  public:
   explicit StorageRoundTrip(const formats::ParamDecl& p)
-      : layout_{{p}}, plan_(formats::plan_layout(layout_)), exact_(p.storage == formats::Storage::F32) {}
+      : storage_(p.storage), normalized_(p.normalized), components_(p.components) {}
   Vec4 operator()(const Vec4& v) const {
-    if (exact_) return v;
-    uint32_t words[4] = {};
-    formats::pack_packet(layout_, plan_, std::span(&v, 1), std::span(words, plan_.words));
-    Vec4 back;
-    formats::unpack_packet(layout_, plan_, std::span<const uint32_t>(words, plan_.words), std::span(&back, 1));
+    Vec4 back{0, 0, 0, 1};
+    for (uint32_t c = 0; c < components_ && c < 4; ++c) back[c] = formats::storage_round_trip(v[c], storage_, normalized_);
     return back;
   }
 
  private:
-  PacketLayout layout_;
-  LayoutPlan plan_;
-  bool exact_;
+  formats::Storage storage_;
+  bool normalized_;
+  uint32_t components_;
 };
 
 bool all_f32(const PacketLayout& l, size_t first, size_t last) {
@@ -364,7 +361,10 @@ class Context::Impl {
     uint32_t nin = uint32_t(l1.inputs.params.size()), nout = uint32_t(l1.outputs.params.size());
     uint32_t nv = f.varyings;
     Batch& b = s.batch;
-    b.resize(f.count, nin, nout);
+    if (nin == nv + 2)
+      b.reshape(f.count, nin, nout);  // every input is written below
+    else
+      b.resize(f.count, nin, nout);
     b.live.assign(f.live.begin(), f.live.begin() + f.count);
     bool exact = all_f32(l1.inputs, 0, nv);
     for (uint32_t v = 0; v < nv; ++v)

@@ -97,6 +97,8 @@ Rasterizer::Rasterizer(const RasterConfig& config, uint32_t varyings, uint32_t b
   fy_.assign(raster::kMaxClipVertices, 0);
   inv_w_.assign(raster::kMaxClipVertices, 0.0);
   depth_.assign(raster::kMaxClipVertices, 0.0);
+  dvb_.assign(size_t(varyings) * 4, 0.0);
+  dvc_.assign(size_t(varyings) * 4, 0.0);
 }
 
 void Rasterizer::triangle(std::span<const float> v0, std::span<const float> v1, std::span<const float> v2) {
@@ -210,6 +212,12 @@ void Rasterizer::raster_triangle(uint32_t i0, uint32_t i1, uint32_t i2) {
   const double* vb = &poly_[size_t(i1) * stride_];
   const double* vc = &poly_[size_t(i2) * stride_];
   const uint32_t comps = varyings_ * 4;
+  // The varyings' differences to vertex 0, once per triangle (the same
+  // double operations the per-lane formula would repeat).
+  for (uint32_t k = 0; k < comps; ++k) {
+    dvb_[k] = vb[k] - va[k];
+    dvc_[k] = vc[k] - va[k];
+  }
 
   for (int64_t qy = py_lo & ~int64_t(1); qy <= py_hi; qy += 2) {
     for (int64_t qx = px_lo & ~int64_t(1); qx <= px_hi; qx += 2) {
@@ -245,7 +253,7 @@ void Rasterizer::raster_triangle(uint32_t i0, uint32_t i1, uint32_t i2) {
         if (comps == 0) continue;
         float* out = batch_.values.data() + lane;
         for (uint32_t k = 0; k < comps; ++k)
-          out[size_t(k) * cap] = float(va[k] + r1 * (vb[k] - va[k]) + r2 * (vc[k] - va[k]));
+          out[size_t(k) * cap] = float(va[k] + r1 * dvb_[k] + r2 * dvc_[k]);
       }
       batch_.count += 4;
       ++stats_.quads;
