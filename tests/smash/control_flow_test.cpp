@@ -115,6 +115,79 @@ TEST_P(ControlFlow, NestedLoopsAndBreakAtTop) {
   }
 }
 
+// Registers a program reads before writing them unconditionally start every
+// run at 0, however the previous run of the same unit left them: here an
+// accumulator read inside the loop, an output written only under an IF, and
+// a temporary's component that only a conditional write reaches.
+TEST_P(ControlFlow, RegistersReadBeforeWrittenStartAtZeroEveryRun) {
+  formats::Module m = load(vertex_text(kConsts,
+                                       "  MOV r2.x, c1.x\n"
+                                       "  LOOP\n"
+                                       "    SGE r1.x, r0.x, i0.x\n"
+                                       "    BRK r1.x\n"
+                                       "    ADD r0.x, r0.x, c1.x\n"
+                                       "  ENDLOOP\n"
+                                       "  IF i0.y\n"
+                                       "    MOV o1.y, c0.z\n"
+                                       "    MOV r2.y, c0.y\n"
+                                       "  ENDIF\n"
+                                       "  MOV o0.x, r0.x\n"
+                                       "  MOV o0.y, r2.y\n"
+                                       "  MOV o0.z, r2.x"));
+  smash::ShaderUnit unit(m, 0, "zero", GetParam());
+  for (int pass = 0; pass < 3; ++pass) {
+    std::vector<Regs> lanes;
+    for (uint32_t l = 0; l < 130; ++l)
+      lanes.push_back({{float((l + uint32_t(pass) * 5) % 7), float((l + uint32_t(pass)) % 2), 0, 0}, {}, {}});
+    auto out = run(unit, m, lanes, nullptr, nullptr, {}, nullptr, 7.0f);
+    for (uint32_t l = 0; l < 130; ++l) {
+      const float n = lanes[l][0][0];
+      const bool y = lanes[l][0][1] != 0.0f;
+      EXPECT_EQ(out[l][0], (Vec4{n, y ? 2.0f : 0.0f, 1, 0})) << "pass " << pass << " lane " << l;
+      EXPECT_EQ(out[l][1], (Vec4{0, y ? 3.0f : 0.0f, 0, 0})) << "pass " << pass << " lane " << l;
+    }
+  }
+}
+
+// A loop that keeps only a few lanes, scattered over the batch (some 8-lane
+// groups with one lane left, some with none), with source modifiers and a
+// swizzle that reads what the instruction writes: every lane's result is its
+// own scalar computation.
+TEST_P(ControlFlow, FewLanesLeftInALoopComputeExactly) {
+  formats::Module m = load(vertex_text(kConsts,
+                                       "  MOV r0, c0.w\n"
+                                       "  MOV r3, i1\n"
+                                       "  LOOP\n"
+                                       "    SGE r1.x, r0.x, i0.x\n"
+                                       "    BRK r1.x\n"
+                                       "    ADD r0.x, r0.x, c1.x\n"
+                                       "    ADD r0.y, r0.y, -|i1.x|\n"
+                                       "    MOV r3.xy, r3.yx\n"
+                                       "    MAD r3.zw, r3, c0.y, -r3.xyxy\n"
+                                       "  ENDLOOP\n"
+                                       "  MOV o0, r0\n"
+                                       "  MOV o1, r3"));
+  smash::ShaderUnit unit(m, 0, "few", GetParam());
+  std::vector<Regs> lanes;
+  auto trips = [](uint32_t l) { return l % 13 == 3 ? float(5 + l % 4) : float(l % 3); };
+  for (uint32_t l = 0; l < 150; ++l)
+    lanes.push_back({{trips(l), 0, 0, 0}, {-float(l % 5) * 0.25f, float(l % 3), 0.5f, -1.0f}, {}});
+  auto out = run(unit, m, lanes);
+  for (uint32_t l = 0; l < 150; ++l) {
+    const int n = int(trips(l));
+    Vec4 r3 = lanes[l][1];
+    for (int k = 0; k < n; ++k) {
+      std::swap(r3[0], r3[1]);
+      r3[2] = r3[2] * 2.0f - r3[0];
+      r3[3] = r3[3] * 2.0f - r3[1];
+    }
+    const float y = -float(n) * std::fabs(lanes[l][1][0]);
+    EXPECT_EQ(out[l][0][0], float(n)) << l;
+    EXPECT_FLOAT_EQ(out[l][0][1], y) << l;
+    EXPECT_EQ(out[l][1], r3) << l;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(AllModes, ControlFlow, ::testing::ValuesIn(kAllModes),
                          [](const auto& p) { return std::string(smash::precision_name(p.param)); });
 

@@ -223,6 +223,7 @@ void sample_impl(Texture::Data& data, const Sampler& smp, const LookupArgs& args
   // Without a MIP filter and with one filter for both cases, every lambda
   // reads the same level the same way: the LOD need not be computed.
   const bool lod_matters = smp.mip != MipFilter::None || smp.min != smp.mag;
+  bool mips_ready = false;
 
   for (uint32_t l = 0; l < args.lanes; ++l) {
     if (args.active && args.active[l] == 0) continue;
@@ -264,7 +265,10 @@ void sample_impl(Texture::Data& data, const Sampler& smp, const LookupArgs& args
     } else if (smp.mip == MipFilter::None) {
       lookup_level<F>(data.base, channels, dims, st, wrap, smp.min, face, acc);
     } else {
-      data.ensure_mips();
+      if (!mips_ready) {  // once per call, on the first lane that minifies
+        data.ensure_mips();
+        mips_ready = true;
+      }
       const uint32_t q = data.built_levels() - 1;
       const double lam = std::min(lambda, static_cast<double>(q) + 1.0);  // bounded before int conversion
       if (smp.mip == MipFilter::Nearest) {

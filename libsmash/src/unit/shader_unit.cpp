@@ -196,6 +196,9 @@ class Executor final : public ExecBase {
     };
     std::vector<int32_t> loop_frames;
     int32_t depth = 0, max_depth = 0;
+    // Per output and temporary row (from out_row_): written unconditionally
+    // so far; read before that.
+    std::vector<bool> written(4 * (no_ + nt_), false), needs_zero(4 * (no_ + nt_), false);
     ins_.resize(code.size());
     source_ = code;
     for (size_t pc = 0; pc < code.size(); ++pc) {
@@ -230,9 +233,21 @@ class Executor final : public ExecBase {
           s.need = in.dst.mask;
         else
           s.need = 0xF;
+        // A temporary or output component read before any unconditional
+        // write to it reads the 0 every run starts with.
+        if (o.file == RegFile::Temp || o.file == RegFile::Output)
+          for (int c = 0; c < 4; ++c)
+            if (s.need >> c & 1) {
+              const uint32_t rc = r + uint32_t(formats::swizzle_component(o.swizzle, c));
+              if (!written[rc - out_row_]) needs_zero[rc - out_row_] = true;
+            }
         ++I.nsrc;
       }
       if (info.has(formats::kTexture)) uses_textures_ = true;
+      // Outside IF and LOOP a write reaches every active lane.
+      if (info.has_dst() && depth == 0 && (in.dst.file == RegFile::Temp || in.dst.file == RegFile::Output))
+        for (uint32_t c = 0; c < 4; ++c)
+          if (in.dst.mask >> c & 1) written[reg_row(in.dst.file, in.dst.index) + c - out_row_] = true;
 
       switch (in.op) {
         case Opcode::If:
@@ -278,6 +293,11 @@ class Executor final : public ExecBase {
       }
     }
     stack_.resize(size_t(max_depth));
+    // Rows each run must clear: temporaries read before an unconditional
+    // write, and output components not written unconditionally (every
+    // output component of a lane is reported; unwritten ones are 0).
+    for (uint32_t k = 0; k < 4 * (no_ + nt_); ++k)
+      if (needs_zero[k] || (k < 4 * no_ && !written[k])) zero_rows_.push_back(out_row_ + k);
   }
 
   bool uses_textures() const { return uses_textures_; }
@@ -558,14 +578,15 @@ class Executor final : public ExecBase {
 
   template <bool kStats>
   void run_chunk(Batch& b, uint32_t base, uint32_t n, TextureUnits* tex, Stats* st) {
-    // Load inputs; clear outputs and temporaries (deterministic results).
+    // Load inputs; clear the outputs and temporaries that could be read or
+    // reported before the program writes them (deterministic results).
     for (uint32_t r = 0; r < 4 * ni_; ++r) {
       T* d = row(in_row_ + r);
       const float* s = b.inputs.data() + size_t(r) * b.count + base;
       for (uint32_t l = 0; l < n; ++l) d[l] = P::load(static_cast<T>(s[l]));
       for (uint32_t l = n; l < W; ++l) d[l] = T(0);
     }
-    std::fill(row(out_row_), row(const_row_), T(0));
+    for (uint32_t r : zero_rows_) std::fill(row(r), row(r + 1), T(0));
     for (uint32_t l = 0; l < W; ++l) {
       mask_[l] = l < n ? 1u : 0u;
       live_[l] = (l < n && (b.live.empty() || b.live[base + l] != 0)) ? 1u : 0u;
@@ -813,6 +834,7 @@ class Executor final : public ExecBase {
   uint32_t ni_ = 0, no_ = 0, nt_ = 0, nc_ = 0;
   uint32_t in_row_ = 0, out_row_ = 0, temp_row_ = 0, const_row_ = 0, res_row_ = 0, scratch_row_ = 0;
   std::vector<uint32_t> consts_;  // constant register of each broadcast slot
+  std::vector<uint32_t> zero_rows_;  // output and temporary rows cleared per run
   std::vector<T> regs_;
   std::vector<float> tex_;
   std::vector<Ins> ins_;
