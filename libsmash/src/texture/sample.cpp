@@ -78,7 +78,7 @@ struct Axis {
 
 // Indices inside the level (every tap of a reduced coordinate but the ones
 // past an edge) take the early return: the modulo is for the rest.
-uint32_t wrap_index(int64_t i, int64_t n, Wrap w) {
+[[gnu::always_inline]] inline uint32_t wrap_index(int64_t i, int64_t n, Wrap w) {
   if (i >= 0 && i < n) return static_cast<uint32_t>(i);
   switch (w) {
     case Wrap::Repeat:
@@ -95,7 +95,7 @@ uint32_t wrap_index(int64_t i, int64_t n, Wrap w) {
 
 // Reduces a normalized coordinate to texel space u (bounded: [0, n] or
 // [0, 2n]) and returns the tap(s) of one axis.
-Axis make_axis(float coord, uint32_t size, Wrap w, Filter f) {
+[[gnu::always_inline]] inline Axis make_axis(float coord, uint32_t size, Wrap w, Filter f) {
   double s = static_cast<double>(coord);
   if (std::isnan(s)) s = 0.0;
   switch (w) {

@@ -83,11 +83,19 @@ inline size_t bytes_per_channel(TexelFormat f) {
   return 4;
 }
 
+// k / 255 for every byte k, correctly rounded (a table: a division per
+// texel channel was a measurable share of a lookup).
+inline constexpr std::array<float, 256> kUnorm8 = [] {
+  std::array<float, 256> t{};
+  for (int k = 0; k < 256; ++k) t[static_cast<size_t>(k)] = static_cast<float>(k) / 255.0f;
+  return t;
+}();
+
 // Reads channel value `i` (an index into the channel array) as a float.
 template <TexelFormat F>
 inline float load(const uint8_t* base, size_t i) {
   if constexpr (F == TexelFormat::U8) {
-    return static_cast<float>(base[i]) / 255.0f;  // correctly rounded k / 255
+    return kUnorm8[base[i]];
   } else if constexpr (F == TexelFormat::U16) {
     uint16_t v;
     std::memcpy(&v, base + 2 * i, 2);

@@ -117,6 +117,7 @@ class Executor final : public ExecBase {
     Opcode op = Opcode::Mov;
     uint8_t control = 0;
     uint8_t mask = 0xF;
+    int8_t single = -1;  // the one component the write mask names, or -1
     T* dst[4] = {};
     Src s[3];
     uint8_t nsrc = 0;
@@ -208,6 +209,7 @@ class Executor final : public ExecBase {
       I.op = in.op;
       I.control = in.control;
       I.mask = in.dst.mask;
+      if (std::popcount(unsigned(in.dst.mask)) == 1) I.single = int8_t(std::countr_zero(unsigned(in.dst.mask)));
       if (info.has_dst()) {
         uint32_t r = reg_row(in.dst.file, in.dst.index);
         for (uint32_t c = 0; c < 4; ++c) I.dst[c] = row(r + c);
@@ -386,6 +388,25 @@ class Executor final : public ExecBase {
   // Per-component operation of NS sources: dst.c = f(s0.c, s1.c, s2.c).
   template <int NS, class F>
   void percomp(const Ins& I, F f) {
+    if (I.single >= 0) {
+      // One component written (scalar code, the common case): no loop over
+      // components, and the result can go straight back.
+      const int c = I.single;
+      for_lanes([&](uint32_t l0, auto len) SMASH_INLINE_LAMBDA {
+        constexpr uint32_t L = decltype(len)::value;
+        T buf[NS][L], r[L];
+        const T* a[NS];
+        for (int k = 0; k < NS; ++k) a[k] = load<L>(I.s[k], c, l0, buf[k]);
+        if constexpr (NS == 1)
+          for (uint32_t i = 0; i < L; ++i) r[i] = f(a[0][i]);
+        else if constexpr (NS == 2)
+          for (uint32_t i = 0; i < L; ++i) r[i] = f(a[0][i], a[1][i]);
+        else
+          for (uint32_t i = 0; i < L; ++i) r[i] = f(a[0][i], a[1][i], a[2][i]);
+        write<L>(I, uint32_t(c), l0, r);
+      });
+      return;
+    }
     for_lanes([&](uint32_t l0, auto len) SMASH_INLINE_LAMBDA {
       constexpr uint32_t L = decltype(len)::value;
       T res[4][L];
