@@ -46,7 +46,7 @@ using formats::Vec4;
 constexpr uint32_t W = kBatchWidth;
 // Lanes per group: two quads, and one AVX register of floats.
 constexpr uint32_t G = 8;
-static_assert(W % G == 0 && W / G <= 32 && G % 4 == 0);
+static_assert(W % G == 0 && W / G < 32 && G % 4 == 0);
 using Mask = std::array<uint32_t, W>;
 
 uint64_t count_lanes(const Mask& m) {
@@ -118,6 +118,7 @@ class Executor final : public ExecBase {
     uint8_t control = 0;
     uint8_t mask = 0xF;
     int8_t single = -1;  // the one component the write mask names, or -1
+    bool plain = true;   // no source has a modifier
     T* dst[4] = {};
     Src s[3];
     uint8_t nsrc = 0;
@@ -229,6 +230,7 @@ class Executor final : public ExecBase {
         }
         s.neg = o.negate;
         s.abs = o.abs;
+        if (s.neg || s.abs) I.plain = false;
         if (info.has(formats::kScalar) || in.op == Opcode::If || in.op == Opcode::Brk)
           s.need = 1;
         else if (per_component(in.op) || in.op == Opcode::Ddx || in.op == Opcode::Ddy)
@@ -388,9 +390,27 @@ class Executor final : public ExecBase {
   // Per-component operation of NS sources: dst.c = f(s0.c, s1.c, s2.c).
   template <int NS, class F>
   void percomp(const Ins& I, F f) {
+    if (I.single >= 0 && I.plain) {
+      // One component written, no source modifier (scalar code, the common
+      // case): the source rows are resolved once, not per group.
+      const int c = I.single;
+      const T* p[NS];
+      for (int k = 0; k < NS; ++k) p[k] = I.s[k].p[c];
+      for_lanes([&](uint32_t l0, auto len) SMASH_INLINE_LAMBDA {
+        constexpr uint32_t L = decltype(len)::value;
+        T r[L];
+        if constexpr (NS == 1)
+          for (uint32_t i = 0; i < L; ++i) r[i] = f(p[0][l0 + i]);
+        else if constexpr (NS == 2)
+          for (uint32_t i = 0; i < L; ++i) r[i] = f(p[0][l0 + i], p[1][l0 + i]);
+        else
+          for (uint32_t i = 0; i < L; ++i) r[i] = f(p[0][l0 + i], p[1][l0 + i], p[2][l0 + i]);
+        write<L>(I, uint32_t(c), l0, r);
+      });
+      return;
+    }
     if (I.single >= 0) {
-      // One component written (scalar code, the common case): no loop over
-      // components, and the result can go straight back.
+      // One component written: no loop over components.
       const int c = I.single;
       for_lanes([&](uint32_t l0, auto len) SMASH_INLINE_LAMBDA {
         constexpr uint32_t L = decltype(len)::value;
@@ -491,19 +511,21 @@ class Executor final : public ExecBase {
     }
   }
 
-  void update_mask() {
-    uint32_t all = 1, groups = 0;
-    for (uint32_t g = 0; g < W / G; ++g) {
-      uint32_t any = 0;
+  // Recomputes the group bits and blend words of the groups in `changed`
+  // (the others' lanes must be as they were).
+  void update_mask(uint32_t changed = kAllGroups) {
+    for (uint32_t g = changed; g; g &= g - 1) {
+      const uint32_t k = uint32_t(std::countr_zero(g)), l0 = k * G;
+      uint32_t any = 0, all = 1;
       for (uint32_t i = 0; i < G; ++i) {
-        any |= mask_[g * G + i];
-        all &= mask_[g * G + i];
+        any |= mask_[l0 + i];
+        all &= mask_[l0 + i];
+        select_[l0 + i] = Bits(0) - Bits(mask_[l0 + i]);
       }
-      groups |= (any ? 1u : 0u) << g;
+      groups_ = (groups_ & ~(1u << k)) | (any << k);
+      full_ = (full_ & ~(1u << k)) | (all << k);
     }
-    all_active_ = all != 0;
-    groups_ = groups;
-    for (uint32_t l = 0; l < W; ++l) select_[l] = Bits(0) - Bits(mask_[l]);
+    all_active_ = full_ == kAllGroups;
   }
 
   // After a BRK or an ENDIF inside a loop left no lane active: go to the
@@ -801,12 +823,16 @@ class Executor final : public ExecBase {
           const T* a[4];
           fetch(I.s[0], a);
           Mask& gone = stack_[size_t(I.frame)].cond;
-          for (uint32_t l = 0; l < W; ++l) {
-            uint32_t leave = mask_[l] & (a[0][l] != T(0) ? 1u : 0u);
-            gone[l] |= leave;
-            mask_[l] &= ~leave;
+          // Only lanes of active groups can leave.
+          const uint32_t before = groups_;
+          for (uint32_t g = before; g; g &= g - 1) {
+            const uint32_t l0 = uint32_t(std::countr_zero(g)) * G;
+            uint32_t leave[G];  // a local: the loops below cannot alias
+            for (uint32_t i = 0; i < G; ++i) leave[i] = mask_[l0 + i] & (a[0][l0 + i] != T(0) ? 1u : 0u);
+            for (uint32_t i = 0; i < G; ++i) gone[l0 + i] |= leave[i];
+            for (uint32_t i = 0; i < G; ++i) mask_[l0 + i] &= ~leave[i];
           }
-          update_mask();
+          update_mask(before);
           if (!groups_) {
             pc = skip_empty(I);
             continue;
@@ -863,7 +889,9 @@ class Executor final : public ExecBase {
   std::vector<Frame> stack_;
   Mask mask_{}, live_{}, killed_{};
   bool all_active_ = false;
+  static constexpr uint32_t kAllGroups = (1u << (W / G)) - 1;
   uint32_t groups_ = 0;  // bit g: group g (lanes gG .. gG+G-1) has an active lane
+  uint32_t full_ = 0;    // bit g: every lane of group g is active
   std::array<Bits, W> select_{};  // mask_ as all-ones / all-zeros words of T's width
 };
 
