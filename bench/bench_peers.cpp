@@ -16,6 +16,7 @@
 // row-major, uploaded with transpose), the same texels and samplers. The
 // hidden attribute of the vertex shaders (inverse(modelview), which our
 // compiler lifts to the host) is computed on the host for Mesa too.
+#include "machine_info.h"
 #include "formats/noise_permutation.h"
 #include <algorithm>
 #include <array>
@@ -836,26 +837,8 @@ int main(int argc, char** argv) {
   std::printf("bench_peers: built without Mesa (EGL/OpenGL not found at configure time): Mesa rows skipped\n");
 #endif
   auto machine = [] {
-    std::string model = "?", load = "?";
-    if (FILE* f = std::fopen("/proc/cpuinfo", "r")) {
-      char line[512];
-      while (std::fgets(line, sizeof line, f)) {
-        if (std::strncmp(line, "model name", 10) == 0) {
-          const char* colon = std::strchr(line, ':');
-          model = colon ? colon + 2 : line;
-          model.erase(model.find_last_not_of("\n") + 1);
-          break;
-        }
-      }
-      std::fclose(f);
-    }
-    if (FILE* f = std::fopen("/proc/loadavg", "r")) {
-      char line[128] = {};
-      if (std::fgets(line, sizeof line, f)) load = std::string(line, std::strcspn(line, "\n"));
-      std::fclose(f);
-    }
-    std::printf("machine: %u cores (%s), load average %s\n", std::thread::hardware_concurrency(), model.c_str(),
-                load.c_str());
+    std::printf("machine: %u cores (%s), load average %s\n", std::thread::hardware_concurrency(),
+                bench::cpu_model().c_str(), bench::load_average().c_str());
   };
   machine();
   std::vector<Row> rows;

@@ -42,6 +42,7 @@
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 
+#include "machine_info.h"
 #include "formats/smb.h"
 #include "formats/text.h"
 #include "smash/context.h"
@@ -571,32 +572,6 @@ void write_plot(const std::string& path, const std::vector<std::vector<Row>>& al
                                      img.geterror().c_str());
 }
 
-std::string load_average() {
-  std::string load = "?";
-  if (FILE* f = std::fopen("/proc/loadavg", "r")) {
-    char line[128] = {};
-    if (std::fgets(line, sizeof line, f)) load = std::string(line, std::strcspn(line, "\n"));
-    std::fclose(f);
-  }
-  return load;
-}
-
-std::string cpu_model() {
-  std::string model = "?";
-  if (FILE* f = std::fopen("/proc/cpuinfo", "r")) {
-    char line[512];
-    while (std::fgets(line, sizeof line, f)) {
-      if (std::strncmp(line, "model name", 10) == 0) {
-        const char* colon = std::strchr(line, ':');
-        model = colon ? colon + 2 : line;
-        model.erase(model.find_last_not_of("\n") + 1);
-        break;
-      }
-    }
-    std::fclose(f);
-  }
-  return model;
-}
 
 }  // namespace
 
@@ -607,7 +582,7 @@ int main(int argc, char** argv) {
   std::time_t now = std::time(nullptr);
   std::strftime(date, sizeof date, "%Y-%m-%d %H:%M", std::localtime(&now));
   std::printf("bench_scaling: %s, %u cores (%s), load average %s\n", date, std::thread::hardware_concurrency(),
-              cpu_model().c_str(), load_average().c_str());
+              bench::cpu_model().c_str(), bench::load_average().c_str());
   std::printf("accurate precision, %u thread(s), median of %d runs per point; frame = clear + draw\n", o.threads,
               o.runs);
   std::printf("columns: spread = (max - min) / median over the runs; ratio = ms/unit over the first point's\n"
@@ -635,7 +610,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_scaling: %s\n", e.what());
     return 1;
   }
-  std::printf("\nload average at the end: %s\n", load_average().c_str());
+  std::printf("\nload average at the end: %s\n", bench::load_average().c_str());
   if (!o.csv.empty()) {
     std::vector<Row> flat;
     for (const auto& rows : all) flat.insert(flat.end(), rows.begin(), rows.end());

@@ -387,6 +387,17 @@ class Executor final : public ExecBase {
       if (I.mask >> c & 1) write<L>(I, c, l0, r);
   }
 
+  // r[i] = f(a[0][off + i], ...) for i < L (r is a local: no aliasing).
+  template <uint32_t L, int NS, class F>
+  SMASH_INLINE static void apply(F f, const T* const* a, uint32_t off, T* r) {
+    if constexpr (NS == 1)
+      for (uint32_t i = 0; i < L; ++i) r[i] = f(a[0][off + i]);
+    else if constexpr (NS == 2)
+      for (uint32_t i = 0; i < L; ++i) r[i] = f(a[0][off + i], a[1][off + i]);
+    else
+      for (uint32_t i = 0; i < L; ++i) r[i] = f(a[0][off + i], a[1][off + i], a[2][off + i]);
+  }
+
   // Per-component operation of NS sources: dst.c = f(s0.c, s1.c, s2.c).
   template <int NS, class F>
   void percomp(const Ins& I, F f) {
@@ -399,12 +410,7 @@ class Executor final : public ExecBase {
       for_lanes([&](uint32_t l0, auto len) SMASH_INLINE_LAMBDA {
         constexpr uint32_t L = decltype(len)::value;
         T r[L];
-        if constexpr (NS == 1)
-          for (uint32_t i = 0; i < L; ++i) r[i] = f(p[0][l0 + i]);
-        else if constexpr (NS == 2)
-          for (uint32_t i = 0; i < L; ++i) r[i] = f(p[0][l0 + i], p[1][l0 + i]);
-        else
-          for (uint32_t i = 0; i < L; ++i) r[i] = f(p[0][l0 + i], p[1][l0 + i], p[2][l0 + i]);
+        apply<L, NS>(f, p, l0, r);
         write<L>(I, uint32_t(c), l0, r);
       });
       return;
@@ -417,12 +423,7 @@ class Executor final : public ExecBase {
         T buf[NS][L], r[L];
         const T* a[NS];
         for (int k = 0; k < NS; ++k) a[k] = load<L>(I.s[k], c, l0, buf[k]);
-        if constexpr (NS == 1)
-          for (uint32_t i = 0; i < L; ++i) r[i] = f(a[0][i]);
-        else if constexpr (NS == 2)
-          for (uint32_t i = 0; i < L; ++i) r[i] = f(a[0][i], a[1][i]);
-        else
-          for (uint32_t i = 0; i < L; ++i) r[i] = f(a[0][i], a[1][i], a[2][i]);
+        apply<L, NS>(f, a, 0, r);
         write<L>(I, uint32_t(c), l0, r);
       });
       return;
@@ -435,13 +436,7 @@ class Executor final : public ExecBase {
         T buf[NS][L];
         const T* a[NS];
         for (int k = 0; k < NS; ++k) a[k] = load<L>(I.s[k], int(c), l0, buf[k]);
-        T* r = res[c];
-        if constexpr (NS == 1)
-          for (uint32_t i = 0; i < L; ++i) r[i] = f(a[0][i]);
-        else if constexpr (NS == 2)
-          for (uint32_t i = 0; i < L; ++i) r[i] = f(a[0][i], a[1][i]);
-        else
-          for (uint32_t i = 0; i < L; ++i) r[i] = f(a[0][i], a[1][i], a[2][i]);
+        apply<L, NS>(f, a, 0, res[c]);
       }
       write_all<L>(I, l0, res);
     });
