@@ -57,6 +57,14 @@ std::string_view mesh_array_name(MeshArray a) {
 
 namespace {
 
+// A path that cannot even be looked up (a component longer than the file
+// system allows, a loop of links) counts as absent: the caller's "does not
+// exist" error names it, where std::filesystem would throw its own error.
+bool path_exists(const fs::path& p) {
+  std::error_code ec;
+  return fs::exists(p, ec);
+}
+
 // ------------------------------------------------------------------ meshes
 
 uint32_t mesh_array_components(MeshArray a) { return a == MeshArray::Uv ? 2 : 3; }
@@ -565,7 +573,7 @@ SceneTexture parse_texture(const Parser& p, const formats::Module& module, const
     if (v.contains("format")) p.fail(path + "/format", "'format' is for procedural textures; a file keeps its own format");
     std::string at = path + "/file";
     std::string file = p.resolve(p.string(v["file"], at));
-    if (!fs::exists(file)) p.fail(at, "the image '" + file + "' does not exist (paths are relative to the scene file)");
+    if (!path_exists(file)) p.fail(at, "the image '" + file + "' does not exist (paths are relative to the scene file)");
     try {
       out.texture = Texture::load(file, target);
     } catch (const std::exception& e) {
@@ -632,7 +640,7 @@ SceneTexture parse_texture(const Parser& p, const formats::Module& module, const
 // ---------------------------------------------------------------- geometry
 
 Mesh load_obj(const Parser& p, const std::string& file, const std::string& path) {
-  if (!fs::exists(file)) p.fail(path, "the OBJ file '" + file + "' does not exist (paths are relative to the scene file)");
+  if (!path_exists(file)) p.fail(path, "the OBJ file '" + file + "' does not exist (paths are relative to the scene file)");
   tinyobj::attrib_t attrib;
   std::vector<tinyobj::shape_t> shapes;
   std::vector<tinyobj::material_t> materials;
@@ -808,7 +816,7 @@ Scene parse_scene(std::string_view text, const std::string& path, const formats:
   // The artifact, and its manifest when one lies beside it.
   if (!j.contains("artifact")) p.fail("", "missing 'artifact': the path of the .smb to render, relative to the scene file");
   s.artifact = p.resolve(p.string(j["artifact"], "/artifact"));
-  if (!fs::exists(s.artifact))
+  if (!path_exists(s.artifact))
     p.fail("/artifact", "the artifact '" + s.artifact +
                             "' does not exist (paths are relative to the scene file; build it first, e.g. with shc asm)");
   std::vector<uint8_t> bytes;
@@ -824,7 +832,7 @@ Scene parse_scene(std::string_view text, const std::string& path, const formats:
   if (s.module.levels.size() < 2) p.fail("/artifact", "the artifact '" + s.artifact + "' has no fragment level to render");
   fs::path manifest = fs::path(s.artifact).replace_extension(".json");
   std::error_code ec;
-  if (fs::exists(manifest) && !fs::equivalent(manifest, fs::path(path), ec)) {
+  if (path_exists(manifest) && !fs::equivalent(manifest, fs::path(path), ec)) {
     s.manifest = manifest.string();
     try {
       std::vector<uint8_t> m = formats::read_file_bytes(s.manifest, 64u << 20);

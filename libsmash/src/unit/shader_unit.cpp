@@ -157,8 +157,7 @@ class Executor final : public ExecBase {
     out_row_ = in_row_ + 4 * ni_;
     temp_row_ = out_row_ + 4 * no_;
     const_row_ = temp_row_ + 4 * nt_;
-    res_row_ = const_row_ + 4 * nc_;
-    scratch_row_ = res_row_ + 4;
+    scratch_row_ = const_row_ + 4 * nc_;
     size_t rows = scratch_row_ + 12;
     regs_.assign(rows * W, T(0));
     tex_.assign(size_t(17) * W, 0.0f);
@@ -172,7 +171,7 @@ class Executor final : public ExecBase {
         case RegFile::Constant: return const_row_ + 4 * slot_of[index];
         case RegFile::TexUnit: break;
       }
-      return res_row_;  // unreachable for a validated program
+      return scratch_row_;  // unreachable for a validated program
     };
 
     // Control-flow structure: static frame depth and jump targets.
@@ -337,7 +336,7 @@ class Executor final : public ExecBase {
   // writes (no aliasing for the vectorizer to fear, no swizzle hazards).
   template <class K>
   SMASH_INLINE void for_lanes(K&& k) {
-    if (all_active_) {
+    if (full_ == kAllGroups) {  // every lane active
       k(0u, std::integral_constant<uint32_t, W>{});
       return;
     }
@@ -520,7 +519,6 @@ class Executor final : public ExecBase {
       groups_ = (groups_ & ~(1u << k)) | (any << k);
       full_ = (full_ & ~(1u << k)) | (all << k);
     }
-    all_active_ = full_ == kAllGroups;
   }
 
   // After a BRK or an ENDIF inside a loop left no lane active: go to the
@@ -874,7 +872,7 @@ class Executor final : public ExecBase {
   bool fragment_;
   bool uses_textures_ = false;
   uint32_t ni_ = 0, no_ = 0, nt_ = 0, nc_ = 0;
-  uint32_t in_row_ = 0, out_row_ = 0, temp_row_ = 0, const_row_ = 0, res_row_ = 0, scratch_row_ = 0;
+  uint32_t in_row_ = 0, out_row_ = 0, temp_row_ = 0, const_row_ = 0, scratch_row_ = 0;
   std::vector<uint32_t> consts_;  // constant register of each broadcast slot
   std::vector<uint32_t> zero_rows_;  // output and temporary rows cleared per run
   std::vector<T> regs_;
@@ -883,7 +881,6 @@ class Executor final : public ExecBase {
   std::vector<Instruction> source_;
   std::vector<Frame> stack_;
   Mask mask_{}, live_{}, killed_{};
-  bool all_active_ = false;
   static constexpr uint32_t kAllGroups = (1u << (W / G)) - 1;
   uint32_t groups_ = 0;  // bit g: group g (lanes gG .. gG+G-1) has an active lane
   uint32_t full_ = 0;    // bit g: every lane of group g is active
