@@ -87,6 +87,61 @@ TEST(Render, ImageIsBitIdenticalForEveryThreadCount) {
   }
 }
 
+// Statistics do not depend on the thread count either (with several
+// threads each renders a band of rows; see Context's draw).
+TEST(Render, StatisticsAreTheSameForEveryThreadCount) {
+  auto stats = [](uint32_t threads) {
+    smash::ContextOptions o;
+    o.threads = threads;
+    o.stats = true;
+    smash::Context ctx(o);
+    ctx.bind_program(phong_module(), "phong.smb");
+    phong_scene::render(ctx, 96, 24, 12);
+    return ctx.stats();
+  };
+  const smash::RenderStats one = stats(1);
+  ASSERT_GT(one.fragments_written, 1000u);
+  for (uint32_t t : {2u, 3u}) {
+    SCOPED_TRACE(std::to_string(t) + " threads");
+    const smash::RenderStats s = stats(t);
+    EXPECT_EQ(s.vertices, one.vertices);
+    EXPECT_EQ(s.triangles, one.triangles);
+    EXPECT_EQ(s.instructions[0], one.instructions[0]);
+    EXPECT_EQ(s.instructions[1], one.instructions[1]);
+    EXPECT_EQ(s.fragments_shaded, one.fragments_shaded);
+    EXPECT_EQ(s.fragments_written, one.fragments_written);
+    EXPECT_EQ(s.fragments_killed, one.fragments_killed);
+    EXPECT_EQ(s.texture_lookups, one.texture_lookups);
+    EXPECT_EQ(s.raster.quads, one.raster.quads);
+    EXPECT_EQ(s.raster.fragments_live, one.raster.fragments_live);
+    EXPECT_EQ(s.raster.triangles_drawn, one.raster.triangles_drawn);
+    EXPECT_EQ(s.raster_to_fragment.words, one.raster_to_fragment.words);
+    EXPECT_EQ(s.fragment_to_compositor.words, one.fragment_to_compositor.words);
+  }
+}
+
+// A fragment program that moves its fragments (here: writes its position
+// transposed, so a fragment lands in another row) cannot be split into row
+// bands; it still renders the same image with any number of threads.
+TEST(Render, MovedFragmentsAreTheSameForEveryThreadCount) {
+  std::string text = read_text(std::string(SH_SOURCE_DIR) + "/examples/asm/phong.sasm");
+  const std::string mov = "MOV o2.xy, i5";
+  ASSERT_NE(text.find(mov), std::string::npos);
+  text.replace(text.find(mov), mov.size(), "MOV o2.xy, i5.yx");
+  const formats::Module moved = formats::read_smb(formats::write_smb(formats::assemble(text)));
+  auto draw = [&](const formats::Module& m, uint32_t threads) {
+    smash::ContextOptions o;
+    o.threads = threads;
+    smash::Context ctx(o);
+    ctx.bind_program(m, "phong.smb");
+    phong_scene::render(ctx, 96, 24, 12);
+    return ctx.framebuffer().rgba8();
+  };
+  const std::vector<uint8_t> one = draw(moved, 1);
+  EXPECT_FALSE(one == draw(phong_module(), 1));  // the transposition shows
+  for (uint32_t t : {2u, 3u}) EXPECT_TRUE(draw(moved, t) == one) << t << " threads";
+}
+
 TEST(Render, PrecisionModesAgreeClosely) {
   smash::ContextOptions o;
   o.precision = smash::Precision::Reference;

@@ -1,9 +1,11 @@
 // The rasterizer's interface: batches, configuration errors, statistics,
 // batching invariance.
 #include <algorithm>
+#include <array>
 #include <cstring>
 #include <random>
 #include <stdexcept>
+#include <string>
 
 #include "raster_test_util.h"
 
@@ -119,6 +121,62 @@ TEST(RasterBatching, SameFragmentsWhateverTheBatchSize) {
     cat.insert(cat.end(), o.frags.begin(), o.frags.end());
   }
   EXPECT_TRUE(same(base.frags, cat));
+}
+
+// Row bands: each band emits exactly the quads of the unbanded rasterizer
+// whose row lies in its stripes, bit for bit and in the same order, so the
+// bands together cover every pixel once. Stripes of 2 rows, of 16, and of
+// more rows than the framebuffer (all in band 0).
+TEST(RasterBands, EachBandEmitsItsStripesOfTheUnbandedFragments) {
+  constexpr uint32_t W = 61, H = 47;  // odd: the last quad row is clamped
+  std::mt19937 rng(77);
+  std::uniform_real_distribution<double> pos(-1.3, 1.3), w(0.2, 3.0), val(-10, 10);
+  std::vector<Tri> tris;
+  for (int i = 0; i < 80; ++i) {
+    Tri t;
+    for (auto& v : t) {
+      const double ww = w(rng);
+      v = clip_vertex(pos(rng) * ww, pos(rng) * ww, pos(rng) * ww * 0.5, ww, {float(val(rng)), float(val(rng)), float(val(rng)), float(val(rng))});
+    }
+    tris.push_back(t);
+  }
+  const Output base = render(W, H, 1, tris);
+  ASSERT_EQ(base.bad_lanes, 0u);
+  ASSERT_GT(base.stats.quads, 500u);
+  for (uint32_t rows : {2u, 16u, 64u}) {
+    for (uint32_t count : {2u, 3u}) {
+      uint64_t quads = 0;
+      for (uint32_t band = 0; band < count; ++band) {
+        SCOPED_TRACE("rows " + std::to_string(rows) + ", band " + std::to_string(band) + " of " + std::to_string(count));
+        RasterConfig bc;
+        bc.band_rows = rows;
+        bc.band_count = count;
+        bc.band_index = band;
+        const Output o = render(W, H, 1, tris, CullMode::None, 64, bc);
+        EXPECT_EQ(o.bad_lanes, 0u);
+        std::vector<Frag> expected;
+        for (size_t q = 0; q + 4 <= base.frags.size(); q += 4)
+          if ((base.frags[q].y / rows) % count == band)  // a quad's first lane holds its row
+            expected.insert(expected.end(), base.frags.begin() + q, base.frags.begin() + q + 4);
+        EXPECT_TRUE(o.frags == expected) << o.frags.size() << " fragments against " << expected.size();
+        EXPECT_EQ(o.stats.triangles_in, base.stats.triangles_in);
+        EXPECT_EQ(o.stats.triangles_drawn, base.stats.triangles_drawn);
+        quads += o.stats.quads;
+      }
+      EXPECT_EQ(quads, base.stats.quads);
+    }
+  }
+}
+
+TEST(RasterConfigErrors, BadBands) {
+  RasterConfig c;
+  c.width = c.height = 16;
+  for (auto [rows, count, index] : {std::array<uint32_t, 3>{0, 1, 0}, {3, 2, 0}, {16, 0, 0}, {16, 2, 2}}) {
+    c.band_rows = rows;
+    c.band_count = count;
+    c.band_index = index;
+    EXPECT_THROW(Rasterizer(c, 1, 64, nullptr), std::invalid_argument) << rows << " " << count << " " << index;
+  }
 }
 
 }  // namespace

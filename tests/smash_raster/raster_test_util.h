@@ -46,11 +46,12 @@ struct Output {
 // (clamped into the framebuffer), no lane lies outside the framebuffer and a
 // live lane is never a clamped one.
 inline Output render(uint32_t width, uint32_t height, uint32_t varyings, const std::vector<Tri>& tris,
-                     CullMode cull = CullMode::None, uint32_t batch_lanes = 64) {
+                     CullMode cull = CullMode::None, uint32_t batch_lanes = 64,
+                     const RasterConfig& bands = {}) {
   Output out;
   out.width = width;
   out.height = height;
-  RasterConfig config;
+  RasterConfig config = bands;
   config.width = width;
   config.height = height;
   config.cull = cull;

@@ -48,6 +48,16 @@ struct RasterConfig {
   // coordinates (y down) their signed area (x1-x0)(y2-y0) - (x2-x0)(y1-y0)
   // is negative.
   CullMode cull = CullMode::None;
+  // Row bands, for rendering one framebuffer with several rasterizers at
+  // once: the rows are cut into stripes of band_rows rows (even, so quads
+  // stay whole), stripe k belongs to band k % band_count, and this
+  // rasterizer emits only the quads of band band_index. The defaults emit
+  // every row. Per-pixel results do not depend on the band (see
+  // Rasterizer), so the union of the bands' fragments is the unbanded
+  // rasterizer's, pixel for pixel.
+  uint32_t band_rows = 16;
+  uint32_t band_count = 1;
+  uint32_t band_index = 0;
 };
 
 // Fragments in 2x2 quads, structure-of-arrays. Lane 4q+i is pixel i of quad
@@ -89,7 +99,9 @@ class Rasterizer {
   // `varyings` = the number of vertex outputs before the position.
   // Fragments are delivered to `sink` in batches of `batch_lanes` lanes.
   // Throws std::invalid_argument if batch_lanes is not a positive multiple of
-  // 4 or the framebuffer is larger than kMaxFramebufferSize.
+  // 4, the framebuffer is larger than kMaxFramebufferSize, or the band
+  // settings are inconsistent (band_rows odd or 0, band_count 0,
+  // band_index >= band_count).
   //
   // Per-pixel results are a pure function of the triangle and the pixel
   // (never of batching or emission order): barycentrics are the exact int64

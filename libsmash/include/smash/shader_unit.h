@@ -59,8 +59,9 @@ struct Batch {
   // killed lanes keep the values the caller left there.
   std::vector<float> outputs;
   // Fragment levels: 1 for a covered fragment, 0 for a helper lane. Empty
-  // means every lane is live. count must be a multiple of 4 in fragment
-  // levels so quads stay whole (a partial last quad sees zeros).
+  // means every lane is live. In fragment levels whose program uses quads
+  // (DDX/DDY, lookups with implicit derivatives) count should be a multiple
+  // of 4 so quads stay whole (a partial last quad sees zeros).
   std::vector<uint8_t> live;
   // Out: 1 where a live lane executed KIL with a negative component.
   std::vector<uint8_t> killed;

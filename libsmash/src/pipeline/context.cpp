@@ -13,6 +13,7 @@
 #include <cstring>
 #include <map>
 #include <thread>
+#include <utility>
 
 #include "formats/smb.h"
 #include "pipeline/thread_pool.h"
@@ -92,6 +93,42 @@ class StorageRoundTrip {
   uint32_t components_;
 };
 
+// Whether fragment level `l1` writes the pixel position it was given, so
+// every fragment lands on the pixel the rasterizer produced it for: the x
+// and y of the last output are written only by a MOV of the same components
+// of the last input (no modifiers), at least once outside any IF or LOOP,
+// and both are stored alike in a way that round-trips pixel indices exactly
+// (f32, or unnormalized integers). Then rows of the framebuffer can be
+// rasterized, shaded and composited independently of each other.
+bool position_passes_through(const formats::Level& l1) {
+  const size_t nin = l1.inputs.params.size(), nout = l1.outputs.params.size();
+  if (nin < 2 || nout < 2) return false;
+  const formats::ParamDecl& in = l1.inputs.params[nin - 1];
+  const formats::ParamDecl& out = l1.outputs.params[nout - 1];
+  const bool exact = in.storage == formats::Storage::F32 || !in.normalized;
+  if (!exact || in.storage != out.storage || in.normalized != out.normalized || in.components < 2 ||
+      out.components < 2)
+    return false;
+  int depth = 0;
+  uint8_t written = 0;  // of x, y: written unconditionally
+  for (const formats::Instruction& ins : l1.program.code) {
+    const formats::OpInfo& info = ins.info();
+    if (info.flags & (formats::kIfOpen | formats::kLoopOpen)) ++depth;
+    if (info.flags & (formats::kIfClose | formats::kLoopClose)) --depth;
+    if (!info.has_dst() || ins.dst.file != formats::RegFile::Output || ins.dst.index != nout - 1) continue;
+    const uint8_t xy = ins.dst.mask & 3;
+    if (!xy) continue;
+    const formats::SrcOperand& a = ins.src[0];
+    if (ins.op != formats::Opcode::Mov || a.file != formats::RegFile::Input || a.index != nin - 1 || a.negate ||
+        a.abs)
+      return false;
+    for (int c = 0; c < 2; ++c)
+      if ((xy >> c & 1) && formats::swizzle_component(a.swizzle, c) != c) return false;
+    if (depth == 0) written |= xy;
+  }
+  return written == 3;
+}
+
 bool all_f32(const PacketLayout& l, size_t first, size_t last) {
   for (size_t i = first; i < last; ++i)
     if (l.params[i].storage != formats::Storage::F32) return false;
@@ -128,6 +165,7 @@ class Context::Impl {
   std::vector<ShaderUnit> vertex_units, fragment_units;
   std::unique_ptr<detail::ThreadPool> pool;
   uint32_t pool_threads = 0;
+  bool fragment_position_passes = false;  // position_passes_through(level 1)
   Precision units_precision = Precision::Accurate;
   uint64_t units_budget = 0;
 
@@ -183,6 +221,7 @@ class Context::Impl {
     if (m.levels.size() > 1) {
       formats::Module fm = formats::read_smb(fragment_store.bytes(), ro);
       for (uint32_t t = 0; t < n; ++t) fragment_units.emplace_back(fm, 1, name, options.precision, uo);
+      fragment_position_passes = position_passes_through(m.levels[1]);
     }
     units_precision = options.precision;
     units_budget = options.instruction_budget;
@@ -334,7 +373,10 @@ class Context::Impl {
   }
   bool needs_quads = true;
 
-  // Keeps the live lanes of a batch only (padded to whole quads of helpers).
+  // Keeps the live lanes of a batch only. The count is not padded to whole
+  // quads: a program that needs no quads has no use for helper lanes, and
+  // padding would make the lanes shaded (and the statistics) depend on how
+  // fragments were batched.
   static void drop_helpers(FragmentBatch& f) {
     uint32_t n = 0;
     for (uint32_t l = 0; l < f.count; ++l) {
@@ -349,9 +391,7 @@ class Context::Impl {
       }
       ++n;
     }
-    uint32_t padded = (n + 3) & ~3u;
-    for (uint32_t l = n; l < padded; ++l) f.live[l] = 0;
-    f.count = padded;
+    f.count = n;
   }
 
   void shade(Shaded& s, uint32_t worker) {
@@ -400,8 +440,11 @@ class Context::Impl {
     fragment_units[worker].run(b, constants, &textures, options.stats ? &s.unit_stats : nullptr);
   }
 
-  // Writes the surviving fragments of one shaded batch, in lane order.
-  void composite(const Shaded& s) {
+  // Writes the surviving fragments of one shaded batch, in lane order, and
+  // counts them into `st`. With `band`, only pixels of that rasterizer band
+  // are written: the band's own fragments, which position_passes_through
+  // guarantees are all its batch holds (so bands never write one pixel).
+  void composite(const Shaded& s, RenderStats& st, const RasterConfig* band = nullptr) {
     const formats::Level& l1 = level(1);
     const Batch& b = s.batch;
     uint32_t nout = uint32_t(l1.outputs.params.size());
@@ -426,6 +469,7 @@ class Context::Impl {
       float fy = xy_normalized ? math::floor_exact(xy[1] * float(h)) : math::floor_exact(xy[1] + 0.5f);
       if (!(fx >= 0 && fy >= 0 && fx < float(w) && fy < float(h))) continue;  // also drops NaN
       uint32_t px = uint32_t(fx), py = uint32_t(fy);
+      if (band && (py / band->band_rows) % band->band_count != band->band_index) continue;
       float z = z_through({b.out(nout - 2, 0, lane), 0, 0, 1})[0];
       if (depth_test != DepthTest::Off) {
         float* d = fb.depth_at(px, py);
@@ -441,17 +485,32 @@ class Context::Impl {
       ++written;
     }
     if (options.stats) {
-      stats.fragments_shaded += b.count - helpers;
-      stats.helper_lanes += helpers;
-      stats.fragments_killed += killed;
-      stats.fragments_written += written;
-      stats.instructions[1] += s.unit_stats.lane_instructions;
-      stats.texture_lookups += s.unit_stats.texture_lookups;
-      LayoutPlan in_plan = formats::plan_layout(l1.inputs), out_plan = formats::plan_layout(l1.outputs);
-      stats.raster_to_fragment.packets += b.count - helpers;
-      stats.raster_to_fragment.words += (b.count - helpers) * uint64_t(1 + in_plan.words);
-      stats.fragment_to_compositor.packets += b.count - helpers - killed;
-      stats.fragment_to_compositor.words += (b.count - helpers - killed) * uint64_t(1 + out_plan.words);
+      st.fragments_shaded += b.count - helpers;
+      st.helper_lanes += helpers;
+      st.fragments_killed += killed;
+      st.fragments_written += written;
+      st.instructions[1] += s.unit_stats.lane_instructions;
+      st.texture_lookups += s.unit_stats.texture_lookups;
+      st.raster_to_fragment.packets += b.count - helpers;
+      st.raster_to_fragment.words += (b.count - helpers) * uint64_t(1 + fragment_in_words);
+      st.fragment_to_compositor.packets += b.count - helpers - killed;
+      st.fragment_to_compositor.words += (b.count - helpers - killed) * uint64_t(1 + fragment_out_words);
+    }
+  }
+  uint32_t fragment_in_words = 0, fragment_out_words = 0;  // payload words of level 1's packets
+
+  // Adds the fragment-stage counters of one band to the context's.
+  void add_fragment_stats(const RenderStats& b) {
+    stats.fragments_shaded += b.fragments_shaded;
+    stats.helper_lanes += b.helper_lanes;
+    stats.fragments_killed += b.fragments_killed;
+    stats.fragments_written += b.fragments_written;
+    stats.instructions[1] += b.instructions[1];
+    stats.texture_lookups += b.texture_lookups;
+    for (auto [to, from] : {std::pair{&stats.raster_to_fragment, &b.raster_to_fragment},
+                            std::pair{&stats.fragment_to_compositor, &b.fragment_to_compositor}}) {
+      to->packets += from->packets;
+      to->words += from->words;
     }
   }
 
@@ -459,7 +518,7 @@ class Context::Impl {
   // in the order the rasterizer produced them.
   void drain(std::vector<Shaded>& window, uint32_t& used) {
     pool->parallel_for(used, [&](uint32_t i, uint32_t worker) { shade(window[i], worker); });
-    for (uint32_t i = 0; i < used; ++i) composite(window[i]);
+    for (uint32_t i = 0; i < used; ++i) composite(window[i], stats);
     used = 0;
   }
 
@@ -487,29 +546,66 @@ class Context::Impl {
     rc.height = fb.height();
     rc.cull = cull;
     needs_quads = fragment_needs_quads();
-    std::vector<Shaded> window(kWindowBatches);
-    uint32_t used = 0;
-    Rasterizer raster(rc, nout - 1, kFragmentLanes, [&](const FragmentBatch& f) {
-      window[used++].frags = f;
-      if (used == kWindowBatches) drain(window, used);
-    });
-    for (const Primitive& p : prims) {
-      for (const auto& t : assemble_triangles(p.mode, p.count)) {
-        auto vert = [&](uint32_t i) { return std::span<const float>(&regs[(size_t(p.first) + i) * nout * 4], nout * 4); };
-        raster.triangle(vert(t[0]), vert(t[1]), vert(t[2]));
+    fragment_in_words = formats::plan_layout(level(1).inputs).words;
+    fragment_out_words = formats::plan_layout(level(1).outputs).words;
+    auto feed = [&](Rasterizer& raster) {
+      for (const Primitive& p : prims) {
+        for (const auto& t : assemble_triangles(p.mode, p.count)) {
+          auto vert = [&](uint32_t i) { return std::span<const float>(&regs[(size_t(p.first) + i) * nout * 4], nout * 4); };
+          raster.triangle(vert(t[0]), vert(t[1]), vert(t[2]));
+        }
       }
+      raster.flush();
+    };
+    std::vector<RasterStats> raster_stats;
+    if (pool->size() > 1 && fragment_position_passes) {
+      // Every thread rasterizes, shades and composites its own band of
+      // rows (interleaved stripes, so the work evens out), so no stage is
+      // left to one thread. Per-pixel results do not depend on the band
+      // and each pixel belongs to one band, so the image is the one a
+      // single thread makes.
+      const uint32_t bands = pool->size();
+      raster_stats.resize(bands);
+      std::vector<RenderStats> band_stats(bands);
+      pool->parallel_for(bands, [&](uint32_t band, uint32_t worker) {
+        RasterConfig brc = rc;
+        brc.band_count = bands;
+        brc.band_index = band;
+        Shaded s;
+        Rasterizer raster(brc, nout - 1, kFragmentLanes, [&](const FragmentBatch& f) {
+          s.frags = f;
+          shade(s, worker);
+          composite(s, band_stats[band], &brc);
+        });
+        feed(raster);
+        raster_stats[band] = raster.stats();
+      });
+      for (const RenderStats& b : band_stats) add_fragment_stats(b);
+    } else {
+      // One rasterizer; its batches are shaded in parallel a window at a
+      // time and composited in the order they were produced.
+      std::vector<Shaded> window(kWindowBatches);
+      uint32_t used = 0;
+      Rasterizer raster(rc, nout - 1, kFragmentLanes, [&](const FragmentBatch& f) {
+        window[used++].frags = f;
+        if (used == kWindowBatches) drain(window, used);
+      });
+      feed(raster);
+      drain(window, used);
+      raster_stats.push_back(raster.stats());
     }
-    raster.flush();
-    drain(window, used);
     if (options.stats) {
-      const RasterStats& r = raster.stats();
+      // Every band sees every triangle: triangle counts are any band's.
+      const RasterStats& r = raster_stats[0];
       stats.triangles += r.triangles_in;
       stats.raster.triangles_in += r.triangles_in;
       stats.raster.triangles_culled += r.triangles_culled;
       stats.raster.triangles_clipped += r.triangles_clipped;
       stats.raster.triangles_drawn += r.triangles_drawn;
-      stats.raster.quads += r.quads;
-      stats.raster.fragments_live += r.fragments_live;
+      for (const RasterStats& b : raster_stats) {
+        stats.raster.quads += b.quads;
+        stats.raster.fragments_live += b.fragments_live;
+      }
     }
   }
 

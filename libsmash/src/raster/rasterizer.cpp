@@ -84,6 +84,12 @@ Rasterizer::Rasterizer(const RasterConfig& config, uint32_t varyings, uint32_t b
     throw std::invalid_argument("Rasterizer: framebuffer " + std::to_string(config.width) + "x" +
                                 std::to_string(config.height) + " is larger than " +
                                 std::to_string(kMaxFramebufferSize) + " pixels on a side");
+  if (config.band_rows == 0 || config.band_rows % 2 != 0 || config.band_count == 0 ||
+      config.band_index >= config.band_count)
+    throw std::invalid_argument("Rasterizer: band " + std::to_string(config.band_index) + " of " +
+                                std::to_string(config.band_count) + " with stripes of " +
+                                std::to_string(config.band_rows) +
+                                " rows: the stripe height must be even and positive and the band index below the count");
   batch_.reset(varyings, batch_lanes);
   stride_ = (varyings + 1) * 4;
   if (config.width > 0 && config.height > 0) {
@@ -201,6 +207,17 @@ void Rasterizer::raster_triangle(uint32_t i0, uint32_t i1, uint32_t i2) {
   px_hi = std::min(px_hi, W - 1);
   py_hi = std::min(py_hi, H - 1);
   if (px_lo > px_hi || py_lo > py_hi) return;
+  const int64_t stripe = config_.band_rows, bands = config_.band_count, band = config_.band_index;
+  // This band's first quad row at or after qy (a multiple of 2).
+  auto own_row = [&](int64_t qy) {
+    const int64_t k = qy / stripe, own = k + (band - k % bands + bands) % bands;
+    return own == k ? qy : own * stripe;
+  };
+  int64_t qy_first = py_lo & ~int64_t(1);
+  if (bands > 1) {
+    qy_first = own_row(qy_first);
+    if (qy_first > py_hi) return;  // no row of this band: skip the set-up too
+  }
 
   const double darea = double(area);
   const double d0 = depth_[i0], d01 = depth_[i1] - d0, d02 = depth_[i2] - d0;
@@ -219,7 +236,8 @@ void Rasterizer::raster_triangle(uint32_t i0, uint32_t i1, uint32_t i2) {
     dvc_[k] = vc[k] - va[k];
   }
 
-  for (int64_t qy = py_lo & ~int64_t(1); qy <= py_hi; qy += 2) {
+  for (int64_t qy = qy_first; qy <= py_hi; qy += 2) {
+    if (bands > 1 && (qy = own_row(qy)) > py_hi) break;
     for (int64_t qx = px_lo & ~int64_t(1); qx <= px_hi; qx += 2) {
       int64_t e[4][3];
       bool covered[4];
