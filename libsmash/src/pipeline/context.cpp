@@ -425,15 +425,33 @@ class Context::Impl {
     const formats::ParamDecl& pz = l1.inputs.params[nv];
     const formats::ParamDecl& pxy = l1.inputs.params[nv + 1];
     bool xy_normalized = pxy.storage != formats::Storage::F32 && pxy.normalized;
-    StorageRoundTrip z_through(pz), xy_through(pxy);
-    for (uint32_t lane = 0; lane < f.count; ++lane) {
-      Vec4 z = z_through({f.depth[lane], 0, 0, 1});
-      Vec4 xy = xy_normalized ? Vec4{(f.x[lane] + 0.5f) / float(fb.width()), (f.y[lane] + 0.5f) / float(fb.height()), 0, 1}
-                              : Vec4{float(f.x[lane]), float(f.y[lane]), 0, 1};
-      xy = xy_through(xy);
-      for (uint32_t c = 0; c < 4; ++c) {
-        b.in(nv, c, lane) = z[c];
-        b.in(nv + 1, c, lane) = xy[c];
+    // The common layouts need no round trip: an f32 depth, and pixel
+    // indices (below kMaxFramebufferSize) as f32 or unnormalized u16.
+    const bool z_exact = pz.storage == formats::Storage::F32;
+    const bool xy_exact = pxy.components >= 2 && (pxy.storage == formats::Storage::F32 ||
+                                                  (pxy.storage == formats::Storage::U16 && !pxy.normalized));
+    static_assert(kMaxFramebufferSize <= 65536);
+    if (z_exact && xy_exact) {
+      auto row = [&](uint32_t reg, uint32_t c) { return b.inputs.data() + (size_t(reg) * 4 + c) * b.count; };
+      float *z = row(nv, 0), *x = row(nv + 1, 0), *y = row(nv + 1, 1);
+      for (uint32_t lane = 0; lane < f.count; ++lane) {
+        z[lane] = f.depth[lane];
+        x[lane] = float(f.x[lane]);
+        y[lane] = float(f.y[lane]);
+      }
+      for (uint32_t c : {1u, 2u, 3u}) std::fill_n(row(nv, c), f.count, c == 3 ? 1.0f : 0.0f);
+      for (uint32_t c : {2u, 3u}) std::fill_n(row(nv + 1, c), f.count, c == 3 ? 1.0f : 0.0f);
+    } else {
+      StorageRoundTrip z_through(pz), xy_through(pxy);
+      for (uint32_t lane = 0; lane < f.count; ++lane) {
+        Vec4 z = z_through({f.depth[lane], 0, 0, 1});
+        Vec4 xy = xy_normalized ? Vec4{(f.x[lane] + 0.5f) / float(fb.width()), (f.y[lane] + 0.5f) / float(fb.height()), 0, 1}
+                                : Vec4{float(f.x[lane]), float(f.y[lane]), 0, 1};
+        xy = xy_through(xy);
+        for (uint32_t c = 0; c < 4; ++c) {
+          b.in(nv, c, lane) = z[c];
+          b.in(nv + 1, c, lane) = xy[c];
+        }
       }
     }
     s.unit_stats = Stats{};
@@ -454,6 +472,7 @@ class Context::Impl {
     bool xy_normalized = pxy.storage != formats::Storage::F32 && pxy.normalized;
     uint32_t w = fb.width(), h = fb.height();
     StorageRoundTrip color_through(pc), z_through(pz), xy_through(pxy);
+    const bool color_f32 = pc.storage == formats::Storage::F32, z_f32 = pz.storage == formats::Storage::F32;
     uint64_t written = 0, killed = 0, helpers = 0;
     for (uint32_t lane = 0; lane < b.count; ++lane) {
       if (!b.live[lane]) {
@@ -470,7 +489,7 @@ class Context::Impl {
       if (!(fx >= 0 && fy >= 0 && fx < float(w) && fy < float(h))) continue;  // also drops NaN
       uint32_t px = uint32_t(fx), py = uint32_t(fy);
       if (band && (py / band->band_rows) % band->band_count != band->band_index) continue;
-      float z = z_through({b.out(nout - 2, 0, lane), 0, 0, 1})[0];
+      float z = z_f32 ? b.out(nout - 2, 0, lane) : z_through({b.out(nout - 2, 0, lane), 0, 0, 1})[0];
       if (depth_test != DepthTest::Off) {
         float* d = fb.depth_at(px, py);
         bool pass = depth_test == DepthTest::Always || (depth_test == DepthTest::Less ? z < *d : z <= *d);
@@ -479,7 +498,7 @@ class Context::Impl {
       }
       Vec4 color{0, 0, 0, 1};
       for (uint32_t c = 0; c < pc.components; ++c) color[c] = b.out(0, c, lane);
-      color = color_through(color);
+      if (!color_f32) color = color_through(color);
       if (pc.components < 4) color[3] = 1.0f;
       std::memcpy(fb.color_at(px, py), color.data(), 16);
       ++written;
