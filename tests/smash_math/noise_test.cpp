@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <limits>
 #include <random>
+#include <vector>
 
 #include "smash_math.h"
 
@@ -161,4 +162,173 @@ TEST(Noise, NonFiniteIsNaN) {
   EXPECT_TRUE(std::isnan(nf(0.5f, 0.5f, nan)));
   EXPECT_TRUE(std::isnan(nd(static_cast<double>(nan), 0.0, 0.0)));
   EXPECT_TRUE(std::isnan(nd(0.0, 0.0, -static_cast<double>(inf))));
+}
+
+// ---- The batch entry points (NOISE over a shader unit's lanes) against the
+// scalar ones, and both against an independent exact transcription in T.
+namespace {
+
+// The reference algorithm in float or double with the library's rules
+// (cell = floor(c) mod 256 for every finite c, NaN for a non-finite point),
+// written with std::floor and std::fmod instead of the library's helpers.
+template <class T> T exact_noise(T x, T y, T z) {
+  if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) return std::numeric_limits<T>::quiet_NaN();
+  const auto cell = [](T fl) {
+    const T r = std::fmod(fl, T(256));  // exact
+    return static_cast<int>(r < 0 ? r + T(256) : r);
+  };
+  const T fx = std::floor(x), fy = std::floor(y), fz = std::floor(z);
+  const int X = cell(fx), Y = cell(fy), Z = cell(fz);
+  x -= fx;
+  y -= fy;
+  z -= fz;
+  const auto fade = [](T t) { return t * t * t * (t * (t * 6 - 15) + 10); };
+  const auto lerp = [](T t, T a, T b) { return a + t * (b - a); };
+  const auto grad = [](int hash, T gx, T gy, T gz) {
+    const int h = hash & 15;
+    const T u = h < 8 ? gx : gy, v = h < 4 ? gy : h == 12 || h == 14 ? gx : gz;
+    return ((h & 1) == 0 ? u : -u) + ((h & 2) == 0 ? v : -v);
+  };
+  const T u = fade(x), v = fade(y), w = fade(z);
+  const int* p = kJava.p;
+  const int A = p[X] + Y, AA = p[A] + Z, AB = p[A + 1] + Z, B = p[X + 1] + Y, BA = p[B] + Z, BB = p[B + 1] + Z;
+  const T one = 1;
+  return lerp(w,
+              lerp(v, lerp(u, grad(p[AA], x, y, z), grad(p[BA], x - one, y, z)),
+                   lerp(u, grad(p[AB], x, y - one, z), grad(p[BB], x - one, y - one, z))),
+              lerp(v, lerp(u, grad(p[AA + 1], x, y, z - one), grad(p[BA + 1], x - one, y, z - one)),
+                   lerp(u, grad(p[AB + 1], x, y - one, z - one), grad(p[BB + 1], x - one, y - one, z - one))));
+}
+
+template <class T> auto bits(T v) {
+  if constexpr (sizeof(T) == 4)
+    return std::bit_cast<std::uint32_t>(v);
+  else
+    return std::bit_cast<std::uint64_t>(v);
+}
+
+// Coordinates that take every path: zeros of both signs, denormals, lattice
+// points, cell and period boundaries, the limits of exact floor (2^23 / 2^52)
+// and of int conversion, the largest values, inf and NaN of both signs.
+template <class T> std::vector<T> edge_values() {
+  using lim = std::numeric_limits<T>;
+  const T mant = std::ldexp(T(1), lim::digits - 1);  // 2^23 or 2^52: every value above is an integer
+  std::vector<T> base = {T(0),         lim::denorm_min(), lim::min(),  T(0.5),  T(1),     T(2),       T(3),
+                         T(255),       T(255.5),          T(256),      T(257),  T(1e-30), T(0.999999), T(1e6),
+                         mant - 1,     mant,              mant + 2,    mant * 2, mant * 2 + 256,
+                         T(2147483648.0), T(4294967296.0), std::ldexp(T(1), 63), std::ldexp(T(1), 100), lim::max(),
+                         std::nextafter(T(1), T(0)), std::nextafter(T(256), T(0)), std::nextafter(mant, T(0)),
+                         lim::infinity(), lim::quiet_NaN()};
+  std::vector<T> v;
+  for (T b : base) {
+    v.push_back(b);
+    v.push_back(-b);
+  }
+  return v;
+}
+
+// Random coordinates in several ranges, every 7th from the edge values, every
+// 97th raw random bits (any float or double, NaN payloads included).
+template <class T> std::vector<T> test_coordinates(std::size_t count, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  const std::vector<T> edges = edge_values<T>();
+  const T ranges[] = {T(1), T(8), T(300), T(1e5), T(3e7), T(1e17)};
+  std::vector<T> v(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    if (i % 7 == 3) {
+      v[i] = edges[rng() % edges.size()];
+    } else if (i % 97 == 5) {
+      const std::uint64_t r = rng();
+      if constexpr (sizeof(T) == 4)
+        v[i] = std::bit_cast<T>(static_cast<std::uint32_t>(r));
+      else
+        v[i] = std::bit_cast<T>(r);
+    } else {
+      const T range = ranges[rng() % std::size(ranges)];
+      v[i] = std::uniform_real_distribution<T>(-range, range)(rng);
+    }
+  }
+  return v;
+}
+
+template <class T> void expect_batch_matches_scalar(std::size_t lanes) {
+  constexpr std::size_t kPoints = 60000;
+  const std::vector<T> x = test_coordinates<T>(kPoints, 11 + lanes), y = test_coordinates<T>(kPoints, 23 + lanes),
+                       z = test_coordinates<T>(kPoints, 37 + lanes);
+  std::vector<T> out(lanes);
+  for (std::size_t b = 0; b + lanes <= kPoints; b += lanes) {
+    sm::perlin_noise(x.data() + b, y.data() + b, z.data() + b, out.data(), lanes);
+    for (std::size_t i = 0; i < lanes; ++i) {
+      const std::size_t k = b + i;
+      const T scalar = sm::perlin_noise(x[k], y[k], z[k]);
+      ASSERT_EQ(bits(out[i]), bits(scalar)) << "lane " << i << " of " << lanes << ": " << x[k] << " " << y[k] << " "
+                                            << z[k];
+      ASSERT_EQ(bits(scalar), bits(exact_noise(x[k], y[k], z[k]))) << x[k] << " " << y[k] << " " << z[k];
+    }
+  }
+}
+
+// Every combination of three edge values, in one batch per x value (NaN lanes
+// next to finite ones in the same block of lanes).
+template <class T> void expect_edge_combinations_match(std::size_t lanes) {
+  const std::vector<T> e = edge_values<T>();
+  std::vector<T> x, y, z;
+  for (T a : e)
+    for (T b : e)
+      for (T c : e) {
+        x.push_back(a);
+        y.push_back(b);
+        z.push_back(c);
+      }
+  std::vector<T> out(lanes);
+  for (std::size_t b = 0; b + lanes <= x.size(); b += lanes) {
+    sm::perlin_noise(x.data() + b, y.data() + b, z.data() + b, out.data(), lanes);
+    for (std::size_t i = 0; i < lanes; ++i) {
+      const std::size_t k = b + i;
+      const T scalar = sm::perlin_noise(x[k], y[k], z[k]);
+      ASSERT_EQ(bits(out[i]), bits(scalar)) << x[k] << " " << y[k] << " " << z[k];
+      ASSERT_EQ(bits(scalar), bits(exact_noise(x[k], y[k], z[k]))) << x[k] << " " << y[k] << " " << z[k];
+    }
+  }
+}
+
+}  // namespace
+
+// The lane counts of the shader unit's NOISE kernel (a whole 64-lane chunk,
+// an 8-lane group), one lane, and counts that leave a remainder.
+TEST(NoiseBatch, FloatMatchesScalarBitForBit) {
+  for (std::size_t lanes : {64u, 8u, 1u, 13u, 100u}) expect_batch_matches_scalar<float>(lanes);
+}
+
+TEST(NoiseBatch, DoubleMatchesScalarBitForBit) {
+  for (std::size_t lanes : {64u, 8u, 1u, 13u, 100u}) expect_batch_matches_scalar<double>(lanes);
+}
+
+TEST(NoiseBatch, EdgeValuesMatchScalarBitForBit) {
+  for (std::size_t lanes : {64u, 8u, 1u, 7u}) {
+    expect_edge_combinations_match<float>(lanes);
+    expect_edge_combinations_match<double>(lanes);
+  }
+}
+
+TEST(NoiseBatch, NonFiniteLanesAreTheQuietNaN) {
+  float x[8] = {0.5f, std::numeric_limits<float>::infinity(), 0.5f, -std::numeric_limits<float>::quiet_NaN(),
+                0.25f, 1.5f, 2.5f, 3.5f};
+  float y[8] = {0.5f, 0.5f, -std::numeric_limits<float>::infinity(), 0.5f, 0.25f, 1.5f, 2.5f, 3.5f};
+  float z[8] = {0.3f, 0.3f, 0.3f, 0.3f, std::numeric_limits<float>::quiet_NaN(), 0.3f, 0.3f, 0.3f};
+  float out[8];
+  sm::perlin_noise(x, y, z, out, 8);
+  for (int i : {1, 2, 3, 4}) EXPECT_EQ(bits(out[i]), bits(std::numeric_limits<float>::quiet_NaN())) << i;
+  for (int i : {0, 5, 6, 7}) {
+    EXPECT_TRUE(std::isfinite(out[i])) << i;
+    EXPECT_EQ(bits(out[i]), bits(sm::perlin_noise(x[i], y[i], z[i]))) << i;
+  }
+}
+
+TEST(NoiseBatch, InPlace) {
+  const std::vector<double> x0 = test_coordinates<double>(64, 5), y = test_coordinates<double>(64, 6),
+                            z = test_coordinates<double>(64, 7);
+  std::vector<double> x = x0;
+  sm::perlin_noise(x.data(), y.data(), z.data(), x.data(), x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) ASSERT_EQ(bits(x[i]), bits(sm::perlin_noise(x0[i], y[i], z[i]))) << i;
 }

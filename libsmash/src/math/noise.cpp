@@ -24,12 +24,13 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 
 namespace smash::math {
 namespace {
 
-// The helpers are called 8 times per evaluation: inlined, the compiler
-// turns grad's branches into selects.
+// The helpers are called 8 times per lane: inlined, the compiler turns
+// grad's branches into selects, and the loops over lanes into vector code.
 #if defined(__GNUC__)
 #define NOISE_INLINE [[gnu::always_inline]] inline
 #else
@@ -45,7 +46,7 @@ constexpr std::array<int, 512> make_p() {
 }
 constexpr std::array<int, 512> kP = make_p();
 
-template <class T> bool finite(T x) { return x - x == x - x; }  // false for NaN and inf
+template <class T> NOISE_INLINE bool finite(T x) { return x - x == x - x; }  // false for NaN and inf
 
 template <class T> NOISE_INLINE int mod256(T fl) {  // fl integer-valued: fl mod 256 in [0, 255], exact
   const T q = floor_exact(fl * static_cast<T>(1.0 / 256));
@@ -54,35 +55,105 @@ template <class T> NOISE_INLINE int mod256(T fl) {  // fl integer-valued: fl mod
 
 template <class T> NOISE_INLINE T fade(T t) { return t * t * t * (t * (t * 6 - 15) + 10); }
 template <class T> NOISE_INLINE T lerp(T t, T a, T b) { return a + t * (b - a); }
-template <class T> NOISE_INLINE T grad(int hash, T x, T y, T z) {
-  const int h = hash & 15;
+template <class T, class Int> NOISE_INLINE T grad(Int hash, T x, T y, T z) {
+  const Int h = hash & 15;
   const T u = h < 8 ? x : y;
   const T v = h < 4 ? y : (h == 12 || h == 14) ? x : z;
   return ((h & 1) == 0 ? u : -u) + ((h & 2) == 0 ? v : -v);
 }
 
-template <class T> T improved_noise(T x, T y, T z) {
-  if (!finite(x) || !finite(y) || !finite(z)) return std::numeric_limits<T>::quiet_NaN();
-  const T fx = floor_exact(x), fy = floor_exact(y), fz = floor_exact(z);
-  const int X = mod256(fx), Y = mod256(fy), Z = mod256(fz);
-  x -= fx;
-  y -= fy;
-  z -= fz;
-  const T u = fade(x), v = fade(y), w = fade(z);
-  const auto p = [](int i) { return kP[static_cast<std::size_t>(i)]; };
-  const int A = p(X) + Y, AA = p(A) + Z, AB = p(A + 1) + Z;
-  const int B = p(X + 1) + Y, BA = p(B) + Z, BB = p(B + 1) + Z;
-  const T one = 1;
-  return lerp(w,
-              lerp(v, lerp(u, grad(p(AA), x, y, z), grad(p(BA), x - one, y, z)),
-                   lerp(u, grad(p(AB), x, y - one, z), grad(p(BB), x - one, y - one, z))),
-              lerp(v, lerp(u, grad(p(AA + 1), x, y, z - one), grad(p(BA + 1), x - one, y, z - one)),
-                   lerp(u, grad(p(AB + 1), x, y - one, z - one), grad(p(BB + 1), x - one, y - one, z - one))));
+// A coordinate's cell index floor(c) mod 256 and its offsets from the cell's
+// two lattice planes, c - floor(c) and that minus 1. A coordinate of a point
+// that is not finite is taken as 0: the point's result is NaN anyway, and
+// inf or NaN must not reach the conversion to int.
+template <class T> NOISE_INLINE int cell(T c, bool ok, T& near, T& far) {
+  const T ci = ok ? c : T(0);
+  const T fl = floor_exact(ci);
+  near = ci - fl;
+  far = near - T(1);
+  return mod256(fl);
+}
+
+// out[i] = noise(xs[i], ys[i], zs[i]) for L lanes, in phases over local
+// arrays. The cells and the corners' hashes take one loop per lane: table
+// lookups have no vector form in SSE2 (GCC's emulated gathers cost more than
+// scalar loads), nor does floor_exact's select form. The gradients, the
+// interpolation and the NaN of non-finite lanes are selects and arithmetic
+// whose every operand is a load, which GCC vectorizes for float (an FP
+// operation inside a select would not be: it may trap, so it is not
+// speculated). For double it does not (SSE2 has no 64-bit compare).
+template <class T, std::size_t L>
+NOISE_INLINE void improved_noise(const T* xs, const T* ys, const T* zs, T* out) {
+  // Hashes and flags as wide as T: the selects over T need masks of its width.
+  using Int = std::conditional_t<sizeof(T) == 8, std::int64_t, std::int32_t>;
+  T cx[L], cy[L], cz[L];
+  Int ok[L];
+  for (std::size_t i = 0; i < L; ++i) {
+    cx[i] = xs[i];
+    cy[i] = ys[i];
+    cz[i] = zs[i];
+    ok[i] = finite(cx[i]) & finite(cy[i]) & finite(cz[i]);
+  }
+  T x[L], y[L], z[L], x1[L], y1[L], z1[L];
+  // The hashes of the cell's 8 corners: (x, y, z) = (0,0,0), (1,0,0), (0,1,0),
+  // (1,1,0), then the same with z + 1.
+  Int h[8][L];
+  for (std::size_t i = 0; i < L; ++i) {
+    const int X = cell(cx[i], ok[i], x[i], x1[i]), Y = cell(cy[i], ok[i], y[i], y1[i]),
+              Z = cell(cz[i], ok[i], z[i], z1[i]);
+    const auto p = [](int k) { return kP[static_cast<std::size_t>(k)]; };
+    const int A = p(X) + Y, AA = p(A) + Z, AB = p(A + 1) + Z;
+    const int B = p(X + 1) + Y, BA = p(B) + Z, BB = p(B + 1) + Z;
+    h[0][i] = p(AA);
+    h[1][i] = p(BA);
+    h[2][i] = p(AB);
+    h[3][i] = p(BB);
+    h[4][i] = p(AA + 1);
+    h[5][i] = p(BA + 1);
+    h[6][i] = p(AB + 1);
+    h[7][i] = p(BB + 1);
+  }
+  T n[L];
+  for (std::size_t i = 0; i < L; ++i) {
+    const T u = fade(x[i]), v = fade(y[i]), w = fade(z[i]);
+    n[i] = lerp(w,
+                lerp(v, lerp(u, grad(h[0][i], x[i], y[i], z[i]), grad(h[1][i], x1[i], y[i], z[i])),
+                     lerp(u, grad(h[2][i], x[i], y1[i], z[i]), grad(h[3][i], x1[i], y1[i], z[i]))),
+                lerp(v, lerp(u, grad(h[4][i], x[i], y[i], z1[i]), grad(h[5][i], x1[i], y[i], z1[i])),
+                     lerp(u, grad(h[6][i], x[i], y1[i], z1[i]), grad(h[7][i], x1[i], y1[i], z1[i]))));
+  }
+  for (std::size_t i = 0; i < L; ++i) out[i] = ok[i] ? n[i] : std::numeric_limits<T>::quiet_NaN();
+}
+
+// Whole blocks of kBlock lanes, then the rest one lane at a time. 4 lanes
+// (one SSE vector of floats) executed fewer instructions on marble_8 than
+// blocks of 8 or 16. Double, which does not vectorize, runs lane by lane:
+// its blocks executed more instructions than single lanes.
+template <class T> constexpr std::size_t kBlock = sizeof(T) == 4 ? 4 : 1;
+
+template <class T> void noise_lanes(const T* x, const T* y, const T* z, T* out, std::size_t n) {
+  std::size_t i = 0;
+  for (; i + kBlock<T> <= n; i += kBlock<T>) improved_noise<T, kBlock<T>>(x + i, y + i, z + i, out + i);
+  for (; i < n; ++i) improved_noise<T, 1>(x + i, y + i, z + i, out + i);
 }
 
 }  // namespace
 
-float perlin_noise(float x, float y, float z) { return improved_noise<float>(x, y, z); }
-double perlin_noise(double x, double y, double z) { return improved_noise<double>(x, y, z); }
+float perlin_noise(float x, float y, float z) {
+  float r;
+  improved_noise<float, 1>(&x, &y, &z, &r);
+  return r;
+}
+double perlin_noise(double x, double y, double z) {
+  double r;
+  improved_noise<double, 1>(&x, &y, &z, &r);
+  return r;
+}
+void perlin_noise(const float* x, const float* y, const float* z, float* out, std::size_t n) {
+  noise_lanes(x, y, z, out, n);
+}
+void perlin_noise(const double* x, const double* y, const double* z, double* out, std::size_t n) {
+  noise_lanes(x, y, z, out, n);
+}
 
 }  // namespace smash::math

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 
 namespace smash::math {
@@ -75,5 +76,9 @@ float round_to_half(float x);
 // coordinates zero. Computed in float (accurate/fast/half) or double.
 float perlin_noise(float x, float y, float z);
 double perlin_noise(double x, double y, double z);
+// out[i] = perlin_noise(x[i], y[i], z[i]) for i < n, bit for bit, in
+// vector code over blocks of lanes; out may be one of the inputs.
+void perlin_noise(const float* x, const float* y, const float* z, float* out, std::size_t n);
+void perlin_noise(const double* x, const double* y, const double* z, double* out, std::size_t n);
 
 }  // namespace smash::math

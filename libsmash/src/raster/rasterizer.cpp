@@ -236,42 +236,54 @@ void Rasterizer::raster_triangle(uint32_t i0, uint32_t i1, uint32_t i2) {
     dvc_[k] = vc[k] - va[k];
   }
 
+  // Edge functions step exactly in int64 from quad to quad (one pixel is
+  // kOne in fixed point); the lane arithmetic runs as loops over the quad's
+  // four lanes, so the compiler can pair the double operations.
+  const int64_t step[3] = {e0.a * kOne, e1.a * kOne, e2.a * kOne};
+  const Edge* edges[3] = {&e0, &e1, &e2};
   for (int64_t qy = qy_first; qy <= py_hi; qy += 2) {
     if (bands > 1 && (qy = own_row(qy)) > py_hi) break;
-    for (int64_t qx = px_lo & ~int64_t(1); qx <= px_hi; qx += 2) {
-      int64_t e[4][3];
+    const int64_t qx0 = px_lo & ~int64_t(1);
+    // e[k][l]: edge k at lane l's pixel centre, for the quad at qx.
+    int64_t e[3][4];
+    for (int k = 0; k < 3; ++k)
+      for (int l = 0; l < 4; ++l)
+        e[k][l] = edges[k]->at((qx0 + (l & 1)) * kOne + kHalf, (qy + (l >> 1)) * kOne + kHalf);
+    for (int64_t qx = qx0; qx <= px_hi; qx += 2) {
+      if (qx != qx0)
+        for (int k = 0; k < 3; ++k)
+          for (int l = 0; l < 4; ++l) e[k][l] += 2 * step[k];
       bool covered[4];
       uint32_t ncovered = 0;
       for (int l = 0; l < 4; ++l) {
         const int64_t px = qx + (l & 1), py = qy + (l >> 1);
-        const int64_t cx = px * kOne + kHalf, cy = py * kOne + kHalf;
-        e[l][0] = e0.at(cx, cy);
-        e[l][1] = e1.at(cx, cy);
-        e[l][2] = e2.at(cx, cy);
-        covered[l] = px < W && py < H && e[l][0] >= e0.min && e[l][1] >= e1.min && e[l][2] >= e2.min;
+        covered[l] = px < W && py < H && e[0][l] >= e0.min && e[1][l] >= e1.min && e[2][l] >= e2.min;
         ncovered += covered[l] ? 1u : 0u;
       }
       if (ncovered == 0) continue;
 
       const uint32_t cap = batch_.capacity;
       const uint32_t base = batch_.count;
+      double r1[4], r2[4];
       for (uint32_t l = 0; l < 4; ++l) {
         const uint32_t lane = base + l;
         const int64_t px = qx + (l & 1), py = qy + (l >> 1);
         batch_.x[lane] = uint16_t(std::min(px, W - 1));
         batch_.y[lane] = uint16_t(std::min(py, H - 1));
         batch_.live[lane] = covered[l] ? 1 : 0;
-        const double b0 = double(e[l][0]) / darea;
-        const double b1 = double(e[l][1]) / darea;
-        const double b2 = double(e[l][2]) / darea;
+        const double b0 = double(e[0][l]) / darea;
+        const double b1 = double(e[1][l]) / darea;
+        const double b2 = double(e[2][l]) / darea;
         batch_.depth[lane] = float(std::clamp(d0 + b1 * d01 + b2 * d02, 0.0, 1.0));
         const double p0 = b0 * iw0, p1 = b1 * iw1, p2 = b2 * iw2;
         const double q = std::max(p0 + p1 + p2, q_floor);
-        const double r1 = p1 / q, r2 = p2 / q;
-        if (comps == 0) continue;
-        float* out = batch_.values.data() + lane;
-        for (uint32_t k = 0; k < comps; ++k)
-          out[size_t(k) * cap] = float(va[k] + r1 * dvb_[k] + r2 * dvc_[k]);
+        r1[l] = p1 / q;
+        r2[l] = p2 / q;
+      }
+      float* out = batch_.values.data() + base;
+      for (uint32_t k = 0; k < comps; ++k) {
+        const double a = va[k], db = dvb_[k], dc = dvc_[k];
+        for (uint32_t l = 0; l < 4; ++l) out[size_t(k) * cap + l] = float(a + r1[l] * db + r2[l] * dc);
       }
       batch_.count += 4;
       ++stats_.quads;

@@ -58,6 +58,15 @@
 // Results: four components per active lane; channels beyond the texture's
 // count read (0, 0, 0, 1). Inactive lanes (args.active[l] == 0) are left
 // untouched; active == nullptr means every lane.
+//
+// Two paths compute these rules: a per-lane path for every target, format
+// and sampler, and a staged path for the common case (linear 1D and 2D
+// lookups of u8 textures: the procedural textures of scenes, 8-bit images),
+// which takes a batch in stages over arrays: the active lanes, every lane's
+// LOD and levels, the wrap reduction of every coordinate (once per lane,
+// not once per level read), then the taps with the channel count known at
+// compile time. Both share the helpers below, in the same order of
+// operations, so they give the same bits (tests/smash_texture checks it).
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -93,9 +102,10 @@ struct Axis {
   return 0;
 }
 
-// Reduces a normalized coordinate to texel space u (bounded: [0, n] or
-// [0, 2n]) and returns the tap(s) of one axis.
-[[gnu::always_inline]] inline Axis make_axis(float coord, uint32_t size, Wrap w, Filter f) {
+// Reduces a normalized coordinate by the wrap mode, to [0, 1) (Repeat),
+// [0, 1] (Clamp) or [0, 2) (Mirror). The result does not depend on the
+// level, so a lookup that reads two levels reduces once.
+[[gnu::always_inline]] inline double reduce_coord(float coord, Wrap w) {
   double s = static_cast<double>(coord);
   if (std::isnan(s)) s = 0.0;
   switch (w) {
@@ -111,6 +121,12 @@ struct Axis {
       if (!(s < 2.0) || s < 0.0) s = 0.0;  // -tiny rounds to 2, which mirrors to 0
       break;
   }
+  return s;
+}
+
+// The tap(s) of one axis of `size` texels at a reduced coordinate s (texel
+// space u = s * size is bounded: [0, size] or [0, 2 size]).
+[[gnu::always_inline]] inline Axis axis_taps(double s, uint32_t size, Wrap w, Filter f) {
   const auto n = static_cast<int64_t>(size);
   const double u = s * static_cast<double>(size);
   Axis ax;
@@ -133,9 +149,9 @@ template <TexelFormat F>
 void lookup_level(const Level& lv, uint32_t channels, int dims, const float* st, const Wrap* wrap, Filter f,
                   uint32_t face, float* acc) {
   Axis ax[3];
-  ax[0] = make_axis(st[0], lv.width, wrap[0], f);
-  if (dims >= 2) ax[1] = make_axis(st[1], lv.height, wrap[1], f);
-  if (dims >= 3) ax[2] = make_axis(st[2], lv.depth, wrap[2], f);
+  ax[0] = axis_taps(reduce_coord(st[0], wrap[0]), lv.width, wrap[0], f);
+  if (dims >= 2) ax[1] = axis_taps(reduce_coord(st[1], wrap[1]), lv.height, wrap[1], f);
+  if (dims >= 3) ax[2] = axis_taps(reduce_coord(st[2], wrap[2]), lv.depth, wrap[2], f);
   if (dims < 3) ax[2].i0 = ax[2].i1 = face;
   const uint8_t* bytes = lv.bytes.data();
   const float wx[2] = {1.0f - ax[0].a, ax[0].a};
@@ -207,8 +223,60 @@ CubeFace select_face(const float r[3], const float (*d)[3], double ds[2], double
   return cf;
 }
 
+// lambda from the derivatives dd[d/dx, d/dy][axis] of the `dims` filtered
+// coordinates (header comment, LOD), added to `bias`; NaN reads as 0.
+template <int MaxDims = 3>
+[[gnu::always_inline]] inline double lod_lambda(double bias, const double (*dd)[3], const double* size, int dims) {
+  double lambda = bias;
+  if (dd) {
+    double len2[2] = {0.0, 0.0};
+    for (int k = 0; k < 2; ++k) {
+      for (int c = 0; c < dims && c < MaxDims; ++c) {
+        const double v = dd[k][c] * size[c];
+        len2[k] += v * v;
+      }
+    }
+    const double rho = std::sqrt(std::max(len2[0], len2[1]));
+    lambda += std::log2(rho);  // LOD selection only (see the header comment)
+  }
+  if (std::isnan(lambda)) lambda = 0.0;
+  return lambda;
+}
+
+// The level(s) a lane of LOD lambda reads (header comment, LOD).
+struct LevelPick {
+  uint32_t level = 0;     // the level read (mip Linear: the finer of two)
+  float blend = 0.0f;     // mip Linear: the weight of level + 1; 0 reads `level` alone
+  bool minified = false;  // the min filter applies, else the mag filter
+};
+
+// `last` is the last level of the chain; the chain must be built when
+// lambda > 0 and the sampler has a MIP filter.
+[[gnu::always_inline]] inline LevelPick pick_levels(double lambda, MipFilter mip, uint32_t last) {
+  LevelPick p;
+  if (lambda <= 0.0) return p;
+  p.minified = true;
+  if (mip == MipFilter::None) return p;
+  const double lam = std::min(lambda, static_cast<double>(last) + 1.0);  // bounded before int conversion
+  if (mip == MipFilter::Nearest) {
+    const uint32_t d = lam <= 0.5 ? 0u : static_cast<uint32_t>(std::ceil(lam + 0.5)) - 1u;
+    p.level = std::min(d, last);
+  } else if (lam >= static_cast<double>(last)) {
+    p.level = last;
+  } else {
+    p.level = static_cast<uint32_t>(math::floor_exact(lam));
+    p.blend = static_cast<float>(lam - math::floor_exact(lam));
+  }
+  return p;
+}
+
+// Whether a lookup with derivatives needs its LOD: without a MIP filter and
+// with one filter for both cases, every lambda reads the same level the same
+// way.
+bool lod_matters(const Sampler& smp) { return smp.mip != MipFilter::None || smp.min != smp.mag; }
+
 template <TexelFormat F>
-void sample_impl(Texture::Data& data, const Sampler& smp, const LookupArgs& args) {
+void sample_per_lane_impl(Texture::Data& data, const Sampler& smp, const LookupArgs& args) {
   const TextureTarget target = data.target;
   const bool cube = target == TextureTarget::Cube;
   const int dims = cube ? 2 : formats::texture_target_dims(target);  // axes filtered within a level
@@ -220,10 +288,9 @@ void sample_impl(Texture::Data& data, const Sampler& smp, const LookupArgs& args
   const double size[3] = {static_cast<double>(data.base.width), static_cast<double>(data.base.height),
                           static_cast<double>(data.base.depth)};
   const uint32_t channels = data.channels;
-  // Without a MIP filter and with one filter for both cases, every lambda
-  // reads the same level the same way: the LOD need not be computed.
-  const bool lod_matters = smp.mip != MipFilter::None || smp.min != smp.mag;
+  const bool use_lod = have_derivs && lod_matters(smp);
   bool mips_ready = false;
+  uint32_t last = 0;
 
   for (uint32_t l = 0; l < args.lanes; ++l) {
     if (args.active && args.active[l] == 0) continue;
@@ -245,65 +312,291 @@ void sample_impl(Texture::Data& data, const Sampler& smp, const LookupArgs& args
       for (int c = 0; c < dims; ++c) dd[0][c] = args.ddx[c][l], dd[1][c] = args.ddy[c][l];
     }
 
-    double lambda = args.bias ? static_cast<double>(args.bias[l]) : 0.0;
-    if (have_derivs && lod_matters) {
-      double len2[2] = {0.0, 0.0};
-      for (int k = 0; k < 2; ++k) {
-        for (int c = 0; c < dims; ++c) {
-          const double v = dd[k][c] * size[c];
-          len2[k] += v * v;
-        }
-      }
-      const double rho = std::sqrt(std::max(len2[0], len2[1]));
-      lambda += std::log2(rho);  // LOD selection only (see the header comment)
+    const double lambda =
+        lod_lambda(args.bias ? static_cast<double>(args.bias[l]) : 0.0, use_lod ? dd : nullptr, size, dims);
+    if (lambda > 0.0 && smp.mip != MipFilter::None && !mips_ready) {  // once per call
+      data.ensure_mips();
+      mips_ready = true;
+      last = data.built_levels() - 1;
     }
-    if (std::isnan(lambda)) lambda = 0.0;
-
+    const LevelPick pick = pick_levels(lambda, smp.mip, last);
+    const Filter filter = pick.minified ? smp.min : smp.mag;
     float acc[4] = {0.0f, 0.0f, 0.0f, 0.0f};
-    if (lambda <= 0.0) {
-      lookup_level<F>(data.base, channels, dims, st, wrap, smp.mag, face, acc);
-    } else if (smp.mip == MipFilter::None) {
-      lookup_level<F>(data.base, channels, dims, st, wrap, smp.min, face, acc);
-    } else {
-      if (!mips_ready) {  // once per call, on the first lane that minifies
-        data.ensure_mips();
-        mips_ready = true;
-      }
-      const uint32_t q = data.built_levels() - 1;
-      const double lam = std::min(lambda, static_cast<double>(q) + 1.0);  // bounded before int conversion
-      if (smp.mip == MipFilter::Nearest) {
-        uint32_t d = lam <= 0.5 ? 0u : static_cast<uint32_t>(std::ceil(lam + 0.5)) - 1u;
-        d = std::min(d, q);
-        lookup_level<F>(data.level(d), channels, dims, st, wrap, smp.min, face, acc);
-      } else if (lam >= static_cast<double>(q)) {
-        lookup_level<F>(data.level(q), channels, dims, st, wrap, smp.min, face, acc);
-      } else {
-        const auto d1 = static_cast<uint32_t>(math::floor_exact(lam));
-        const auto f = static_cast<float>(lam - math::floor_exact(lam));
-        float a1[4] = {0.0f, 0.0f, 0.0f, 0.0f};
-        float a2[4] = {0.0f, 0.0f, 0.0f, 0.0f};
-        lookup_level<F>(data.level(d1), channels, dims, st, wrap, smp.min, face, a1);
-        lookup_level<F>(data.level(d1 + 1), channels, dims, st, wrap, smp.min, face, a2);
-        for (uint32_t c = 0; c < channels; ++c) {
-          acc[c] = f == 0.0f ? a1[c] : (1.0f - f) * a1[c] + f * a2[c];
-        }
-      }
+    lookup_level<F>(data.level(pick.level), channels, dims, st, wrap, filter, face, acc);
+    if (pick.blend != 0.0f) {
+      float a2[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+      lookup_level<F>(data.level(pick.level + 1), channels, dims, st, wrap, filter, face, a2);
+      for (uint32_t c = 0; c < channels; ++c) acc[c] = (1.0f - pick.blend) * acc[c] + pick.blend * a2[c];
     }
     for (uint32_t c = channels; c < 4; ++c) acc[c] = c == 3 ? 1.0f : 0.0f;
     for (int c = 0; c < 4; ++c) args.out[c][l] = acc[c];
   }
 }
 
+// ---------------------------------------------------------------------------
+// The staged path: linear (mag and min) 1D/2D lookups of u8 textures, in
+// blocks of kStageLanes lanes. The arithmetic stages run over the whole block
+// (fixed trip counts, local arrays: GCC vectorizes them); LOD, wrap
+// reduction and texel reads run over the active lanes.
+
+constexpr uint32_t kStageLanes = 64;  // the shader unit's chunk
+
+struct LevelView {
+  const uint8_t* bytes = nullptr;
+  uint32_t width = 1, height = 1;
+};
+
+// math::floor_exact for |v| < 2^31 other than -0 (texel coordinates of a
+// reduced coordinate, v = u - 0.5 >= -0.5), through the int32 conversion
+// SSE2 has for two doubles at once.
+[[gnu::always_inline]] inline double floor_bounded(double v) {
+  const double t = static_cast<double>(static_cast<int32_t>(v));
+  return t > v ? t - 1.0 : t;
+}
+
+// Linear taps of one axis for every lane of a block (axis_taps), from the
+// reduced coordinates s and the axis' size at each lane's level. The indices
+// of a reduced coordinate are bounded (i0 in [-1, n - 1] for Repeat and
+// Clamp, [-1, 2n - 1] for Mirror; i1 = i0 + 1), so wrap_index's modulo is a
+// conditional add or subtract here.
+template <Wrap W>
+[[gnu::always_inline]] inline void linear_taps(const double* __restrict s, const int32_t* __restrict size,
+                                               int32_t* __restrict i0, int32_t* __restrict i1,
+                                               float* __restrict a) {
+  for (uint32_t l = 0; l < kStageLanes; ++l) {
+    const int32_t n = size[l];
+    const double u = s[l] * static_cast<double>(n);
+    const double v = u - 0.5;
+    const double fl = floor_bounded(v);
+    int32_t j0 = static_cast<int32_t>(fl);
+    int32_t j1 = j0 + 1;
+    if constexpr (W == Wrap::Repeat) {
+      j0 = j0 < 0 ? j0 + n : j0;
+      j1 = j1 >= n ? j1 - n : j1;
+    } else if constexpr (W == Wrap::Clamp) {
+      j0 = j0 < 0 ? 0 : j0;
+      j1 = j1 > n - 1 ? n - 1 : j1;
+    } else {  // i mod 2n, then reflected
+      const int32_t period = 2 * n;
+      j0 = j0 < 0 ? j0 + period : j0;
+      j1 = j1 >= period ? j1 - period : j1;
+      j0 = j0 < n ? j0 : period - 1 - j0;
+      j1 = j1 < n ? j1 : period - 1 - j1;
+    }
+    i0[l] = j0;
+    i1[l] = j1;
+    a[l] = static_cast<float>(v - fl);
+  }
+}
+
+[[gnu::always_inline]] inline void linear_taps(Wrap w, const double* s, const int32_t* size, int32_t* i0,
+                                               int32_t* i1, float* a) {
+  switch (w) {
+    case Wrap::Repeat: linear_taps<Wrap::Repeat>(s, size, i0, i1, a); return;
+    case Wrap::Clamp: linear_taps<Wrap::Clamp>(s, size, i0, i1, a); return;
+    case Wrap::Mirror: linear_taps<Wrap::Mirror>(s, size, i0, i1, a); return;
+  }
+}
+
+template <Wrap W>
+void reduce_lanes(const float* coord, uint32_t begin, const uint32_t* lane, uint32_t n, double* s) {
+  for (uint32_t k = 0; k < n; ++k) s[lane[k]] = reduce_coord(coord[begin + lane[k]], W);
+}
+
+void reduce_lanes(const float* coord, uint32_t begin, const uint32_t* lane, uint32_t n, Wrap w, double* s) {
+  switch (w) {
+    case Wrap::Repeat: reduce_lanes<Wrap::Repeat>(coord, begin, lane, n, s); return;
+    case Wrap::Clamp: reduce_lanes<Wrap::Clamp>(coord, begin, lane, n, s); return;
+    case Wrap::Mirror: reduce_lanes<Wrap::Mirror>(coord, begin, lane, n, s); return;
+  }
+}
+
+// One linear lookup for every lane of a block at level[l] (lookup_level's
+// taps and sums for a linear filter): 2 taps per lane in 1D, 4 in 2D, summed
+// in lookup_level's order. A 2D lookup's slice weight is 1 (wz * wy = wy
+// exactly), a 1D lookup's row weight too; a tap of weight 0 adds +0 (u8
+// texels are finite), which leaves a sum that starts at +0 as it is, the same
+// as skipping it. Texels are read for the lanes in `lane`, or for the whole
+// block where `lane` is null (every lane's level and reduced coordinates
+// are valid: inactive lanes read coordinate 0 of level 0); acc is
+// meaningful for those lanes.
+template <int Dims, uint32_t C>
+[[gnu::always_inline]] inline void linear_u8_lanes(const LevelView* views, const uint32_t* level,
+                                                   const double (&s)[2][kStageLanes], const Wrap* wrap,
+                                                   const uint32_t* lane, uint32_t n,
+                                                   float (&acc)[C][kStageLanes]) {
+  constexpr int kTaps = 2 * Dims;
+  int32_t size[2][kStageLanes];
+  for (uint32_t l = 0; l < kStageLanes; ++l) {
+    size[0][l] = static_cast<int32_t>(views[level[l]].width);
+    size[1][l] = static_cast<int32_t>(views[level[l]].height);
+  }
+  int32_t i0[2][kStageLanes], i1[2][kStageLanes];
+  float a[2][kStageLanes];
+  for (int d = 0; d < Dims; ++d) linear_taps(wrap[d], s[d], size[d], i0[d], i1[d], a[d]);
+
+  float w[kTaps][kStageLanes];  // tap order: (y0 x0, y0 x1, y1 x0, y1 x1)
+  for (uint32_t l = 0; l < kStageLanes; ++l) {
+    const float wx0 = 1.0f - a[0][l], wx1 = a[0][l];
+    if constexpr (Dims == 1) {
+      w[0][l] = wx0, w[1][l] = wx1;
+    } else {
+      const float wy0 = 1.0f - a[1][l], wy1 = a[1][l];
+      w[0][l] = wy0 * wx0, w[1][l] = wy0 * wx1, w[2][l] = wy1 * wx0, w[3][l] = wy1 * wx1;
+    }
+  }
+
+  float t[kTaps][C][kStageLanes];
+  const auto read_texels = [&](uint32_t l) [[gnu::always_inline]] {
+    const LevelView& lv = views[level[l]];
+    const size_t xs[2] = {static_cast<size_t>(i0[0][l]), static_cast<size_t>(i1[0][l])};
+    size_t rows[2] = {0, 0};
+    if constexpr (Dims == 2) {
+      rows[0] = static_cast<size_t>(i0[1][l]) * lv.width, rows[1] = static_cast<size_t>(i1[1][l]) * lv.width;
+    }
+#pragma GCC unroll 4
+    for (int k = 0; k < kTaps; ++k) {
+      const uint8_t* texel = lv.bytes + (rows[k / 2] + xs[k % 2]) * C;
+#pragma GCC unroll 4
+      for (uint32_t c = 0; c < C; ++c) t[k][c][l] = texel::kUnorm8[texel[c]];
+    }
+  };
+  if (lane) {
+    std::fill(&t[0][0][0], &t[0][0][0] + sizeof t / sizeof(float), 0.0f);
+    for (uint32_t k = 0; k < n; ++k) read_texels(lane[k]);
+  } else {
+    for (uint32_t l = 0; l < kStageLanes; ++l) read_texels(l);
+  }
+
+  for (uint32_t c = 0; c < C; ++c) {
+    for (uint32_t l = 0; l < kStageLanes; ++l) {
+      float sum = 0.0f;
+#pragma GCC unroll 4
+      for (int k = 0; k < kTaps; ++k) sum += w[k][l] * t[k][c][l];
+      acc[c][l] = sum;
+    }
+  }
+}
+
+template <int Dims, uint32_t C>
+void sample_staged_block(Texture::Data& data, const Sampler& smp, const LookupArgs& args, uint32_t begin,
+                         uint32_t end) {
+  // The active lanes (offsets from `begin`).
+  uint32_t lane[kStageLanes];
+  uint32_t n = 0;
+  for (uint32_t l = begin; l < end; ++l) {
+    if (!args.active || args.active[l] != 0) lane[n++] = l - begin;
+  }
+  if (n == 0) return;
+
+  // LOD and levels of every active lane.
+  bool have_derivs = true;
+  for (int c = 0; c < Dims; ++c) have_derivs = have_derivs && args.ddx[c] && args.ddy[c];
+  const bool use_lod = have_derivs && smp.mip != MipFilter::None;  // min == mag
+  const double size[3] = {static_cast<double>(data.base.width), static_cast<double>(data.base.height), 1.0};
+  double lambda[kStageLanes];
+  for (uint32_t k = 0; k < n; ++k) {
+    const uint32_t l = begin + lane[k];
+    double dd[2][3] = {};
+    if (use_lod) {
+      for (int c = 0; c < Dims; ++c) dd[0][c] = args.ddx[c][l], dd[1][c] = args.ddy[c][l];
+    }
+    lambda[k] = lod_lambda<Dims>(args.bias ? static_cast<double>(args.bias[l]) : 0.0, use_lod ? dd : nullptr, size,
+                                 Dims);
+  }
+  uint32_t last = 0;
+  if (smp.mip != MipFilter::None) {
+    bool minifies = false;
+    for (uint32_t k = 0; k < n; ++k) minifies = minifies || lambda[k] > 0.0;
+    if (minifies) {
+      data.ensure_mips();
+      last = data.built_levels() - 1;
+    }
+  }
+  LevelView views[32];  // a chain has at most log2(16384) + 1 levels
+  for (uint32_t k = 0; k <= last; ++k) {
+    const Level& lv = data.level(k);
+    views[k] = {lv.bytes.data(), lv.width, lv.height};
+  }
+  uint32_t level[kStageLanes] = {}, level2[kStageLanes] = {};
+  float blend[kStageLanes] = {};
+  uint32_t blended[kStageLanes];  // the active lanes that read two levels
+  uint32_t nb = 0;
+  for (uint32_t k = 0; k < n; ++k) {
+    const LevelPick p = pick_levels(lambda[k], smp.mip, last);
+    const uint32_t l = lane[k];
+    level[l] = level2[l] = p.level;
+    blend[l] = p.blend;
+    if (p.blend != 0.0f) {
+      level2[l] = p.level + 1;
+      blended[nb++] = l;
+    }
+  }
+
+  // Wrap reduction of every coordinate, once for all the levels a lane reads.
+  double s[2][kStageLanes] = {};
+  for (int d = 0; d < Dims; ++d) reduce_lanes(args.coord[d], begin, lane, n, smp.wrap[static_cast<size_t>(d)], s[d]);
+
+  // Taps, and the blend of two levels.
+  float acc[C][kStageLanes];
+  linear_u8_lanes<Dims, C>(views, level, s, smp.wrap.data(), nullptr, 0, acc);
+  if (nb != 0) {
+    float acc2[C][kStageLanes];
+    linear_u8_lanes<Dims, C>(views, level2, s, smp.wrap.data(), blended, nb, acc2);
+    for (uint32_t c = 0; c < C; ++c) {
+      for (uint32_t l = 0; l < kStageLanes; ++l) {
+        const float f = blend[l];
+        const float mixed = (1.0f - f) * acc[c][l] + f * acc2[c][l];
+        acc[c][l] = f == 0.0f ? acc[c][l] : mixed;
+      }
+    }
+  }
+  for (uint32_t k = 0; k < n; ++k) {
+    const uint32_t l = lane[k];
+    for (uint32_t c = 0; c < 4; ++c) args.out[c][begin + l] = c < C ? acc[c < C ? c : 0][l] : (c == 3 ? 1.0f : 0.0f);
+  }
+}
+
+template <int Dims, uint32_t C>
+void sample_staged_impl(Texture::Data& data, const Sampler& smp, const LookupArgs& args) {
+  for (uint32_t begin = 0; begin < args.lanes; begin += kStageLanes) {
+    sample_staged_block<Dims, C>(data, smp, args, begin, std::min(args.lanes, begin + kStageLanes));
+  }
+}
+
+template <int Dims>
+void sample_staged_dims(Texture::Data& data, const Sampler& smp, const LookupArgs& args) {
+  switch (data.channels) {
+    case 1: sample_staged_impl<Dims, 1>(data, smp, args); return;
+    case 2: sample_staged_impl<Dims, 2>(data, smp, args); return;
+    case 3: sample_staged_impl<Dims, 3>(data, smp, args); return;
+    default: sample_staged_impl<Dims, 4>(data, smp, args); return;
+  }
+}
+
 }  // namespace
+
+void sample_per_lane(Texture::Data& data, const Sampler& s, const LookupArgs& args) {
+  switch (data.format) {
+    case TexelFormat::U8: sample_per_lane_impl<TexelFormat::U8>(data, s, args); return;
+    case TexelFormat::U16: sample_per_lane_impl<TexelFormat::U16>(data, s, args); return;
+    case TexelFormat::F16: sample_per_lane_impl<TexelFormat::F16>(data, s, args); return;
+    case TexelFormat::F32: sample_per_lane_impl<TexelFormat::F32>(data, s, args); return;
+  }
+}
+
+bool sample_staged(Texture::Data& data, const Sampler& s, const LookupArgs& args) {
+  if (data.format != TexelFormat::U8 || s.mag != Filter::Linear || s.min != Filter::Linear) return false;
+  switch (data.target) {
+    case TextureTarget::Tex1D: sample_staged_dims<1>(data, s, args); return true;
+    case TextureTarget::Tex2D: sample_staged_dims<2>(data, s, args); return true;
+    default: return false;
+  }
+}
 
 void Texture::sample(const Sampler& s, const LookupArgs& args) const {
   if (!data) throw TextureError("texture: cannot sample an empty texture; create or load one first");
-  switch (data->format) {
-    case TexelFormat::U8: sample_impl<TexelFormat::U8>(*data, s, args); return;
-    case TexelFormat::U16: sample_impl<TexelFormat::U16>(*data, s, args); return;
-    case TexelFormat::F16: sample_impl<TexelFormat::F16>(*data, s, args); return;
-    case TexelFormat::F32: sample_impl<TexelFormat::F32>(*data, s, args); return;
-  }
+  if (!sample_staged(*data, s, args)) sample_per_lane(*data, s, args);
 }
 
 }  // namespace smash

@@ -76,22 +76,30 @@ Level downsample(const Level& src, TexelFormat fmt, uint32_t channels, bool fx, 
   const auto tx = box_taps(src.width, dst.width);
   const auto ty = box_taps(src.height, dst.height);
   const auto tz = box_taps(src.depth, dst.depth);
+  // The taps of one output texel (offsets of channel 0, weights), made once
+  // for all its channels in the order every channel sums them.
+  std::vector<size_t> tap_offset;
+  std::vector<double> tap_weight;
+  const uint8_t* src_bytes = src.bytes.data();
   for (uint32_t z = 0; z < dst.depth; ++z) {
     for (uint32_t y = 0; y < dst.height; ++y) {
       for (uint32_t x = 0; x < dst.width; ++x) {
+        tap_offset.clear();
+        tap_weight.clear();
+        for (size_t a = 0; a < tz[z].index.size(); ++a) {
+          for (size_t b = 0; b < ty[y].index.size(); ++b) {
+            const double wzy = tz[z].weight[a] * ty[y].weight[b];
+            const size_t row = (static_cast<size_t>(tz[z].index[a]) * src.height + ty[y].index[b]) * src.width;
+            for (size_t e = 0; e < tx[x].index.size(); ++e) {
+              tap_offset.push_back((row + tx[x].index[e]) * channels);
+              tap_weight.push_back(wzy * tx[x].weight[e]);
+            }
+          }
+        }
         const size_t o = ((static_cast<size_t>(z) * dst.height + y) * dst.width + x) * channels;
         for (uint32_t c = 0; c < channels; ++c) {
           double sum = 0;
-          for (size_t a = 0; a < tz[z].index.size(); ++a) {
-            for (size_t b = 0; b < ty[y].index.size(); ++b) {
-              const double wzy = tz[z].weight[a] * ty[y].weight[b];
-              const size_t row = (static_cast<size_t>(tz[z].index[a]) * src.height + ty[y].index[b]) * src.width;
-              for (size_t e = 0; e < tx[x].index.size(); ++e) {
-                const size_t i = (row + tx[x].index[e]) * channels + c;
-                sum += wzy * tx[x].weight[e] * texel::load<F>(src.bytes.data(), i);
-              }
-            }
-          }
+          for (size_t k = 0; k < tap_offset.size(); ++k) sum += tap_weight[k] * texel::load<F>(src_bytes, tap_offset[k] + c);
           texel::store(fmt, dst.bytes.data(), o + c, static_cast<float>(sum));
         }
       }

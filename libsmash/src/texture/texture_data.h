@@ -171,4 +171,11 @@ struct Texture::Data {
 // the target's axes).
 uint32_t full_level_count(const Texture::Data& d);
 
+// The two paths of Texture::sample (sample.cpp), apart so that tests can
+// check they give the same bits. sample_per_lane takes any lookup;
+// sample_staged takes linear (mag and min) 1D and 2D lookups of u8
+// textures and returns false, sampling nothing, for the rest.
+void sample_per_lane(Texture::Data& data, const Sampler& s, const LookupArgs& args);
+bool sample_staged(Texture::Data& data, const Sampler& s, const LookupArgs& args);
+
 }  // namespace smash

@@ -28,7 +28,8 @@ struct ReferencePolicy {
   static T cos(T x) { return std::cos(x); }
   // NRM3: x * nrm_factor(dot) computed as x / sqrt(dot).
   static T nrm(T x, T dot) { return x / std::sqrt(dot); }
-  static T noise(T x, T y, T z) { return math::perlin_noise(x, y, z); }
+  // NOISE over n lanes: out[i] = noise(x[i], y[i], z[i]).
+  static void noise(const T* x, const T* y, const T* z, T* out, uint32_t n) { math::perlin_noise(x, y, z, out, n); }
 };
 
 // Accurate: fp32, the machine's accurate transcendentals. rcp, sqrt and
@@ -48,7 +49,7 @@ struct AccuratePolicy {
   static T sin(T x) { return math::sin_accurate(x); }
   static T cos(T x) { return math::cos_accurate(x); }
   static T nrm(T x, T dot) { return x / std::sqrt(dot); }
-  static T noise(T x, T y, T z) { return math::perlin_noise(x, y, z); }
+  static void noise(const T* x, const T* y, const T* z, T* out, uint32_t n) { math::perlin_noise(x, y, z, out, n); }
 };
 
 // The same rule as math::flush_denormal, inline so store loops vectorize.
@@ -74,7 +75,7 @@ struct FastPolicy {
   static T sin(T x) { return math::sin_fast(x); }
   static T cos(T x) { return math::cos_fast(x); }
   static T nrm(T x, T dot) { return x * math::rsqrt_fast(dot); }
-  static T noise(T x, T y, T z) { return math::perlin_noise(x, y, z); }
+  static void noise(const T* x, const T* y, const T* z, T* out, uint32_t n) { math::perlin_noise(x, y, z, out, n); }
 };
 
 // Half: fp32 arithmetic (accurate transcendentals), binary16 storage of

@@ -739,15 +739,19 @@ class Executor final : public ExecBase {
         case Opcode::Noise: {
           const int dims = I.control;
           vector_op<1>(I, [&](const auto& a, const auto&, auto& o, auto len) {
+            constexpr uint32_t L = decltype(len)::value;
             for (uint32_t c = 0; c < 4; ++c) {
               if (!(I.mask >> c & 1)) continue;
               T s = T(1u << c);
-              for (uint32_t l = 0; l < len; ++l) {
-                T x = s * a[0][l];
-                T y = dims >= 2 ? s * a[1][l] : T(0);
-                T z = dims >= 3 ? s * a[2][l] : T(0);
-                o[c][l] = P::noise(x, y, z);
+              // The scaled point of every lane first: the noise takes the
+              // lanes at once (its arithmetic vectorizes).
+              T x[L], y[L], z[L];
+              for (uint32_t l = 0; l < L; ++l) {
+                x[l] = s * a[0][l];
+                y[l] = dims >= 2 ? s * a[1][l] : T(0);
+                z[l] = dims >= 3 ? s * a[2][l] : T(0);
               }
+              P::noise(x, y, z, o[c], L);
             }
           });
           break;

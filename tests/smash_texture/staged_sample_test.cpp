@@ -1,0 +1,126 @@
+// The staged lookup path (linear 1D/2D lookups of u8 textures, sample.cpp)
+// against the per-lane path every other lookup takes: the same bits for
+// random textures, samplers, coordinates (special values included),
+// derivatives, biases, active masks and batch lengths.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <random>
+
+#include "texture/texture_data.h"
+#include "texture_test_util.h"
+
+namespace {
+
+using namespace smash_texture_test;
+using formats::TextureTarget;
+using smash::Filter;
+using smash::MipFilter;
+using smash::TexelFormat;
+using smash::Wrap;
+
+uint32_t bits(float f) {
+  uint32_t u;
+  std::memcpy(&u, &f, sizeof u);
+  return u;
+}
+
+float random_coord(std::mt19937& rng) {
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  const float special[] = {0.0f,   -0.0f, 1.0f,  -1.0f,   0.5f, 2.0f,    -1e-30f, 1e-30f,
+                           1e30f, -1e30f, kInf, -kInf, std::numeric_limits<float>::quiet_NaN(), 0.999999f,
+                           1.000001f, -0.5f};
+  std::uniform_int_distribution<int> kind(0, 9);
+  switch (kind(rng)) {
+    case 0: return special[std::uniform_int_distribution<size_t>(0, std::size(special) - 1)(rng)];
+    case 1: return std::uniform_real_distribution<float>(-1e6f, 1e6f)(rng);
+    case 2: {  // texel centres and edges of small sizes, where weights are 0
+      const int n = std::uniform_int_distribution<int>(1, 16)(rng);
+      const int k = std::uniform_int_distribution<int>(-2 * n, 2 * n)(rng);
+      return (static_cast<float>(k) + (kind(rng) < 5 ? 0.5f : 0.0f)) / static_cast<float>(n);
+    }
+    default: return std::uniform_real_distribution<float>(-3.0f, 3.0f)(rng);
+  }
+}
+
+float random_derivative(std::mt19937& rng) {
+  std::uniform_int_distribution<int> kind(0, 19);
+  const int k = kind(rng);
+  if (k == 0) return 0.0f;
+  if (k == 1) return std::numeric_limits<float>::quiet_NaN();
+  if (k == 2) return std::numeric_limits<float>::infinity();
+  const float mag = std::pow(2.0f, std::uniform_real_distribution<float>(-14.0f, 4.0f)(rng));
+  return kind(rng) < 10 ? mag : -mag;
+}
+
+TEST(TextureStaged, MatchesThePerLanePathBitForBit) {
+  std::mt19937 rng(20261214);
+  const Wrap wraps[] = {Wrap::Repeat, Wrap::Clamp, Wrap::Mirror};
+  const MipFilter mips[] = {MipFilter::None, MipFilter::Nearest, MipFilter::Linear};
+  const uint32_t lane_counts[] = {64, 64, 1, 37, 130};
+  uint64_t compared = 0;
+  for (int round = 0; round < 300; ++round) {
+    const bool two_d = round % 4 != 0;
+    const uint32_t channels = std::uniform_int_distribution<uint32_t>(1, 4)(rng);
+    const uint32_t w = std::uniform_int_distribution<uint32_t>(1, 37)(rng);
+    const uint32_t h = two_d ? std::uniform_int_distribution<uint32_t>(1, 37)(rng) : 1;
+    Texture t = Texture::create(two_d ? TextureTarget::Tex2D : TextureTarget::Tex1D, TexelFormat::U8, channels, w, h);
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+    for (uint32_t y = 0; y < h; ++y)
+      for (uint32_t x = 0; x < w; ++x) t.set_texel(x, y, 0, {unit(rng), unit(rng), unit(rng), unit(rng)});
+
+    Sampler s;
+    s.mag = s.min = Filter::Linear;
+    s.mip = mips[round % 3];
+    for (auto& wr : s.wrap) wr = wraps[std::uniform_int_distribution<int>(0, 2)(rng)];
+
+    const uint32_t lanes = lane_counts[round % std::size(lane_counts)];
+    Batch staged(lanes), per_lane(lanes);
+    for (uint32_t l = 0; l < lanes; ++l) {
+      for (int c = 0; c < 4; ++c) {
+        staged.coord[c][l] = random_coord(rng);
+        staged.ddx[c][l] = random_derivative(rng);
+        staged.ddy[c][l] = random_derivative(rng);
+      }
+      staged.bias[l] = std::uniform_real_distribution<float>(-2.0f, 3.0f)(rng);
+      staged.active[l] = std::uniform_int_distribution<int>(0, 3)(rng) != 0 ? 1u : 0u;
+    }
+    per_lane.coord = staged.coord, per_lane.ddx = staged.ddx, per_lane.ddy = staged.ddy;
+    per_lane.bias = staged.bias, per_lane.active = staged.active;
+    const bool derivs = round % 5 != 4, with_bias = round % 3 == 1, with_active = round % 2 == 0;
+
+    ASSERT_TRUE(smash::sample_staged(*t.data, s, staged.args(derivs, with_bias, with_active)));
+    smash::sample_per_lane(*t.data, s, per_lane.args(derivs, with_bias, with_active));
+    for (uint32_t l = 0; l < lanes; ++l) {
+      for (int c = 0; c < 4; ++c) {
+        ASSERT_EQ(bits(staged.out[c][l]), bits(per_lane.out[c][l]))
+            << "round " << round << " lane " << l << " channel " << c << ": coordinate (" << staged.coord[0][l]
+            << ", " << staged.coord[1][l] << "), " << w << "x" << h << "x" << channels;
+      }
+    }
+    compared += lanes;
+  }
+  EXPECT_GT(compared, 10000u);
+}
+
+TEST(TextureStaged, TakesOnlyLinearOneAndTwoDimensionalU8Lookups) {
+  Batch b(4);
+  Sampler linear;
+  linear.mag = linear.min = Filter::Linear;
+  Sampler nearest_min = linear;
+  nearest_min.min = Filter::Nearest;
+  Texture u8 = Texture::create(TextureTarget::Tex2D, TexelFormat::U8, 3, 4, 4);
+  Texture f32 = Texture::create(TextureTarget::Tex2D, TexelFormat::F32, 3, 4, 4);
+  Texture cube = Texture::create(TextureTarget::Cube, TexelFormat::U8, 3, 4, 4);
+  Texture vol = Texture::create(TextureTarget::Tex3D, TexelFormat::U8, 3, 4, 4, 4);
+  EXPECT_TRUE(smash::sample_staged(*u8.data, linear, b.args(true, false)));
+  EXPECT_FALSE(smash::sample_staged(*u8.data, nearest_min, b.args(true, false)));
+  EXPECT_FALSE(smash::sample_staged(*f32.data, linear, b.args(true, false)));
+  EXPECT_FALSE(smash::sample_staged(*cube.data, linear, b.args(true, false)));
+  EXPECT_FALSE(smash::sample_staged(*vol.data, linear, b.args(true, false)));
+}
+
+}  // namespace
