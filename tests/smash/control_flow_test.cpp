@@ -188,6 +188,73 @@ TEST_P(ControlFlow, FewLanesLeftInALoopComputeExactly) {
   }
 }
 
+// libsh's `while (a && b)` (SLT, SLT, MIN, SEQ, BRK) and a body after it.
+// Lanes leave at different iterations, some at once (a NaN bound makes SLT
+// false), some at a second BRK whose condition is NaN (NaN counts as true).
+// `reads_later` also reads the second SLT's temporary after the loop, so an
+// interpreter that fuses the condition or drops dead writes must keep that
+// one. Outputs and Stats must be those of the scalar program run in
+// lock-step, instruction by instruction.
+void check_while_loop(Precision precision, bool reads_later) {
+  formats::Module m = load(vertex_text(kConsts, std::string("  MOV r0.x, c0.w\n"
+                                                            "  MOV r1.x, c0.w\n"
+                                                            "  LOOP\n"
+                                                            "    SLT r2.x, r0.x, i0.x\n"
+                                                            "    SLT r3.x, r1.x, i0.y\n"
+                                                            "    MIN r2.x, r2.x, r3.x\n"
+                                                            "    SEQ r2.x, r2.x, c0.w\n"
+                                                            "    BRK r2.x\n"
+                                                            "    ADD r0.x, r0.x, c1.x\n"
+                                                            "    ADD r1.x, r1.x, c0.y\n"
+                                                            "    MUL r1.y, r0.x, i0.z\n"
+                                                            "    BRK r1.y\n"
+                                                            "  ENDLOOP\n"
+                                                            "  MOV o0.x, r0.x\n"
+                                                            "  MOV o0.y, r1.x\n") +
+                                                (reads_later ? "  MOV o0.z, r3.x\n" : "")));
+  smash::ShaderUnit unit(m, 0, "while", precision);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::vector<Regs> lanes;
+  for (uint32_t l = 0; l < 64; ++l)
+    lanes.push_back({{l == 5 ? nan : float(l % 23), float(l % 17) * 3, l % 29 == 28 ? nan : 0.0f, 0}, {}, {}});
+  smash::Stats st;
+  auto out = run(unit, m, lanes, nullptr, &st);
+
+  // The scalar program per lane, and its lock-step counts.
+  uint64_t instructions = 3, lane_instructions = 3 * lanes.size();  // MOV, MOV, LOOP
+  std::vector<float> i(lanes.size(), 0), acc(lanes.size(), 0), r3(lanes.size(), 0);
+  std::vector<bool> in(lanes.size(), true);
+  for (uint32_t active = uint32_t(lanes.size()); active > 0;) {
+    instructions += 5, lane_instructions += 5 * active;
+    for (size_t l = 0; l < lanes.size(); ++l)
+      if (in[l]) {
+        r3[l] = acc[l] < lanes[l][0][1] ? 1.0f : 0.0f;
+        if (!(i[l] < lanes[l][0][0] && r3[l] != 0)) in[l] = false, --active;
+      }
+    if (active == 0) break;
+    instructions += 4, lane_instructions += 4 * active;
+    for (size_t l = 0; l < lanes.size(); ++l)
+      if (in[l]) {
+        i[l] += 1, acc[l] += 2;
+        if (i[l] * lanes[l][0][2] != 0) in[l] = false, --active;
+      }
+    if (active > 0) instructions += 1, lane_instructions += active;  // ENDLOOP back
+  }
+  instructions += 1;  // the ENDLOOP that ends the loop (no lane active)
+  const uint32_t tail = reads_later ? 3 : 2;
+  instructions += tail, lane_instructions += tail * lanes.size();
+  for (size_t l = 0; l < lanes.size(); ++l) {
+    EXPECT_EQ(out[l][0][0], i[l]) << l;
+    EXPECT_EQ(out[l][0][1], acc[l]) << l;
+    EXPECT_EQ(out[l][0][2], reads_later ? r3[l] : 0.0f) << l;
+  }
+  EXPECT_EQ(st.instructions, instructions);
+  EXPECT_EQ(st.lane_instructions, lane_instructions);
+}
+
+TEST_P(ControlFlow, WhileConditionLoopRunsInLockStep) { check_while_loop(GetParam(), false); }
+TEST_P(ControlFlow, WhileConditionTemporaryReadAfterTheLoop) { check_while_loop(GetParam(), true); }
+
 INSTANTIATE_TEST_SUITE_P(AllModes, ControlFlow, ::testing::ValuesIn(kAllModes),
                          [](const auto& p) { return std::string(smash::precision_name(p.param)); });
 
