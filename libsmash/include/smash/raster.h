@@ -80,9 +80,11 @@ struct FragmentBatch {
   float& value(uint32_t v, uint32_t c, uint32_t lane) { return values[(size_t(v) * 4 + c) * capacity + lane]; }
 };
 
-// Called with a full (or, at flush, partial) batch; the batch is reused after
-// the call returns.
-using FragmentSink = std::function<void(const FragmentBatch&)>;
+// Called with a full (or, at flush, partial) batch. The sink may change the
+// batch or swap its contents with another FragmentBatch (so a consumer can
+// keep batches without copying them); afterwards the rasterizer reuses the
+// batch, resetting it first if it no longer has the rasterizer's shape.
+using FragmentSink = std::function<void(FragmentBatch&)>;
 
 // triangles_in = triangles_culled + triangles_drawn. Culled: a non-finite
 // position, entirely outside the clip volume, zero area after snapping, or
@@ -126,6 +128,9 @@ class Rasterizer {
   // homogeneous clip space): snapped, face-culled and fanned into triangles.
   // Returns whether anything reached scan conversion.
   bool raster_clipped(uint32_t n);
+  // Hands the batch to the sink and makes it an empty batch of this
+  // rasterizer's shape again.
+  void deliver();
   // Scan-converts the triangle of polygon vertices i0, i1, i2 (indices into
   // poly_ and the snapped arrays), whose snapped area is positive.
   void raster_triangle(uint32_t i0, uint32_t i1, uint32_t i2);

@@ -163,6 +163,10 @@ class Context::Impl {
 
   // Per-thread units of each level, bound from the downloaded program.
   std::vector<ShaderUnit> vertex_units, fragment_units;
+  // Kept from draw to draw so their memory is reused: per-thread vertex
+  // batches, and every vertex's outputs.
+  std::vector<Batch> vertex_batches;
+  std::vector<float> vertex_outputs;
   std::unique_ptr<detail::ThreadPool> pool;
   uint32_t pool_threads = 0;
   bool fragment_position_passes = false;  // position_passes_through(level 1)
@@ -214,6 +218,7 @@ class Context::Impl {
     uint32_t n = thread_count();
     vertex_units.clear();
     fragment_units.clear();
+    vertex_batches.assign(n, Batch{});
     UnitOptions uo;
     uo.instruction_budget = options.instruction_budget;
     formats::Module vm = formats::read_smb(vertex_store.bytes(), ro);
@@ -285,7 +290,7 @@ class Context::Impl {
       host.for_each([&](const PacketHeader& h, std::span<const uint32_t> p) { trace_packet(h, p, &l0.inputs); });
     }
     uint32_t n = uint32_t(packets.size());
-    out_regs.assign(size_t(n) * nout * 4, 0.0f);
+    out_regs.resize(size_t(n) * nout * 4);  // every element is written below
     bool trace_out = options.trace == ContextOptions::TraceStream::VertexToRaster;
     std::vector<uint32_t> out_words(trace_out ? size_t(n) * out_plan.words : 0);
     uint32_t chunks = (n + kVertexChunk - 1) / kVertexChunk;
@@ -296,7 +301,10 @@ class Context::Impl {
     const bool in_f32 = all_f32(l0.inputs, 0, nin), out_f32 = all_f32(l0.outputs, 0, nout) && !trace_out;
     pool->parallel_for(chunks, [&](uint32_t chunk, uint32_t worker) {
       uint32_t first = chunk * kVertexChunk, count = std::min(kVertexChunk, n - first);
-      Batch b(count, nin, nout);
+      // Every input of every lane is written below, and run() writes every
+      // output of a vertex level's lanes (all live, none killed).
+      Batch& b = vertex_batches[worker];
+      b.reshape(count, nin, nout);
       std::vector<Vec4> values(nin);
       for (uint32_t v = 0; v < count; ++v) {
         if (in_f32) {
@@ -554,7 +562,7 @@ class Context::Impl {
       stats.host_to_vertex.packets += host.packets();
       stats.host_to_vertex.words += host.words();
     }
-    std::vector<float> regs;
+    std::vector<float>& regs = vertex_outputs;
     std::vector<Primitive> prims;
     vertex_stage(regs, prims);
     host.clear();
@@ -591,8 +599,8 @@ class Context::Impl {
         brc.band_count = bands;
         brc.band_index = band;
         Shaded s;
-        Rasterizer raster(brc, nout - 1, kFragmentLanes, [&](const FragmentBatch& f) {
-          s.frags = f;
+        Rasterizer raster(brc, nout - 1, kFragmentLanes, [&](FragmentBatch& f) {
+          std::swap(s.frags, f);
           shade(s, worker);
           composite(s, band_stats[band], &brc);
         });
@@ -605,8 +613,8 @@ class Context::Impl {
       // time and composited in the order they were produced.
       std::vector<Shaded> window(kWindowBatches);
       uint32_t used = 0;
-      Rasterizer raster(rc, nout - 1, kFragmentLanes, [&](const FragmentBatch& f) {
-        window[used++].frags = f;
+      Rasterizer raster(rc, nout - 1, kFragmentLanes, [&](FragmentBatch& f) {
+        std::swap(window[used++].frags, f);
         if (used == kWindowBatches) drain(window, used);
       });
       feed(raster);

@@ -288,18 +288,22 @@ void Rasterizer::raster_triangle(uint32_t i0, uint32_t i1, uint32_t i2) {
       batch_.count += 4;
       ++stats_.quads;
       stats_.fragments_live += ncovered;
-      if (batch_.count == batch_.capacity) {
-        if (sink_) sink_(batch_);
-        batch_.count = 0;
-      }
+      if (batch_.count == batch_.capacity) deliver();
     }
   }
 }
 
-void Rasterizer::flush() {
-  if (batch_.count == 0) return;
+void Rasterizer::deliver() {
+  const uint32_t capacity = batch_.capacity;
   if (sink_) sink_(batch_);
+  // The sink may have swapped in another batch (reset() gives arrays of the
+  // capacity and varyings it records, so those two describe its shape).
+  if (batch_.capacity != capacity || batch_.varyings != varyings_) batch_.reset(varyings_, capacity);
   batch_.count = 0;
+}
+
+void Rasterizer::flush() {
+  if (batch_.count > 0) deliver();
 }
 
 }  // namespace smash
