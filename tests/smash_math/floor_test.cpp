@@ -1,9 +1,11 @@
-// math::floor_exact against std::floor, bit for bit: the shader unit's
-// FLR/FRC and the texture sampler's coordinate reduction rely on it.
+// math::floor_exact and math::floor_exact_branchless against std::floor,
+// bit for bit: the shader unit's FLR/FRC, the texture sampler's coordinate
+// reduction and the noise's lattice cells rely on them.
 #include <gtest/gtest.h>
 
 #include <bit>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <random>
@@ -32,13 +34,33 @@ std::vector<T> edge_values() {
 }
 
 template <class T, class Bits>
-void expect_same_bits(T x) {
-  const T want = std::floor(x), got = smash::math::floor_exact(x);
+void expect_floor_bits(T x, T got, const char* which) {
+  const T want = std::floor(x);
   if (std::isnan(want)) {
-    EXPECT_TRUE(std::isnan(got)) << x;
+    EXPECT_TRUE(std::isnan(got)) << which << " " << x;
     return;
   }
-  EXPECT_EQ(std::bit_cast<Bits>(got), std::bit_cast<Bits>(want)) << "x = " << x << ": " << got << " vs " << want;
+  EXPECT_EQ(std::bit_cast<Bits>(got), std::bit_cast<Bits>(want))
+      << which << ": x = " << x << ": " << got << " vs " << want;
+}
+
+template <class T, class Bits>
+void expect_same_bits(T x) {
+  expect_floor_bits<T, Bits>(x, smash::math::floor_exact(x), "floor_exact");
+  expect_floor_bits<T, Bits>(x, smash::math::floor_exact_branchless(x), "floor_exact_branchless");
+}
+
+// floor_exact_branchless as the noise uses it: in a fixed-length loop over
+// local arrays, which GCC vectorizes, so the vector code is what is checked.
+template <class T, class Bits>
+void expect_lanes_same_bits(const std::vector<T>& xs) {
+  constexpr std::size_t kLanes = 16;
+  for (std::size_t b = 0; b + kLanes <= xs.size(); b += kLanes) {
+    T in[kLanes], out[kLanes];
+    for (std::size_t i = 0; i < kLanes; ++i) in[i] = xs[b + i];
+    for (std::size_t i = 0; i < kLanes; ++i) out[i] = smash::math::floor_exact_branchless(in[i]);
+    for (std::size_t i = 0; i < kLanes; ++i) expect_floor_bits<T, Bits>(in[i], out[i], "lanes");
+  }
 }
 
 TEST(FloorExact, FloatEdgesAndRandom) {
@@ -61,6 +83,34 @@ TEST(FloorExact, DoubleEdgesAndRandom) {
   }
   std::uniform_real_distribution<double> near(-1000.0, 1000.0);
   for (int i = 0; i < 200000; ++i) expect_same_bits<double, uint64_t>(near(rng));
+}
+
+TEST(FloorExact, BranchlessLanesFloat) {
+  std::vector<float> xs = edge_values<float>();
+  std::mt19937 rng(5);
+  for (int i = 0; i < 400000; ++i) xs.push_back(std::bit_cast<float>(static_cast<uint32_t>(rng())));
+  std::uniform_real_distribution<float> near(-300.0f, 300.0f);
+  for (int i = 0; i < 100000; ++i) xs.push_back(near(rng));
+  // Every float of [-4, 4) at the spacing of 2^-20 and around 2^23.
+  for (int i = -(4 << 20); i < (4 << 20); i += 37) xs.push_back(std::ldexp(static_cast<float>(i), -20));
+  for (int i = -100; i < 100; ++i) {
+    xs.push_back(8388608.0f + static_cast<float>(i) * 0.5f);
+    xs.push_back(-8388608.0f + static_cast<float>(i) * 0.5f);
+  }
+  expect_lanes_same_bits<float, uint32_t>(xs);
+}
+
+TEST(FloorExact, BranchlessLanesDouble) {
+  std::vector<double> xs = edge_values<double>();
+  std::mt19937_64 rng(13);
+  for (int i = 0; i < 400000; ++i) xs.push_back(std::bit_cast<double>(static_cast<uint64_t>(rng())));
+  std::uniform_real_distribution<double> near(-300.0, 300.0);
+  for (int i = 0; i < 100000; ++i) xs.push_back(near(rng));
+  for (int i = -100; i < 100; ++i) {
+    xs.push_back(4503599627370496.0 + static_cast<double>(i) * 0.5);
+    xs.push_back(-4503599627370496.0 + static_cast<double>(i) * 0.5);
+  }
+  expect_lanes_same_bits<double, uint64_t>(xs);
 }
 
 }  // namespace

@@ -8,16 +8,53 @@
 // `reference` mode uses the host's double-precision libm instead.
 #pragma once
 
+#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 
 namespace smash::math {
 
+namespace detail {
+
+template <class T> struct FloatBits;
+template <> struct FloatBits<float> { using type = std::uint32_t; };
+template <> struct FloatBits<double> { using type = std::uint64_t; };
+
+// All ones where b's top bit is set, else 0. Built from a shift and a
+// subtraction because SSE2 has those for 32- and 64-bit lanes but no 64-bit
+// compare, and because GCC turns a mask from `c ? ~0 : 0` back into a
+// branch around the FP operation it guards.
+template <class U> inline U top_bit_mask(U b) { return U(0) - (b >> (sizeof(U) * 8 - 1)); }
+
+// floor_exact_branchless's body, for float and double alike.
+template <class T> inline T floor_branchless(T x) {
+  using Bits = typename FloatBits<T>::type;
+  // 2^23 or 2^52: every float/double of this magnitude is an integer.
+  constexpr T kIntegral = T(std::numeric_limits<T>::digits == 24 ? 8388608.0 : 4503599627370496.0);
+  const T ax = std::fabs(x);
+  // |x| rounded to an integer by the addition (for |x| < kIntegral the sum
+  // lies in [kIntegral, 2 kIntegral], where the spacing is 1), with x's sign:
+  // an integer within 1/2 of x, so floor(x) is it or it minus 1. -0 stays -0.
+  const T r = std::copysign((ax + kIntegral) - kIntegral, x);
+  const Bits above = top_bit_mask(std::bit_cast<Bits>(x - r));  // r > x; x - r is +0 when equal
+  const T f = r - std::bit_cast<T>(above & std::bit_cast<Bits>(T(1)));  // -0 - 0 is -0
+  // |x| < kIntegral compared as integers, false for inf and NaN (their bits
+  // are larger): those and the large integers come back as they are.
+  const Bits in_range = top_bit_mask(std::bit_cast<Bits>(ax) - std::bit_cast<Bits>(kIntegral));
+  const Bits xb = std::bit_cast<Bits>(x);
+  return std::bit_cast<T>(xb ^ ((xb ^ std::bit_cast<Bits>(f)) & in_range));
+}
+
+}  // namespace detail
+
 // floor(x), bit for bit (-0 stays -0, NaN and +-inf come back unchanged),
-// inline and branch-free: baseline x86-64 has no rounding instruction, so
-// std::floor is a libm call per element, and this form vectorizes. Values
-// of magnitude >= 2^23 (float) or 2^52 (double) are integers already.
+// inline: baseline x86-64 has no rounding instruction, so std::floor is a
+// libm call per element. Values of magnitude >= 2^23 (float) or 2^52
+// (double) are integers already. For scalar code: its selects compile to
+// branches, which are cheap where inputs are coherent (texture coordinates,
+// fragment positions), but keep a loop of it from vectorizing.
 inline float floor_exact(float x) {
   const float t = static_cast<float>(static_cast<int32_t>(std::fabs(x) < 8388608.0f ? x : 0.0f));
   const float f = t > x ? t - 1.0f : t;
@@ -28,6 +65,16 @@ inline double floor_exact(double x) {
   const double f = t > x ? t - 1.0 : t;
   return std::fabs(x) < 4503599627370496.0 && f != x ? f : x;
 }
+
+// floor_exact(x), the same bits, for loops over lanes: every operation runs
+// for every input and the choices are bit masks, so a fixed-length loop of
+// it has no control flow and GCC vectorizes it on SSE2, for float and double
+// (floor_exact's selects guard FP operations, which GCC will not speculate:
+// they may trap). Scalar, it executes more instructions than floor_exact
+// (about 29 against 25 in a loop) but never mispredicts. Needs the default
+// rounding mode (to nearest).
+inline float floor_exact_branchless(float x) { return detail::floor_branchless(x); }
+inline double floor_exact_branchless(double x) { return detail::floor_branchless(x); }
 
 // Accurate mode (measured against MPFR by tests/smash_math, enforced there):
 // rcp (1/x) and sqrt are correctly rounded (<= 0.5 ULP); rsqrt, exp2, log2,
@@ -49,6 +96,14 @@ float log2_accurate(float x);
 float pow_accurate(float x, float y);
 float sin_accurate(float x);
 float cos_accurate(float x);
+// The same over lanes: out[i] = f(x[i]) (pow: f(x[i], y[i])) for i < n,
+// bit for bit the functions above, in vector code over blocks of lanes;
+// out may be one of the inputs.
+void exp2_accurate(const float* x, float* out, std::size_t n);
+void log2_accurate(const float* x, float* out, std::size_t n);
+void pow_accurate(const float* x, const float* y, float* out, std::size_t n);
+void sin_accurate(const float* x, float* out, std::size_t n);
+void cos_accurate(const float* x, float* out, std::size_t n);
 
 // Fast mode: float polynomials; inputs and results flush denormals to zero
 // (same sign). Measured bounds: rcp, sqrt 0.5 ULP; rsqrt 1.5 ULP; exp2 2 ULP;

@@ -11,6 +11,11 @@
 
 namespace smash::unit {
 
+// out[i] = f(x[i]) for i < n: the batch form of a per-lane function.
+template <class T, class F> inline void each(const T* x, T* out, uint32_t n, F f) {
+  for (uint32_t i = 0; i < n; ++i) out[i] = f(x[i]);
+}
+
 // Reference: fp64 registers, the host's double libm.
 struct ReferencePolicy {
   using T = double;
@@ -26,6 +31,14 @@ struct ReferencePolicy {
   static T pow(T x, T y) { return std::pow(x, y); }
   static T sin(T x) { return std::sin(x); }
   static T cos(T x) { return std::cos(x); }
+  // The same over n lanes (the shader unit's EX2, LG2, POW, SIN, COS).
+  static void ex2(const T* x, T* out, uint32_t n) { each(x, out, n, [](T v) { return ex2(v); }); }
+  static void lg2(const T* x, T* out, uint32_t n) { each(x, out, n, [](T v) { return lg2(v); }); }
+  static void pow(const T* x, const T* y, T* out, uint32_t n) {
+    for (uint32_t i = 0; i < n; ++i) out[i] = pow(x[i], y[i]);
+  }
+  static void sin(const T* x, T* out, uint32_t n) { each(x, out, n, [](T v) { return sin(v); }); }
+  static void cos(const T* x, T* out, uint32_t n) { each(x, out, n, [](T v) { return cos(v); }); }
   // NRM3: x * nrm_factor(dot) computed as x / sqrt(dot).
   static T nrm(T x, T dot) { return x / std::sqrt(dot); }
   // NOISE over n lanes: out[i] = noise(x[i], y[i], z[i]).
@@ -48,6 +61,12 @@ struct AccuratePolicy {
   static T pow(T x, T y) { return math::pow_accurate(x, y); }
   static T sin(T x) { return math::sin_accurate(x); }
   static T cos(T x) { return math::cos_accurate(x); }
+  // Over n lanes at once: the accurate functions' batch forms are vector code.
+  static void ex2(const T* x, T* out, uint32_t n) { math::exp2_accurate(x, out, n); }
+  static void lg2(const T* x, T* out, uint32_t n) { math::log2_accurate(x, out, n); }
+  static void pow(const T* x, const T* y, T* out, uint32_t n) { math::pow_accurate(x, y, out, n); }
+  static void sin(const T* x, T* out, uint32_t n) { math::sin_accurate(x, out, n); }
+  static void cos(const T* x, T* out, uint32_t n) { math::cos_accurate(x, out, n); }
   static T nrm(T x, T dot) { return x / std::sqrt(dot); }
   static void noise(const T* x, const T* y, const T* z, T* out, uint32_t n) { math::perlin_noise(x, y, z, out, n); }
 };
@@ -74,6 +93,13 @@ struct FastPolicy {
   static T pow(T x, T y) { return math::pow_fast(x, y); }
   static T sin(T x) { return math::sin_fast(x); }
   static T cos(T x) { return math::cos_fast(x); }
+  static void ex2(const T* x, T* out, uint32_t n) { each(x, out, n, [](T v) { return ex2(v); }); }
+  static void lg2(const T* x, T* out, uint32_t n) { each(x, out, n, [](T v) { return lg2(v); }); }
+  static void pow(const T* x, const T* y, T* out, uint32_t n) {
+    for (uint32_t i = 0; i < n; ++i) out[i] = pow(x[i], y[i]);
+  }
+  static void sin(const T* x, T* out, uint32_t n) { each(x, out, n, [](T v) { return sin(v); }); }
+  static void cos(const T* x, T* out, uint32_t n) { each(x, out, n, [](T v) { return cos(v); }); }
   static T nrm(T x, T dot) { return x * math::rsqrt_fast(dot); }
   static void noise(const T* x, const T* y, const T* z, T* out, uint32_t n) { math::perlin_noise(x, y, z, out, n); }
 };

@@ -440,7 +440,10 @@ class Executor final : public ExecBase {
       write_all<L>(I, l0, res);
     });
   }
-  // Scalar operation of NS sources' x components, replicated.
+  // Scalar operation of NS sources' x components, replicated. f maps one
+  // lane's values, or (taking the source rows, the result and the lane
+  // count) all the group's lanes at once: the policy's batch forms.
+  using SourceRows = const T* const*;
   template <int NS, class F>
   void scalar(const Ins& I, F f) {
     for_lanes([&](uint32_t l0, auto len) SMASH_INLINE_LAMBDA {
@@ -448,7 +451,9 @@ class Executor final : public ExecBase {
       T buf[NS][L], r[L];
       const T* a[NS];
       for (int k = 0; k < NS; ++k) a[k] = load<L>(I.s[k], 0, l0, buf[k]);
-      if constexpr (NS == 1)
+      if constexpr (std::is_invocable_v<F, SourceRows, T*, uint32_t>)
+        f(a, r, L);
+      else if constexpr (NS == 1)
         for (uint32_t i = 0; i < L; ++i) r[i] = f(a[0][i]);
       else
         for (uint32_t i = 0; i < L; ++i) r[i] = f(a[0][i], a[1][i]);
@@ -696,11 +701,11 @@ class Executor final : public ExecBase {
         case Opcode::Rcp: scalar<1>(I, [](T x) { return P::rcp(x); }); break;
         case Opcode::Rsq: scalar<1>(I, [](T x) { return P::rsq(x); }); break;
         case Opcode::Sqrt: scalar<1>(I, [](T x) { return P::sqrt(x); }); break;
-        case Opcode::Ex2: scalar<1>(I, [](T x) { return P::ex2(x); }); break;
-        case Opcode::Lg2: scalar<1>(I, [](T x) { return P::lg2(x); }); break;
-        case Opcode::Sin: scalar<1>(I, [](T x) { return P::sin(x); }); break;
-        case Opcode::Cos: scalar<1>(I, [](T x) { return P::cos(x); }); break;
-        case Opcode::Pow: scalar<2>(I, [](T x, T y) { return P::pow(x, y); }); break;
+        case Opcode::Ex2: scalar<1>(I, [](SourceRows a, T* r, uint32_t lanes) { P::ex2(a[0], r, lanes); }); break;
+        case Opcode::Lg2: scalar<1>(I, [](SourceRows a, T* r, uint32_t lanes) { P::lg2(a[0], r, lanes); }); break;
+        case Opcode::Sin: scalar<1>(I, [](SourceRows a, T* r, uint32_t lanes) { P::sin(a[0], r, lanes); }); break;
+        case Opcode::Cos: scalar<1>(I, [](SourceRows a, T* r, uint32_t lanes) { P::cos(a[0], r, lanes); }); break;
+        case Opcode::Pow: scalar<2>(I, [](SourceRows a, T* r, uint32_t lanes) { P::pow(a[0], a[1], r, lanes); }); break;
         case Opcode::Nrm3:
           vector_op<1>(I, [](const auto& a, const auto&, auto& o, auto len) {
             for (uint32_t l = 0; l < len; ++l) {
