@@ -9,6 +9,7 @@
 #pragma once
 
 #include <bit>
+#include <cfloat>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -109,11 +110,13 @@ void cos_accurate(const float* x, float* out, std::size_t n);
 // (same sign). Measured bounds: rcp, sqrt 0.5 ULP; rsqrt 1.5 ULP; exp2 2 ULP;
 // log2 3 ULP (2^-22 absolute in [0.5, 2]); pow = exp2(y log2 x) in float,
 // 512 ULP (grows with |y log2 x|); sin/cos 2^-22 absolute for every finite x.
-// flush_denormal(x): +-0 for a denormal x, x otherwise.
-float flush_denormal(float x);
-float rcp_fast(float x);
-float rsqrt_fast(float x);
-float sqrt_fast(float x);
+// flush_denormal(x): +-0 for a denormal x, x otherwise (NaN and inf as they
+// are). Inline, as are the three fast functions built on it that are one
+// IEEE operation each, so the shader unit's loops over them vectorize.
+inline float flush_denormal(float x) { return std::fabs(x) < FLT_MIN ? std::copysign(0.0f, x) : x; }
+inline float rcp_fast(float x) { return flush_denormal(1.0f / flush_denormal(x)); }
+inline float rsqrt_fast(float x) { return flush_denormal(1.0f / std::sqrt(flush_denormal(x))); }
+inline float sqrt_fast(float x) { return flush_denormal(std::sqrt(flush_denormal(x))); }
 float exp2_fast(float x);
 float log2_fast(float x);
 float pow_fast(float x, float y);

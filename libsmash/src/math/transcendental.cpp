@@ -266,10 +266,7 @@ TM_INLINE float pow_result(const PowCase& c, float abs_pow) {
 }
 
 // ---------------------------------------------------------------- fast helpers
-inline float ftz(float x) {
-  const u32 b = bits_of(x);
-  return (b & 0x7f800000u) == 0 ? float_of(b & 0x80000000u) : x;
-}
+inline float ftz(float x) { return flush_denormal(x); }
 
 // 2^x for x in [-126, 128), float, no specials. Degree-6 polynomial on
 // |f| <= 1/2 (Cephes exp2f coefficients).
@@ -485,13 +482,8 @@ void cos_accurate(const float* x, float* out, std::size_t n) {
 }
 
 // =============================================================== fast
-float flush_denormal(float x) { return ftz(x); }
-
-float rcp_fast(float x) { return ftz(1.0f / ftz(x)); }
-
-float rsqrt_fast(float x) { return ftz(1.0f / std::sqrt(ftz(x))); }
-
-float sqrt_fast(float x) { return ftz(std::sqrt(ftz(x))); }
+// (flush_denormal, rcp_fast, rsqrt_fast and sqrt_fast are inline in
+// smash_math.h.)
 
 float exp2_fast(float x) {
   x = ftz(x);

@@ -71,20 +71,16 @@ struct AccuratePolicy {
   static void noise(const T* x, const T* y, const T* z, T* out, uint32_t n) { math::perlin_noise(x, y, z, out, n); }
 };
 
-// The same rule as math::flush_denormal, inline so store loops vectorize.
-inline float flush_denormal_inline(float x) {
-  return std::fabs(x) < FLT_MIN ? std::copysign(0.0f, x) : x;
-}
 
 // Fast: fp32, cheap approximations, every result flushed to zero when
 // denormal.
 struct FastPolicy {
   using T = float;
   static constexpr bool kStoreTransform = true;
-  static T store(T x) { return flush_denormal_inline(x); }
+  static T store(T x) { return math::flush_denormal(x); }
   // SPEC 7.1: in a flush-to-zero mode a subnormal input counts as a zero of
   // the same sign, so subnormal inputs and constants are flushed on load.
-  static T load(T x) { return flush_denormal_inline(x); }
+  static T load(T x) { return math::flush_denormal(x); }
   static T rcp(T x) { return math::rcp_fast(x); }
   static T rsq(T x) { return math::rsqrt_fast(x); }
   static T sqrt(T x) { return math::sqrt_fast(x); }
