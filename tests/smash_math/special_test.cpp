@@ -212,6 +212,27 @@ TEST(Special, SinCos) {
   }
 }
 
+// The flush against its definition (|x| < FLT_MIN gives a zero of x's
+// sign), on every 97th bit pattern and every pattern near the boundaries.
+TEST(Special, FlushDenormalMatchesItsDefinition) {
+  auto check = [](uint32_t b) {
+    const float x = std::bit_cast<float>(b);
+    const float want = std::fabs(x) < FLT_MIN ? std::copysign(0.0f, x) : x;
+    const float got = sm::flush_denormal(x);
+    if (std::bit_cast<uint32_t>(got) != std::bit_cast<uint32_t>(want) && !(std::isnan(x) && std::isnan(got))) {
+      ADD_FAILURE() << std::hex << b;
+      return false;
+    }
+    return true;
+  };
+  for (uint64_t b = 0; b <= 0xffffffffu; b += 97)
+    if (!check(uint32_t(b))) return;
+  for (uint32_t edge : {0x00000000u, 0x00800000u, 0x7f800000u, 0x80000000u, 0x80800000u, 0xff800000u})
+    for (uint32_t d = 0; d < 4096; ++d) {
+      if (!check(edge + d) || !check(edge - d)) return;
+    }
+}
+
 TEST(Special, FlushDenormal) {
   EXPECT_TRUE(same(sm::flush_denormal(kDenorm), 0.0f));
   EXPECT_TRUE(same(sm::flush_denormal(-kDenorm), -0.0f));

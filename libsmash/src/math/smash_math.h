@@ -111,9 +111,15 @@ void cos_accurate(const float* x, float* out, std::size_t n);
 // log2 3 ULP (2^-22 absolute in [0.5, 2]); pow = exp2(y log2 x) in float,
 // 512 ULP (grows with |y log2 x|); sin/cos 2^-22 absolute for every finite x.
 // flush_denormal(x): +-0 for a denormal x, x otherwise (NaN and inf as they
-// are). Inline, as are the three fast functions built on it that are one
-// IEEE operation each, so the shader unit's loops over them vectorize.
-inline float flush_denormal(float x) { return std::fabs(x) < FLT_MIN ? std::copysign(0.0f, x) : x; }
+// are). Inline and in integer bit operations only (|x| below FLT_MIN's bits
+// keeps just the sign bit), so the shader unit's stores in fast mode
+// vectorize: GCC kept a branch for the select form. The three fast
+// functions built on it are one IEEE operation each, inline too.
+inline float flush_denormal(float x) {
+  const std::uint32_t b = std::bit_cast<std::uint32_t>(x);
+  const std::uint32_t tiny = detail::top_bit_mask((b & 0x7fffffffu) - 0x00800000u);  // |x| < FLT_MIN
+  return std::bit_cast<float>(b & ~(tiny & 0x7fffffffu));
+}
 inline float rcp_fast(float x) { return flush_denormal(1.0f / flush_denormal(x)); }
 inline float rsqrt_fast(float x) { return flush_denormal(1.0f / std::sqrt(flush_denormal(x))); }
 inline float sqrt_fast(float x) { return flush_denormal(std::sqrt(flush_denormal(x))); }
