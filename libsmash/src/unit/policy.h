@@ -11,13 +11,29 @@
 
 namespace smash::unit {
 
-// out[i] = f(x[i]) for i < n: the batch form of a per-lane function.
-template <class T, class F> inline void each(const T* x, T* out, uint32_t n, F f) {
-  for (uint32_t i = 0; i < n; ++i) out[i] = f(x[i]);
-}
+// The batch forms of EX2, LG2, POW, SIN and COS (the shader unit passes a
+// lane group at once) for a policy P without vector versions of its own:
+// each lane through P's per-lane function. P's per-lane functions hide these
+// names, so P brings them in with SMASH_LANE_BY_LANE.
+template <class P, class T> struct LaneByLane {
+  static void ex2(const T* x, T* out, uint32_t n) { for (uint32_t i = 0; i < n; ++i) out[i] = P::ex2(x[i]); }
+  static void lg2(const T* x, T* out, uint32_t n) { for (uint32_t i = 0; i < n; ++i) out[i] = P::lg2(x[i]); }
+  static void sin(const T* x, T* out, uint32_t n) { for (uint32_t i = 0; i < n; ++i) out[i] = P::sin(x[i]); }
+  static void cos(const T* x, T* out, uint32_t n) { for (uint32_t i = 0; i < n; ++i) out[i] = P::cos(x[i]); }
+  static void pow(const T* x, const T* y, T* out, uint32_t n) {
+    for (uint32_t i = 0; i < n; ++i) out[i] = P::pow(x[i], y[i]);
+  }
+};
+#define SMASH_LANE_BY_LANE(P, T)   \
+  using LaneByLane<P, T>::ex2;     \
+  using LaneByLane<P, T>::lg2;     \
+  using LaneByLane<P, T>::sin;     \
+  using LaneByLane<P, T>::cos;     \
+  using LaneByLane<P, T>::pow
 
 // Reference: fp64 registers, the host's double libm.
-struct ReferencePolicy {
+struct ReferencePolicy : LaneByLane<ReferencePolicy, double> {
+  SMASH_LANE_BY_LANE(ReferencePolicy, double);
   using T = double;
   static constexpr bool kStoreTransform = false;
   static T store(T x) { return x; }
@@ -31,14 +47,6 @@ struct ReferencePolicy {
   static T pow(T x, T y) { return std::pow(x, y); }
   static T sin(T x) { return std::sin(x); }
   static T cos(T x) { return std::cos(x); }
-  // The same over n lanes (the shader unit's EX2, LG2, POW, SIN, COS).
-  static void ex2(const T* x, T* out, uint32_t n) { each(x, out, n, [](T v) { return ex2(v); }); }
-  static void lg2(const T* x, T* out, uint32_t n) { each(x, out, n, [](T v) { return lg2(v); }); }
-  static void pow(const T* x, const T* y, T* out, uint32_t n) {
-    for (uint32_t i = 0; i < n; ++i) out[i] = pow(x[i], y[i]);
-  }
-  static void sin(const T* x, T* out, uint32_t n) { each(x, out, n, [](T v) { return sin(v); }); }
-  static void cos(const T* x, T* out, uint32_t n) { each(x, out, n, [](T v) { return cos(v); }); }
   // NRM3: x * nrm_factor(dot) computed as x / sqrt(dot).
   static T nrm(T x, T dot) { return x / std::sqrt(dot); }
   // NOISE over n lanes: out[i] = noise(x[i], y[i], z[i]).
@@ -74,7 +82,8 @@ struct AccuratePolicy {
 
 // Fast: fp32, cheap approximations, every result flushed to zero when
 // denormal.
-struct FastPolicy {
+struct FastPolicy : LaneByLane<FastPolicy, float> {
+  SMASH_LANE_BY_LANE(FastPolicy, float);
   using T = float;
   static constexpr bool kStoreTransform = true;
   static T store(T x) { return math::flush_denormal(x); }
@@ -89,13 +98,6 @@ struct FastPolicy {
   static T pow(T x, T y) { return math::pow_fast(x, y); }
   static T sin(T x) { return math::sin_fast(x); }
   static T cos(T x) { return math::cos_fast(x); }
-  static void ex2(const T* x, T* out, uint32_t n) { each(x, out, n, [](T v) { return ex2(v); }); }
-  static void lg2(const T* x, T* out, uint32_t n) { each(x, out, n, [](T v) { return lg2(v); }); }
-  static void pow(const T* x, const T* y, T* out, uint32_t n) {
-    for (uint32_t i = 0; i < n; ++i) out[i] = pow(x[i], y[i]);
-  }
-  static void sin(const T* x, T* out, uint32_t n) { each(x, out, n, [](T v) { return sin(v); }); }
-  static void cos(const T* x, T* out, uint32_t n) { each(x, out, n, [](T v) { return cos(v); }); }
   static T nrm(T x, T dot) { return x * math::rsqrt_fast(dot); }
   static void noise(const T* x, const T* y, const T* z, T* out, uint32_t n) { math::perlin_noise(x, y, z, out, n); }
 };
