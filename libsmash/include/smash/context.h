@@ -16,9 +16,13 @@
 // with a depth counter: a unit absorbs a program whose counter is zero and
 // forwards the others with the counter decremented.
 //
-// Threads: vertex batches and fragment batches are shaded by a pool of
-// units, one per thread; results are composited in primitive order, so the
-// image is bit-identical for every thread count.
+// Threads: vertex batches are shaded by a pool of units, one per thread.
+// After the vertex stage each thread rasterizes, shades and composites its
+// own band of framebuffer rows (interleaved stripes), in primitive order
+// within the band; a fragment program that may move fragments to other
+// pixels instead keeps one rasterizer whose batches are shaded in parallel
+// and composited in order. Either way the image (and RenderStats) are
+// bit-identical for every thread count.
 #pragma once
 
 #include <array>
