@@ -170,6 +170,7 @@ class Context::Impl {
   std::unique_ptr<detail::ThreadPool> pool;
   uint32_t pool_threads = 0;
   bool fragment_position_passes = false;  // position_passes_through(level 1)
+  uint32_t fragment_in_words = 0, fragment_out_words = 0;  // payload words of level 1's packets
   Precision units_precision = Precision::Accurate;
   uint64_t units_budget = 0;
 
@@ -227,6 +228,8 @@ class Context::Impl {
       formats::Module fm = formats::read_smb(fragment_store.bytes(), ro);
       for (uint32_t t = 0; t < n; ++t) fragment_units.emplace_back(fm, 1, name, options.precision, uo);
       fragment_position_passes = position_passes_through(m.levels[1]);
+      fragment_in_words = formats::plan_layout(m.levels[1].inputs).words;
+      fragment_out_words = formats::plan_layout(m.levels[1].outputs).words;
     }
     units_precision = options.precision;
     units_budget = options.instruction_budget;
@@ -467,10 +470,9 @@ class Context::Impl {
   }
 
   // Writes the surviving fragments of one shaded batch, in lane order, and
-  // counts them into `st`. With `band`, only pixels of that rasterizer band
-  // are written: the band's own fragments, which position_passes_through
-  // guarantees are all its batch holds (so bands never write one pixel).
-  void composite(const Shaded& s, RenderStats& st, const RasterConfig* band = nullptr) {
+  // counts them into `st`. In a row band every surviving fragment lies in the
+  // band (position_passes_through), so bands never write one pixel.
+  void composite(const Shaded& s, RenderStats& st) {
     const formats::Level& l1 = level(1);
     const Batch& b = s.batch;
     uint32_t nout = uint32_t(l1.outputs.params.size());
@@ -496,7 +498,6 @@ class Context::Impl {
       float fy = xy_normalized ? math::floor_exact(xy[1] * float(h)) : math::floor_exact(xy[1] + 0.5f);
       if (!(fx >= 0 && fy >= 0 && fx < float(w) && fy < float(h))) continue;  // also drops NaN
       uint32_t px = uint32_t(fx), py = uint32_t(fy);
-      if (band && (py / band->band_rows) % band->band_count != band->band_index) continue;
       float z = z_f32 ? b.out(nout - 2, 0, lane) : z_through({b.out(nout - 2, 0, lane), 0, 0, 1})[0];
       if (depth_test != DepthTest::Off) {
         float* d = fb.depth_at(px, py);
@@ -524,7 +525,6 @@ class Context::Impl {
       st.fragment_to_compositor.words += (b.count - helpers - killed) * uint64_t(1 + fragment_out_words);
     }
   }
-  uint32_t fragment_in_words = 0, fragment_out_words = 0;  // payload words of level 1's packets
 
   // Adds the fragment-stage counters of one band to the context's.
   void add_fragment_stats(const RenderStats& b) {
@@ -573,8 +573,6 @@ class Context::Impl {
     rc.height = fb.height();
     rc.cull = cull;
     needs_quads = fragment_needs_quads();
-    fragment_in_words = formats::plan_layout(level(1).inputs).words;
-    fragment_out_words = formats::plan_layout(level(1).outputs).words;
     auto feed = [&](Rasterizer& raster) {
       for (const Primitive& p : prims) {
         for (const auto& t : assemble_triangles(p.mode, p.count)) {
@@ -602,7 +600,7 @@ class Context::Impl {
         Rasterizer raster(brc, nout - 1, kFragmentLanes, [&](FragmentBatch& f) {
           std::swap(s.frags, f);
           shade(s, worker);
-          composite(s, band_stats[band], &brc);
+          composite(s, band_stats[band]);
         });
         feed(raster);
         raster_stats[band] = raster.stats();
