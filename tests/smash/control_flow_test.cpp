@@ -79,10 +79,11 @@ TEST_P(ControlFlow, LoopWithDivergentTripCounts) {
                                        "  MOV o0, r0"));
   smash::ShaderUnit unit(m, 0, "loop", GetParam());
   std::vector<Regs> lanes;
-  for (uint32_t l = 0; l < 70; ++l) lanes.push_back({{float(l % 9), 0, 0, 0}, {}, {}});
+  const uint32_t count = smash::kBatchWidth + 6;  // a full chunk and a partial one
+  for (uint32_t l = 0; l < count; ++l) lanes.push_back({{float(l % 9), 0, 0, 0}, {}, {}});
   smash::Stats st;
   auto out = run(unit, m, lanes, nullptr, &st);
-  for (uint32_t l = 0; l < 70; ++l) {
+  for (uint32_t l = 0; l < count; ++l) {
     float n = std::max(1.0f, float(l % 9));
     EXPECT_EQ(out[l][0], (Vec4{n, n - 1, 0, 0})) << l;
   }
@@ -250,6 +251,141 @@ void check_while_loop(Precision precision, bool reads_later) {
   }
   EXPECT_EQ(st.instructions, instructions);
   EXPECT_EQ(st.lane_instructions, lane_instructions);
+}
+
+// A loop's temporaries, written each trip with a value that depends on the
+// trip (10 * i), seen after the loop in every way the shader unit must treat
+// as a read: directly, inside an IF, after a write inside an IF (which
+// reaches only the lanes that take it), inside a later LOOP, and a write inside the loop's
+// own IF. Lanes leave after 1 to 9 trips, so the 8 lanes of a group diverge:
+// a write that stored the lanes already gone (no blend) would overwrite
+// their value with a later trip's. r1.y is overwritten after the loop before
+// it is read, so its writes may skip the blend; its result must not change.
+TEST_P(ControlFlow, LoopTemporariesReadAfterTheLoopKeepEveryLanesValue) {
+  formats::Module m = load(vertex_text(".const c0 1 2 3 0\n.const c1 1 10 0 0\n",
+                                       "  MOV r0, c0.w\n"
+                                       "  MOV r3, c0.w\n"
+                                       "  LOOP\n"
+                                       "    ADD r0.x, r0.x, c1.x\n"
+                                       "    MUL r1.x, r0.x, c1.y\n"
+                                       "    MUL r1.y, r0.x, c1.y\n"
+                                       "    MUL r1.z, r0.x, c1.y\n"
+                                       "    MUL r1.w, r0.x, c1.y\n"
+                                       "    MUL r2.x, r0.x, c1.y\n"
+                                       "    SGE r0.y, r0.x, i0.x\n"
+                                       "    IF r0.y\n"
+                                       "      MUL r3.x, r0.x, c1.y\n"
+                                       "    ENDIF\n"
+                                       "    BRK r0.y\n"
+                                       "  ENDLOOP\n"
+                                       "  MOV r1.y, c0.y\n"        // overwritten before any read
+                                       "  MOV o0.x, r1.x\n"        // read directly
+                                       "  MOV o0.y, r1.y\n"
+                                       "  IF i0.y\n"               // taken by every other lane
+                                       "    MOV o0.z, r1.z\n"      // read inside an IF
+                                       "    MOV r1.w, c0.x\n"      // a conditional write does not end the value
+                                       "  ENDIF\n"
+                                       "  MOV o0.w, r1.w\n"
+                                       "  LOOP\n"
+                                       "    MOV o1.x, r2.x\n"      // read inside a later loop
+                                       "    BRK c1.x\n"
+                                       "  ENDLOOP\n"
+                                       "  MOV o1.y, r3.x\n"));    // written inside the loop's IF
+  smash::ShaderUnit unit(m, 0, "temporaries", GetParam());
+  std::vector<Regs> lanes;
+  const uint32_t count = smash::kBatchWidth + 13;
+  for (uint32_t l = 0; l < count; ++l) lanes.push_back({{float(1 + (l * 5) % 9), float(l % 2), 0, 0}, {}, {}});
+  auto out = run(unit, m, lanes);
+  for (uint32_t l = 0; l < count; ++l) {
+    const float trips = float(1 + (l * 5) % 9), last = 10 * trips;
+    const bool taken = l % 2 != 0;
+    EXPECT_EQ(out[l][0], (Vec4{last, 2, taken ? last : 0, taken ? 1 : last})) << l;
+    EXPECT_EQ(out[l][1], (Vec4{last, last, 0, 0})) << l;
+  }
+}
+
+// Lanes that stay long in a loop are regrouped at its back edge (their
+// state moved to the holes of other groups) and put back when it ends. Trip
+// counts from 1 to 23 over two chunks, a second exit inside an IF taken by
+// every third lane, inputs read and outputs written in the loop: every lane
+// must end with its own values, as the scalar program computes them (small
+// integers and halves: exact in every mode).
+TEST_P(ControlFlow, LanesRegroupedInALoopKeepTheirOwnState) {
+  formats::Module m = load(vertex_text(kConsts,
+                                       "  MOV r0, c0.w\n"
+                                       "  LOOP\n"
+                                       "    ADD r0.x, r0.x, c1.x\n"
+                                       "    MAD r0.y, r0.x, i0.y, r0.y\n"
+                                       "    SGE r1.x, r0.x, i0.x\n"
+                                       "    IF i0.z\n"
+                                       "      ADD r0.z, r0.z, c1.x\n"
+                                       "      SGE r1.y, r0.z, i0.w\n"
+                                       "      BRK r1.y\n"
+                                       "    ENDIF\n"
+                                       "    MOV o1, i0\n"
+                                       "    BRK r1.x\n"
+                                       "  ENDLOOP\n"
+                                       "  MOV o0, r0"));
+  smash::ShaderUnit unit(m, 0, "regrouped", GetParam());
+  const uint32_t count = smash::kBatchWidth + 37;
+  std::vector<Regs> lanes;
+  for (uint32_t l = 0; l < count; ++l)
+    lanes.push_back({{float(1 + (l * 7) % 23), float(l % 5) * 0.5f, l % 3 == 0 ? 1.0f : 0.0f, float(2 + l % 11)},
+                     {},
+                     {}});
+  smash::Stats st;
+  auto out = run(unit, m, lanes, nullptr, &st);
+  uint64_t lane_instructions = 0;
+  for (uint32_t l = 0; l < count; ++l) {
+    const Vec4 in = lanes[l][0];
+    float i = 0, acc = 0, z = 0;
+    lane_instructions += 2 + 1;  // MOV, LOOP, the final MOV
+    for (;;) {
+      i += 1;
+      acc = i * in[1] + acc;
+      lane_instructions += 4;  // ADD, MAD, SGE, IF
+      if (in[2] != 0) {
+        z += 1;
+        lane_instructions += 3;  // ADD, SGE, BRK
+        if (z >= in[3]) break;
+        lane_instructions += 1;  // ENDIF (it counts the lanes of the IF's body)
+      }
+      lane_instructions += 2;  // MOV, BRK
+      if (i >= in[0]) break;
+      lane_instructions += 1;  // ENDLOOP
+    }
+    EXPECT_EQ(out[l][0], (Vec4{i, acc, z, 0})) << l;
+    EXPECT_EQ(out[l][1], in) << l;
+  }
+  EXPECT_EQ(st.lane_instructions, lane_instructions);
+}
+
+// A fragment program that takes derivatives after such a loop sees every
+// quad as it was: DDX of the trip count is the right lane's count minus the
+// left one's, in each row of the quad.
+TEST_P(ControlFlow, QuadsAreWholeAgainAfterARegroupedLoop) {
+  formats::Module m = load(fragment_text(kConsts,
+                                         "  MOV r0, c0.w\n"
+                                         "  LOOP\n"
+                                         "    ADD r0.x, r0.x, c1.x\n"
+                                         "    SGE r1.x, r0.x, i0.x\n"
+                                         "    BRK r1.x\n"
+                                         "  ENDLOOP\n"
+                                         "  DDX r2.x, r0.x\n"
+                                         "  DDY r2.y, r0.x\n"
+                                         "  MOV o0.xy, r2\n"
+                                         "  MOV o0.z, r0.x"));
+  smash::ShaderUnit unit(m, 1, "quads", GetParam());
+  const uint32_t count = 2 * smash::kBatchWidth;
+  std::vector<Regs> lanes;
+  auto trips = [](uint32_t l) { return float(1 + (l * 13) % 29); };
+  for (uint32_t l = 0; l < count; ++l) lanes.push_back({{trips(l), 0, 0, 0}, {}, {}, {}});
+  auto out = run(unit, m, lanes, nullptr, nullptr, std::vector<uint8_t>(count, 1));
+  for (uint32_t l = 0; l < count; ++l) {
+    const uint32_t q = l & ~3u, x = l & 1, y = (l >> 1) & 1;
+    const float dx = trips(q + 2 * y + 1) - trips(q + 2 * y), dy = trips(q + 2 + x) - trips(q + x);
+    EXPECT_EQ(out[l][0], (Vec4{dx, dy, trips(l), 0})) << l;
+  }
 }
 
 TEST_P(ControlFlow, WhileConditionLoopRunsInLockStep) { check_while_loop(GetParam(), false); }

@@ -193,11 +193,13 @@ TEST(Batches, StatisticsOnRequest) {
   formats::Module m = load(vertex_text(kConsts, "  ADD o0, i0, i1\n  MOV o1, i0"));
   smash::ShaderUnit unit(m, 0, "stats", Precision::Accurate);
   smash::Stats st;
-  run(unit, m, std::vector<Regs>(70, kIn), nullptr, &st);
+  // One full chunk and a partial one.
+  const uint32_t lanes = smash::kBatchWidth + 6;
+  run(unit, m, std::vector<Regs>(lanes, kIn), nullptr, &st);
   EXPECT_EQ(st.batches, 2u);
-  EXPECT_EQ(st.lanes, 70u);
+  EXPECT_EQ(st.lanes, lanes);
   EXPECT_EQ(st.instructions, 4u);
-  EXPECT_EQ(st.lane_instructions, 140u);
+  EXPECT_EQ(st.lane_instructions, 2u * lanes);
   EXPECT_EQ(st.lanes_killed, 0u);
 }
 

@@ -41,9 +41,9 @@
 
 namespace smash {
 
-// Lanes per internal batch: 16 quads of 2x2 fragments. A Batch of any size
+// Lanes per internal batch: 32 quads of 2x2 fragments. A Batch of any size
 // runs as consecutive chunks of this many lanes (the last one partial).
-inline constexpr uint32_t kBatchWidth = 64;
+inline constexpr uint32_t kBatchWidth = 128;
 
 // The lanes of one run, structure-of-arrays. Register r component c of lane
 // l is inputs[(r * 4 + c) * count + l] (likewise outputs). Inputs hold all

@@ -10,6 +10,9 @@
 // A kernel loads its operands into local arrays, computes, and writes the
 // result back under the write mask and the execution mask, so its loops
 // have fixed trip counts and no aliasing and the compiler vectorizes them.
+// In an outermost loop, the lanes still in it are regrouped at the back edge
+// into as few groups as they fill (compact_loop_lanes), and writes no lane
+// that has left can read again skip the mask (mark_unmasked_writes).
 #include "smash/shader_unit.h"
 
 #include <algorithm>
@@ -46,7 +49,9 @@ using formats::Vec4;
 constexpr uint32_t W = kBatchWidth;
 // Lanes per group: two quads, and one AVX register of floats.
 constexpr uint32_t G = 8;
-static_assert(W % G == 0 && W / G < 32 && G % 4 == 0);
+static_assert(W % G == 0 && W / G <= 64 && G % 4 == 0);
+// Bit g: group g (lanes gG .. gG+G-1).
+using GroupMask = uint64_t;
 using Mask = std::array<uint32_t, W>;
 
 uint64_t count_lanes(const Mask& m) {
@@ -111,6 +116,9 @@ class Executor final : public ExecBase {
     const T* p[4] = {};   // per swizzled component
     T* scratch[4] = {};   // where modifiers are applied
     bool neg = false, abs = false;
+    // The modifiers as bit operations on T's bits: (x & keep) ^ flip is
+    // |x| when abs, then its negation when neg (both exact, NaN included).
+    Bits keep = ~Bits(0), flip = 0;
     uint8_t need = 0xF;   // components read
   };
   struct Ins {
@@ -119,6 +127,9 @@ class Executor final : public ExecBase {
     uint8_t mask = 0xF;
     int8_t single = -1;  // the one component the write mask names, or -1
     bool plain = true;   // no source has a modifier
+    // The lanes the execution mask excludes never read this write's
+    // destination again, so it needs no blend (see mark_unmasked_writes).
+    bool unmasked = false;
     T* dst[4] = {};
     Src s[3];
     uint8_t nsrc = 0;
@@ -131,6 +142,8 @@ class Executor final : public ExecBase {
     // loop) or the loop's ENDLOOP (when none remain).
     uint32_t if_exit = UINT32_MAX;
     uint32_t loop_end = UINT32_MAX;
+    // LOOP/ENDLOOP of a loop whose lanes may be regrouped (mark_compacting_loops).
+    bool compact = false;
   };
   struct Frame {
     Mask saved{};
@@ -229,6 +242,9 @@ class Executor final : public ExecBase {
         }
         s.neg = o.negate;
         s.abs = o.abs;
+        constexpr Bits kSign = Bits(1) << (8 * sizeof(T) - 1);
+        if (s.abs) s.keep = ~kSign;
+        if (s.neg) s.flip = kSign;
         if (s.neg || s.abs) I.plain = false;
         if (info.has(formats::kScalar) || in.op == Opcode::If || in.op == Opcode::Brk)
           s.need = 1;
@@ -296,6 +312,8 @@ class Executor final : public ExecBase {
       }
     }
     stack_.resize(size_t(max_depth));
+    mark_unmasked_writes(code);
+    mark_compacting_loops(code);
     // Rows each run must clear: temporaries read before an unconditional
     // write, and output components not written unconditionally (every
     // output component of a lane is reported; unwritten ones are 0).
@@ -304,6 +322,172 @@ class Executor final : public ExecBase {
   }
 
   bool uses_textures() const { return uses_textures_; }
+
+ private:
+  // A write directly in the body of a loop that is not itself inside an IF
+  // or LOOP runs with the lanes still in the loop active; the others have
+  // left it for good (or are padding beyond the batch). When none of the
+  // written components is read after the loop before an unconditional write
+  // (and none is an output, which is reported at the end), no lane that is
+  // masked off can ever read what the write leaves in it, so the write may
+  // store every lane of its groups: a plain store instead of a blend. In
+  // libsh's loops this holds for the body's temporaries, all but the
+  // loop-carried values read after the loop.
+  void mark_unmasked_writes(const std::vector<Instruction>& code) {
+    const size_t n = code.size();
+    auto comp_key = [&](RegFile f, uint32_t index, int c) -> int64_t {
+      if (f == RegFile::Temp) return int64_t(4 * index + uint32_t(c));
+      if (f == RegFile::Output) return -1 - int64_t(4 * index + uint32_t(c));
+      return INT64_MIN;  // inputs and constants are never written
+    };
+    int depth = 0;
+    for (size_t pc = 0; pc < n; ++pc) {
+      if (code[pc].op != Opcode::Loop || depth != 0) {
+        const Opcode op = code[pc].op;
+        if (op == Opcode::If || op == Opcode::Loop) ++depth;
+        if (op == Opcode::Endif || op == Opcode::Endloop) --depth;
+        continue;
+      }
+      // A depth-0 loop [pc, end]: its direct body is depth 1.
+      size_t end = pc + 1;
+      for (int d = 1; end < n; ++end) {
+        const Opcode op = code[end].op;
+        if (op == Opcode::If || op == Opcode::Loop) ++d;
+        if (op == Opcode::Endif || op == Opcode::Endloop) --d;
+        if (d == 0) break;
+      }
+      // Components read after the loop before an unconditional write.
+      std::vector<int64_t> live, killed;
+      auto has = [](const std::vector<int64_t>& v, int64_t k) { return std::find(v.begin(), v.end(), k) != v.end(); };
+      int after = 0;
+      for (size_t q = end + 1; q < n; ++q) {
+        const Instruction& in = code[q];
+        for (int i = 0; i < in.src_count(); ++i) {
+          const SrcOperand& o = in.src[i];
+          for (int c = 0; c < 4; ++c) {
+            const int64_t k = comp_key(o.file, o.index, formats::swizzle_component(o.swizzle, c));
+            if (k != INT64_MIN && !has(killed, k) && !has(live, k)) live.push_back(k);
+          }
+        }
+        if (in.op == Opcode::If || in.op == Opcode::Loop) ++after;
+        if (in.op == Opcode::Endif || in.op == Opcode::Endloop) --after;
+        if (after == 0 && in.info().has_dst())
+          for (int c = 0; c < 4; ++c)
+            if (in.dst.mask >> c & 1) killed.push_back(comp_key(in.dst.file, in.dst.index, c));
+      }
+      for (size_t q = pc + 1, d = 1; q < end; ++q) {
+        const Instruction& in = code[q];
+        if (in.op == Opcode::If || in.op == Opcode::Loop) ++d;
+        if (in.op == Opcode::Endif || in.op == Opcode::Endloop) --d;
+        if (d != 1 || !in.info().has_dst() || in.op == Opcode::If || in.op == Opcode::Loop) continue;
+        bool dead = in.dst.file == RegFile::Temp;
+        for (int c = 0; c < 4 && dead; ++c)
+          if (in.dst.mask >> c & 1) dead = !has(live, comp_key(in.dst.file, in.dst.index, c));
+        ins_[q].unmasked = dead;
+      }
+      pc = end;
+    }
+  }
+
+
+  // Lanes that stay long in a loop are spread over many groups of G, and a
+  // group costs the same whether one lane or G are active. At the back edge
+  // of a loop outside any IF or LOOP, the lanes still in it can be moved
+  // (their whole state swapped with lanes that have left) into as few
+  // groups as they fill; the order is restored when the loop ends. Lanes
+  // are independent except in a quad: a loop whose body takes derivatives
+  // (DDX, DDY, a lookup with implicit derivatives) keeps its lanes in place.
+  void mark_compacting_loops(const std::vector<Instruction>& code) {
+    int depth = 0;
+    for (size_t pc = 0; pc < code.size(); ++pc) {
+      const Opcode op = code[pc].op;
+      if (op == Opcode::Loop && depth == 0) {
+        bool quads = false;
+        size_t end = pc + 1;
+        for (int d = 1; end < code.size(); ++end) {
+          const Opcode o = code[end].op;
+          if (o == Opcode::If || o == Opcode::Loop) ++d;
+          if (o == Opcode::Endif || o == Opcode::Endloop) --d;
+          if (d == 0) break;
+          quads |= uses_quads(o);
+        }
+        if (!quads && end < code.size()) {
+          ins_[pc].compact = ins_[end].compact = true;
+          compacts_ = true;
+        }
+        pc = end;
+        continue;
+      }
+      if (op == Opcode::If || op == Opcode::Loop) ++depth;
+      if (op == Opcode::Endif || op == Opcode::Endloop) --depth;
+    }
+  }
+  bool uses_quads(Opcode op) const {
+    if (!fragment_) return false;  // level 0 has no quads (implicit LOD 0)
+    switch (op) {
+      case Opcode::Ddx: case Opcode::Ddy: case Opcode::Tex: case Opcode::Txp: case Opcode::Txb:
+        return true;
+      default:
+        return false;
+    }
+  }
+
+  // At a compacting loop's back edge: when the lanes still in the loop fit
+  // in fewer groups than they occupy, the fullest groups keep their lanes
+  // and take the others' into their holes.
+  void compact_loop_lanes() {
+    const uint32_t have = uint32_t(std::popcount(groups_));
+    const uint32_t need = (in_loop_ + G - 1) / G;
+    if (need >= have) return;
+    constexpr uint32_t NG = W / G;
+    uint32_t count[NG] = {};
+    for (GroupMask g = groups_; g; g &= g - 1) {
+      const uint32_t k = uint32_t(std::countr_zero(g));
+      for (uint32_t i = 0; i < G; ++i) count[k] += mask_[k * G + i];
+    }
+    GroupMask keep = 0;
+    for (uint32_t t = 0; t < need; ++t) {
+      uint32_t best = NG;
+      for (uint32_t k = 0; k < NG; ++k)
+        if (!(keep >> k & 1) && (best == NG || count[k] > count[best])) best = k;
+      keep |= GroupMask(1) << best;
+    }
+    uint32_t hole = 0, lane = 0;
+    for (;; ++hole, ++lane) {
+      while (hole < W && !((keep >> (hole / G) & 1) && !mask_[hole])) ++hole;
+      while (lane < W && !(!(keep >> (lane / G) & 1) && mask_[lane])) ++lane;
+      if (hole == W || lane == W) break;
+      swap_lanes(hole, lane);
+    }
+    permuted_ = true;
+    update_mask();
+  }
+  void swap_lanes(uint32_t a, uint32_t b) {
+    for (uint32_t r = in_row_; r < const_row_; ++r) std::swap(regs_[size_t(r) * W + a], regs_[size_t(r) * W + b]);
+    for (Mask* m : {&mask_, &live_, &killed_, &stack_[0].saved, &stack_[0].cond}) std::swap((*m)[a], (*m)[b]);
+    std::swap(perm_[a], perm_[b]);
+  }
+  // When the loop ends: every lane's state back at its own position (only
+  // the positions that hold another lane's state move).
+  void restore_lane_order() {
+    uint32_t moved[W], n = 0;
+    for (uint32_t p = 0; p < W; ++p)
+      if (perm_[p] != p) moved[n++] = p;
+    T tmp[W];
+    for (uint32_t r = in_row_; r < const_row_; ++r) {
+      T* x = row(r);
+      for (uint32_t k = 0; k < n; ++k) tmp[k] = x[moved[k]];
+      for (uint32_t k = 0; k < n; ++k) x[perm_[moved[k]]] = tmp[k];
+    }
+    for (Mask* m : {&live_, &killed_, &stack_[0].saved, &stack_[0].cond}) {
+      uint32_t t[W];
+      for (uint32_t k = 0; k < n; ++k) t[k] = (*m)[moved[k]];
+      for (uint32_t k = 0; k < n; ++k) (*m)[perm_[moved[k]]] = t[k];
+    }
+    for (uint32_t p = 0; p < W; ++p) perm_[p] = p;
+    permuted_ = false;
+  }
+ public:
 
   void run(Batch& b, std::span<const Vec4> constants, TextureUnits* tex, Stats* stats) override {
     if (uses_textures_ && !tex)
@@ -340,7 +524,7 @@ class Executor final : public ExecBase {
       k(0u, std::integral_constant<uint32_t, W>{});
       return;
     }
-    for (uint32_t g = groups_; g; g &= g - 1)
+    for (GroupMask g = groups_; g; g &= g - 1)
       k(uint32_t(std::countr_zero(g)) * G, std::integral_constant<uint32_t, G>{});
   }
 
@@ -364,6 +548,8 @@ class Executor final : public ExecBase {
   SMASH_INLINE void write(const Ins& I, uint32_t c, uint32_t l0, const T* r) {
     T* d = I.dst[c] + l0;
     if constexpr (L == W) {
+      for (uint32_t i = 0; i < L; ++i) d[i] = P::store(r[i]);
+    } else if (I.unmasked) {
       for (uint32_t i = 0; i < L; ++i) d[i] = P::store(r[i]);
     } else {
       // A bitwise blend: the form of a select the vectorizer always takes.
@@ -415,13 +601,21 @@ class Executor final : public ExecBase {
       return;
     }
     if (I.single >= 0) {
-      // One component written: no loop over components.
+      // One component written, a modifier on some source: the rows are
+      // resolved once and the modifiers applied as bit operations.
       const int c = I.single;
+      const T* p[NS];
+      Bits keep[NS], flip[NS];
+      for (int k = 0; k < NS; ++k) p[k] = I.s[k].p[c], keep[k] = I.s[k].keep, flip[k] = I.s[k].flip;
       for_lanes([&](uint32_t l0, auto len) SMASH_INLINE_LAMBDA {
         constexpr uint32_t L = decltype(len)::value;
         T buf[NS][L], r[L];
         const T* a[NS];
-        for (int k = 0; k < NS; ++k) a[k] = load<L>(I.s[k], c, l0, buf[k]);
+        for (int k = 0; k < NS; ++k) {
+          for (uint32_t i = 0; i < L; ++i)
+            buf[k][i] = std::bit_cast<T>((std::bit_cast<Bits>(p[k][l0 + i]) & keep[k]) ^ flip[k]);
+          a[k] = buf[k];
+        }
         apply<L, NS>(f, a, 0, r);
         write<L>(I, uint32_t(c), l0, r);
       });
@@ -460,19 +654,39 @@ class Executor final : public ExecBase {
       write_replicated<L>(I, l0, r);
     });
   }
-  void dot(const Ins& I, int n, bool homogeneous) {
+  // DP2/DP3/DP4 (N components) and DPH (N = 3, H: plus b.w), summed in
+  // component order. Without modifiers the source rows are resolved once,
+  // not per group.
+  template <int N, bool H>
+  void dot(const Ins& I) {
+    if (I.plain) {
+      const T* a[4];
+      const T* b[4];
+      for (int c = 0; c < 4; ++c) a[c] = I.s[0].p[c], b[c] = I.s[1].p[c];
+      for_lanes([&](uint32_t l0, auto len) SMASH_INLINE_LAMBDA {
+        constexpr uint32_t L = decltype(len)::value;
+        T r[L];
+        for (uint32_t i = 0; i < L; ++i) r[i] = a[0][l0 + i] * b[0][l0 + i];
+        for (int c = 1; c < N; ++c)
+          for (uint32_t i = 0; i < L; ++i) r[i] = r[i] + a[c][l0 + i] * b[c][l0 + i];
+        if constexpr (H)
+          for (uint32_t i = 0; i < L; ++i) r[i] = r[i] + b[3][l0 + i];
+        write_replicated<L>(I, l0, r);
+      });
+      return;
+    }
     for_lanes([&](uint32_t l0, auto len) SMASH_INLINE_LAMBDA {
       constexpr uint32_t L = decltype(len)::value;
       T abuf[L], bbuf[L], r[L];
       const T* a = load<L>(I.s[0], 0, l0, abuf);
       const T* b = load<L>(I.s[1], 0, l0, bbuf);
       for (uint32_t i = 0; i < L; ++i) r[i] = a[i] * b[i];
-      for (int c = 1; c < n; ++c) {
+      for (int c = 1; c < N; ++c) {
         a = load<L>(I.s[0], c, l0, abuf);
         b = load<L>(I.s[1], c, l0, bbuf);
         for (uint32_t i = 0; i < L; ++i) r[i] = r[i] + a[i] * b[i];
       }
-      if (homogeneous) {
+      if constexpr (H) {
         b = load<L>(I.s[1], 3, l0, bbuf);
         for (uint32_t i = 0; i < L; ++i) r[i] = r[i] + b[i];
       }
@@ -512,8 +726,8 @@ class Executor final : public ExecBase {
 
   // Recomputes the group bits and blend words of the groups in `changed`
   // (the others' lanes must be as they were).
-  void update_mask(uint32_t changed = kAllGroups) {
-    for (uint32_t g = changed; g; g &= g - 1) {
+  void update_mask(GroupMask changed = kAllGroups) {
+    for (GroupMask g = changed; g; g &= g - 1) {
       const uint32_t k = uint32_t(std::countr_zero(g)), l0 = k * G;
       uint32_t any = 0, all = 1;
       for (uint32_t i = 0; i < G; ++i) {
@@ -521,8 +735,8 @@ class Executor final : public ExecBase {
         all &= mask_[l0 + i];
         select_[l0 + i] = Bits(0) - Bits(mask_[l0 + i]);
       }
-      groups_ = (groups_ & ~(1u << k)) | (any << k);
-      full_ = (full_ & ~(1u << k)) | (all << k);
+      groups_ = (groups_ & ~(GroupMask(1) << k)) | (GroupMask(any) << k);
+      full_ = (full_ & ~(GroupMask(1) << k)) | (GroupMask(all) << k);
     }
   }
 
@@ -628,6 +842,10 @@ class Executor final : public ExecBase {
       for (uint32_t l = n; l < W; ++l) d[l] = T(0);
     }
     for (uint32_t r : zero_rows_) std::fill(row(r), row(r + 1), T(0));
+    if (compacts_) {  // a chunk stopped by the budget may have left lanes moved
+      for (uint32_t l = 0; l < W; ++l) perm_[l] = l;
+      permuted_ = false;
+    }
     for (uint32_t l = 0; l < W; ++l) {
       mask_[l] = l < n ? 1u : 0u;
       live_[l] = (l < n && (b.live.empty() || b.live[base + l] != 0)) ? 1u : 0u;
@@ -651,10 +869,10 @@ class Executor final : public ExecBase {
         case Opcode::Add: percomp<2>(I, [](T x, T y) { return x + y; }); break;
         case Opcode::Mul: percomp<2>(I, [](T x, T y) { return x * y; }); break;
         case Opcode::Mad: percomp<3>(I, [](T x, T y, T z) { T p = x * y; return p + z; }); break;
-        case Opcode::Dp2: dot(I, 2, false); break;
-        case Opcode::Dp3: dot(I, 3, false); break;
-        case Opcode::Dp4: dot(I, 4, false); break;
-        case Opcode::Dph: dot(I, 3, true); break;
+        case Opcode::Dp2: dot<2, false>(I); break;
+        case Opcode::Dp3: dot<3, false>(I); break;
+        case Opcode::Dp4: dot<4, false>(I); break;
+        case Opcode::Dph: dot<3, true>(I); break;
         case Opcode::Xpd:
           vector_op<2>(I, [](const auto& a, const auto& bb, auto& o, auto len) {
             for (uint32_t l = 0; l < len; ++l) {
@@ -819,6 +1037,7 @@ class Executor final : public ExecBase {
           Frame& f = stack_[size_t(I.frame)];
           f.saved = mask_;
           f.cond.fill(0);
+          if (I.compact) in_loop_ = uint32_t(count_lanes(mask_));
           break;
         }
         case Opcode::Brk: {
@@ -826,13 +1045,15 @@ class Executor final : public ExecBase {
           fetch(I.s[0], a);
           Mask& gone = stack_[size_t(I.frame)].cond;
           // Only lanes of active groups can leave.
-          const uint32_t before = groups_;
-          for (uint32_t g = before; g; g &= g - 1) {
+          const GroupMask before = groups_;
+          for (GroupMask g = before; g; g &= g - 1) {
             const uint32_t l0 = uint32_t(std::countr_zero(g)) * G;
             uint32_t leave[G];  // a local: the loops below cannot alias
             for (uint32_t i = 0; i < G; ++i) leave[i] = mask_[l0 + i] & (a[0][l0 + i] != T(0) ? 1u : 0u);
             for (uint32_t i = 0; i < G; ++i) gone[l0 + i] |= leave[i];
             for (uint32_t i = 0; i < G; ++i) mask_[l0 + i] &= ~leave[i];
+            if (I.frame == 0)  // leaving the outermost loop (counted for compact_loop_lanes)
+              for (uint32_t i = 0; i < G; ++i) in_loop_ -= leave[i];
           }
           update_mask(before);
           if (!groups_) {
@@ -843,9 +1064,11 @@ class Executor final : public ExecBase {
         }
         case Opcode::Endloop: {
           if (groups_) {
+            if (I.compact) compact_loop_lanes();
             pc = I.jump;
             continue;
           }
+          if (I.compact && permuted_) restore_lane_order();
           mask_ = stack_[size_t(I.frame)].saved;
           update_mask();
           break;
@@ -880,6 +1103,7 @@ class Executor final : public ExecBase {
   UnitOptions options_;
   bool fragment_;
   bool uses_textures_ = false;
+  bool compacts_ = false;  // some loop regroups its lanes
   uint32_t ni_ = 0, no_ = 0, nt_ = 0, nc_ = 0;
   uint32_t in_row_ = 0, out_row_ = 0, temp_row_ = 0, const_row_ = 0, scratch_row_ = 0;
   std::vector<uint32_t> consts_;  // constant register of each broadcast slot
@@ -890,9 +1114,14 @@ class Executor final : public ExecBase {
   std::vector<Instruction> source_;
   std::vector<Frame> stack_;
   Mask mask_{}, live_{}, killed_{};
-  static constexpr uint32_t kAllGroups = (1u << (W / G)) - 1;
-  uint32_t groups_ = 0;  // bit g: group g (lanes gG .. gG+G-1) has an active lane
-  uint32_t full_ = 0;    // bit g: every lane of group g is active
+  // Lane regrouping in loops (compact_loop_lanes): perm_[position] is the
+  // lane whose state is at that position while permuted_.
+  std::array<uint32_t, W> perm_{};
+  bool permuted_ = false;
+  uint32_t in_loop_ = 0;  // lanes still in the compacting loop being run
+  static constexpr GroupMask kAllGroups = W / G == 64 ? ~GroupMask(0) : (GroupMask(1) << (W / G)) - 1;
+  GroupMask groups_ = 0;  // bit g: group g (lanes gG .. gG+G-1) has an active lane
+  GroupMask full_ = 0;    // bit g: every lane of group g is active
   std::array<Bits, W> select_{};  // mask_ as all-ones / all-zeros words of T's width
 };
 
