@@ -592,6 +592,16 @@ class Executor final : public ExecBase {
       const int c = I.single;
       const T* p[NS];
       for (int k = 0; k < NS; ++k) p[k] = I.s[k].p[c];
+      if (I.unmasked) {  // decided once per instruction, not per group
+        T* const d = I.dst[c];
+        for_lanes([&](uint32_t l0, auto len) SMASH_INLINE_LAMBDA {
+          constexpr uint32_t L = decltype(len)::value;
+          T r[L];
+          apply<L, NS>(f, p, l0, r);
+          for (uint32_t i = 0; i < L; ++i) d[l0 + i] = P::store(r[i]);
+        });
+        return;
+      }
       for_lanes([&](uint32_t l0, auto len) SMASH_INLINE_LAMBDA {
         constexpr uint32_t L = decltype(len)::value;
         T r[L];
@@ -621,6 +631,13 @@ class Executor final : public ExecBase {
       });
       return;
     }
+    percomp_components<NS>(I, f);
+  }
+  // Several components written. Out of line: its local arrays (a whole
+  // chunk's results for four components) would otherwise make every
+  // one-component instruction pay for a large stack frame.
+  template <int NS, class F>
+  [[gnu::noinline]] void percomp_components(const Ins& I, F f) {
     for_lanes([&](uint32_t l0, auto len) SMASH_INLINE_LAMBDA {
       constexpr uint32_t L = decltype(len)::value;
       T res[4][L];
