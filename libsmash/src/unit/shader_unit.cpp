@@ -121,6 +121,8 @@ class Executor final : public ExecBase {
     Bits keep = ~Bits(0), flip = 0;
     uint8_t need = 0xF;   // components read
   };
+  struct Ins;
+  using Handler = void (Executor::*)(const Ins&);
   struct Ins {
     Opcode op = Opcode::Mov;
     uint8_t control = 0;
@@ -130,6 +132,7 @@ class Executor final : public ExecBase {
     // The lanes the execution mask excludes never read this write's
     // destination again, so it needs no blend (see mark_unmasked_writes).
     bool unmasked = false;
+    Handler handler = nullptr;  // set at decode for the common cases (decoded_handler)
     T* dst[4] = {};
     Src s[3];
     uint8_t nsrc = 0;
@@ -314,6 +317,7 @@ class Executor final : public ExecBase {
     stack_.resize(size_t(max_depth));
     mark_unmasked_writes(code);
     mark_compacting_loops(code);
+    for (Ins& I : ins_) I.handler = decoded_handler(I);
     // Rows each run must clear: temporaries read before an unconditional
     // write, and output components not written unconditionally (every
     // output component of a lane is reported; unwritten ones are 0).
@@ -583,31 +587,99 @@ class Executor final : public ExecBase {
       for (uint32_t i = 0; i < L; ++i) r[i] = f(a[0][off + i], a[1][off + i], a[2][off + i]);
   }
 
+  // The per-component operations (SPEC 7.2), one definition each for the
+  // switch and the decoded handlers. MIN/MAX: exactly one NaN gives the
+  // other operand; min(+-0, -+0) = -0, max(+-0, -+0) = +0. Written as
+  // selects so the loops vectorize.
+  static constexpr auto kMov = [](T x) { return x; };
+  static constexpr auto kAdd = [](T x, T y) { return x + y; };
+  static constexpr auto kMul = [](T x, T y) { return x * y; };
+  static constexpr auto kMad = [](T x, T y, T z) { T p = x * y; return p + z; };
+  static constexpr auto kMin = [](T x, T y) {
+    T r = y < x ? y : x;
+    r = x == y ? (std::signbit(x) ? x : y) : r;
+    r = y != y ? x : r;
+    return x != x ? y : r;
+  };
+  static constexpr auto kMax = [](T x, T y) {
+    T r = x < y ? y : x;
+    r = x == y ? (std::signbit(x) ? y : x) : r;
+    r = y != y ? x : r;
+    return x != x ? y : r;
+  };
+  static constexpr auto kAbs = [](T x) { return std::fabs(x); };
+  static constexpr auto kFlr = [](T x) { return math::floor_exact(x); };
+  static constexpr auto kFrc = [](T x) { return x - math::floor_exact(x); };
+  static constexpr auto kSlt = [](T x, T y) { return x < y ? T(1) : T(0); };
+  static constexpr auto kSge = [](T x, T y) { return x >= y ? T(1) : T(0); };
+  static constexpr auto kSeq = [](T x, T y) { return x == y ? T(1) : T(0); };
+  static constexpr auto kSne = [](T x, T y) { return x != y ? T(1) : T(0); };
+  static constexpr auto kCmp = [](T x, T y, T z) { return x < T(0) ? y : z; };
+  static constexpr auto kLrp = [](T x, T y, T z) {
+    T p = x * y;
+    T q = (T(1) - x) * z;
+    return p + q;
+  };
+
+  // One component written, no source modifier (scalar code, the common
+  // case): the source and destination rows are resolved once, not per
+  // group, and whether the write needs the blend is a template argument.
+  template <int NS, class F, bool kUnmasked>
+  void single_plain(const Ins& I) {
+    constexpr F f{};
+    const int c = I.single;
+    const T* p[NS];
+    for (int k = 0; k < NS; ++k) p[k] = I.s[k].p[c];
+    T* const d = I.dst[c];
+    for_lanes([&](uint32_t l0, auto len) SMASH_INLINE_LAMBDA {
+      constexpr uint32_t L = decltype(len)::value;
+      T r[L];
+      apply<L, NS>(f, p, l0, r);
+      if constexpr (kUnmasked)
+        for (uint32_t i = 0; i < L; ++i) d[l0 + i] = P::store(r[i]);
+      else
+        write<L>(I, uint32_t(c), l0, r);
+    });
+  }
+  template <int NS, auto& F>
+  static Handler single_plain_handler(bool unmasked) {
+    using Fn = std::remove_cvref_t<decltype(F)>;
+    return unmasked ? &Executor::single_plain<NS, Fn, true> : &Executor::single_plain<NS, Fn, false>;
+  }
+  // Decoding once: a one-component, modifier-free per-component
+  // instruction is run through its handler, without the switch and the
+  // checks of percomp.
+  static Handler decoded_handler(const Ins& I) {
+    if (I.single < 0 || !I.plain) return nullptr;
+    const bool u = I.unmasked;
+    switch (I.op) {
+      case Opcode::Mov: return single_plain_handler<1, kMov>(u);
+      case Opcode::Add: return single_plain_handler<2, kAdd>(u);
+      case Opcode::Mul: return single_plain_handler<2, kMul>(u);
+      case Opcode::Mad: return single_plain_handler<3, kMad>(u);
+      case Opcode::Min: return single_plain_handler<2, kMin>(u);
+      case Opcode::Max: return single_plain_handler<2, kMax>(u);
+      case Opcode::Abs: return single_plain_handler<1, kAbs>(u);
+      case Opcode::Flr: return single_plain_handler<1, kFlr>(u);
+      case Opcode::Frc: return single_plain_handler<1, kFrc>(u);
+      case Opcode::Slt: return single_plain_handler<2, kSlt>(u);
+      case Opcode::Sge: return single_plain_handler<2, kSge>(u);
+      case Opcode::Seq: return single_plain_handler<2, kSeq>(u);
+      case Opcode::Sne: return single_plain_handler<2, kSne>(u);
+      case Opcode::Cmp: return single_plain_handler<3, kCmp>(u);
+      case Opcode::Lrp: return single_plain_handler<3, kLrp>(u);
+      default: return nullptr;
+    }
+  }
+
   // Per-component operation of NS sources: dst.c = f(s0.c, s1.c, s2.c).
   template <int NS, class F>
   void percomp(const Ins& I, F f) {
     if (I.single >= 0 && I.plain) {
-      // One component written, no source modifier (scalar code, the common
-      // case): the source rows are resolved once, not per group.
-      const int c = I.single;
-      const T* p[NS];
-      for (int k = 0; k < NS; ++k) p[k] = I.s[k].p[c];
-      if (I.unmasked) {  // decided once per instruction, not per group
-        T* const d = I.dst[c];
-        for_lanes([&](uint32_t l0, auto len) SMASH_INLINE_LAMBDA {
-          constexpr uint32_t L = decltype(len)::value;
-          T r[L];
-          apply<L, NS>(f, p, l0, r);
-          for (uint32_t i = 0; i < L; ++i) d[l0 + i] = P::store(r[i]);
-        });
-        return;
-      }
-      for_lanes([&](uint32_t l0, auto len) SMASH_INLINE_LAMBDA {
-        constexpr uint32_t L = decltype(len)::value;
-        T r[L];
-        apply<L, NS>(f, p, l0, r);
-        write<L>(I, uint32_t(c), l0, r);
-      });
+      if (I.unmasked)
+        single_plain<NS, F, true>(I);
+      else
+        single_plain<NS, F, false>(I);
       return;
     }
     if (I.single >= 0) {
@@ -881,11 +953,16 @@ class Executor final : public ExecBase {
         ++st->instructions;
         st->lane_instructions += count_lanes(mask_);
       }
+      if (I.handler) {
+        (this->*I.handler)(I);
+        ++pc;
+        continue;
+      }
       switch (I.op) {
-        case Opcode::Mov: percomp<1>(I, [](T x) { return x; }); break;
-        case Opcode::Add: percomp<2>(I, [](T x, T y) { return x + y; }); break;
-        case Opcode::Mul: percomp<2>(I, [](T x, T y) { return x * y; }); break;
-        case Opcode::Mad: percomp<3>(I, [](T x, T y, T z) { T p = x * y; return p + z; }); break;
+        case Opcode::Mov: percomp<1>(I, kMov); break;
+        case Opcode::Add: percomp<2>(I, kAdd); break;
+        case Opcode::Mul: percomp<2>(I, kMul); break;
+        case Opcode::Mad: percomp<3>(I, kMad); break;
         case Opcode::Dp2: dot<2, false>(I); break;
         case Opcode::Dp3: dot<3, false>(I); break;
         case Opcode::Dp4: dot<4, false>(I); break;
@@ -900,39 +977,17 @@ class Executor final : public ExecBase {
             }
           });
           break;
-        // SPEC 7.2: exactly one NaN gives the other operand; min(+-0, -+0) = -0,
-        // max(+-0, -+0) = +0. Written as selects so the loops vectorize.
-        case Opcode::Min:
-          percomp<2>(I, [](T x, T y) {
-            T r = y < x ? y : x;
-            r = x == y ? (std::signbit(x) ? x : y) : r;
-            r = y != y ? x : r;
-            return x != x ? y : r;
-          });
-          break;
-        case Opcode::Max:
-          percomp<2>(I, [](T x, T y) {
-            T r = x < y ? y : x;
-            r = x == y ? (std::signbit(x) ? y : x) : r;
-            r = y != y ? x : r;
-            return x != x ? y : r;
-          });
-          break;
-        case Opcode::Abs: percomp<1>(I, [](T x) { return std::fabs(x); }); break;
-        case Opcode::Flr: percomp<1>(I, [](T x) { return math::floor_exact(x); }); break;
-        case Opcode::Frc: percomp<1>(I, [](T x) { return x - math::floor_exact(x); }); break;
-        case Opcode::Slt: percomp<2>(I, [](T x, T y) { return x < y ? T(1) : T(0); }); break;
-        case Opcode::Sge: percomp<2>(I, [](T x, T y) { return x >= y ? T(1) : T(0); }); break;
-        case Opcode::Seq: percomp<2>(I, [](T x, T y) { return x == y ? T(1) : T(0); }); break;
-        case Opcode::Sne: percomp<2>(I, [](T x, T y) { return x != y ? T(1) : T(0); }); break;
-        case Opcode::Cmp: percomp<3>(I, [](T x, T y, T z) { return x < T(0) ? y : z; }); break;
-        case Opcode::Lrp:
-          percomp<3>(I, [](T x, T y, T z) {
-            T p = x * y;
-            T q = (T(1) - x) * z;
-            return p + q;
-          });
-          break;
+        case Opcode::Min: percomp<2>(I, kMin); break;
+        case Opcode::Max: percomp<2>(I, kMax); break;
+        case Opcode::Abs: percomp<1>(I, kAbs); break;
+        case Opcode::Flr: percomp<1>(I, kFlr); break;
+        case Opcode::Frc: percomp<1>(I, kFrc); break;
+        case Opcode::Slt: percomp<2>(I, kSlt); break;
+        case Opcode::Sge: percomp<2>(I, kSge); break;
+        case Opcode::Seq: percomp<2>(I, kSeq); break;
+        case Opcode::Sne: percomp<2>(I, kSne); break;
+        case Opcode::Cmp: percomp<3>(I, kCmp); break;
+        case Opcode::Lrp: percomp<3>(I, kLrp); break;
         case Opcode::Rcp: scalar<1>(I, [](T x) { return P::rcp(x); }); break;
         case Opcode::Rsq: scalar<1>(I, [](T x) { return P::rsq(x); }); break;
         case Opcode::Sqrt: scalar<1>(I, [](T x) { return P::sqrt(x); }); break;
