@@ -641,33 +641,62 @@ class Executor final : public ExecBase {
         write<L>(I, uint32_t(c), l0, r);
     });
   }
-  template <int NS, auto& F>
-  static Handler single_plain_handler(bool unmasked) {
-    using Fn = std::remove_cvref_t<decltype(F)>;
-    return unmasked ? &Executor::single_plain<NS, Fn, true> : &Executor::single_plain<NS, Fn, false>;
+  // One component written, a modifier on some source: the rows are
+  // resolved once and the modifiers applied as bit operations.
+  template <int NS, class F>
+  void single_modified(const Ins& I) {
+    constexpr F f{};
+    const int c = I.single;
+    const T* p[NS];
+    Bits keep[NS], flip[NS];
+    for (int k = 0; k < NS; ++k) p[k] = I.s[k].p[c], keep[k] = I.s[k].keep, flip[k] = I.s[k].flip;
+    for_lanes([&](uint32_t l0, auto len) SMASH_INLINE_LAMBDA {
+      constexpr uint32_t L = decltype(len)::value;
+      T buf[NS][L], r[L];
+      const T* a[NS];
+      for (int k = 0; k < NS; ++k) {
+        for (uint32_t i = 0; i < L; ++i)
+          buf[k][i] = std::bit_cast<T>((std::bit_cast<Bits>(p[k][l0 + i]) & keep[k]) ^ flip[k]);
+        a[k] = buf[k];
+      }
+      apply<L, NS>(f, a, 0, r);
+      write<L>(I, uint32_t(c), l0, r);
+    });
   }
-  // Decoding once: a one-component, modifier-free per-component
-  // instruction is run through its handler, without the switch and the
-  // checks of percomp.
+  template <int NS, auto& F>
+  static Handler one_component_handler(const Ins& I) {
+    using Fn = std::remove_cvref_t<decltype(F)>;
+    if (!I.plain) return &Executor::single_modified<NS, Fn>;
+    return I.unmasked ? &Executor::single_plain<NS, Fn, true> : &Executor::single_plain<NS, Fn, false>;
+  }
+  // Decoding once: the dot products and the one-component per-component
+  // instructions run through a handler chosen here, without the switch and
+  // the checks of percomp.
   static Handler decoded_handler(const Ins& I) {
-    if (I.single < 0 || !I.plain) return nullptr;
-    const bool u = I.unmasked;
     switch (I.op) {
-      case Opcode::Mov: return single_plain_handler<1, kMov>(u);
-      case Opcode::Add: return single_plain_handler<2, kAdd>(u);
-      case Opcode::Mul: return single_plain_handler<2, kMul>(u);
-      case Opcode::Mad: return single_plain_handler<3, kMad>(u);
-      case Opcode::Min: return single_plain_handler<2, kMin>(u);
-      case Opcode::Max: return single_plain_handler<2, kMax>(u);
-      case Opcode::Abs: return single_plain_handler<1, kAbs>(u);
-      case Opcode::Flr: return single_plain_handler<1, kFlr>(u);
-      case Opcode::Frc: return single_plain_handler<1, kFrc>(u);
-      case Opcode::Slt: return single_plain_handler<2, kSlt>(u);
-      case Opcode::Sge: return single_plain_handler<2, kSge>(u);
-      case Opcode::Seq: return single_plain_handler<2, kSeq>(u);
-      case Opcode::Sne: return single_plain_handler<2, kSne>(u);
-      case Opcode::Cmp: return single_plain_handler<3, kCmp>(u);
-      case Opcode::Lrp: return single_plain_handler<3, kLrp>(u);
+      case Opcode::Dp2: return &Executor::dot<2, false>;
+      case Opcode::Dp3: return &Executor::dot<3, false>;
+      case Opcode::Dp4: return &Executor::dot<4, false>;
+      case Opcode::Dph: return &Executor::dot<3, true>;
+      default: break;
+    }
+    if (I.single < 0) return nullptr;
+    switch (I.op) {
+      case Opcode::Mov: return one_component_handler<1, kMov>(I);
+      case Opcode::Add: return one_component_handler<2, kAdd>(I);
+      case Opcode::Mul: return one_component_handler<2, kMul>(I);
+      case Opcode::Mad: return one_component_handler<3, kMad>(I);
+      case Opcode::Min: return one_component_handler<2, kMin>(I);
+      case Opcode::Max: return one_component_handler<2, kMax>(I);
+      case Opcode::Abs: return one_component_handler<1, kAbs>(I);
+      case Opcode::Flr: return one_component_handler<1, kFlr>(I);
+      case Opcode::Frc: return one_component_handler<1, kFrc>(I);
+      case Opcode::Slt: return one_component_handler<2, kSlt>(I);
+      case Opcode::Sge: return one_component_handler<2, kSge>(I);
+      case Opcode::Seq: return one_component_handler<2, kSeq>(I);
+      case Opcode::Sne: return one_component_handler<2, kSne>(I);
+      case Opcode::Cmp: return one_component_handler<3, kCmp>(I);
+      case Opcode::Lrp: return one_component_handler<3, kLrp>(I);
       default: return nullptr;
     }
   }
@@ -683,24 +712,7 @@ class Executor final : public ExecBase {
       return;
     }
     if (I.single >= 0) {
-      // One component written, a modifier on some source: the rows are
-      // resolved once and the modifiers applied as bit operations.
-      const int c = I.single;
-      const T* p[NS];
-      Bits keep[NS], flip[NS];
-      for (int k = 0; k < NS; ++k) p[k] = I.s[k].p[c], keep[k] = I.s[k].keep, flip[k] = I.s[k].flip;
-      for_lanes([&](uint32_t l0, auto len) SMASH_INLINE_LAMBDA {
-        constexpr uint32_t L = decltype(len)::value;
-        T buf[NS][L], r[L];
-        const T* a[NS];
-        for (int k = 0; k < NS; ++k) {
-          for (uint32_t i = 0; i < L; ++i)
-            buf[k][i] = std::bit_cast<T>((std::bit_cast<Bits>(p[k][l0 + i]) & keep[k]) ^ flip[k]);
-          a[k] = buf[k];
-        }
-        apply<L, NS>(f, a, 0, r);
-        write<L>(I, uint32_t(c), l0, r);
-      });
+      single_modified<NS, F>(I);
       return;
     }
     percomp_components<NS>(I, f);
