@@ -292,6 +292,60 @@ template <class T> void expect_edge_combinations_match(std::size_t lanes) {
   }
 }
 
+// Coordinates at and next to the cell computation's limits: every power of
+// two from 2^-3 to 2^70 (through the float and double integer limits, the
+// int conversion limit 2^31 and the multiples-of-256 limit) and its
+// neighbours, plus a fraction, with both signs; and the tiny negative
+// values whose offset c - floor(c) = c + 1 rounds (to 1 or below it).
+template <class T> std::vector<T> cell_limit_values() {
+  using lim = std::numeric_limits<T>;
+  std::vector<T> base = {T(0), lim::denorm_min(), lim::min(), lim::epsilon() / 4, lim::epsilon() / 2, lim::epsilon(),
+                         T(1e-30), T(1e-7)};
+  for (int k = -3; k <= 70; ++k) {
+    const T p = std::ldexp(T(1), k);
+    for (T c : {p, std::nextafter(p, T(0)), std::nextafter(p, 2 * p), p + T(0.25), p * T(1.5) + T(0.5), p - T(0.75)})
+      base.push_back(c);
+  }
+  std::vector<T> v;
+  for (T b : base) {
+    v.push_back(b);
+    v.push_back(-b);
+  }
+  return v;
+}
+
+// Each of those as x, y and z in turn, the other two coordinates random (so
+// every gradient code meets them), half the time integers (lattice planes,
+// where the sign of a zero offset or result shows), in batches of several
+// lane counts.
+template <class T> void expect_cell_limits_match(std::size_t lanes) {
+  const std::vector<T> c = cell_limit_values<T>();
+  std::mt19937_64 rng(lanes);
+  std::uniform_real_distribution<T> other(T(-300), T(300));
+  std::vector<T> x, y, z;
+  for (int axis = 0; axis < 3; ++axis)
+    for (int rep = 0; rep < 8; ++rep)
+      for (T v : c) {
+        T p[3] = {other(rng), other(rng), other(rng)};
+        if (rep % 2 == 1)
+          for (T& q : p) q = std::round(q);
+        p[axis] = v;
+        x.push_back(p[0]);
+        y.push_back(p[1]);
+        z.push_back(p[2]);
+      }
+  std::vector<T> out(lanes);
+  for (std::size_t b = 0; b + lanes <= x.size(); b += lanes) {
+    sm::perlin_noise(x.data() + b, y.data() + b, z.data() + b, out.data(), lanes);
+    for (std::size_t i = 0; i < lanes; ++i) {
+      const std::size_t k = b + i;
+      const T scalar = sm::perlin_noise(x[k], y[k], z[k]);
+      ASSERT_EQ(bits(out[i]), bits(scalar)) << x[k] << " " << y[k] << " " << z[k];
+      ASSERT_EQ(bits(scalar), bits(exact_noise(x[k], y[k], z[k]))) << x[k] << " " << y[k] << " " << z[k];
+    }
+  }
+}
+
 }  // namespace
 
 // The lane counts of the shader unit's NOISE kernel (a whole 64-lane chunk,
@@ -331,4 +385,11 @@ TEST(NoiseBatch, InPlace) {
   std::vector<double> x = x0;
   sm::perlin_noise(x.data(), y.data(), z.data(), x.data(), x.size());
   for (std::size_t i = 0; i < x.size(); ++i) ASSERT_EQ(bits(x[i]), bits(sm::perlin_noise(x0[i], y[i], z[i]))) << i;
+}
+
+TEST(NoiseBatch, CellLimitsMatchExactTranscription) {
+  for (std::size_t lanes : {4u, 64u, 1u, 7u}) {
+    expect_cell_limits_match<float>(lanes);
+    expect_cell_limits_match<double>(lanes);
+  }
 }
