@@ -39,6 +39,8 @@ struct ReferencePolicy : LaneByLane<ReferencePolicy, double> {
   static T store(T x) { return x; }
   // Applied to inputs and constants as they are loaded into registers.
   static T load(T x) { return x; }
+  // load is the identity on float registers: inputs are copied as they are.
+  static constexpr bool kLoadIsCopy = false;
   static T rcp(T x) { return 1.0 / x; }
   static T rsq(T x) { return 1.0 / std::sqrt(x); }
   static T sqrt(T x) { return std::sqrt(x); }
@@ -61,6 +63,7 @@ struct AccuratePolicy {
   static constexpr bool kStoreTransform = false;
   static T store(T x) { return x; }
   static T load(T x) { return x; }
+  static constexpr bool kLoadIsCopy = true;
   static T rcp(T x) { return 1.0f / x; }
   static T rsq(T x) { return math::rsqrt_accurate(x); }
   static T sqrt(T x) { return std::sqrt(x); }
@@ -90,6 +93,7 @@ struct FastPolicy : LaneByLane<FastPolicy, float> {
   // SPEC 7.1: in a flush-to-zero mode a subnormal input counts as a zero of
   // the same sign, so subnormal inputs and constants are flushed on load.
   static T load(T x) { return math::flush_denormal(x); }
+  static constexpr bool kLoadIsCopy = false;
   static T rcp(T x) { return math::rcp_fast(x); }
   static T rsq(T x) { return math::rsqrt_fast(x); }
   static T sqrt(T x) { return math::sqrt_fast(x); }

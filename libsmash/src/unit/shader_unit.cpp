@@ -19,6 +19,7 @@
 #include <array>
 #include <bit>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <type_traits>
 #include <utility>
@@ -939,7 +940,10 @@ class Executor final : public ExecBase {
     for (uint32_t r = 0; r < 4 * ni_; ++r) {
       T* d = row(in_row_ + r);
       const float* s = b.inputs.data() + size_t(r) * b.count + base;
-      for (uint32_t l = 0; l < n; ++l) d[l] = P::load(static_cast<T>(s[l]));
+      if constexpr (P::kLoadIsCopy)
+        std::memcpy(d, s, n * sizeof(float));
+      else
+        for (uint32_t l = 0; l < n; ++l) d[l] = P::load(static_cast<T>(s[l]));
       for (uint32_t l = n; l < W; ++l) d[l] = T(0);
     }
     for (uint32_t r : zero_rows_) std::fill(row(r), row(r + 1), T(0));
@@ -1163,12 +1167,27 @@ class Executor final : public ExecBase {
       ++pc;
     }
 
-    // Outputs of live, surviving lanes go back to the batch.
+    // Outputs of live, surviving lanes go back to the batch: a blend that
+    // stores every lane (the others get their own value back), or a copy
+    // when every lane is live and survived.
+    uint32_t keep[W];
+    uint32_t all = 1;
+    for (uint32_t l = 0; l < n; ++l) {
+      keep[l] = 0u - (live_[l] & ~killed_[l] & 1u);
+      all &= keep[l] & 1u;
+    }
     for (uint32_t r = 0; r < 4 * no_; ++r) {
       const T* s = row(out_row_ + r);
       float* d = b.outputs.data() + size_t(r) * b.count + base;
-      for (uint32_t l = 0; l < n; ++l)
-        if (live_[l] && !killed_[l]) d[l] = static_cast<float>(s[l]);
+      if constexpr (std::is_same_v<T, float>)
+        if (all) {
+          std::memcpy(d, s, n * sizeof(float));
+          continue;
+        }
+      for (uint32_t l = 0; l < n; ++l) {
+        const uint32_t v = std::bit_cast<uint32_t>(static_cast<float>(s[l])), old = std::bit_cast<uint32_t>(d[l]);
+        d[l] = std::bit_cast<float>((v & keep[l]) | (old & ~keep[l]));
+      }
     }
     uint64_t kills = 0;
     for (uint32_t l = 0; l < n; ++l) {
