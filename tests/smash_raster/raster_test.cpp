@@ -168,6 +168,65 @@ TEST(RasterBands, EachBandEmitsItsStripesOfTheUnbandedFragments) {
   }
 }
 
+// Without whole quads (a fragment program that takes no derivatives) only
+// the covered pixels are emitted: exactly the live lanes of the whole-quad
+// rasterizer, bit for bit and in the same order, with the same statistics,
+// in batches of at most the capacity that leave no room for another quad.
+TEST(RasterNoQuads, EmitsTheLiveLanesOfTheWholeQuadRasterizer) {
+  constexpr uint32_t W = 53, H = 41;
+  std::mt19937 rng(991);
+  std::uniform_real_distribution<double> pos(-1.3, 1.3), w(0.2, 3.0), val(-10, 10);
+  std::vector<Tri> tris;
+  for (int i = 0; i < 90; ++i) {
+    Tri t;
+    for (auto& v : t) {
+      const double ww = i % 9 == 0 ? w(rng) - 1.0 : w(rng);
+      v = clip_vertex(pos(rng) * ww, pos(rng) * ww, pos(rng) * ww * 0.5, ww, {float(val(rng)), float(val(rng)), float(val(rng)), float(val(rng))});
+    }
+    tris.push_back(t);
+  }
+  const Output base = render(W, H, 1, tris);
+  ASSERT_EQ(base.bad_lanes, 0u);
+  std::vector<Frag> expected;
+  for (const Frag& f : base.frags)
+    if (f.live) expected.push_back(f);
+  ASSERT_GT(expected.size(), 1000u);
+  ASSERT_LT(expected.size(), base.frags.size());  // there were helpers to leave out
+  for (uint32_t lanes : {64u, 12u}) {
+    SCOPED_TRACE("batch of " + std::to_string(lanes));
+    RasterConfig config;
+    config.width = W;
+    config.height = H;
+    config.whole_quads = false;
+    std::vector<Frag> got;
+    std::vector<uint32_t> counts;
+    uint32_t capacity = 0;
+    Rasterizer r(config, 1, lanes, [&](const FragmentBatch& b) {
+      capacity = b.capacity;
+      counts.push_back(b.count);
+      for (uint32_t l = 0; l < b.count; ++l) {
+        Frag f;
+        f.x = b.x[l];
+        f.y = b.y[l];
+        f.live = b.live[l];
+        f.depth = b.depth[l];
+        for (uint32_t k = 0; k < 4; ++k) f.values.push_back(b.values[size_t(k) * b.capacity + l]);
+        got.push_back(std::move(f));
+      }
+    });
+    for (const Tri& t : tris) r.triangle(t[0], t[1], t[2]);
+    r.flush();
+    EXPECT_TRUE(got == expected) << got.size() << " fragments against " << expected.size();
+    for (size_t i = 0; i < counts.size(); ++i) {
+      EXPECT_LE(counts[i], capacity) << i;
+      if (i + 1 < counts.size()) EXPECT_GT(counts[i] + 4, capacity) << i;
+    }
+    EXPECT_EQ(r.stats().quads, base.stats.quads);
+    EXPECT_EQ(r.stats().fragments_live, base.stats.fragments_live);
+    EXPECT_EQ(r.stats().triangles_drawn, base.stats.triangles_drawn);
+  }
+}
+
 TEST(RasterConfigErrors, BadBands) {
   RasterConfig c;
   c.width = c.height = 16;

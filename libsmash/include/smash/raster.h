@@ -58,16 +58,21 @@ struct RasterConfig {
   uint32_t band_rows = 16;
   uint32_t band_count = 1;
   uint32_t band_index = 0;
+  // false: only covered pixels are emitted (no helper lanes; lanes are then
+  // not in quads), for fragment programs that take no derivatives. The live
+  // lanes and their values are the same as with whole quads, in the same
+  // order.
+  bool whole_quads = true;
 };
 
 // Fragments in 2x2 quads, structure-of-arrays. Lane 4q+i is pixel i of quad
 // q (0 top-left, 1 top-right, 2 bottom-left, 3 bottom-right); a lane whose
 // pixel the triangle does not cover (or that lies outside the framebuffer)
 // is a helper: live = 0, with its varyings still interpolated (extrapolated)
-// so derivatives are defined.
+// so derivatives are defined. (Without whole_quads: only the live lanes.)
 struct FragmentBatch {
   uint32_t varyings = 0;  // vertex outputs interpolated (all but the position)
-  uint32_t count = 0;     // lanes used, a multiple of 4
+  uint32_t count = 0;     // lanes used, a multiple of 4 with whole_quads
   uint32_t capacity = 0;  // lanes allocated, a multiple of 4
   // varying v component c of lane l: values[(v * 4 + c) * capacity + l]
   std::vector<float> values;

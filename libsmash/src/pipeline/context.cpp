@@ -384,30 +384,8 @@ class Context::Impl {
   }
   bool needs_quads = true;
 
-  // Keeps the live lanes of a batch only. The count is not padded to whole
-  // quads: a program that needs no quads has no use for helper lanes, and
-  // padding would make the lanes shaded (and the statistics) depend on how
-  // fragments were batched.
-  static void drop_helpers(FragmentBatch& f) {
-    uint32_t n = 0;
-    for (uint32_t l = 0; l < f.count; ++l) {
-      if (!f.live[l]) continue;
-      if (n != l) {
-        for (uint32_t v = 0; v < f.varyings; ++v)
-          for (uint32_t c = 0; c < 4; ++c) f.value(v, c, n) = f.value(v, c, l);
-        f.depth[n] = f.depth[l];
-        f.x[n] = f.x[l];
-        f.y[n] = f.y[l];
-        f.live[n] = 1;
-      }
-      ++n;
-    }
-    f.count = n;
-  }
-
   void shade(Shaded& s, uint32_t worker) {
     const formats::Level& l1 = level(1);
-    if (!needs_quads) drop_helpers(s.frags);
     const FragmentBatch& f = s.frags;
     uint32_t nin = uint32_t(l1.inputs.params.size()), nout = uint32_t(l1.outputs.params.size());
     uint32_t nv = f.varyings;
@@ -573,6 +551,9 @@ class Context::Impl {
     rc.height = fb.height();
     rc.cull = cull;
     needs_quads = fragment_needs_quads();
+    // A program that needs no quads has no use for helper lanes; without
+    // them the lanes shaded (and the statistics) do not depend on batching.
+    rc.whole_quads = needs_quads;
     auto feed = [&](Rasterizer& raster) {
       for (const Primitive& p : prims) {
         for (const auto& t : assemble_triangles(p.mode, p.count)) {

@@ -262,33 +262,55 @@ void Rasterizer::raster_triangle(uint32_t i0, uint32_t i1, uint32_t i2) {
       }
       if (ncovered == 0) continue;
 
-      const uint32_t cap = batch_.capacity;
-      const uint32_t base = batch_.count;
+      // Lane l's depth and perspective-corrected barycentrics.
+      float depth[4];
       double r1[4], r2[4];
       for (uint32_t l = 0; l < 4; ++l) {
-        const uint32_t lane = base + l;
-        const int64_t px = qx + (l & 1), py = qy + (l >> 1);
-        batch_.x[lane] = uint16_t(std::min(px, W - 1));
-        batch_.y[lane] = uint16_t(std::min(py, H - 1));
-        batch_.live[lane] = covered[l] ? 1 : 0;
         const double b0 = double(e[0][l]) / darea;
         const double b1 = double(e[1][l]) / darea;
         const double b2 = double(e[2][l]) / darea;
-        batch_.depth[lane] = float(std::clamp(d0 + b1 * d01 + b2 * d02, 0.0, 1.0));
+        depth[l] = float(std::clamp(d0 + b1 * d01 + b2 * d02, 0.0, 1.0));
         const double p0 = b0 * iw0, p1 = b1 * iw1, p2 = b2 * iw2;
         const double q = std::max(p0 + p1 + p2, q_floor);
         r1[l] = p1 / q;
         r2[l] = p2 / q;
       }
+      const bool whole = config_.whole_quads;
+      if (!whole && batch_.count + 4 > batch_.capacity) deliver();
+      const uint32_t cap = batch_.capacity;
+      const uint32_t base = batch_.count;
       float* out = batch_.values.data() + base;
-      for (uint32_t k = 0; k < comps; ++k) {
-        const double a = va[k], db = dvb_[k], dc = dvc_[k];
-        for (uint32_t l = 0; l < 4; ++l) out[size_t(k) * cap + l] = float(a + r1[l] * db + r2[l] * dc);
+      if (whole) {
+        for (uint32_t l = 0; l < 4; ++l) {
+          const int64_t px = qx + (l & 1), py = qy + (l >> 1);
+          batch_.x[base + l] = uint16_t(std::min(px, W - 1));
+          batch_.y[base + l] = uint16_t(std::min(py, H - 1));
+          batch_.live[base + l] = covered[l] ? 1 : 0;
+          batch_.depth[base + l] = depth[l];
+        }
+        for (uint32_t k = 0; k < comps; ++k) {
+          const double a = va[k], db = dvb_[k], dc = dvc_[k];
+          for (uint32_t l = 0; l < 4; ++l) out[size_t(k) * cap + l] = float(a + r1[l] * db + r2[l] * dc);
+        }
+      } else {
+        // Only the covered lanes, each at the next free lane (the same
+        // values: a lane's results do not depend on where it is stored).
+        for (uint32_t l = 0, j = 0; l < 4; ++l) {
+          if (!covered[l]) continue;
+          const int64_t px = qx + (l & 1), py = qy + (l >> 1);
+          batch_.x[base + j] = uint16_t(px);
+          batch_.y[base + j] = uint16_t(py);
+          batch_.live[base + j] = 1;
+          batch_.depth[base + j] = depth[l];
+          for (uint32_t k = 0; k < comps; ++k)
+            out[size_t(k) * cap + j] = float(va[k] + r1[l] * dvb_[k] + r2[l] * dvc_[k]);
+          ++j;
+        }
       }
-      batch_.count += 4;
+      batch_.count += whole ? 4 : ncovered;
       ++stats_.quads;
       stats_.fragments_live += ncovered;
-      if (batch_.count == batch_.capacity) deliver();
+      if (whole && batch_.count == batch_.capacity) deliver();
     }
   }
 }
