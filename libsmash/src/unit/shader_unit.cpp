@@ -50,7 +50,10 @@ using formats::Vec4;
 constexpr uint32_t W = kBatchWidth;
 // Lanes per group: two quads, and one AVX register of floats.
 constexpr uint32_t G = 8;
+// Lanes per kernel call when the whole chunk is active.
+constexpr uint32_t kFullBlock = 64;
 static_assert(W % G == 0 && W / G <= 64 && G % 4 == 0);
+static_assert(W % kFullBlock == 0 && kFullBlock % G == 0 && kFullBlock > G);
 // Bit g: group g (lanes gG .. gG+G-1).
 using GroupMask = uint64_t;
 using Mask = std::array<uint32_t, W>;
@@ -518,15 +521,18 @@ class Executor final : public ExecBase {
   T* row(uint32_t r) { return regs_.data() + size_t(r) * W; }
 
   // Lane groups. Arithmetic runs over lane ranges of a compile-time length L:
-  // the whole chunk (L = W) when every lane is active, else each group of G
-  // lanes that holds an active lane, so a loop that most lanes have left
-  // costs only the groups still in it. Every kernel loads its operands into
-  // local arrays, computes, then writes back, so it cannot read what it
-  // writes (no aliasing for the vectorizer to fear, no swizzle hazards).
+  // blocks of kFullBlock lanes when every lane of the chunk is active, else
+  // each group of G lanes that holds an active lane, so a loop that most
+  // lanes have left costs only the groups still in it. Every kernel loads
+  // its operands into local arrays, computes, then writes back, so it cannot
+  // read what it writes (no aliasing for the vectorizer to fear, no swizzle
+  // hazards). The blocks are smaller than the chunk: a kernel's local arrays
+  // of a whole 128-lane chunk made the 4-component instructions slower
+  // (bench_scaling's length series) than blocks of 64.
   template <class K>
   SMASH_INLINE void for_lanes(K&& k) {
     if (full_ == kAllGroups) {  // every lane active
-      k(0u, std::integral_constant<uint32_t, W>{});
+      for (uint32_t l0 = 0; l0 < W; l0 += kFullBlock) k(l0, std::integral_constant<uint32_t, kFullBlock>{});
       return;
     }
     for (GroupMask g = groups_; g; g &= g - 1)
@@ -548,11 +554,12 @@ class Executor final : public ExecBase {
   }
 
   // Writes result r into component c of the destination at [l0, l0 + L),
-  // under the execution mask (L == W only runs when every lane is active).
+  // under the execution mask (blocks of kFullBlock run only when every lane
+  // is active).
   template <uint32_t L>
   SMASH_INLINE void write(const Ins& I, uint32_t c, uint32_t l0, const T* r) {
     T* d = I.dst[c] + l0;
-    if constexpr (L == W) {
+    if constexpr (L == kFullBlock) {
       for (uint32_t i = 0; i < L; ++i) d[i] = P::store(r[i]);
     } else if (I.unmasked) {
       for (uint32_t i = 0; i < L; ++i) d[i] = P::store(r[i]);
