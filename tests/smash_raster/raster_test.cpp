@@ -219,7 +219,9 @@ TEST(RasterNoQuads, EmitsTheLiveLanesOfTheWholeQuadRasterizer) {
     EXPECT_TRUE(got == expected) << got.size() << " fragments against " << expected.size();
     for (size_t i = 0; i < counts.size(); ++i) {
       EXPECT_LE(counts[i], capacity) << i;
-      if (i + 1 < counts.size()) EXPECT_GT(counts[i] + 4, capacity) << i;
+      if (i + 1 < counts.size()) {
+        EXPECT_GT(counts[i] + 4, capacity) << i;
+      }
     }
     EXPECT_EQ(r.stats().quads, base.stats.quads);
     EXPECT_EQ(r.stats().fragments_live, base.stats.fragments_live);
