@@ -382,7 +382,6 @@ class Context::Impl {
     }
     return false;
   }
-  bool needs_quads = true;
 
   void shade(Shaded& s, uint32_t worker) {
     const formats::Level& l1 = level(1);
@@ -550,10 +549,9 @@ class Context::Impl {
     rc.width = fb.width();
     rc.height = fb.height();
     rc.cull = cull;
-    needs_quads = fragment_needs_quads();
     // A program that needs no quads has no use for helper lanes; without
     // them the lanes shaded (and the statistics) do not depend on batching.
-    rc.whole_quads = needs_quads;
+    rc.whole_quads = fragment_needs_quads();
     auto feed = [&](Rasterizer& raster) {
       for (const Primitive& p : prims) {
         for (const auto& t : assemble_triangles(p.mode, p.count)) {

@@ -136,7 +136,7 @@ class Executor final : public ExecBase {
     // The lanes the execution mask excludes never read this write's
     // destination again, so it needs no blend (see mark_unmasked_writes).
     bool unmasked = false;
-    Handler handler = nullptr;  // set at decode for the common cases (decoded_handler)
+    Handler handler = nullptr;  // set at decode (decoded_handler), else run by the switch
     T* dst[4] = {};
     Src s[3];
     uint8_t nsrc = 0;
@@ -341,6 +341,26 @@ class Executor final : public ExecBase {
   // store every lane of its groups: a plain store instead of a blend. In
   // libsh's loops this holds for the body's temporaries, all but the
   // loop-carried values read after the loop.
+  // The loops outside any IF or LOOP of a validated program: (LOOP, its
+  // ENDLOOP) index pairs.
+  static std::vector<std::pair<size_t, size_t>> outermost_loops(const std::vector<Instruction>& code) {
+    std::vector<std::pair<size_t, size_t>> loops;
+    int depth = 0;
+    size_t begin = 0;
+    for (size_t pc = 0; pc < code.size(); ++pc) {
+      const Opcode op = code[pc].op;
+      if (op == Opcode::If || op == Opcode::Loop) {
+        if (op == Opcode::Loop && depth == 0) begin = pc;
+        ++depth;
+      }
+      if (op == Opcode::Endif || op == Opcode::Endloop) {
+        --depth;
+        if (op == Opcode::Endloop && depth == 0) loops.emplace_back(begin, pc);
+      }
+    }
+    return loops;
+  }
+
   void mark_unmasked_writes(const std::vector<Instruction>& code) {
     const size_t n = code.size();
     auto comp_key = [&](RegFile f, uint32_t index, int c) -> int64_t {
@@ -348,23 +368,8 @@ class Executor final : public ExecBase {
       if (f == RegFile::Output) return -1 - int64_t(4 * index + uint32_t(c));
       return INT64_MIN;  // inputs and constants are never written
     };
-    int depth = 0;
-    for (size_t pc = 0; pc < n; ++pc) {
-      if (code[pc].op != Opcode::Loop || depth != 0) {
-        const Opcode op = code[pc].op;
-        if (op == Opcode::If || op == Opcode::Loop) ++depth;
-        if (op == Opcode::Endif || op == Opcode::Endloop) --depth;
-        continue;
-      }
-      // A depth-0 loop [pc, end]: its direct body is depth 1.
-      size_t end = pc + 1;
-      for (int d = 1; end < n; ++end) {
-        const Opcode op = code[end].op;
-        if (op == Opcode::If || op == Opcode::Loop) ++d;
-        if (op == Opcode::Endif || op == Opcode::Endloop) --d;
-        if (d == 0) break;
-      }
-      // Components read after the loop before an unconditional write.
+    for (const auto& [pc, end] : outermost_loops(code)) {
+      // Its direct body is depth 1. Components read after the loop before an unconditional write.
       std::vector<int64_t> live, killed;
       auto has = [](const std::vector<int64_t>& v, int64_t k) { return std::find(v.begin(), v.end(), k) != v.end(); };
       int after = 0;
@@ -393,10 +398,8 @@ class Executor final : public ExecBase {
           if (in.dst.mask >> c & 1) dead = !has(live, comp_key(in.dst.file, in.dst.index, c));
         ins_[q].unmasked = dead;
       }
-      pc = end;
     }
   }
-
 
   // Lanes that stay long in a loop are spread over many groups of G, and a
   // group costs the same whether one lane or G are active. At the back edge
@@ -406,28 +409,12 @@ class Executor final : public ExecBase {
   // are independent except in a quad: a loop whose body takes derivatives
   // (DDX, DDY, a lookup with implicit derivatives) keeps its lanes in place.
   void mark_compacting_loops(const std::vector<Instruction>& code) {
-    int depth = 0;
-    for (size_t pc = 0; pc < code.size(); ++pc) {
-      const Opcode op = code[pc].op;
-      if (op == Opcode::Loop && depth == 0) {
-        bool quads = false;
-        size_t end = pc + 1;
-        for (int d = 1; end < code.size(); ++end) {
-          const Opcode o = code[end].op;
-          if (o == Opcode::If || o == Opcode::Loop) ++d;
-          if (o == Opcode::Endif || o == Opcode::Endloop) --d;
-          if (d == 0) break;
-          quads |= uses_quads(o);
-        }
-        if (!quads && end < code.size()) {
-          ins_[pc].compact = ins_[end].compact = true;
-          compacts_ = true;
-        }
-        pc = end;
-        continue;
-      }
-      if (op == Opcode::If || op == Opcode::Loop) ++depth;
-      if (op == Opcode::Endif || op == Opcode::Endloop) --depth;
+    for (const auto& [begin, end] : outermost_loops(code)) {
+      bool quads = false;
+      for (size_t pc = begin + 1; pc < end; ++pc) quads |= uses_quads(code[pc].op);
+      if (quads) continue;
+      ins_[begin].compact = ins_[end].compact = true;
+      compacts_ = true;
     }
   }
   bool uses_quads(Opcode op) const {
@@ -672,14 +659,16 @@ class Executor final : public ExecBase {
     });
   }
   template <int NS, auto& F>
-  static Handler one_component_handler(const Ins& I) {
+  static Handler per_component_handler(const Ins& I) {
     using Fn = std::remove_cvref_t<decltype(F)>;
+    if (I.single < 0) return &Executor::several_components<NS, Fn>;
     if (!I.plain) return &Executor::single_modified<NS, Fn>;
     return I.unmasked ? &Executor::single_plain<NS, Fn, true> : &Executor::single_plain<NS, Fn, false>;
   }
-  // Decoding once: the dot products and the one-component per-component
-  // instructions run through a handler chosen here, without the switch and
-  // the checks of percomp.
+  // Decoding once: the dot products and the per-component instructions run
+  // through a handler chosen here by opcode, write mask, source modifiers
+  // and whether the write needs the blend; the switch in run_chunk has the
+  // rest.
   static Handler decoded_handler(const Ins& I) {
     switch (I.op) {
       case Opcode::Dp2: return &Executor::dot<2, false>;
@@ -688,48 +677,31 @@ class Executor final : public ExecBase {
       case Opcode::Dph: return &Executor::dot<3, true>;
       default: break;
     }
-    if (I.single < 0) return nullptr;
     switch (I.op) {
-      case Opcode::Mov: return one_component_handler<1, kMov>(I);
-      case Opcode::Add: return one_component_handler<2, kAdd>(I);
-      case Opcode::Mul: return one_component_handler<2, kMul>(I);
-      case Opcode::Mad: return one_component_handler<3, kMad>(I);
-      case Opcode::Min: return one_component_handler<2, kMin>(I);
-      case Opcode::Max: return one_component_handler<2, kMax>(I);
-      case Opcode::Abs: return one_component_handler<1, kAbs>(I);
-      case Opcode::Flr: return one_component_handler<1, kFlr>(I);
-      case Opcode::Frc: return one_component_handler<1, kFrc>(I);
-      case Opcode::Slt: return one_component_handler<2, kSlt>(I);
-      case Opcode::Sge: return one_component_handler<2, kSge>(I);
-      case Opcode::Seq: return one_component_handler<2, kSeq>(I);
-      case Opcode::Sne: return one_component_handler<2, kSne>(I);
-      case Opcode::Cmp: return one_component_handler<3, kCmp>(I);
-      case Opcode::Lrp: return one_component_handler<3, kLrp>(I);
+      case Opcode::Mov: return per_component_handler<1, kMov>(I);
+      case Opcode::Add: return per_component_handler<2, kAdd>(I);
+      case Opcode::Mul: return per_component_handler<2, kMul>(I);
+      case Opcode::Mad: return per_component_handler<3, kMad>(I);
+      case Opcode::Min: return per_component_handler<2, kMin>(I);
+      case Opcode::Max: return per_component_handler<2, kMax>(I);
+      case Opcode::Abs: return per_component_handler<1, kAbs>(I);
+      case Opcode::Flr: return per_component_handler<1, kFlr>(I);
+      case Opcode::Frc: return per_component_handler<1, kFrc>(I);
+      case Opcode::Slt: return per_component_handler<2, kSlt>(I);
+      case Opcode::Sge: return per_component_handler<2, kSge>(I);
+      case Opcode::Seq: return per_component_handler<2, kSeq>(I);
+      case Opcode::Sne: return per_component_handler<2, kSne>(I);
+      case Opcode::Cmp: return per_component_handler<3, kCmp>(I);
+      case Opcode::Lrp: return per_component_handler<3, kLrp>(I);
       default: return nullptr;
     }
   }
 
-  // Per-component operation of NS sources: dst.c = f(s0.c, s1.c, s2.c).
+  // Per-component operation of NS sources, several components written:
+  // dst.c = f(s0.c, s1.c, s2.c).
   template <int NS, class F>
-  void percomp(const Ins& I, F f) {
-    if (I.single >= 0 && I.plain) {
-      if (I.unmasked)
-        single_plain<NS, F, true>(I);
-      else
-        single_plain<NS, F, false>(I);
-      return;
-    }
-    if (I.single >= 0) {
-      single_modified<NS, F>(I);
-      return;
-    }
-    percomp_components<NS>(I, f);
-  }
-  // Several components written. Out of line: its local arrays (a whole
-  // chunk's results for four components) would otherwise make every
-  // one-component instruction pay for a large stack frame.
-  template <int NS, class F>
-  [[gnu::noinline]] void percomp_components(const Ins& I, F f) {
+  void several_components(const Ins& I) {
+    constexpr F f{};
     for_lanes([&](uint32_t l0, auto len) SMASH_INLINE_LAMBDA {
       constexpr uint32_t L = decltype(len)::value;
       T res[4][L];
@@ -976,20 +948,12 @@ class Executor final : public ExecBase {
         ++st->instructions;
         st->lane_instructions += count_lanes(mask_);
       }
-      if (I.handler) {
+      if (I.handler) {  // decoded_handler's opcodes
         (this->*I.handler)(I);
         ++pc;
         continue;
       }
       switch (I.op) {
-        case Opcode::Mov: percomp<1>(I, kMov); break;
-        case Opcode::Add: percomp<2>(I, kAdd); break;
-        case Opcode::Mul: percomp<2>(I, kMul); break;
-        case Opcode::Mad: percomp<3>(I, kMad); break;
-        case Opcode::Dp2: dot<2, false>(I); break;
-        case Opcode::Dp3: dot<3, false>(I); break;
-        case Opcode::Dp4: dot<4, false>(I); break;
-        case Opcode::Dph: dot<3, true>(I); break;
         case Opcode::Xpd:
           vector_op<2>(I, [](const auto& a, const auto& bb, auto& o, auto len) {
             for (uint32_t l = 0; l < len; ++l) {
@@ -1000,17 +964,6 @@ class Executor final : public ExecBase {
             }
           });
           break;
-        case Opcode::Min: percomp<2>(I, kMin); break;
-        case Opcode::Max: percomp<2>(I, kMax); break;
-        case Opcode::Abs: percomp<1>(I, kAbs); break;
-        case Opcode::Flr: percomp<1>(I, kFlr); break;
-        case Opcode::Frc: percomp<1>(I, kFrc); break;
-        case Opcode::Slt: percomp<2>(I, kSlt); break;
-        case Opcode::Sge: percomp<2>(I, kSge); break;
-        case Opcode::Seq: percomp<2>(I, kSeq); break;
-        case Opcode::Sne: percomp<2>(I, kSne); break;
-        case Opcode::Cmp: percomp<3>(I, kCmp); break;
-        case Opcode::Lrp: percomp<3>(I, kLrp); break;
         case Opcode::Rcp: scalar<1>(I, [](T x) { return P::rcp(x); }); break;
         case Opcode::Rsq: scalar<1>(I, [](T x) { return P::rsq(x); }); break;
         case Opcode::Sqrt: scalar<1>(I, [](T x) { return P::sqrt(x); }); break;
@@ -1168,8 +1121,8 @@ class Executor final : public ExecBase {
           update_mask();
           break;
         }
-        default:  // host-only opcodes never reach a validated level program
-          break;
+        default:  // decoded handlers run the per-component ops and dot
+          break;  // products; host-only opcodes never reach a level program
       }
       ++pc;
     }
