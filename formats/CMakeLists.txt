@@ -10,8 +10,17 @@ add_library(formats
   src/manifest.cpp
   src/file_io.cpp
   src/limits.cpp
+  src/math/transcendental.cpp
+  src/math/noise.cpp
+  src/math/half.cpp
+  src/math/fp_env.cpp
 )
 target_include_directories(formats PUBLIC include)
 target_link_libraries(formats PUBLIC nlohmann_json::nlohmann_json PRIVATE OpenSSL::Crypto ZLIB::ZLIB)
 sh_warnings(formats)
+# The meaning of the opcodes (include/formats/semantics) is IEEE arithmetic
+# with no contraction into fused multiply-adds and no fast-math, in formats
+# and in every target that includes its definitions: the machine, the
+# compiler, the tools and users' generators (fp_env.h checks the rest).
+target_compile_options(formats PUBLIC -ffp-contract=off -fno-fast-math)
 set_target_properties(formats PROPERTIES POSITION_INDEPENDENT_CODE ON)

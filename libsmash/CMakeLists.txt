@@ -1,18 +1,5 @@
 # libsmash: the SMASH simulator. Depends on formats only, never on libsh.
 
-# The machine's own math (transcendentals, noise, fp16): no libm in the
-# accurate/fast/half paths, no FMA contraction, so results are the same
-# bytes on every host.
-add_library(smash_math STATIC
-  src/math/transcendental.cpp
-  src/math/noise.cpp
-  src/math/half.cpp
-)
-target_include_directories(smash_math PUBLIC src/math PRIVATE ${PROJECT_SOURCE_DIR}/formats/include)  # the NOISE permutation
-target_compile_options(smash_math PRIVATE -ffp-contract=off -fno-fast-math)
-set_target_properties(smash_math PROPERTIES POSITION_INDEPENDENT_CODE ON)
-sh_warnings(smash_math)
-
 # The machine (shader units, pipeline, rasterizer, textures, sm* API).
 add_library(smash STATIC
   src/precision.cpp
@@ -33,7 +20,7 @@ add_library(smash STATIC
   src/scene/scene.cpp
 )
 target_include_directories(smash PUBLIC include PRIVATE src)
-target_link_libraries(smash PUBLIC formats Threads::Threads PRIVATE smash_math OpenImageIO::OpenImageIO glm::glm
+target_link_libraries(smash PUBLIC formats Threads::Threads PRIVATE OpenImageIO::OpenImageIO glm::glm
                                                                  tinyobjloader::tinyobjloader)
 # No FMA contraction (results must not depend on the compiler); nothing reads
 # errno, so sqrt can vectorize.

@@ -27,15 +27,19 @@ END = "<!-- END OPCODES -->"
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 DEFAULT_ISA = os.path.join(ROOT, "formats", "include", "formats", "isa.def")
 
-# SMASH_OPCODE(Enum, code, "MNEMONIC", "operands", flags, feature)
+# SMASH_OPCODE(Enum, code, "MNEMONIC", "operands", flags, feature, class, "reads", fold)
 ROW = re.compile(
     r'^\s*SMASH_OPCODE\(\s*(\w+)\s*,\s*(0[xX][0-9A-Fa-f]+|\d+)\s*,\s*"([A-Z0-9]+)"\s*,'
-    r'\s*"([DSTPQ]*)"\s*,\s*([^,]+?)\s*,\s*(\w+)\s*\)\s*$'
+    r'\s*"([DSTPQ]*)"\s*,\s*([^,]+?)\s*,\s*(\w+)\s*,\s*(\w+)\s*,\s*"([a-z ]*)"\s*,\s*(Fold|Keep)\s*\)\s*$'
 )
+
+KNOWN_CLASSES = {
+    "PerComponent", "Scalar", "Dot", "Vec3", "Quad", "Texture", "Noise", "Effect", "Control", "Matrix",
+}
 
 KNOWN_FLAGS = {
     "kLevel", "kHost", "kScalar", "kFragmentOnly", "kTexture", "kProjective", "kNoiseDim",
-    "kIfOpen", "kIfElse", "kIfClose", "kLoopOpen", "kLoopBreak", "kLoopClose",
+    "kIfOpen", "kIfElse", "kIfClose", "kLoopOpen", "kLoopBreak", "kLoopClose", "kQuadRead",
 }
 
 # Feature enum (isa.h) -> the name stored in the .smb header (isa.cpp).
@@ -66,7 +70,7 @@ def parse_isa(path):
             m = ROW.match(line)
             if not m:
                 raise IsaError("%s:%d: cannot parse SMASH_OPCODE line: %s" % (path, line_no, line.strip()))
-            enum, code, mnemonic, operands, flags, feature = m.groups()
+            enum, code, mnemonic, operands, flags, feature, cls, reads, fold = m.groups()
             code = int(code, 0)
             flag_set = set(x.strip() for x in flags.split("|"))
             unknown = flag_set - KNOWN_FLAGS
@@ -74,6 +78,12 @@ def parse_isa(path):
                 raise IsaError("%s:%d: unknown flag(s) %s" % (path, line_no, ", ".join(sorted(unknown))))
             if feature not in FEATURE_NAMES:
                 raise IsaError("%s:%d: unknown feature %s" % (path, line_no, feature))
+            if cls not in KNOWN_CLASSES:
+                raise IsaError("%s:%d: unknown class %s" % (path, line_no, cls))
+            read_words = reads.split()
+            if len(read_words) != sum(1 for o in operands if o in "SQ"):
+                raise IsaError("%s:%d: %d reads words for %d S/Q source operands" %
+                               (path, line_no, len(read_words), sum(1 for o in operands if o in "SQ")))
             if not 0 < code < 256:
                 raise IsaError("%s:%d: code 0x%X is not 1..255" % (path, line_no, code))
             if code in codes:
@@ -84,7 +94,8 @@ def parse_isa(path):
             mnemonics.add(mnemonic)
             rows.append({
                 "enum": enum, "code": code, "mnemonic": mnemonic, "operands": operands,
-                "flags": flag_set, "feature": feature,
+                "flags": flag_set, "feature": feature, "class": cls, "reads": read_words,
+                "fold": fold == "Fold",
             })
     if not rows:
         raise IsaError("%s: no SMASH_OPCODE lines found" % path)
@@ -116,6 +127,8 @@ def notes(row):
         out.append("projective, no CUBE")
     if "kNoiseDim" in f:
         out.append("control = dimension 1-3")
+    if "kQuadRead" in f:
+        out.append("reads the 2x2 quad at level 1")
     for flag, text in (("kIfOpen", "opens IF"), ("kIfElse", "IF's else branch"), ("kIfClose", "closes IF"),
                        ("kLoopOpen", "opens LOOP"), ("kLoopBreak", "leaves innermost LOOP"),
                        ("kLoopClose", "closes LOOP")):
@@ -134,13 +147,15 @@ def feature(row):
 
 def table(rows):
     lines = [
-        "| Code | Mnemonic | Operands | Words | Allowed in | Notes | Feature |",
-        "|------|----------|----------|-------|------------|-------|---------|",
+        "| Code | Mnemonic | Operands | Words | Allowed in | Notes | Feature | Class | Reads | Folded |",
+        "|------|----------|----------|-------|------------|-------|---------|-------|-------|--------|",
     ]
     for r in rows:
         ops = "`%s`" % r["operands"] if r["operands"] else "(none)"
-        lines.append("| 0x%02X | %s | %s | %d | %s | %s | %s |" % (
-            r["code"], r["mnemonic"], ops, 1 + len(r["operands"]), allowed(r["flags"]), notes(r), feature(r)))
+        reads = " ".join(r["reads"]) if r["reads"] else "-"
+        lines.append("| 0x%02X | %s | %s | %d | %s | %s | %s | %s | %s | %s |" % (
+            r["code"], r["mnemonic"], ops, 1 + len(r["operands"]), allowed(r["flags"]), notes(r), feature(r),
+            r["class"], reads, "yes" if r["fold"] else "no"))
     return lines
 
 

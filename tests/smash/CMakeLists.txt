@@ -8,7 +8,7 @@ add_executable(smash_unit_test
   extremes_test.cpp
 )
 target_link_libraries(smash_unit_test PRIVATE smash formats GTest::gtest_main)
-target_include_directories(smash_unit_test PRIVATE ${PROJECT_SOURCE_DIR}/libsmash/src/math)
+
 target_compile_definitions(smash_unit_test PRIVATE SH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 sh_warnings(smash_unit_test)
 gtest_discover_tests(smash_unit_test DISCOVERY_TIMEOUT 60)

@@ -86,9 +86,10 @@ Vec4 splat(float v) { return Vec4{v, v, v, v}; }
 // Half, which return (0.6, 0.8, 0) to float (resp. half) precision; Fast
 // flushes the subnormal squared length to 0 and returns x/0: (+inf, +inf,
 // NaN). A vector of subnormal components (1e-39, 0, 0): its square
-// underflows to 0 in every fp32 mode, so Accurate and Half give
-// (+inf, NaN, NaN); Fast flushes the input to 0 first: (NaN, NaN, NaN);
-// Reference (fp64) gives (1, 0, 0).
+// underflows to 0 in every fp32 mode, so Accurate gives (+inf, NaN, NaN);
+// Fast flushes the input to 0 first: (NaN, NaN, NaN); Reference (fp64)
+// gives (1, 0, 0). Half registers hold binary16 values (SPEC 7.1): both
+// vectors are rounded to zero as they are loaded, so both give NaN.
 TEST(Extremes, NormalizeZeroAndDenormalLength) {
   const std::vector<Regs> lanes = {lane({0, 0, 0, 5}), lane({-0.0f, 0, -0.0f, 1}), lane({3e-20f, 4e-20f, 0, 0}),
                                    lane({1e-39f, 0, 0, 0})};
@@ -100,14 +101,15 @@ TEST(Extremes, NormalizeZeroAndDenormalLength) {
       EXPECT_TRUE(same(o[size_t(l)][0][3], 0.0f));
     }
     const Vec4 d = o[2][0];
-    if (p == Precision::Fast) {
+    if (p == Precision::Half) {
+      for (int c = 0; c < 3; ++c) EXPECT_TRUE(std::isnan(d[size_t(c)])) << c;
+    } else if (p == Precision::Fast) {
       EXPECT_TRUE(same(d[0], kInf));
       EXPECT_TRUE(same(d[1], kInf));
       EXPECT_TRUE(std::isnan(d[2]));
     } else {
-      const float tol = p == Precision::Half ? 1e-3f : 1e-6f;
-      EXPECT_NEAR(d[0], 0.6f, tol);
-      EXPECT_NEAR(d[1], 0.8f, tol);
+      EXPECT_NEAR(d[0], 0.6f, 1e-6f);
+      EXPECT_NEAR(d[1], 0.8f, 1e-6f);
       EXPECT_TRUE(same(d[2], 0.0f));
     }
     const Vec4 e = o[3][0];
@@ -115,7 +117,7 @@ TEST(Extremes, NormalizeZeroAndDenormalLength) {
       EXPECT_TRUE(same(e[0], 1.0f));
       EXPECT_TRUE(same(e[1], 0.0f));
       EXPECT_TRUE(same(e[2], 0.0f));
-    } else if (p == Precision::Fast) {
+    } else if (p == Precision::Fast || p == Precision::Half) {
       for (int c = 0; c < 3; ++c) EXPECT_TRUE(std::isnan(e[size_t(c)])) << c;
     } else {
       EXPECT_TRUE(same(e[0], kInf));
@@ -128,7 +130,8 @@ TEST(Extremes, NormalizeZeroAndDenormalLength) {
 // --------------------------------------------------------------- RSQ/RCP of zeros
 
 // RSQ(+0) = +inf, RSQ(-0) = -inf, RCP(+0) = +inf, RCP(-0) = -inf in every
-// mode (SPEC 7.3); in Fast a subnormal input counts as a zero of its sign.
+// mode (SPEC 7.3); in Fast a subnormal input counts as a zero of its sign,
+// and so it does in Half, where it rounds to a zero of its sign on load.
 TEST(Extremes, RsqRcpOfSignedZeros) {
   const std::vector<Regs> lanes = {lane({0.0f, 0, 0, 0}), lane({-0.0f, 0, 0, 0}), lane({kDen, 0, 0, 0}),
                                    lane({-kDen, 0, 0, 0})};
@@ -140,18 +143,15 @@ TEST(Extremes, RsqRcpOfSignedZeros) {
     EXPECT_TRUE(same(o[0][1][0], kInf));
     EXPECT_TRUE(same(o[1][1][0], -kInf));
     for (int c = 1; c < 4; ++c) EXPECT_TRUE(same(o[1][0][size_t(c)], -kInf)) << "scalar replicated";
-    if (p == Precision::Fast) {
+    if (p == Precision::Fast || p == Precision::Half) {
       EXPECT_TRUE(same(o[2][0][0], kInf));
       EXPECT_TRUE(same(o[3][0][0], -kInf));
       EXPECT_TRUE(same(o[2][1][0], kInf));
       EXPECT_TRUE(same(o[3][1][0], -kInf));
     } else {
-      // 1/sqrt(1e-40) = 1e20 (finite, float range; Half: inf, beyond 65504);
-      // 1/1e-40 = 1e40 overflows float: inf; RSQ of a negative is NaN.
-      if (p == Precision::Half)
-        EXPECT_TRUE(same(o[2][0][0], kInf));
-      else
-        EXPECT_NEAR(double(o[2][0][0]) / (1.0 / std::sqrt(double(kDen))), 1.0, 1e-6) << o[2][0][0];
+      // 1/sqrt(1e-40) = 1e20 (finite, float range); 1/1e-40 = 1e40
+      // overflows float: inf; RSQ of a negative is NaN.
+      EXPECT_NEAR(double(o[2][0][0]) / (1.0 / std::sqrt(double(kDen))), 1.0, 1e-6) << o[2][0][0];
       EXPECT_TRUE(std::isnan(o[3][0][0]));
       EXPECT_TRUE(same(o[2][1][0], kInf));
       EXPECT_TRUE(same(o[3][1][0], -kInf));
@@ -190,7 +190,8 @@ TEST(Extremes, PowZeroNegativeOverflow) {
 // --------------------------------------------------------------- LG2, EX2
 
 // LG2(+-0) = -inf, LG2(x < 0) = NaN (-1, -inf, -FLT_MIN), LG2(+inf) = +inf in
-// every mode; Fast treats a subnormal as 0 (-inf), the other modes take its
+// every mode; Fast treats a subnormal as 0 (-inf), and so does Half, which
+// rounds it (and -FLT_MIN, to -0) on load; the other modes take its
 // logarithm (log2(1e-40) = -132.877).
 TEST(Extremes, Lg2OfZeroAndNegatives) {
   const std::vector<Regs> lanes = {lane({0.0f, 0, 0, 0}),     lane({-0.0f, 0, 0, 0}), lane({-1, 0, 0, 0}),
@@ -203,9 +204,12 @@ TEST(Extremes, Lg2OfZeroAndNegatives) {
     EXPECT_TRUE(same(o[1][0][0], -kInf));
     EXPECT_TRUE(std::isnan(o[2][0][0]));
     EXPECT_TRUE(std::isnan(o[3][0][0]));
-    EXPECT_TRUE(std::isnan(o[4][0][0]));
+    if (p == Precision::Half)
+      EXPECT_TRUE(same(o[4][0][0], -kInf));
+    else
+      EXPECT_TRUE(std::isnan(o[4][0][0]));
     EXPECT_TRUE(same(o[5][0][0], kInf));
-    if (p == Precision::Fast)
+    if (p == Precision::Fast || p == Precision::Half)
       EXPECT_TRUE(same(o[6][0][0], -kInf));
     else
       EXPECT_NEAR(o[6][0][0], -132.877f, 0.05f);
@@ -774,11 +778,16 @@ TEST(Extremes, InverseOfSingularAndNearlySingularMatrix) {
     smash::ShaderUnit us(s, 0, "inv", p), un(n, 0, "inv", p);
     auto os = run(us, s, {Regs{Vec4{1, 2, 3, 1}}});
     for (int c = 0; c < 4; ++c) EXPECT_EQ(os[0][0][size_t(c)], 0.0f);
-    // M^-1 (1, 1, 0, 0) = (1, 0, 0, 0): exact in the fp32 modes and fp64; in
-    // Half the constants are not rounded, only the result.
+    // M^-1 (1, 1, 0, 0) = (1, 0, 0, 0): exact in the fp32 modes and fp64. In
+    // Half the constants are loaded as binary16: 2^23 is beyond 65504, so
+    // they are +-inf and the dot product is inf - inf = NaN.
     auto on = run(un, n, {Regs{Vec4{1, 1, 0, 0}}});
-    EXPECT_TRUE(same(on[0][0][0], 1.0f));
-    EXPECT_TRUE(same(on[0][0][1], 0.0f));
+    if (p == Precision::Half) {
+      EXPECT_TRUE(std::isnan(on[0][0][0]));
+    } else {
+      EXPECT_TRUE(same(on[0][0][0], 1.0f));
+      EXPECT_TRUE(same(on[0][0][1], 0.0f));
+    }
   }
 }
 
@@ -791,9 +800,10 @@ TEST(Extremes, InverseOfSingularAndNearlySingularMatrix) {
 // and its noise is exactly +-0 in every mode. A coordinate computed in the
 // program (p * 1.1 into a temporary) differs by mode: Reference keeps it in
 // fp64 with its fraction (noise not 0), Accurate and Fast round it to an
-// integer float (noise 0), Half stores it as binary16, where anything above
-// 65504 is inf, so the noise is NaN there (SPEC 7.7: NaN for a non-finite
-// coordinate).
+// integer float (noise 0). Half registers hold binary16 values, where
+// anything above 65504 is inf: every input coordinate from 1e5 on is
+// loaded as inf, so the noise is NaN there (SPEC 7.7: NaN for a non-finite
+// coordinate), and the lattice-point property is not observable.
 TEST(Extremes, NoiseAtLargeCoordinates) {
   std::vector<Regs> lanes;
   for (double e = 4.0; e <= 8.0; e += 0.125) {
@@ -806,6 +816,14 @@ TEST(Extremes, NoiseAtLargeCoordinates) {
     auto o = op_mode(code, p, lanes, ".const c0 1.1 0 0 0\n");
     int nonzero_small = 0, product_nonzero = 0, product_nan = 0, large = 0;
     for (size_t l = 0; l < lanes.size(); ++l) {
+      if (p == Precision::Half && std::fmax(lanes[l][0][0], std::fmax(lanes[l][0][1], lanes[l][0][2])) > 65504.0f) {
+        EXPECT_TRUE(std::isnan(o[l][0][0])) << "lane " << l;  // NOISE.3D reads x, y, z
+        EXPECT_TRUE(std::isnan(o[l][2][0])) << "lane " << l;
+        if (lanes[l][0][0] > 65504.0f) {  // NOISE.1D reads x alone
+          EXPECT_TRUE(std::isnan(o[l][1][0])) << "lane " << l;
+        }
+        continue;
+      }
       for (size_t r = 0; r < 2; ++r)
         for (size_t c = 0; c < 4; ++c) {
           const float v = o[l][r][c];
@@ -820,6 +838,7 @@ TEST(Extremes, NoiseAtLargeCoordinates) {
       }
       nonzero_small += lanes[l][0][0] < 1e6f && o[l][0][0] != 0.0f;
     }
+    if (p == Precision::Half) continue;
     ASSERT_GT(large, 5);
     EXPECT_GT(nonzero_small, 10);  // below 2^23 the noise is not stuck at 0
     if (p == Precision::Reference) {

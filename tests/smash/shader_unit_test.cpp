@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "smash_math.h"
+#include "formats/semantics/math.h"
 #include "unit_test_util.h"
 
 using namespace smash_test;
@@ -149,7 +149,7 @@ TEST(Precision, HalfRoundsWrittenValuesFastFlushesDenormals) {
        half = get(Precision::Half);
   EXPECT_EQ(acc[0], 0.1f);
   EXPECT_EQ(ref[0], 0.1f);
-  EXPECT_EQ(half[0], smash::math::round_to_half(0.1f));
+  EXPECT_EQ(half[0], formats::math::round_to_half(0.1f));
   EXPECT_NE(half[0], 0.1f);
   EXPECT_EQ(acc[1], 1e-20f * 1e-20f);  // a float denormal
   EXPECT_NE(acc[1], 0.0f);
@@ -157,12 +157,12 @@ TEST(Precision, HalfRoundsWrittenValuesFastFlushesDenormals) {
   EXPECT_EQ(fast[1], 0.0f);
   EXPECT_EQ(half[1], 0.0f);  // below the smallest half subnormal
   EXPECT_EQ(acc[2], 0.1f + 0.1f);
-  EXPECT_EQ(half[2], smash::math::round_to_half(0.1f + 0.1f));
+  EXPECT_EQ(half[2], formats::math::round_to_half(0.1f + 0.1f));
 }
 
 TEST(Precision, InlineFlushMatchesMathLibrary) {
   for (float x : {0.0f, -0.0f, 1e-40f, -1e-40f, 1.17549435e-38f, 1.0f, -3.5f}) {
-    float y = smash::math::flush_denormal(x);
+    float y = formats::math::flush_denormal(x);
     formats::Module m = load(vertex_text(kConsts, "  MOV o0, i0"));
     smash::ShaderUnit unit(m, 0, "f", Precision::Fast);
     float got = run(unit, m, {{{x, 0, 0, 0}, {}, {}}})[0][0][0];
@@ -362,11 +362,11 @@ TEST(Noise, OctavesScaleTheCoordinate) {
       float s = float(1 << c);
       double expect2, expect1;
       if (prec == Precision::Reference) {
-        expect2 = smash::math::perlin_noise(double(s) * p0[0], double(s) * p0[1], 0.0);
-        expect1 = smash::math::perlin_noise(double(s) * p1[0], 0.0, 0.0);
+        expect2 = formats::math::perlin_noise(double(s) * p0[0], double(s) * p0[1], 0.0);
+        expect1 = formats::math::perlin_noise(double(s) * p1[0], 0.0, 0.0);
       } else {
-        expect2 = smash::math::perlin_noise(s * p0[0], s * p0[1], 0.0f);
-        expect1 = smash::math::perlin_noise(s * p1[0], 0.0f, 0.0f);
+        expect2 = formats::math::perlin_noise(s * p0[0], s * p0[1], 0.0f);
+        expect1 = formats::math::perlin_noise(s * p1[0], 0.0f, 0.0f);
       }
       double tol = prec == Precision::Half ? 2e-3 : 1e-7;
       EXPECT_NEAR(out[0][size_t(c)], expect2, tol) << c;

@@ -11,7 +11,7 @@
 #include <random>
 #include <vector>
 
-#include "smash_math.h"
+#include "formats/semantics/math.h"
 
 namespace {
 
@@ -46,8 +46,8 @@ void expect_floor_bits(T x, T got, const char* which) {
 
 template <class T, class Bits>
 void expect_same_bits(T x) {
-  expect_floor_bits<T, Bits>(x, smash::math::floor_exact(x), "floor_exact");
-  expect_floor_bits<T, Bits>(x, smash::math::floor_exact_branchless(x), "floor_exact_branchless");
+  expect_floor_bits<T, Bits>(x, formats::math::floor_exact(x), "floor_exact");
+  expect_floor_bits<T, Bits>(x, formats::math::floor_exact_branchless(x), "floor_exact_branchless");
 }
 
 // floor_exact_branchless as the noise uses it: in a fixed-length loop over
@@ -58,7 +58,7 @@ void expect_lanes_same_bits(const std::vector<T>& xs) {
   for (std::size_t b = 0; b + kLanes <= xs.size(); b += kLanes) {
     T in[kLanes], out[kLanes];
     for (std::size_t i = 0; i < kLanes; ++i) in[i] = xs[b + i];
-    for (std::size_t i = 0; i < kLanes; ++i) out[i] = smash::math::floor_exact_branchless(in[i]);
+    for (std::size_t i = 0; i < kLanes; ++i) out[i] = formats::math::floor_exact_branchless(in[i]);
     for (std::size_t i = 0; i < kLanes; ++i) expect_floor_bits<T, Bits>(in[i], out[i], "lanes");
   }
 }

@@ -10,9 +10,9 @@
 #include <random>
 #include <vector>
 
-#include "smash_math.h"
+#include "formats/semantics/math.h"
 
-namespace sm = smash::math;
+namespace sm = formats::math;
 
 namespace {
 

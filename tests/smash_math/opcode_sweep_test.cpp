@@ -33,7 +33,7 @@
 #include <vector>
 
 #include "../smash/unit_test_util.h"
-#include "smash_math.h"
+#include "formats/semantics/math.h"
 
 namespace {
 
@@ -192,6 +192,12 @@ double abs_error(float got, mpfr_srcptr e) {
 
 float ftz(float x) { return std::fabs(x) < FLT_MIN ? std::copysign(0.0f, x) : x; }
 Vec4 ftz4(const Vec4& v) { return Vec4{ftz(v[0]), ftz(v[1]), ftz(v[2]), ftz(v[3])}; }
+// Half registers hold binary16 values (SPEC 7.1): inputs are rounded as they
+// are loaded, so the sweep measures each opcode on the operands it really sees.
+Vec4 half4(const Vec4& v) {
+  using formats::math::round_to_half;
+  return Vec4{round_to_half(v[0]), round_to_half(v[1]), round_to_half(v[2]), round_to_half(v[3])};
+}
 
 // ------------------------------------------------------------------ rows
 constexpr double kPi = 3.14159265358979;
@@ -343,6 +349,7 @@ Result measure(const Row& row, uint64_t seed) {
   for (uint32_t l = 0; l < n; ++l) {
     Sample in = s[l];
     if (fast) in = {ftz4(in.a), ftz4(in.b), ftz4(in.c)};  // Fast sees flushed inputs
+    if (half) in = {half4(in.a), half4(in.b), half4(in.c)};
     exact(op, in, e);
     const float got = b.out(0, 0, l);
     double err = row.metric == Metric::Abs ? abs_error(got, e.v) : ulp_error(got, e.v, half);
@@ -453,7 +460,9 @@ TEST(OpcodeSweep, Exact) {
       size_t bad = 0;
       Sample first_bad{};
       for (uint32_t l = 0; l < n; ++l) {
-        const float x = s[l].a[0], y = s[l].b[0], z = s[l].c[0];
+        Sample in = s[l];
+        if (p == H) in = {half4(in.a), half4(in.b), half4(in.c)};
+        const float x = in.a[0], y = in.b[0], z = in.c[0];
         float want = 0;
         if (op == "MOV") want = x;
         else if (op == "MIN") want = x == y ? (std::signbit(x) ? x : y) : (y < x ? y : x);
@@ -465,7 +474,7 @@ TEST(OpcodeSweep, Exact) {
         else if (op == "SGE") want = x >= y ? 1.0f : 0.0f;
         else if (op == "SEQ") want = x == y ? 1.0f : 0.0f;
         else if (op == "SNE") want = x != y ? 1.0f : 0.0f;
-        if (p == H) want = smash::math::round_to_half(want);
+        if (p == H) want = formats::math::round_to_half(want);
         const float got = b.out(0, 0, l);
         if (std::bit_cast<uint32_t>(got) != std::bit_cast<uint32_t>(want) && !(std::isnan(got) && std::isnan(want))) {
           if (bad++ == 0) first_bad = s[l];

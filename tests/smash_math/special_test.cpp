@@ -7,9 +7,9 @@
 #include <cstdint>
 #include <limits>
 
-#include "smash_math.h"
+#include "formats/semantics/math.h"
 
-namespace sm = smash::math;
+namespace sm = formats::math;
 
 namespace {
 

@@ -25,9 +25,9 @@
 #include <string>
 #include <vector>
 
-#include "smash_math.h"
+#include "formats/semantics/math.h"
 
-namespace sm = smash::math;
+namespace sm = formats::math;
 
 namespace {
 

@@ -32,7 +32,7 @@
 namespace formats {
 
 enum class Opcode : uint8_t {
-#define SMASH_OPCODE(name, code, mnemonic, operands, flags, feature) name = code,
+#define SMASH_OPCODE(name, code, mnemonic, operands, flags, feature, cls, reads, fold) name = code,
 #include "formats/isa.def"
 #undef SMASH_OPCODE
 };
@@ -52,6 +52,18 @@ enum OpFlag : uint32_t {
   kLoopOpen = 1u << 10,
   kLoopBreak = 1u << 11,
   kLoopClose = 1u << 12,
+  kQuadRead = 1u << 13,     // reads neighbouring lanes of its quad at fragment levels
+};
+
+// How an opcode forms its result (isa.def's class column).
+enum class OpClass : uint8_t { PerComponent, Scalar, Dot, Vec3, Quad, Texture, Noise, Effect, Control, Matrix };
+
+// The components one source operand reads (isa.def's reads column): kind
+// in the top bits, a fixed component set in bits 0-3.
+enum class ReadKind : uint8_t { Fixed, WriteMask, TexCoord, ProjCoord, NoiseCoord };
+struct SourceReads {
+  ReadKind kind = ReadKind::Fixed;
+  uint8_t fixed = 0;  // ReadKind::Fixed: bit c = component c
 };
 
 // Capabilities an artifact may require; the .smb header lists them by name
@@ -78,8 +90,19 @@ struct OpInfo {
   std::array<OperandKind, 5> operands;
   uint32_t flags;
   Feature feature;
+  OpClass cls;
+  std::array<SourceReads, 4> reads;  // per source operand (S, T, Q), in order
+  bool foldable;
 
   bool has(uint32_t flag) const { return (flags & flag) != 0; }
+  // Bit c set: source `src` (0-based among the sources) reads its component
+  // c, after swizzle, for an instruction with this write mask and control
+  // field. A texture-unit operand reads nothing.
+  uint8_t source_reads(int src, uint8_t write_mask, uint8_t control) const;
+  // Dot: the number of components of the first source the sum runs over.
+  int dot_length() const;
+  // The value reaches every written component (Scalar and Dot classes).
+  bool replicates() const { return cls == OpClass::Scalar || cls == OpClass::Dot; }
   bool has_dst() const {
     return operand_count > 0 &&
            (operands[0] == OperandKind::Dst || operands[0] == OperandKind::MatDst);

@@ -235,10 +235,11 @@ Ref emit(Opcode op, int size, formats::Semantic sem, std::initializer_list<Ref> 
     all_uniform = all_uniform && is_uniform_kind(r.var->kind);
   }
   const formats::OpInfo& info = formats::op_info(op);
-  bool foldable = info.has(formats::kHost) || op == Opcode::Noise;
-  if (!g.current || (all_literal && foldable)) {
-    // Evaluate now: outside definitions (section 3) or constant folding.
-    if (!all_uniform || !foldable)
+  const bool evaluable = info.has(formats::kHost) || op == Opcode::Noise;
+  if (!g.current) {
+    // Outside definitions (section 3): evaluated now, in accurate mode
+    // (SPEC 7.10), like any host C++ expression.
+    if (!all_uniform || !evaluable)
       throw DefinitionError(current_loc(), std::string(info.mnemonic) +
                                                " cannot be evaluated outside a shader definition");
     std::array<Vec4, 3> in{};
@@ -246,6 +247,16 @@ Ref emit(Opcode op, int size, formats::Semantic sem, std::initializer_list<Ref> 
     for (const Ref& r : srcs) in[size_t(i++)] = read(r);
     Vec4 out = eval_alu(op, control, in);
     return whole(new_literal(out.data(), size, sem));
+  }
+  if (all_literal && info.foldable && info.has(formats::kLevel)) {
+    // Literals inside a definition: folded when every precision mode
+    // computes the same value (SPEC 7.9), else computed where it runs.
+    std::array<Vec4, 3> in{};
+    int i = 0;
+    for (const Ref& r : srcs) in[size_t(i++)] = read(r);
+    const FoldResult out = fold_alu(op, control, in);
+    const uint8_t wanted = uint8_t((1u << size) - 1u);
+    if ((out.agree & wanted) == wanted) return whole(new_literal(out.value.data(), size, sem));
   }
   if (all_uniform && info.has(formats::kHost)) {
     // An expression of attributes and literals: a hidden attribute.

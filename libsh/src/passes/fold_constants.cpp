@@ -1,7 +1,10 @@
 // fold_constants: evaluates ALU instructions (MOV..NRM3) whose sources are
-// all Constants with sh::eval_alu and replaces each with `MOV dst.mask,
-// literal` (the same write mask, so a partial write stays partial); replaces
-// an If whose condition is a Constant by the branch it takes.
+// all Constants with sh::fold_alu and, where every precision mode computes
+// the same value in every written component (SPEC 7.9: the mode is chosen
+// when rendering, so a literal must be right in all of them), replaces each
+// with `MOV dst.mask, literal` (the same write mask, so a partial write
+// stays partial); replaces an If whose condition is a Constant by the
+// branch it takes.
 //
 // Deliberately not done:
 //  - NOISE, TEX*, DDX, DDY, KIL, BRK and matrix ops are never folded (effects,
@@ -53,7 +56,9 @@ bool fold_block(Program& p, Block& b) {
         continue;
       std::array<formats::Vec4, 3> src{};
       for (int k = 0; k < in.src_count; ++k) src[size_t(k)] = util::literal_operand(p, in.src[size_t(k)]);
-      formats::Vec4 r = eval_alu(in.op, in.control, src);
+      const FoldResult folded = fold_alu(in.op, in.control, src);
+      if ((folded.agree & in.mask) != (in.mask & 0xF)) continue;  // some mode computes another value
+      formats::Vec4 r = folded.value;
       for (size_t k = 0; k < 4; ++k)
         if (!(in.mask & (1 << k))) r[k] = 0.0f;  // not written: keep the literal table small
       const ir::ValueId lit = util::literal_exact(p, r);

@@ -20,9 +20,11 @@
 #include "smash/context.h"
 #include "smash/host_program.h"
 #include "smash/shader_unit.h"
-#include "smash_math.h"
+#include "formats/semantics/math.h"
 
 namespace smash {
+
+namespace math = formats::math;
 
 using formats::LayoutPlan;
 using formats::PacketHeader;
@@ -535,6 +537,7 @@ class Context::Impl {
     if (units_precision != options.precision || pool_threads != thread_count() ||
         units_budget != options.instruction_budget)
       download(module);  // options changed since the program was bound
+    if (hidden_precision != options.precision) recompute_hidden();  // the host program computes in the mode
     if (options.stats) {
       stats.host_to_vertex.packets += host.packets();
       stats.host_to_vertex.words += host.words();
@@ -613,8 +616,10 @@ class Context::Impl {
     }
   }
 
+  Precision hidden_precision = Precision::Accurate;  // the mode the hidden attributes were computed in
   void recompute_hidden() {
-    HostProgramResult r = run_host_program(module, constants);
+    HostProgramResult r = run_host_program(module, constants, options.precision);
+    hidden_precision = options.precision;
     (void)r;  // warnings (a singular matrix) are reported by the artifact's tools, not per draw
   }
 };

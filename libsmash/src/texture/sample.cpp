@@ -71,10 +71,12 @@
 #include <cmath>
 #include <cstdint>
 
-#include "smash_math.h"
+#include "formats/semantics/math.h"
 #include "texture/texture_data.h"
 
 namespace smash {
+
+namespace math = formats::math;
 
 using formats::TextureTarget;
 

@@ -25,7 +25,8 @@
 #include <utility>
 
 #include "formats/text.h"
-#include "unit/policy.h"
+#include "formats/semantics/modes.h"
+#include "formats/semantics/ops.h"
 
 namespace smash {
 
@@ -36,6 +37,7 @@ using formats::Opcode;
 using formats::RegFile;
 using formats::SrcOperand;
 using formats::Vec4;
+namespace ops = formats::ops;
 
 // The per-lane-range helpers below must inline into their kernels: a call
 // per group of lanes costs more than the group's arithmetic.
@@ -62,31 +64,6 @@ uint64_t count_lanes(const Mask& m) {
   uint64_t n = 0;
   for (uint32_t l = 0; l < W; ++l) n += m[l];
   return n;
-}
-
-// Quad derivatives: lanes 4q..4q+3 = top-left, top-right, bottom-left,
-// bottom-right. Works for float and double rows; n lanes, a multiple of 4.
-template <uint32_t N, class T, class U>
-void quad_ddx(const T* a, U* out) {
-  for (uint32_t q = 0; q < N; q += 4) {
-    U top = static_cast<U>(a[q + 1] - a[q]);
-    U bottom = static_cast<U>(a[q + 3] - a[q + 2]);
-    out[q] = top;
-    out[q + 1] = top;
-    out[q + 2] = bottom;
-    out[q + 3] = bottom;
-  }
-}
-template <uint32_t N, class T, class U>
-void quad_ddy(const T* a, U* out) {
-  for (uint32_t q = 0; q < N; q += 4) {
-    U left = static_cast<U>(a[q + 2] - a[q]);
-    U right = static_cast<U>(a[q + 3] - a[q + 1]);
-    out[q] = left;
-    out[q + 1] = right;
-    out[q + 2] = left;
-    out[q + 3] = right;
-  }
 }
 
 bool per_component(Opcode op) {
@@ -582,39 +559,22 @@ class Executor final : public ExecBase {
       for (uint32_t i = 0; i < L; ++i) r[i] = f(a[0][off + i], a[1][off + i], a[2][off + i]);
   }
 
-  // The per-component operations (SPEC 7.2), one definition each for the
-  // switch and the decoded handlers. MIN/MAX: exactly one NaN gives the
-  // other operand; min(+-0, -+0) = -0, max(+-0, -+0) = +0. Written as
-  // selects so the loops vectorize.
-  static constexpr auto kMov = [](T x) { return x; };
-  static constexpr auto kAdd = [](T x, T y) { return x + y; };
-  static constexpr auto kMul = [](T x, T y) { return x * y; };
-  static constexpr auto kMad = [](T x, T y, T z) { T p = x * y; return p + z; };
-  static constexpr auto kMin = [](T x, T y) {
-    T r = y < x ? y : x;
-    r = x == y ? (std::signbit(x) ? x : y) : r;
-    r = y != y ? x : r;
-    return x != x ? y : r;
-  };
-  static constexpr auto kMax = [](T x, T y) {
-    T r = x < y ? y : x;
-    r = x == y ? (std::signbit(x) ? y : x) : r;
-    r = y != y ? x : r;
-    return x != x ? y : r;
-  };
-  static constexpr auto kAbs = [](T x) { return std::fabs(x); };
-  static constexpr auto kFlr = [](T x) { return math::floor_exact(x); };
-  static constexpr auto kFrc = [](T x) { return x - math::floor_exact(x); };
-  static constexpr auto kSlt = [](T x, T y) { return x < y ? T(1) : T(0); };
-  static constexpr auto kSge = [](T x, T y) { return x >= y ? T(1) : T(0); };
-  static constexpr auto kSeq = [](T x, T y) { return x == y ? T(1) : T(0); };
-  static constexpr auto kSne = [](T x, T y) { return x != y ? T(1) : T(0); };
-  static constexpr auto kCmp = [](T x, T y, T z) { return x < T(0) ? y : z; };
-  static constexpr auto kLrp = [](T x, T y, T z) {
-    T p = x * y;
-    T q = (T(1) - x) * z;
-    return p + q;
-  };
+  // The per-component operations: SPEC 7.2's definitions (formats/semantics/ops.h).
+  static constexpr ops::Mov kMov{};
+  static constexpr ops::Add kAdd{};
+  static constexpr ops::Mul kMul{};
+  static constexpr ops::Mad kMad{};
+  static constexpr ops::Min kMin{};
+  static constexpr ops::Max kMax{};
+  static constexpr ops::Abs kAbs{};
+  static constexpr ops::Flr kFlr{};
+  static constexpr ops::Frc kFrc{};
+  static constexpr ops::Slt kSlt{};
+  static constexpr ops::Sge kSge{};
+  static constexpr ops::Seq kSeq{};
+  static constexpr ops::Sne kSne{};
+  static constexpr ops::Cmp kCmp{};
+  static constexpr ops::Lrp kLrp{};
 
   // One component written, no source modifier (scalar code, the common
   // case): the source and destination rows are resolved once, not per
@@ -658,7 +618,7 @@ class Executor final : public ExecBase {
       write<L>(I, uint32_t(c), l0, r);
     });
   }
-  template <int NS, auto& F>
+  template <int NS, const auto& F>
   static Handler per_component_handler(const Ins& I) {
     using Fn = std::remove_cvref_t<decltype(F)>;
     if (I.single < 0) return &Executor::several_components<NS, Fn>;
@@ -747,30 +707,23 @@ class Executor final : public ExecBase {
       for_lanes([&](uint32_t l0, auto len) SMASH_INLINE_LAMBDA {
         constexpr uint32_t L = decltype(len)::value;
         T r[L];
-        for (uint32_t i = 0; i < L; ++i) r[i] = a[0][l0 + i] * b[0][l0 + i];
-        for (int c = 1; c < N; ++c)
-          for (uint32_t i = 0; i < L; ++i) r[i] = r[i] + a[c][l0 + i] * b[c][l0 + i];
-        if constexpr (H)
-          for (uint32_t i = 0; i < L; ++i) r[i] = r[i] + b[3][l0 + i];
+        for (uint32_t i = 0; i < L; ++i)
+          r[i] = ops::dot<N, H>([&](int c) { return a[c][l0 + i]; }, [&](int c) { return b[c][l0 + i]; });
         write_replicated<L>(I, l0, r);
       });
       return;
     }
     for_lanes([&](uint32_t l0, auto len) SMASH_INLINE_LAMBDA {
       constexpr uint32_t L = decltype(len)::value;
-      T abuf[L], bbuf[L], r[L];
-      const T* a = load<L>(I.s[0], 0, l0, abuf);
-      const T* b = load<L>(I.s[1], 0, l0, bbuf);
-      for (uint32_t i = 0; i < L; ++i) r[i] = a[i] * b[i];
-      for (int c = 1; c < N; ++c) {
-        a = load<L>(I.s[0], c, l0, abuf);
-        b = load<L>(I.s[1], c, l0, bbuf);
-        for (uint32_t i = 0; i < L; ++i) r[i] = r[i] + a[i] * b[i];
+      T abuf[4][L], bbuf[4][L], r[L];
+      const T* a[4];
+      const T* b[4];
+      for (int c = 0; c < 4; ++c) {
+        a[c] = c < N ? load<L>(I.s[0], c, l0, abuf[c]) : nullptr;
+        b[c] = c < N || (H && c == 3) ? load<L>(I.s[1], c, l0, bbuf[c]) : nullptr;
       }
-      if constexpr (H) {
-        b = load<L>(I.s[1], 3, l0, bbuf);
-        for (uint32_t i = 0; i < L; ++i) r[i] = r[i] + b[i];
-      }
+      for (uint32_t i = 0; i < L; ++i)
+        r[i] = ops::dot<N, H>([&](int c) { return a[c][i]; }, [&](int c) { return b[c][i]; });
       write_replicated<L>(I, l0, r);
     });
   }
@@ -861,7 +814,7 @@ class Executor final : public ExecBase {
       const T* q = a[d];
       for (uint32_t c = 0; c < 4; ++c)
         if (c < d)
-          for (uint32_t l = 0; l < W; ++l) coord[c][l] = static_cast<float>(a[c][l] / q[l]);
+          for (uint32_t l = 0; l < W; ++l) coord[c][l] = static_cast<float>(ops::project(a[c][l], q[l]));
         else
           for (uint32_t l = 0; l < W; ++l) coord[c][l] = static_cast<float>(a[c][l]);
     } else {
@@ -887,8 +840,8 @@ class Executor final : public ExecBase {
       args.explicit_derivatives = true;
     } else if (fragment_) {
       for (uint32_t c = 0; c < 4; ++c) {
-        quad_ddx<W>(coord[c], ddx[c]);
-        quad_ddy<W>(coord[c], ddy[c]);
+        ops::quad_ddx<W>(coord[c], ddx[c]);
+        ops::quad_ddy<W>(coord[c], ddy[c]);
       }
     }
     if (I.op == Opcode::Txd || fragment_)
@@ -957,10 +910,9 @@ class Executor final : public ExecBase {
         case Opcode::Xpd:
           vector_op<2>(I, [](const auto& a, const auto& bb, auto& o, auto len) {
             for (uint32_t l = 0; l < len; ++l) {
-              o[0][l] = a[1][l] * bb[2][l] - a[2][l] * bb[1][l];
-              o[1][l] = a[2][l] * bb[0][l] - a[0][l] * bb[2][l];
-              o[2][l] = a[0][l] * bb[1][l] - a[1][l] * bb[0][l];
-              o[3][l] = T(0);
+              auto A = [&](int c) { return a[c][l]; };
+              auto B = [&](int c) { return bb[c][l]; };
+              for (int k = 0; k < 4; ++k) o[k][l] = ops::cross(A, B, k);
             }
           });
           break;
@@ -975,13 +927,8 @@ class Executor final : public ExecBase {
         case Opcode::Nrm3:
           vector_op<1>(I, [](const auto& a, const auto&, auto& o, auto len) {
             for (uint32_t l = 0; l < len; ++l) {
-              T d = a[0][l] * a[0][l];
-              d = d + a[1][l] * a[1][l];
-              d = d + a[2][l] * a[2][l];
-              o[0][l] = P::nrm(a[0][l], d);
-              o[1][l] = P::nrm(a[1][l], d);
-              o[2][l] = P::nrm(a[2][l], d);
-              o[3][l] = T(0);
+              auto A = [&](int c) { return a[c][l]; };
+              for (int k = 0; k < 4; ++k) o[k][l] = ops::normalize3<P>(A, k);
             }
           });
           break;
@@ -993,9 +940,9 @@ class Executor final : public ExecBase {
             for (uint32_t c = 0; c < 4; ++c) {
               if (!(I.mask >> c & 1)) continue;
               if (ddx)
-                quad_ddx<L>(a[c], o[c]);
+                ops::quad_ddx<L>(a[c], o[c]);
               else
-                quad_ddy<L>(a[c], o[c]);
+                ops::quad_ddy<L>(a[c], o[c]);
             }
           });
           break;
@@ -1013,14 +960,14 @@ class Executor final : public ExecBase {
             constexpr uint32_t L = decltype(len)::value;
             for (uint32_t c = 0; c < 4; ++c) {
               if (!(I.mask >> c & 1)) continue;
-              T s = T(1u << c);
               // The scaled point of every lane first: the noise takes the
               // lanes at once (its arithmetic vectorizes).
               T x[L], y[L], z[L];
               for (uint32_t l = 0; l < L; ++l) {
-                x[l] = s * a[0][l];
-                y[l] = dims >= 2 ? s * a[1][l] : T(0);
-                z[l] = dims >= 3 ? s * a[2][l] : T(0);
+                const ops::NoisePoint<T> q = ops::noise_point(dims, int(c), a[0][l], a[1][l], a[2][l]);
+                x[l] = q.x;
+                y[l] = q.y;
+                z[l] = q.z;
               }
               P::noise(x, y, z, o[c], L);
             }
@@ -1031,7 +978,7 @@ class Executor final : public ExecBase {
           const T* a[4];
           fetch(I.s[0], a);
           for (uint32_t l = 0; l < W; ++l) {
-            bool neg = a[0][l] < T(0) || a[1][l] < T(0) || a[2][l] < T(0) || a[3][l] < T(0);
+            const bool neg = ops::kills(a[0][l], a[1][l], a[2][l], a[3][l]);
             killed_[l] |= (mask_[l] & live_[l] & (neg ? 1u : 0u));
           }
           break;
@@ -1041,7 +988,7 @@ class Executor final : public ExecBase {
           fetch(I.s[0], a);
           Frame& f = stack_[size_t(I.frame)];
           f.saved = mask_;
-          for (uint32_t l = 0; l < W; ++l) f.cond[l] = mask_[l] & (a[0][l] != T(0) ? 1u : 0u);
+          for (uint32_t l = 0; l < W; ++l) f.cond[l] = mask_[l] & (ops::is_true(a[0][l]) ? 1u : 0u);
           mask_ = f.cond;
           update_mask();
           if (!groups_) {
@@ -1097,7 +1044,7 @@ class Executor final : public ExecBase {
           for (GroupMask g = before; g; g &= g - 1) {
             const uint32_t l0 = uint32_t(std::countr_zero(g)) * G;
             uint32_t leave[G];  // a local: the loops below cannot alias
-            for (uint32_t i = 0; i < G; ++i) leave[i] = mask_[l0 + i] & (a[0][l0 + i] != T(0) ? 1u : 0u);
+            for (uint32_t i = 0; i < G; ++i) leave[i] = mask_[l0 + i] & (ops::is_true(a[0][l0 + i]) ? 1u : 0u);
             for (uint32_t i = 0; i < G; ++i) gone[l0 + i] |= leave[i];
             for (uint32_t i = 0; i < G; ++i) mask_[l0 + i] &= ~leave[i];
             if (I.frame == 0)  // leaving the outermost loop (counted for compact_loop_lanes)
@@ -1221,10 +1168,10 @@ ShaderUnit::ShaderUnit(const formats::Module& m, uint32_t level, std::string nam
     impl_->exec = std::move(e);
   };
   switch (precision) {
-    case Precision::Reference: make(unit::ReferencePolicy{}); break;
-    case Precision::Accurate: make(unit::AccuratePolicy{}); break;
-    case Precision::Fast: make(unit::FastPolicy{}); break;
-    case Precision::Half: make(unit::HalfPolicy{}); break;
+    case Precision::Reference: make(formats::modes::Reference{}); break;
+    case Precision::Accurate: make(formats::modes::Accurate{}); break;
+    case Precision::Fast: make(formats::modes::Fast{}); break;
+    case Precision::Half: make(formats::modes::Half{}); break;
   }
   impl_->name = std::move(name);
 }

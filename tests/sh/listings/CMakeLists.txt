@@ -2,6 +2,6 @@
 # expected, and they compute the paper's formulas on the machine.
 sh_lang_test(sh_listings_ir_test listings_ir_test.cpp)
 sh_lang_machine_test(sh_listings_machine_test listings_machine_test.cpp)
-target_link_libraries(sh_listings_machine_test PRIVATE smash_math)
+target_link_libraries(sh_listings_machine_test PRIVATE formats)
 sh_lang_test(sh_listings_golden_test listings_golden_test.cpp)
 sh_lang_test(sh_listings_target_test listings_target_test.cpp)

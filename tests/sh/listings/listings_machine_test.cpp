@@ -9,7 +9,7 @@
 // the lanes.
 #include <gtest/gtest.h>
 
-#include <smash_math.h>
+#include "formats/semantics/math.h"
 
 #include <cmath>
 
@@ -319,7 +319,7 @@ TEST(ListingsMachine, NoiseFragmentFourAndEightOctaves) {
       double u = double(x[0]) * ax[0] + double(x[1]) * ax[1] + double(x[2]) * ax[2] + double(x[3]) * ax[3];
       for (int i = 0; i < octaves; ++i) {
         double k = std::ldexp(1.0, i);
-        u += double(alpha[i]) * std::fabs(smash::math::perlin_noise(k * x[0], k * x[1], k * x[2]));
+        u += double(alpha[i]) * std::fabs(formats::math::perlin_noise(k * x[0], k * x[1], k * x[2]));
       }
       double t = std::clamp(u, 0.5 / 256, 1 - 0.5 / 256);
       double spec = std::pow(dot3(normalize(v3(in[2][l])), normalize(v3(in[3][l]))), 16.0);

@@ -372,13 +372,14 @@ TEST(EvalMatrix, Operations) {
   sh::Mat4 ab = sh::mat_mul(a, b);
   EXPECT_EQ(ab[0], 7.0f);
   EXPECT_EQ(ab[1], 2.0f);
-  // Singular: SPEC 7.8, ADJ / DET with DET = 0 gives +-inf / NaN.
+  // Singular: SPEC 7.8, the adjoint scaled by 0: the zero matrix, as the
+  // machine's host program computes it (never inf/NaN).
   const sh::Mat4 s = {1, 2, 3, 4, 2, 4, 6, 8, 0, 0, 1, 0, 0, 0, 0, 1};
   EXPECT_EQ(sh::mat_det(s), 0.0f);
-  sh::Mat4 si = sh::mat_inverse(s);
-  for (float v : si) EXPECT_TRUE(std::isnan(v) || std::isinf(v));
+  EXPECT_NE(sh::mat_adjoint(s), sh::Mat4{});  // the zeros are the scaling's, not the adjoint's
+  for (float v : sh::mat_inverse(s)) EXPECT_EQ(v, 0.0f);
   const sh::Mat4 zero{};
-  for (float v : sh::mat_inverse(zero)) EXPECT_TRUE(std::isnan(v));
+  for (float v : sh::mat_inverse(zero)) EXPECT_EQ(v, 0.0f);
 }
 
 }  // namespace

@@ -1,11 +1,11 @@
 // fp16 storage: float -> IEEE 754 binary16 (round to nearest, ties to even)
 // -> float, done on the float's bits so no host half type is needed.
-#include "smash_math.h"
+#include "formats/semantics/math.h"
 
 #include <bit>
 #include <cstdint>
 
-namespace smash::math {
+namespace formats::math {
 
 float round_to_half(float x) {
   const std::uint32_t b = std::bit_cast<std::uint32_t>(x);
@@ -27,4 +27,4 @@ float round_to_half(float x) {
   return std::bit_cast<float>(sign | mag);
 }
 
-}  // namespace smash::math
+}  // namespace formats::math

@@ -18,7 +18,7 @@
 //     does: there x - floor(x) is NaN).
 //   * |noise| <= 1 (measured maximum about 0.97 in 3D, see docs/precision.md).
 #include "formats/noise_permutation.h"
-#include "smash_math.h"
+#include "formats/semantics/math.h"
 
 #include <array>
 #include <bit>
@@ -28,7 +28,7 @@
 #include <limits>
 #include <type_traits>
 
-namespace smash::math {
+namespace formats::math {
 namespace {
 
 // The helpers are called up to 8 times per lane: inlined, the loops over
@@ -248,4 +248,4 @@ void perlin_noise(const double* x, const double* y, const double* z, double* out
   noise_lanes(x, y, z, out, n);
 }
 
-}  // namespace smash::math
+}  // namespace formats::math

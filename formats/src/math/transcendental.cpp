@@ -25,7 +25,7 @@
 //     and cos are within 0.5 + 2^-20 ULP over the whole float range.
 // Fast mode computes in float with short polynomials and flushes denormal
 // inputs and results to zero (keeping the sign). Bounds: docs/precision.md.
-#include "smash_math.h"
+#include "formats/semantics/math.h"
 
 #include <bit>
 #include <cmath>  // std::sqrt only: IEEE 754 correctly rounded
@@ -34,7 +34,7 @@
 #include <limits>
 #include <type_traits>
 
-namespace smash::math {
+namespace formats::math {
 namespace {
 
 // The kernels and the classifications are inlined into the loops over lanes
@@ -540,4 +540,4 @@ float cos_fast(float x) {
   return ftz(v);
 }
 
-}  // namespace smash::math
+}  // namespace formats::math

@@ -1,4 +1,6 @@
-// The machine's own transcendental functions and noise (internal).
+// The machine's own transcendental functions, Perlin noise and fp16
+// rounding: part of the meaning of the ISA (formats/SPEC.md 7), shared by
+// the machine (libsmash), the compiler's folder (libsh) and the host program.
 //
 // `accurate` and `fast` results must not depend on the host's libm or on
 // compiler flags, so the same artifact renders the same bytes everywhere:
@@ -8,6 +10,8 @@
 // `reference` mode uses the host's double-precision libm instead.
 #pragma once
 
+#include "formats/semantics/fp_env.h"
+
 #include <bit>
 #include <cfloat>
 #include <cmath>
@@ -15,7 +19,7 @@
 #include <cstdint>
 #include <limits>
 
-namespace smash::math {
+namespace formats::math {
 
 namespace detail {
 
@@ -145,4 +149,4 @@ double perlin_noise(double x, double y, double z);
 void perlin_noise(const float* x, const float* y, const float* z, float* out, std::size_t n);
 void perlin_noise(const double* x, const double* y, const double* z, double* out, std::size_t n);
 
-}  // namespace smash::math
+}  // namespace formats::math
