@@ -83,7 +83,7 @@ struct Instr {
   uint32_t texture = 0;  // TEX*: index into Program::textures
   SourceLoc loc;
 
-  bool has_dst() const { return op != formats::Opcode::Kil && op != formats::Opcode::Brk; }
+  bool has_dst() const { return formats::op_info(op).has_dst(); }
 };
 
 enum class StmtKind : uint8_t {

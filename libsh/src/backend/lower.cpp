@@ -27,30 +27,7 @@ std::string describe_value(const Program& p, ValueId v) {
 }
 
 uint8_t components_read(const Instr& in, int s) {
-  const formats::OpInfo& info = formats::op_info(in.op);
-  if (info.has(formats::kScalar)) return 0x1;
-  switch (in.op) {
-    case Opcode::Dp2: return 0x3;
-    case Opcode::Dp3: return 0x7;
-    case Opcode::Dp4: return 0xF;
-    case Opcode::Dph: return s == 0 ? 0x7 : 0xF;
-    case Opcode::Xpd:
-    case Opcode::Nrm3: return 0x7;
-    case Opcode::Noise: return uint8_t((1u << in.control) - 1u);
-    case Opcode::Kil: return 0xF;
-    case Opcode::Brk:
-    case Opcode::If: return 0x1;
-    case Opcode::Tex:
-    case Opcode::Txp:
-    case Opcode::Txb:
-    case Opcode::Txd: {
-      if (in.op == Opcode::Txb && s == 1) return 0x1;
-      int dims = formats::texture_target_dims(formats::TextureTarget(in.control & 3));
-      if (in.op == Opcode::Txp && s == 0) ++dims;
-      return uint8_t((1u << dims) - 1u);
-    }
-    default: return in.mask;
-  }
+  return formats::op_info(in.op).source_reads(s, in.mask, in.control);
 }
 
 void check_target_features(const ModuleIR& m, const Program& p, const LevelTarget& t, const std::string& target_name) {

@@ -23,55 +23,33 @@ namespace sh::passes::util {
 
 using formats::Opcode;
 
-inline bool is_matrix_op(Opcode op) {
-  return op == Opcode::Mmul || op == Opcode::Trn || op == Opcode::Inv || op == Opcode::Adj ||
-         op == Opcode::Det;
+// Every fact below is derived from isa.def (formats::OpInfo): its class,
+// reads and fold columns and its flags; nothing here lists opcodes.
+inline bool is_matrix_op(Opcode op) { return formats::op_info(op).cls == formats::OpClass::Matrix; }
+inline bool is_texture(Opcode op) { return formats::op_info(op).cls == formats::OpClass::Texture; }
+// Results depend on other lanes' registers (quad derivatives, implicit-LOD
+// lookups).
+inline bool reads_other_lanes(Opcode op) { return formats::op_info(op).has(formats::kQuadRead); }
+// Pure functions of their source values that eval_alu evaluates one lane at
+// a time (the foldable opcodes, less the host's matrix operations, which
+// read and write four registers).
+inline bool is_pure_alu(Opcode op) {
+  const formats::OpInfo& info = formats::op_info(op);
+  return info.foldable && info.cls != formats::OpClass::Matrix;
 }
-inline bool is_texture(Opcode op) {
-  return op == Opcode::Tex || op == Opcode::Txp || op == Opcode::Txb || op == Opcode::Txd;
-}
-// Results depend on other lanes' registers (quad derivatives).
-inline bool reads_other_lanes(Opcode op) {
-  return op == Opcode::Ddx || op == Opcode::Ddy || op == Opcode::Tex || op == Opcode::Txp ||
-         op == Opcode::Txb;
-}
-// ALU opcodes eval_alu evaluates (NOISE excluded: see fold_constants).
-inline bool is_pure_alu(Opcode op) { return uint8_t(op) >= uint8_t(Opcode::Mov) && uint8_t(op) <= uint8_t(Opcode::Nrm3); }
 
 // d.k depends only on the sources' entries swizzle[k] (and the op is pure).
-inline bool is_componentwise(Opcode op) {
-  switch (op) {
-    case Opcode::Mov: case Opcode::Add: case Opcode::Mul: case Opcode::Mad:
-    case Opcode::Min: case Opcode::Max: case Opcode::Abs: case Opcode::Flr:
-    case Opcode::Frc: case Opcode::Slt: case Opcode::Sge: case Opcode::Seq:
-    case Opcode::Sne: case Opcode::Cmp: case Opcode::Lrp:
-      return true;
-    default:
-      return false;
-  }
-}
+inline bool is_componentwise(Opcode op) { return formats::op_info(op).cls == formats::OpClass::PerComponent; }
 // Every destination component receives the same value (scalar functions
 // and dot products).
-inline bool is_replicating(Opcode op) {
-  return formats::op_info(op).has(formats::kScalar) || op == Opcode::Dp2 || op == Opcode::Dp3 ||
-         op == Opcode::Dp4 || op == Opcode::Dph;
-}
+inline bool is_replicating(Opcode op) { return formats::op_info(op).replicates(); }
 
 // Bit e set: swizzle entry e of source `i` matters (its component is read).
+// Matrix sources are four registers and count as read in full.
 inline uint8_t used_entries(const ir::Instr& in, int i) {
-  const Opcode op = in.op;
-  if (is_componentwise(op) || op == Opcode::Ddx || op == Opcode::Ddy) return in.mask & 0xF;
-  if (formats::op_info(op).has(formats::kScalar)) return 0x1;
-  switch (op) {
-    case Opcode::Dp2: return 0x3;
-    case Opcode::Dp3: return 0x7;
-    case Opcode::Dp4: return 0xF;
-    case Opcode::Dph: return i == 0 ? 0x7 : 0xF;
-    case Opcode::Xpd: case Opcode::Nrm3: return 0x7;
-    case Opcode::Noise: return uint8_t((1u << (in.control >= 1 && in.control <= 3 ? in.control : 3)) - 1);
-    case Opcode::Brk: return 0x1;
-    default: return 0xF;  // textures, KIL, matrix ops: everything (conservative)
-  }
+  const formats::OpInfo& info = formats::op_info(in.op);
+  if (info.cls == formats::OpClass::Matrix) return 0xF;
+  return info.source_reads(i, in.mask, in.control);
 }
 // Bit c set: component c of the source value of operand `i` is read.
 inline uint8_t read_components(const ir::Instr& in, int i) {

@@ -1,6 +1,7 @@
 // Helpers for the pass tests: a small IR builder and a single-lane IR
-// interpreter (using sh::eval_alu) to check that a pass preserves what a
-// program computes.
+// interpreter (the machine's opcode definitions, formats/semantics, in each
+// precision mode) to check that a pass preserves what a program computes in
+// every mode.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -12,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "formats/semantics/eval.h"
 #include "sh/eval.h"
 #include "sh/ir.h"
 #include "sh/passes.h"
@@ -122,20 +124,27 @@ class Builder {
   std::vector<Block*> stack_;
 };
 
-// ---- single-lane interpreter ------------------------------------------------
+// ---- single-lane interpreter, in each precision mode -----------------------
+// Registers of mode M's type: inputs and literals loaded as the machine
+// loads them, every ALU result through formats/semantics (the machine's own
+// definitions) and stored as M stores it, KIL and BRK as SPEC 7.5 says.
 struct Result {
   bool killed = false;
   bool budget_exceeded = false;
-  std::vector<Vec4> outputs;  // in Program::outputs order
+  std::vector<Vec4> outputs;  // in Program::outputs order, as binary32
 };
 
+template <class M>
 class Interp {
+  using T = typename M::T;
+  using R4 = formats::semantics::Lane4<M>;
+
  public:
-  Interp(const Program& p, const std::vector<Vec4>& inputs) : p_(p), r_(p.values.size(), Vec4{}) {
+  Interp(const Program& p, const std::vector<Vec4>& inputs) : p_(p), r_(p.values.size(), R4{}) {
     for (ValueId id = 0; id < p.values.size(); ++id) {
       const auto& v = p.values[id];
-      if (v.kind == ValueKind::Constant) r_[id] = p.literals[v.index];
-      if (v.kind == ValueKind::Input && v.index < inputs.size()) r_[id] = inputs[v.index];
+      if (v.kind == ValueKind::Constant) r_[id] = formats::semantics::load<M>(p.literals[v.index]);
+      if (v.kind == ValueKind::Input && v.index < inputs.size()) r_[id] = formats::semantics::load<M>(inputs[v.index]);
     }
   }
   Result run() {
@@ -143,32 +152,31 @@ class Interp {
     Flow f = block(p_.body);
     res.killed = f == Flow::Killed;
     res.budget_exceeded = f == Flow::Budget;
-    for (ValueId v : p_.outputs) res.outputs.push_back(r_[v]);
+    for (ValueId v : p_.outputs) {
+      Vec4 o{};
+      for (size_t k = 0; k < 4; ++k) o[k] = static_cast<float>(r_[v][k]);
+      res.outputs.push_back(o);
+    }
     return res;
   }
 
  private:
   enum class Flow { Normal, Break, Killed, Budget };
   const Program& p_;
-  std::vector<Vec4> r_;
+  std::vector<R4> r_;
   uint64_t budget_ = 100000;
 
-  Vec4 read(const Operand& o) const {
-    Vec4 v{};
-    const Vec4& x = r_[o.value];
-    for (size_t k = 0; k < 4; ++k) {
-      float c = x[o.swizzle[k] & 3];
-      if (o.abs) c = std::fabs(c);
-      if (o.negate) c = -c;
-      v[k] = c;
-    }
+  R4 read(const Operand& o) const {
+    R4 v{};
+    const R4& x = r_[o.value];
+    for (size_t k = 0; k < 4; ++k) v[k] = formats::ops::modified(x[o.swizzle[k] & 3], o.abs, o.negate);
     return v;
   }
   Flow block(const Block& b) {
     for (const Stmt& s : b) {
       if (budget_-- == 0) return Flow::Budget;
       if (s.kind == StmtKind::If) {
-        Flow f = read(s.cond)[0] != 0.0f ? block(s.body) : block(s.else_body);
+        Flow f = formats::ops::is_true(read(s.cond)[0]) ? block(s.body) : block(s.else_body);
         if (f != Flow::Normal) return f;
         continue;
       }
@@ -182,27 +190,34 @@ class Interp {
       }
       const Instr& in = s.instr;
       if (in.op == Opcode::Kil) {
-        Vec4 a = read(in.src[0]);
-        if (a[0] < 0 || a[1] < 0 || a[2] < 0 || a[3] < 0) return Flow::Killed;
+        const R4 a = read(in.src[0]);
+        if (formats::ops::kills(a[0], a[1], a[2], a[3])) return Flow::Killed;
         continue;
       }
       if (in.op == Opcode::Brk) {
-        if (read(in.src[0])[0] != 0.0f) return Flow::Break;
+        if (formats::ops::is_true(read(in.src[0])[0])) return Flow::Break;
         continue;
       }
-      std::array<Vec4, 3> src{};
+      std::array<R4, 3> src{};
       for (int i = 0; i < in.src_count; ++i) src[size_t(i)] = read(in.src[size_t(i)]);
-      Vec4 d = sh::eval_alu(in.op, in.control, src);
+      const R4 d = formats::semantics::evaluate<M>(in.op, in.control, src[0], src[1], src[2]);
       for (size_t k = 0; k < 4; ++k)
-        if (in.mask & (1u << k)) r_[in.dst][k] = d[k];
+        if (in.mask & (1u << k)) r_[in.dst][k] = M::store(d[k]);
     }
     return Flow::Normal;
   }
 };
 
-inline Result interpret(const Program& p, const std::vector<Vec4>& inputs) { return Interp(p, inputs).run(); }
+inline Result interpret(const Program& p, const std::vector<Vec4>& inputs,
+                        formats::modes::Mode mode = formats::modes::Mode::Accurate) {
+  return formats::modes::with_mode(mode, [&](auto m) { return Interp<decltype(m)>(p, inputs).run(); });
+}
 
 inline bool same_bits(const Vec4& a, const Vec4& b) { return std::memcmp(a.data(), b.data(), sizeof a) == 0; }
+
+inline const char* mode_name(formats::modes::Mode m) {
+  return formats::modes::with_mode(m, [](auto x) { return decltype(x)::kName; });
+}
 
 // Random inputs: mixes of small integers, halves, and (rarely) specials, so
 // that branches go both ways and equalities occur.
@@ -224,30 +239,35 @@ inline std::vector<Vec4> random_inputs(std::mt19937& rng, size_t count, bool spe
   return in;
 }
 
-// Runs `before` and `after` on `trials` random inputs: the kill decision
-// and (where not killed) every output must match bit for bit (NaN == NaN).
+// Runs `before` and `after` on `trials` random inputs in every precision
+// mode (the mode is chosen when rendering, so a pass must preserve all
+// four): the kill decision and (where not killed) every output must match
+// bit for bit (NaN == NaN).
 inline void expect_same_behaviour(const Program& before, const Program& after, int trials = 300,
                                   unsigned seed = 1) {
   std::mt19937 rng(seed);
   for (int t = 0; t < trials; ++t) {
     std::vector<Vec4> in = random_inputs(rng, before.inputs.size());
-    Result a = interpret(before, in), b = interpret(after, in);
-    ASSERT_EQ(a.budget_exceeded, b.budget_exceeded) << "trial " << t;
-    ASSERT_EQ(a.killed, b.killed) << "trial " << t << "\n" << sh::ir::print(before) << sh::ir::print(after);
-    if (a.killed || a.budget_exceeded) continue;
-    ASSERT_EQ(a.outputs.size(), b.outputs.size());
-    for (size_t o = 0; o < a.outputs.size(); ++o) {
-      bool ok = true;
-      for (size_t k = 0; k < 4; ++k) {
-        const float x = a.outputs[o][k], y = b.outputs[o][k];
-        ok = ok && ((std::isnan(x) && std::isnan(y)) || std::memcmp(&x, &y, 4) == 0);
+    for (formats::modes::Mode mode : formats::modes::kAllModes) {
+      Result a = interpret(before, in, mode), b = interpret(after, in, mode);
+      ASSERT_EQ(a.budget_exceeded, b.budget_exceeded) << "trial " << t << " " << mode_name(mode);
+      ASSERT_EQ(a.killed, b.killed) << "trial " << t << " " << mode_name(mode) << "\n"
+                                    << sh::ir::print(before) << sh::ir::print(after);
+      if (a.killed || a.budget_exceeded) continue;
+      ASSERT_EQ(a.outputs.size(), b.outputs.size());
+      for (size_t o = 0; o < a.outputs.size(); ++o) {
+        bool ok = true;
+        for (size_t k = 0; k < 4; ++k) {
+          const float x = a.outputs[o][k], y = b.outputs[o][k];
+          ok = ok && ((std::isnan(x) && std::isnan(y)) || std::memcmp(&x, &y, 4) == 0);
+        }
+        ASSERT_TRUE(ok) << "trial " << t << " mode " << mode_name(mode) << " output " << o << ": "
+                        << a.outputs[o][0] << " " << a.outputs[o][1] << " " << a.outputs[o][2] << " "
+                        << a.outputs[o][3] << " vs " << b.outputs[o][0] << " " << b.outputs[o][1] << " "
+                        << b.outputs[o][2] << " " << b.outputs[o][3] << "\nbefore:\n"
+                        << sh::ir::print(before) << "after:\n"
+                        << sh::ir::print(after);
       }
-      ASSERT_TRUE(ok) << "trial " << t << " output " << o << ": " << a.outputs[o][0] << " "
-                      << a.outputs[o][1] << " " << a.outputs[o][2] << " " << a.outputs[o][3] << " vs "
-                      << b.outputs[o][0] << " " << b.outputs[o][1] << " " << b.outputs[o][2] << " "
-                      << b.outputs[o][3] << "\nbefore:\n"
-                      << sh::ir::print(before) << "after:\n"
-                      << sh::ir::print(after);
     }
   }
 }
