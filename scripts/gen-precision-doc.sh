@@ -102,6 +102,32 @@ enforces these numbers is `tests/smash_math/`.
 Every result is the same bits on every host: plain IEEE binary32/binary64
 arithmetic, no FMA contraction (`-ffp-contract=off`), no libm.
 
+## Folded, host-computed and run-time values
+
+Every opcode has one definition, `formats/include/formats/semantics/`
+(`ops.h` the operations, `modes.h` the four modes, `eval.h` one lane, the
+machine's math in `formats/src/math/`): the shader units, the host program
+and the compiler's folder all compute through it, so a value is the same
+wherever it is computed (SPEC 7.9, 7.10):
+
+- **run time** (a shader unit, per lane): the mode's registers, loads and
+  stores as above.
+- **host-computed** (an expression of attributes, a hidden attribute): the
+  host program runs in the draw's mode with the same definitions, and reruns
+  when the mode changes; its results are stored into the binary32 constant
+  table. In accurate, fast and half this is bit for bit the run-time value;
+  in reference each hidden attribute is rounded to binary32 once there, so a
+  chain of operations through hidden attributes may differ from the
+  per-lane binary64 chain by that rounding.
+- **folded** (an expression of literals inside a shader): the compiler
+  replaces it by a literal only where all four modes give the same bits
+  (`SIN 1`, `0.1 + 0.2` or a product that underflows are not folded); what
+  the modes compute differently is left to the machine, which computes it in
+  the mode of the draw. So `shc build -O0` and the optimizer give the same
+  images in every mode.
+- **outside shader definitions** (C++ code on Sh values, the paper's
+  "evaluated immediately"): accurate mode, once, when the statement runs.
+
 ## What the numbers mean
 
 The error of a result is measured against MPFR at 128 bits. **ULP** errors are

@@ -359,7 +359,7 @@ Result measure(const Row& row, uint64_t seed) {
     ++res.samples;
     if (res.samples == 1 || err > res.worst) {
       res.worst = err;
-      res.at = s[l];
+      res.at = in;  // the operands as the mode loaded them
       res.got = got;
     }
   }
