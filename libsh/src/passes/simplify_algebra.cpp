@@ -5,7 +5,7 @@
 //   ADD x, -0 -> MOV x                                     (either operand)
 //   MAD x, 1, c -> ADD x, c    MAD x, -1, c -> ADD -x, c   MAD a, b, -0 -> MUL a, b
 //   MIN x, x -> MOV x          MAX x, x -> MOV x
-//   ABS x -> MOV |x|           POW x, 1 -> MOV x.xxxx
+//   ABS x -> MOV |x|
 //   CMP k, b, c -> MOV b or MOV c when the constant k selects the same side
 //     in every written component
 //   MOV x, x (same value, identity swizzle on the mask, no modifiers) -> removed
@@ -16,7 +16,11 @@
 //   x*0 -> 0 (NaN, inf, and -0 for negative x), x-x / ADD x,-x -> 0 (NaN, inf),
 //   ADD x, +0 -> x (gives +0 for x = -0: rejected, we keep the pass bit-exact),
 //   LRP with a = 0 or 1 (0*inf = NaN), x*2 -> x+x (fine, but no gain),
-//   POW x, 0.5 -> SQRT (pow(-0, .5) = +0, sqrt(-0) = -0), RCP(RCP x) -> x.
+//   POW x, 0.5 -> SQRT (pow(-0, .5) = +0, sqrt(-0) = -0), RCP(RCP x) -> x,
+//   POW x, 1 -> x (fast mode's pow is exp2(log2 x), not exactly x).
+// "Every case" means in every precision mode (the mode is chosen when
+// rendering): each rewrite holds for the registers of every mode because a
+// register already holds a loaded or stored value of that mode.
 // No reassociation, no commutation (MIN/MAX of two NaNs keeps the second).
 #include <cstring>
 
@@ -99,13 +103,6 @@ bool simplify(const Program& p, Instr& in) {
       x.negate = false;
       return make(in, Opcode::Mov, {x}), true;
     }
-    case Opcode::Pow:
-      if (is_const(p, in, 1, 1.0f)) {
-        Operand x = a;
-        x.swizzle = {a.swizzle[0], a.swizzle[0], a.swizzle[0], a.swizzle[0]};
-        return make(in, Opcode::Mov, {x}), true;
-      }
-      return false;
     case Opcode::Cmp: {
       if (!util::is_kind(p, a.value, ir::ValueKind::Constant) || !in.mask) return false;
       const formats::Vec4 v = util::literal_operand(p, a);

@@ -20,11 +20,11 @@ TEST(SimplifyAlgebra, ExactIdentities) {
   b.emit(Opcode::Mad, o[6], {op(x), op(y), op(mzero)});
   b.emit(Opcode::Max, o[7], {op(x, "zzzz"), op(x, "zzzz")});
   b.emit(Opcode::Abs, o[8], {op(x, "xyzw", true)});
-  b.emit(Opcode::Pow, o[9], {op(x, "y"), op(one)});
+  b.emit(Opcode::Pow, o[9], {op(x, "y"), op(one)});  // kept: fast's pow(x, 1) is not x
   Program before = b.p;
   EXPECT_TRUE(sh::passes::simplify_algebra(b.p));
   const Opcode expect[10] = {Opcode::Mov, Opcode::Mov, Opcode::Mov, Opcode::Mov, Opcode::Add,
-                             Opcode::Add, Opcode::Mul, Opcode::Mov, Opcode::Mov, Opcode::Mov};
+                             Opcode::Add, Opcode::Mul, Opcode::Mov, Opcode::Mov, Opcode::Pow};
   for (size_t i = 0; i < 10; ++i) EXPECT_EQ(b.p.body[i].instr.op, expect[i]) << i;
   EXPECT_TRUE(b.p.body[2].instr.src[0].negate);
   expect_same_behaviour(before, b.p, 2000);
