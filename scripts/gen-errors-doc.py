@@ -188,6 +188,8 @@ BUILD_RUNS = [
      "Give a value of the parameter's type, as the message shows."),
     ("output directory cannot be created", "params.cpp", "params.cpp/out", [],
      "Give -o a directory that can be created and written."),
+    ("unknown optimization level", "params.cpp", "out", ["-O2"],
+     "Give -O0 (without the optimizer) or -O1 (with it, the default)."),
 ]
 
 # The runtime errors of libsmash, by the id the trigger program

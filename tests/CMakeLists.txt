@@ -20,6 +20,12 @@ sh_test(text_test formats/text_test.cpp)
 sh_test(manifest_test formats/manifest_test.cpp)
 sh_test(regression_test formats/regression_test.cpp)
 
+# Two images, pixel value for pixel value, bit for bit (the optimizer's
+# end-to-end checks in tests/cli and tests/figure1).
+add_executable(image_bits_equal lib/image_bits_equal.cpp)
+target_link_libraries(image_bits_equal PRIVATE OpenImageIO::OpenImageIO)
+sh_warnings(image_bits_equal)
+
 add_subdirectory(cli)
 
 add_subdirectory(smash)

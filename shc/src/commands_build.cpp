@@ -7,6 +7,9 @@
 // build tree's) or in the install prefix this shc was installed into. It is
 // cached under a SHA-256 of everything that goes into it; a second build with
 // nothing changed runs the cached generator without invoking the compiler.
+// The optimization level (-O0, -O1) is an argument of the generator's run,
+// not of its compilation: one cached generator writes both, and its outputs
+// are written afresh by every run, so nothing cached mixes the levels.
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -39,6 +42,7 @@ struct BuildOptions {
   std::string target;
   std::vector<std::string> include_dirs;
   std::vector<std::string> only;
+  std::string opt_level = "1";
   bool keep_generator = false;
   bool verbose = false;
 };
@@ -342,6 +346,11 @@ fs::path build_generator(const BuildOptions& o, const Toolchain& t) {
 }
 
 void run_build(const BuildOptions& o) {
+  // Checked before anything is compiled: a typo must not cost a build.
+  if (o.opt_level != "0" && o.opt_level != "1")
+    fail("-O" + o.opt_level + ": unknown optimization level '" + o.opt_level +
+             "'; the levels are 0 (optimizer off) and 1 (optimizer on, the default): give -O0 or -O1",
+         2);
   // A closed pipe on stdout or stderr (shc build ... | head) must not kill
   // shc in the middle of filling the cache; the children get the default.
   std::signal(SIGPIPE, SIG_IGN);
@@ -357,6 +366,7 @@ void run_build(const BuildOptions& o) {
   for (const std::string& p : o.params) argv.insert(argv.end(), {"-p", p});
   if (!o.target.empty()) argv.insert(argv.end(), {"--target", o.target});
   for (const std::string& m : o.only) argv.insert(argv.end(), {"--only", m});
+  argv.push_back("-O" + o.opt_level);
   int rc = run_process(argv, o.verbose);
   if (rc > 128) fail("the generator was killed by signal " + std::to_string(rc - 128), 1);
   if (rc != 0) throw Exit{rc};
@@ -378,6 +388,12 @@ void add_build_command(CLI::App& app) {
   cmd->add_option("-I", o->include_dirs, "add an include directory for the sources (repeatable)")
       ->allow_extra_args(false);
   cmd->add_option("--only", o->only, "build only this module (repeatable)")->allow_extra_args(false);
+  cmd->add_option("-O", o->opt_level,
+                  "optimization level: -O1 (the default) runs the optimizer, -O0 compiles without it. The "
+                  "optimizer never changes an image in any precision mode; -O0 is there to check that on "
+                  "your shaders (compare `shc dis` and the renders of both)")
+      ->type_name("LEVEL")
+      ->allow_extra_args(false);
   cmd->add_flag("--keep-generator", o->keep_generator,
                 "also copy the compiled generator into the output directory as STEM-generator");
   cmd->add_flag("-v,--verbose", o->verbose, "print the commands run and whether the cached generator was used");

@@ -3,7 +3,7 @@
 // runs each module, compiles it and writes NAME.smb and NAME.json (and the
 // textures the compiler generated) into the output directory.
 //
-//   GENERATOR -o DIR [-p NAME=VALUE]... [--target FILE] [--only NAME]...
+//   GENERATOR -o DIR [-p NAME=VALUE]... [--target FILE] [--only NAME]... [-O0|-O1]
 //   GENERATOR --list | --help
 //
 // Exit status: 0 when every module was written; 1 when a module failed (a
@@ -44,12 +44,21 @@ struct Options {
   std::vector<std::string> params;
   std::string target;
   std::vector<std::string> only;
+  bool optimize = true;  // -O1; -O0 turns the optimizer off (sh::CompileOptions::optimize)
   bool list = false, help = false;
 };
 
 [[noreturn]] void usage_error(const std::string& what) {
   std::cerr << prog << ": error: " << what << " (see " << prog << " --help)\n";
   std::exit(2);
+}
+
+// The level of "-O0" or "-O 0": 0 or 1.
+bool parse_opt_level(const std::string& level) {
+  if (level == "0") return false;
+  if (level == "1") return true;
+  usage_error("-O" + level + ": unknown optimization level '" + level +
+              "'; the levels are 0 (optimizer off) and 1 (optimizer on, the default): give -O0 or -O1");
 }
 
 Options parse_args(int argc, char** argv) {
@@ -69,6 +78,8 @@ Options parse_args(int argc, char** argv) {
     else if (a.rfind("--target=", 0) == 0) o.target = a.substr(9);
     else if (a == "--only") o.only.push_back(value(i, a));
     else if (a.rfind("--only=", 0) == 0) o.only.push_back(a.substr(7));
+    else if (a == "-O") o.optimize = parse_opt_level(value(i, a));
+    else if (a.size() > 2 && a.rfind("-O", 0) == 0) o.optimize = parse_opt_level(a.substr(2));
     else if (a == "--list") o.list = true;
     else if (a == "-h" || a == "--help") o.help = true;
     else usage_error("unknown argument '" + a + "'");
@@ -101,7 +112,7 @@ void print_help() {
     } catch (...) {
     }
   }
-  std::cout << "usage: " << prog << " -o DIR [-p NAME=VALUE]... [--target FILE] [--only NAME]...\n"
+  std::cout << "usage: " << prog << " -o DIR [-p NAME=VALUE]... [--target FILE] [--only NAME]... [-O0|-O1]\n"
             << "       " << prog << " --list | --help\n\n"
             << "Runs the SH_MODULE definitions linked into it and writes, for each module NAME,\n"
             << "DIR/NAME.smb and DIR/NAME.json (and DIR/NAME.TEXTURE.pfm for textures the compiler\n"
@@ -111,6 +122,8 @@ void print_help() {
             << "  -p, --param N=V      set parameter N (see below)\n"
             << "  --target FILE        compile for this target description (JSON)\n"
             << "  --only NAME          build only module NAME (repeatable)\n"
+            << "  -O0, -O1             optimizer off / on (the default); it never changes an image\n"
+            << "                       in any precision mode, so -O0 is for checking it\n"
             << "  --list               list the modules\n"
             << "  -h, --help           this text\n\n";
   std::cout << "modules:\n";
@@ -250,7 +263,9 @@ int main(int argc, char** argv) {
   for (const ModuleInfo* m : selected) {
     try {
       std::vector<sh::ShShader> shaders = run_module(*m);
-      built.push_back(sh::compile(m->name, shaders, sh::current_target()));
+      sh::CompileOptions copts;
+      copts.optimize = o.optimize;
+      built.push_back(sh::compile(m->name, shaders, sh::current_target(), copts));
     } catch (const sh::stub::ParamError& e) {
       std::cerr << prog << ": error: " << e.what() << "\n";
       param_failed = true;

@@ -21,7 +21,7 @@ endif()
 # shc build: C++ shader sources to artifacts through the stub mainline.
 add_test(NAME shc_build
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/shc_build_test.sh $<TARGET_FILE:shc> ${PROJECT_SOURCE_DIR}
-          ${CMAKE_CURRENT_BINARY_DIR}/build_work)
+          ${CMAKE_CURRENT_BINARY_DIR}/build_work $<TARGET_FILE:image_bits_equal>)
 
 # The CMake package: install, then build examples/cmake-project against it.
 add_test(NAME cmake_project

@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# shc_build_test.sh SHC SOURCE_DIR WORK_DIR
+# shc_build_test.sh SHC SOURCE_DIR WORK_DIR IMAGE_BITS_EQUAL
 # shc build end to end (docs/shc-build.md): C++ shader sources in, valid
-# artifacts out; parameters, the generator cache, the user's compiler
-# diagnostics, definition errors, bad input, and no partial artifacts.
+# artifacts out; parameters, the generator cache, the optimization level,
+# the user's compiler diagnostics, definition errors, bad input, and no
+# partial artifacts.
 set -u
-shc=$(realpath "$1") src=$(realpath "$2") work=$3
+shc=$(realpath "$1") src=$(realpath "$2") work=$3 bits_equal=$(realpath "$4")
 mkdir -p "$work" && work=$(realpath "$work")
 rm -rf "$work" && mkdir -p "$work"
 source "$src/tests/lib/cli_checks.sh"
@@ -71,11 +72,45 @@ fails_with "wrong type" "-p steps=1.5: .* wants an integer" "$shc" build good.cp
 fails_with "-p without =" "NAME=VALUE" "$shc" build good.cpp -o "$work/bad" -p exp
 check "bad values: nothing written" bash -c "! ls '$work/bad'/* 2>/dev/null | grep -q ."
 
+# -O0 and -O1. redundant.cpp is full of work the optimizer removes: -O0
+# must keep it (a longer program), and both must render the same pixels,
+# bit for bit, in every precision mode (redundant.json, 64x64, float EXR).
+check "build --help documents -O" bash -c "'$shc' build --help | grep -q -- '-O0 compiles without it'"
+check "-O0" "$shc" build redundant.cpp -o "$work/o0" -O0 -v
+cp "$work/err.txt" "$work/o0.err"
+check "-O0: the generator is run with -O0" grep -q -- "generator -o $work/o0 -O0\$" "$work/o0.err"
+check "-O 1" "$shc" build redundant.cpp -o "$work/o1" -O 1 -v
+cp "$work/err.txt" "$work/o1.err"
+check "-O1 runs the generator -O0 compiled (the level is not in its key)" grep -q "up to date (cached)" "$work/o1.err"
+check "the default is -O1" "$shc" build redundant.cpp -o "$work/odefault"
+check "the default: the same program as -O1" cmp "$work/o1/redundant.smb" "$work/odefault/redundant.smb"
+check "-O0 validates" "$shc" validate "$work/o0/redundant.smb"
+count_instructions() { "$shc" dis "$1" | grep -cE '^ +[A-Z][A-Z0-9]*(\.[A-Za-z0-9]+)* '; }
+n0=$(count_instructions "$work/o0/redundant.smb") n1=$(count_instructions "$work/o1/redundant.smb")
+check "-O0 keeps the redundant work ($n0 instructions against $n1)" test "$n0" -gt "$((n1 + 10))"
+check "-O0 keeps POW x, 1 (and -O1 must too)" bash -c \
+  "test \$('$shc' dis '$work/o1/redundant.smb' | grep -c '^ *POW') -eq \$('$shc' dis '$work/o0/redundant.smb' | grep -c '^ *POW')"
+for level in o0 o1; do cp "$inputs/redundant.json" "$work/$level/"; done
+for mode in reference accurate fast half; do
+  for level in o0 o1; do
+    check "render $level $mode" "$shc" render "$work/$level/redundant.json" --precision $mode \
+      -o "$work/$level/$mode.exr" --quiet
+  done
+  check "-O0 and -O1: the same image in $mode" "$bits_equal" "$work/o0/$mode.exr" "$work/o1/$mode.exr"
+done
+check "the checker sees a difference" bash -c "! '$bits_equal' '$work/o1/accurate.exr' '$work/o1/half.exr'"
+for bad in 2 foo -1; do
+  fails_with "-O$bad is refused" "^shc build: -O$bad: unknown optimization level '$bad'; the levels are 0 \(optimizer off\) and 1 .*give -O0 or -O1" \
+    "$shc" build redundant.cpp -o "$work/obad" "-O$bad"
+done
+check "a bad level: nothing compiled or written" test ! -e "$work/obad/redundant.smb"
+
 # The generator itself: --help lists modules and parameters with their
 # defaults and descriptions, --list the modules.
 check "--keep-generator" "$shc" build good.cpp -o "$work/kept" --keep-generator
 check "kept generator --help lists parameters" bash -c \
   "'$work/kept/good-generator' --help | grep -- '-p exp=32  (double, module phong)  Phong exponent'"
+check "kept generator --help lists -O" bash -c "'$work/kept/good-generator' --help | grep -q -- '-O0, -O1'"
 check "kept generator --list" bash -c "'$work/kept/good-generator' --list | tr '\n' ' ' | grep -qx 'phong flat '"
 
 # Changing an included header rebuilds the generator; -I reaches the sources.
@@ -133,6 +168,8 @@ fails_with "missing source" "good_missing.cpp" "$shc" build good_missing.cpp -o 
 fails_with "the generator refuses a missing -o" "no output directory" "$work/kept/good-generator"
 fails_with "the generator: unknown --only" "--only nosuch: no such module \(the modules are: phong, flat\)" \
   "$work/kept/good-generator" -o "$work/x" --only nosuch
+fails_with "the generator refuses -O2 too" "-O2: unknown optimization level '2'" \
+  "$work/kept/good-generator" -o "$work/x" -O2
 fails_with "unreadable target" "--target" "$shc" build good.cpp -o "$work/x" --target "$inputs/good.cpp"
 
 printf '#include <sh/stub.h>\nint unrelated() { return 1; }\n' >"$work/src/empty.cpp"

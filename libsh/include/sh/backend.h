@@ -17,6 +17,16 @@
 namespace sh {
 
 struct CompileOptions {
+  // Runs the optimizer (passes::optimize: constant folding, algebraic
+  // simplification, copy propagation, CSE, swizzle merging, dead code) on
+  // each level before lowering. It never changes an image in any precision
+  // mode (reference, accurate, fast, half): the draw picks the mode, not the
+  // compiler, so a rewrite is allowed only where every mode gives the same
+  // bits, and folding evaluates only what every mode computes alike
+  // (formats/SPEC.md 7.9). false (`shc build -O0`, sh_add_shaders OPTIMIZE
+  // OFF) compiles without it: to check exactly that on a user's shaders, and
+  // to test the backend alone. Outputs one level writes and the other never
+  // reads are removed either way (the interface, not the optimizer).
   bool optimize = true;
   bool debug_info = true;  // source lines in the debug section
   passes::PassObserver observe;  // called after each pass of each level

@@ -14,7 +14,8 @@
 //
 // `shc build phong.cpp -o out -p exp=64` (or sh_add_shaders in CMake)
 // compiles the file with this header's library into a generator and runs it:
-// out/phong.smb and out/phong.json.
+// out/phong.smb and out/phong.json. `-O0` compiles the modules without the
+// optimizer, to check that it changes no image (sh::CompileOptions::optimize).
 //
 // Parameters are declared where they are used, inside a module body, with
 // a type (double, float, int, bool or std::string), a default and a
