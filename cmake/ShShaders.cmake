@@ -7,19 +7,38 @@
 #                  [PARAMS exp=32 ...]          # -p values for the generator
 #                  [MODULES phong ...]          # the modules to build (--only), and the
 #                                               # outputs others may depend on
-#                  [TARGET_DESCRIPTION file])   # --target file
+#                  [TARGET_DESCRIPTION file]    # --target file
+#                  [OPTIMIZE ON|OFF])           # OFF: -O0, without the optimizer
 #
 # makes an executable `name_generator` from SOURCES linked with Sh::sh_stub,
 # and a target `name` (built by default) that runs it. With MODULES, the
 # outputs are OUTPUT_DIR/M.smb and OUTPUT_DIR/M.json for each module M;
 # without, a stamp file stands for "every module the sources define".
+# OPTIMIZE (default ON) is the optimizer of `shc build -O1`; OFF compiles
+# without it, to check on the user's shaders that it changes no image.
 function(sh_add_shaders)
-  cmake_parse_arguments(PARSE_ARGV 0 SH "" "TARGET;OUTPUT_DIR;TARGET_DESCRIPTION" "SOURCES;PARAMS;MODULES")
+  cmake_parse_arguments(PARSE_ARGV 0 SH "" "TARGET;OUTPUT_DIR;TARGET_DESCRIPTION;OPTIMIZE" "SOURCES;PARAMS;MODULES")
   if(SH_UNPARSED_ARGUMENTS)
     message(FATAL_ERROR "sh_add_shaders: unknown arguments: ${SH_UNPARSED_ARGUMENTS}")
   endif()
   if(NOT SH_TARGET OR NOT SH_SOURCES OR NOT SH_OUTPUT_DIR)
     message(FATAL_ERROR "sh_add_shaders: TARGET, SOURCES and OUTPUT_DIR are required")
+  endif()
+  if("OPTIMIZE" IN_LIST SH_KEYWORDS_MISSING_VALUES)
+    message(FATAL_ERROR "sh_add_shaders(TARGET ${SH_TARGET}): OPTIMIZE needs a value: "
+                        "OPTIMIZE ON (the default, the optimizer runs) or OPTIMIZE OFF (-O0)")
+  endif()
+  set(opt_level 1)
+  if(DEFINED SH_OPTIMIZE)
+    string(TOUPPER "${SH_OPTIMIZE}" opt_value)
+    if(opt_value MATCHES "^(ON|YES|TRUE|Y|1)$")
+      set(opt_level 1)
+    elseif(opt_value MATCHES "^(OFF|NO|FALSE|N|0)$")
+      set(opt_level 0)
+    else()
+      message(FATAL_ERROR "sh_add_shaders(TARGET ${SH_TARGET}): OPTIMIZE '${SH_OPTIMIZE}' is not a boolean; "
+                          "give OPTIMIZE ON (the default, the optimizer runs) or OPTIMIZE OFF (-O0)")
+    endif()
   endif()
   set(gen ${SH_TARGET}_generator)
   add_executable(${gen} ${SH_SOURCES})
@@ -41,6 +60,7 @@ function(sh_add_shaders)
     list(APPEND args --only ${m})
     list(APPEND outputs ${SH_OUTPUT_DIR}/${m}.smb ${SH_OUTPUT_DIR}/${m}.json)
   endforeach()
+  list(APPEND args -O${opt_level})
   set(stamp ${CMAKE_CURRENT_BINARY_DIR}/${SH_TARGET}.shaders.stamp)
   add_custom_command(OUTPUT ${stamp} ${outputs}
     COMMAND $<TARGET_FILE:${gen}> ${args}

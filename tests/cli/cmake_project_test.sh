@@ -34,4 +34,42 @@ cp "$work/err.txt" "$work/build.err"
 check "installed shc build uses the install" grep -q "libsh from the install at $prefix" "$work/build.err"
 check "installed shc build writes what sh_add_shaders wrote" cmp "$work/shc-out/phong.smb" "$art/phong.smb"
 
+# sh_add_shaders OPTIMIZE: OFF gives the -O0 program; turning it ON again
+# reruns the generator, whose sources did not change (the Makefile
+# generator this uses sees the new command line); a value that is not a
+# boolean stops the configure step with a message that says what to give.
+check "installed shc build -O0" "$prefix/bin/shc" build "$src/examples/cmake-project/shaders.cpp" -o "$work/shc-o0" \
+  -p exp=64 -O0
+mkdir -p "$work/opt-project"
+cat >"$work/opt-project/CMakeLists.txt" <<EOF
+cmake_minimum_required(VERSION 3.25)
+project(sh_optimize_check LANGUAGES CXX)
+find_package(Sh 0.1 REQUIRED)
+sh_add_shaders(TARGET shaders SOURCES $src/examples/cmake-project/shaders.cpp
+               OUTPUT_DIR \${CMAKE_CURRENT_BINARY_DIR}/artifacts PARAMS exp=64 MODULES phong
+               OPTIMIZE \${OPT})
+EOF
+cxx=$(grep '^CMAKE_CXX_COMPILER:' "$build/CMakeCache.txt" | cut -d= -f2)
+opt() {  # opt BUILD VALUE: configure the project into BUILD with OPTIMIZE VALUE
+  "$cmake" -S "$work/opt-project" -B "$1" -DCMAKE_PREFIX_PATH="$prefix" -DOPT="$2" -DCMAKE_CXX_COMPILER="$cxx"
+}
+refused() {  # refused VALUE PATTERN: configuring with OPTIMIZE VALUE fails, saying PATTERN
+  # (CMake wraps a message's lines: matched as one line)
+  ! opt "$work/opt-bad" "$1" && tr -s ' \n' '  ' <"$work/err.txt" | grep -q -- "$2"
+}
+check "configure with OPTIMIZE OFF" opt "$work/opt-build" OFF
+check "build with OPTIMIZE OFF" "$cmake" --build "$work/opt-build"
+check "OPTIMIZE OFF writes what shc build -O0 writes" cmp "$work/opt-build/artifacts/phong.smb" "$work/shc-o0/phong.smb"
+check "OPTIMIZE OFF: not the optimized program" bash -c "! cmp -s '$work/opt-build/artifacts/phong.smb' '$art/phong.smb'"
+check "configure with OPTIMIZE ON" opt "$work/opt-build" ON
+"$cmake" --build "$work/opt-build" >"$work/opt-rebuild.txt" 2>&1
+check "OPTIMIZE OFF -> ON reruns the generator" grep -q Generating "$work/opt-rebuild.txt"
+check "OPTIMIZE ON writes the optimized program" cmp "$work/opt-build/artifacts/phong.smb" "$art/phong.smb"
+check "then nothing to do" bash -c "! '$cmake' --build '$work/opt-build' | grep -q Generating"
+for bad in fast 2; do
+  check "OPTIMIZE $bad is refused" refused "$bad" \
+    "sh_add_shaders(TARGET shaders): OPTIMIZE '$bad' is not a boolean; give OPTIMIZE ON (the default, the optimizer runs) or OPTIMIZE OFF (-O0)"
+done
+check "OPTIMIZE without a value is refused" refused "" "OPTIMIZE needs a value"
+
 summary "cmake project"
