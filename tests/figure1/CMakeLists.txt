@@ -1,7 +1,8 @@
 # Figure 1 end to end (docs/figure1-tests.md): the five panels built and
 # rendered at 128x128 by the shc and factor_brdf under test, compared with
-# tests/golden/figure1/ (idiff), and the Phong and Julia panels checked
-# against a plain GLM evaluation of the paper's formulas (independent_check).
+# tests/golden/figure1/ (idiff), the Phong and Julia panels checked against a
+# plain GLM evaluation of the paper's formulas (independent_check), and the
+# scenes rendered from -O0 and -O1 builds compared bit for bit.
 #
 # Not registered under SH_SANITIZE: the whole pipeline at once would be slow
 # there, and its parts are covered under the sanitizers by their own tests
@@ -27,4 +28,12 @@ if(NOT SH_SANITIZE)
   add_test(NAME figure1_independent
     COMMAND figure1_independent_check ${PROJECT_SOURCE_DIR} ${_work})
   set_tests_properties(figure1_independent PROPERTIES TIMEOUT 120 FIXTURES_REQUIRED figure1_panels)
+  # 4. The optimizer changes no image: every scene of the figure (and marble
+  #    without a NOISE opcode, the modular Phong) rendered in all four
+  #    precision modes from `shc build -O0` and from -O1 artifacts, compared
+  #    bit for bit. Its own work folder: it needs none of the panels above.
+  add_test(NAME figure1_optimizer
+    COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/figure1_test.sh optimizer $<TARGET_FILE:shc> $<TARGET_FILE:factor_brdf>
+            $<TARGET_FILE:image_bits_equal> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/optimizer_work)
+  set_tests_properties(figure1_optimizer PROPERTIES TIMEOUT 600)
 endif()

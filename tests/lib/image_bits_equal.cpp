@@ -1,8 +1,10 @@
-// image_bits_equal A B: exit 0 when the two images have the same size, the
-// same channels and the same bits in every pixel value (read as 32-bit
-// float, so an EXR's values are compared exactly: -0 against +0 and one NaN
-// against another count as different); 1 when they differ, with how; 2 when
-// one cannot be read.
+// image_bits_equal A B [A B]...: exit 0 when the two images of each pair
+// have the same size, the same channels and the same bits in every pixel
+// value (read as 32-bit float, so an EXR's values are compared exactly: -0
+// against +0 and one NaN against another count as different); 1 when a pair
+// differs, with one line saying how for each; 2 when an image cannot be
+// read. Many pairs in one run because loading OpenImageIO's libraries is
+// most of the time of a run.
 //
 // Why not cmp: OpenImageIO stamps an EXR with the time it was written
 // (capDate), so two renders of the same pixels are different files. Why not
@@ -42,19 +44,12 @@ bool read(const char* path, Image& img) {
   return true;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  if (argc != 3) {
-    std::fprintf(stderr, "usage: image_bits_equal A B (exit 0: the same pixel values, bit for bit)\n");
-    return 2;
-  }
-  Image a, b;
-  if (!read(argv[1], a) || !read(argv[2], b)) return 2;
+// Prints how A and B differ; true when they do not.
+bool same(const char* pa, const Image& a, const char* pb, const Image& b) {
   if (a.width != b.width || a.height != b.height || a.channels != b.channels) {
-    std::printf("%s is %dx%d with %d channels, %s is %dx%d with %d channels\n", argv[1], a.width, a.height,
-                a.channels, argv[2], b.width, b.height, b.channels);
-    return 1;
+    std::printf("%s is %dx%d with %d channels, %s is %dx%d with %d channels\n", pa, a.width, a.height,
+                a.channels, pb, b.width, b.height, b.channels);
+    return false;
   }
   size_t differ = 0, first = 0;
   double largest = 0.0;
@@ -64,11 +59,28 @@ int main(int argc, char** argv) {
     const double d = std::fabs(double(a.values[i]) - double(b.values[i]));
     if (d > largest) largest = d;  // NaN and signed-zero differences leave it as it is
   }
-  if (differ == 0) return 0;
+  if (differ == 0) return true;
   const size_t c = size_t(a.channels), px = first / c;
-  std::printf("%zu of %zu values differ; the first at pixel (%zu, %zu) channel %zu: %.9g against %.9g; "
-              "the largest difference %.9g\n",
-              differ, a.values.size(), px % size_t(a.width), px / size_t(a.width), first % c,
+  std::printf("%s and %s: %zu of %zu values differ; the first at pixel (%zu, %zu) channel %zu: %.9g against "
+              "%.9g; the largest difference %.9g\n",
+              pa, pb, differ, a.values.size(), px % size_t(a.width), px / size_t(a.width), first % c,
               double(a.values[first]), double(b.values[first]), largest);
-  return 1;
+  return false;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 3 || argc % 2 != 1) {
+    std::fprintf(stderr, "usage: image_bits_equal A B [A B]... (exit 0: each pair has the same pixel values, "
+                         "bit for bit)\n");
+    return 2;
+  }
+  int status = 0;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    Image a, b;
+    if (!read(argv[i], a) || !read(argv[i + 1], b)) return 2;
+    if (!same(argv[i], a, argv[i + 1], b)) status = 1;
+  }
+  return status;
 }
