@@ -3,6 +3,10 @@
 # The machine (shader units, pipeline, rasterizer, textures, sm* API).
 add_library(smash STATIC
   src/precision.cpp
+  src/unit/engine.cpp
+  src/unit/decode.cpp
+  src/unit/program_analysis.cpp
+  src/unit/interpreter.cpp
   src/unit/shader_unit.cpp
   src/unit/host_program.cpp
   src/texture/texture.cpp

@@ -6,8 +6,11 @@ add_executable(smash_unit_test
   control_flow_test.cpp
   host_program_test.cpp
   extremes_test.cpp
+  engine_test.cpp
 )
 target_link_libraries(smash_unit_test PRIVATE smash formats GTest::gtest_main)
+# The loop-mask analysis and the engine interface are internal to libsmash.
+target_include_directories(smash_unit_test PRIVATE ${PROJECT_SOURCE_DIR}/libsmash/src)
 
 target_compile_definitions(smash_unit_test PRIVATE SH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 sh_warnings(smash_unit_test)

@@ -1,10 +1,12 @@
 // The SMASH shader unit: runs one level's program over a batch of lanes.
 //
-// Registers are stored structure-of-arrays: for every register and
-// component a contiguous array of kBatchWidth lanes, so one decoded
-// instruction does the work of all lanes in a tight loop. The program is
-// decoded once, when the unit is bound (register pointers, swizzles,
-// modifiers, masks and control-flow targets resolved); running a batch does
+// A ShaderUnit is the interpreter engine with one worker (the pipeline runs
+// engines through libsmash/src/unit/engine.h; docs/engine.md). Registers are
+// stored structure-of-arrays: for every register and component a contiguous
+// array of kBatchWidth lanes, so one decoded instruction does the work of
+// all lanes in a tight loop. The program is decoded once, when the unit is
+// bound (register pointers, swizzles, modifiers, masks, control-flow
+// targets and each instruction's handler resolved); running a batch does
 // no table lookups and no index checks (the module was validated by
 // formats::read_smb).
 //

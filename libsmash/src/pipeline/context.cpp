@@ -2,10 +2,10 @@
 //
 // Stages and the streams between them (smash/context.h):
 //   host stream    PacketStream of Vertex packets (and program downloads)
-//   vertex stage   unpack -> level-0 ShaderUnit -> pack: PacketStream out
+//   vertex stage   unpack -> level-0 engine (unit/engine.h) -> pack: PacketStream out
 //   assembly       unpack positions and varyings, triangles by mode
 //   rasterizer     FragmentBatch (SoA quads) out
-//   fragment stage FragmentBatch -> level-1 ShaderUnit inputs -> outputs
+//   fragment stage FragmentBatch -> level-1 engine inputs -> outputs
 //   compositor     depth test and framebuffer write, in primitive order
 #include <algorithm>
 #include <bit>
@@ -21,6 +21,7 @@
 #include "smash/host_program.h"
 #include "smash/shader_unit.h"
 #include "formats/semantics/math.h"
+#include "unit/engine.h"
 
 namespace smash {
 
@@ -163,8 +164,10 @@ class Context::Impl {
     else if (traced == uint64_t(options.trace_limit) + 1) trace += "... (trace_limit reached)\n";
   }
 
-  // Per-thread units of each level, bound from the downloaded program.
-  std::vector<ShaderUnit> vertex_units, fragment_units;
+  // The engine of each level, bound from the downloaded program, and one
+  // worker of it per thread.
+  std::unique_ptr<LevelEngine> vertex_engine, fragment_engine;
+  std::vector<std::unique_ptr<LevelWorker>> vertex_workers, fragment_workers;
   // Kept from draw to draw so their memory is reused: per-thread vertex
   // batches, and every vertex's outputs.
   std::vector<Batch> vertex_batches;
@@ -219,16 +222,20 @@ class Context::Impl {
     formats::ReadOptions ro;
     ro.source_name = name;
     uint32_t n = thread_count();
-    vertex_units.clear();
-    fragment_units.clear();
+    vertex_workers.clear();
+    fragment_workers.clear();
+    vertex_engine.reset();
+    fragment_engine.reset();
     vertex_batches.assign(n, Batch{});
     UnitOptions uo;
     uo.instruction_budget = options.instruction_budget;
     formats::Module vm = formats::read_smb(vertex_store.bytes(), ro);
-    for (uint32_t t = 0; t < n; ++t) vertex_units.emplace_back(vm, 0, name, options.precision, uo);
+    vertex_engine = make_level_engine(EngineKind::Auto, vm, 0, name, options.precision, uo);
+    for (uint32_t t = 0; t < n; ++t) vertex_workers.push_back(vertex_engine->make_worker());
     if (m.levels.size() > 1) {
       formats::Module fm = formats::read_smb(fragment_store.bytes(), ro);
-      for (uint32_t t = 0; t < n; ++t) fragment_units.emplace_back(fm, 1, name, options.precision, uo);
+      fragment_engine = make_level_engine(EngineKind::Auto, fm, 1, name, options.precision, uo);
+      for (uint32_t t = 0; t < n; ++t) fragment_workers.push_back(fragment_engine->make_worker());
       fragment_position_passes = position_passes_through(m.levels[1]);
       fragment_in_words = formats::plan_layout(m.levels[1].inputs).words;
       fragment_out_words = formats::plan_layout(m.levels[1].outputs).words;
@@ -325,7 +332,7 @@ class Context::Impl {
         for (uint32_t r = 0; r < nin; ++r)
           for (uint32_t c = 0; c < 4; ++c) b.in(r, c, v) = values[r][c];
       }
-      vertex_units[worker].run(b, constants, &textures, options.stats ? &unit_stats[worker] : nullptr);
+      vertex_workers[worker]->run(b, constants, &textures, options.stats ? &unit_stats[worker] : nullptr);
       std::vector<Vec4> outs(nout);
       std::vector<uint32_t> words(out_plan.words);
       for (uint32_t v = 0; v < count; ++v) {
@@ -445,7 +452,7 @@ class Context::Impl {
       }
     }
     s.unit_stats = Stats{};
-    fragment_units[worker].run(b, constants, &textures, options.stats ? &s.unit_stats : nullptr);
+    fragment_workers[worker]->run(b, constants, &textures, options.stats ? &s.unit_stats : nullptr);
   }
 
   // Writes the surviving fragments of one shaded batch, in lane order, and

@@ -1,0 +1,196 @@
+// The interpreter's worker in precision mode P: its own register file and
+// execution masks (ChunkState), the decoded program bound to them, and the
+// loop that runs a batch as chunks of W lanes, one handler call per
+// instruction.
+#pragma once
+
+#include <algorithm>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <utility>
+
+#include "formats/text.h"
+#include "unit/chunk_state.h"
+#include "unit/decoded_program.h"
+#include "unit/engine.h"
+#include "unit/handler_table.h"
+
+namespace smash::interpreter {
+
+template <class P> class Executor final : public LevelWorker {
+  using T = typename P::T;
+  using Ins = BoundInstruction<P>;
+
+ public:
+  Executor(std::shared_ptr<const LevelShape> shape, std::shared_ptr<const DecodedProgram> program)
+      : LevelWorker(std::move(shape)), program_(std::move(program)) {
+    const DecodedProgram& p = *program_;
+    m_.regs.assign(size_t(p.layout.rows()) * W, T(0));
+    m_.lane_rows = p.layout.constant_row();
+    m_.stack.resize(p.frame_depth);
+    code_.reserve(p.code.size());
+    for (const DecodedInstruction& d : p.code) code_.push_back(bind(d));
+  }
+
+ protected:
+  void execute(Batch& b, std::span<const formats::Vec4> constants, TextureUnits* textures, Stats* stats) override {
+    broadcast_constants(constants);
+    m_.textures = textures;
+    m_.stats = stats;
+    b.killed.assign(b.count, 0);
+    for (uint32_t base = 0; base < b.count; base += W) {
+      const uint32_t n = std::min(W, b.count - base);
+      load_chunk(b, base, n);
+      if (stats)
+        run_program<true>();
+      else
+        run_program<false>();
+      store_chunk(b, base, n);
+    }
+    m_.textures = nullptr;
+    m_.stats = nullptr;
+  }
+
+ private:
+  Ins bind(const DecodedInstruction& d) {
+    Ins I;
+    I.control = d.control;
+    I.mask = d.mask;
+    I.single = d.single;
+    I.plain = d.plain;
+    I.unmasked = d.unmasked;
+    I.compact = d.compact;
+    I.reads_quad = d.reads_quad;
+    I.tex_unit = d.tex_unit;
+    I.jump = d.jump;
+    I.frame = d.frame;
+    I.loop_frame = d.loop_frame;
+    I.if_exit = d.if_exit;
+    I.loop_end = d.loop_end;
+    if (d.dst_row != kNoRow)
+      for (uint32_t c = 0; c < 4; ++c) I.dst[c] = m_.row(d.dst_row + c);
+    I.nsrc = d.source_count;
+    constexpr typename ChunkState<P>::Bits kSign = typename ChunkState<P>::Bits(1) << (8 * sizeof(T) - 1);
+    for (uint32_t k = 0; k < d.source_count; ++k) {
+      const DecodedSource& ds = d.src[k];
+      BoundSource<P>& s = I.s[k];
+      for (uint32_t c = 0; c < 4; ++c) {
+        s.p[c] = m_.row(ds.row[c]);
+        s.scratch[c] = m_.row(program_->layout.scratch_row() + 4 * k + c);
+      }
+      s.neg = ds.negate;
+      s.abs = ds.abs;
+      if (s.abs) s.keep = ~kSign;
+      if (s.neg) s.flip = kSign;
+      s.need = ds.reads;
+    }
+    I.handler = kHandlerChoices<P>[uint8_t(d.op)](I);
+    return I;
+  }
+
+  void broadcast_constants(std::span<const formats::Vec4> constants) {
+    const DecodedProgram& p = *program_;
+    for (uint32_t k = 0; k < p.layout.constants; ++k)
+      for (uint32_t c = 0; c < 4; ++c) {
+        const T v = P::load(static_cast<T>(constants[p.broadcast_constants[k]][c]));
+        std::fill_n(m_.row(p.layout.constant_row() + 4 * k + c), W, v);
+      }
+  }
+
+  // Loads the inputs of lanes [base, base + n) and clears the outputs and
+  // temporaries that could be read or reported before the program writes
+  // them (deterministic results).
+  void load_chunk(const Batch& b, uint32_t base, uint32_t n) {
+    const DecodedProgram& p = *program_;
+    for (uint32_t r = 0; r < 4 * p.layout.inputs; ++r) {
+      T* d = m_.row(p.layout.input_row() + r);
+      const float* s = b.inputs.data() + size_t(r) * b.count + base;
+      if constexpr (P::kLoadIsCopy)
+        std::memcpy(d, s, n * sizeof(float));
+      else
+        for (uint32_t l = 0; l < n; ++l) d[l] = P::load(static_cast<T>(s[l]));
+      for (uint32_t l = n; l < W; ++l) d[l] = T(0);
+    }
+    for (uint32_t r : p.rows_to_clear) std::fill(m_.row(r), m_.row(r + 1), T(0));
+    if (p.compacts) {  // a chunk stopped by the budget may have left lanes moved
+      for (uint32_t l = 0; l < W; ++l) m_.perm[l] = l;
+      m_.permuted = false;
+    }
+    for (uint32_t l = 0; l < W; ++l) {
+      m_.mask[l] = l < n ? 1u : 0u;
+      m_.live[l] = (l < n && (b.live.empty() || b.live[base + l] != 0)) ? 1u : 0u;
+      m_.killed[l] = 0;
+    }
+    m_.update_mask();
+  }
+
+  template <bool kStats> void run_program() {
+    const Ins* code = code_.data();
+    const size_t size = code_.size();
+    const uint64_t budget = shape().options.instruction_budget;
+    uint64_t executed = 0;
+    size_t pc = 0;
+    while (pc < size) {
+      const Ins& I = code[pc];
+      if (++executed > budget) budget_exceeded(pc);
+      if constexpr (kStats) {
+        ++m_.stats->instructions;
+        m_.stats->lane_instructions += count_lanes(m_.mask);
+      }
+      pc = I.handler(m_, I, pc);
+    }
+  }
+
+  // Outputs of live, surviving lanes go back to the batch: a blend that
+  // stores every lane (the others get their own value back), or a copy
+  // when every lane is live and survived.
+  void store_chunk(Batch& b, uint32_t base, uint32_t n) {
+    const DecodedProgram& p = *program_;
+    uint32_t keep[W];
+    uint32_t all = 1;
+    for (uint32_t l = 0; l < n; ++l) {
+      keep[l] = 0u - (m_.live[l] & ~m_.killed[l] & 1u);
+      all &= keep[l] & 1u;
+    }
+    for (uint32_t r = 0; r < 4 * p.layout.outputs; ++r) {
+      const T* s = m_.row(p.layout.output_row() + r);
+      float* d = b.outputs.data() + size_t(r) * b.count + base;
+      if constexpr (std::is_same_v<T, float>)
+        if (all) {
+          std::memcpy(d, s, n * sizeof(float));
+          continue;
+        }
+      for (uint32_t l = 0; l < n; ++l) {
+        const uint32_t v = std::bit_cast<uint32_t>(static_cast<float>(s[l])), old = std::bit_cast<uint32_t>(d[l]);
+        d[l] = std::bit_cast<float>((v & keep[l]) | (old & ~keep[l]));
+      }
+    }
+    uint64_t kills = 0;
+    for (uint32_t l = 0; l < n; ++l) {
+      b.killed[base + l] = uint8_t(m_.killed[l]);
+      kills += m_.killed[l];
+    }
+    if (m_.stats) {
+      ++m_.stats->batches;
+      m_.stats->lanes += n;
+      m_.stats->lanes_killed += kills;
+    }
+  }
+
+  [[noreturn]] void budget_exceeded(size_t pc) const {
+    const formats::Instruction& in = program_->source[pc];
+    throw MachineError("program '" + shape().name + "' level " + std::to_string(shape().level) +
+                       ": instruction budget exceeded at instruction #" + std::to_string(pc) + " (" +
+                       std::string(in.info().mnemonic) + ": " + formats::format_instruction(in) +
+                       "): a lane ran more than " + std::to_string(shape().options.instruction_budget) +
+                       " instructions; a LOOP probably never ends (raise "
+                       "UnitOptions::instruction_budget if it is meant to run longer)");
+  }
+
+  std::shared_ptr<const DecodedProgram> program_;
+  ChunkState<P> m_;
+  std::vector<Ins> code_;
+};
+
+}  // namespace smash::interpreter
