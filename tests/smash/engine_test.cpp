@@ -1,12 +1,18 @@
 // The engine interface (libsmash/src/unit/engine.h, docs/engine.md): the
 // choice of engine, a level's shape, workers shared across threads and
-// outliving their engine, and the checks every run makes.
+// outliving their engine, the checks every run makes, and the
+// floating-point environment a run refuses.
 #include <gtest/gtest.h>
 
+#include <cfenv>
 #include <cstring>
 #include <memory>
 #include <stdexcept>
 #include <thread>
+
+#if defined(__x86_64__) || defined(__i386__)
+#include <xmmintrin.h>
+#endif
 
 #include "unit/engine.h"
 #include "unit_test_util.h"
@@ -133,6 +139,54 @@ TEST(Engine, EveryRunChecksBatchConstantsAndTextures) {
   EXPECT_THROW(worker->run(b, {}, &tex), std::invalid_argument);
   EXPECT_THROW(worker->run(b, m.constants, nullptr), smash::MachineError);
   EXPECT_NO_THROW(worker->run(b, m.constants, &tex));
+}
+
+// ---- the floating-point environment (formats/semantics/fp_env.h) ----------
+
+// Runs `unit` with the thread's environment changed by `set` and put back
+// by `restore` right after (before any assertion runs); returns the error.
+template <class Set, class Restore>
+std::string error_in_environment(smash::ShaderUnit& unit, const formats::Module& m, Set set, Restore restore) {
+  smash::Batch b(4, unit.input_count(), unit.output_count());
+  std::string what = "(no error)";
+  set();
+  try {
+    unit.run(b, m.constants);
+  } catch (const smash::MachineError& e) {
+    what = e.what();
+  }
+  restore();
+  return what;
+}
+
+TEST(FpEnvironment, FlushToZeroAndDenormalsAreZeroStopARun) {
+#if defined(__x86_64__) || defined(__i386__)
+  formats::Module m = load(vertex_text(kConsts, "  MUL o0, i0, c0\n"));
+  smash::ShaderUnit unit(m, 0, "ftz", Precision::Accurate);
+  const unsigned csr = _mm_getcsr();
+  constexpr unsigned kFlushToZero = 1u << 15, kDenormalsAreZero = 1u << 6;
+  for (unsigned bit : {kFlushToZero, kDenormalsAreZero}) {
+    const std::string what = error_in_environment(
+        unit, m, [&] { _mm_setcsr(csr | bit); }, [&] { _mm_setcsr(csr); });
+    EXPECT_NE(what.find("program 'ftz' level 0 cannot run"), std::string::npos) << what;
+    EXPECT_NE(what.find(bit == kFlushToZero ? "flush-to-zero" : "denormals-are-zero"), std::string::npos) << what;
+  }
+  EXPECT_EQ(_mm_getcsr(), csr);
+  smash::Batch b(4, 3, 3);
+  EXPECT_NO_THROW(unit.run(b, m.constants));
+#else
+  GTEST_SKIP() << "MXCSR is x86's";
+#endif
+}
+
+TEST(FpEnvironment, ARoundingModeOtherThanNearestStopsARun) {
+  formats::Module m = load(vertex_text(kConsts, "  MUL o0, i0, c0\n"));
+  smash::ShaderUnit unit(m, 0, "round", Precision::Half);
+  const std::string what = error_in_environment(
+      unit, m, [] { std::fesetround(FE_UPWARD); }, [] { std::fesetround(FE_TONEAREST); });
+  EXPECT_NE(what.find("rounding mode"), std::string::npos) << what;
+  smash::Batch b(4, 3, 3);
+  EXPECT_NO_THROW(unit.run(b, m.constants));
 }
 
 }  // namespace

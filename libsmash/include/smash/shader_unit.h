@@ -130,8 +130,10 @@ class ShaderUnit {
   // Runs every lane of `batch`. `constants` is the constant table (the
   // module's, with attributes updated): at least as many registers as the
   // module's table. `textures` may be null when the program does no lookup.
-  // Throws MachineError (budget exceeded, lookup without texture units) and
-  // std::invalid_argument (batch shaped for another program).
+  // Throws MachineError (budget exceeded, lookup without texture units, a
+  // thread whose floating-point environment is not SPEC 7.1's:
+  // formats::math::fp_environment_problem) and std::invalid_argument (batch
+  // shaped for another program).
   void run(Batch& batch, std::span<const formats::Vec4> constants, TextureUnits* textures = nullptr,
            Stats* stats = nullptr);
 

@@ -378,14 +378,15 @@ class Context::Impl {
     Stats unit_stats;
   };
 
-  // Whether the fragment program needs whole 2x2 quads: DDX/DDY, or an
-  // implicit-derivative lookup whose sampler chooses a level of detail. If
-  // not, helper lanes are not modeled: only covered pixels are shaded.
+  // Whether the fragment program needs whole 2x2 quads: an instruction that
+  // reads its quad (kQuadRead), unless it is a lookup whose sampler has no
+  // level of detail to choose. If not, helper lanes are not modeled: only
+  // covered pixels are shaded.
   bool fragment_needs_quads() const {
     for (const formats::Instruction& ins : level(1).program.code) {
-      if (ins.op == formats::Opcode::Ddx || ins.op == formats::Opcode::Ddy) return true;
-      bool implicit = ins.op == formats::Opcode::Tex || ins.op == formats::Opcode::Txp || ins.op == formats::Opcode::Txb;
-      if (!implicit) continue;
+      const formats::OpInfo& info = ins.info();
+      if (!info.has(formats::kQuadRead)) continue;
+      if (!info.has(formats::kTexture)) return true;
       const Sampler* smp = textures.sampler(ins.src[ins.src_count() - 1].index);
       if (!smp || smp->mip != MipFilter::None || smp->min != smp->mag) return true;
     }

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "formats/semantics/fp_env.h"
 #include "smash/machine_error.h"
 #include "unit/interpreter.h"
 
@@ -63,6 +64,10 @@ void LevelWorker::run(Batch& batch, std::span<const formats::Vec4> constants, Te
                                 " constant registers, but " + std::to_string(constants.size()) + " were given");
   if (s.uses_textures && !textures)
     throw MachineError(program + " does texture lookups, but no texture units were given to run it");
+  // Checked per run, not per lane: the host application may change the
+  // thread's environment between draws, and reading it is cheap.
+  if (const std::string problem = formats::math::fp_environment_problem(); !problem.empty())
+    throw MachineError(program + " cannot run: " + problem);
   execute(batch, constants, textures, stats);
 }
 

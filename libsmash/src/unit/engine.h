@@ -34,7 +34,10 @@
 //    engine.
 //  - Errors. LevelWorker::run throws std::invalid_argument for a batch or
 //    constant table shaped for another program, and MachineError for a
-//    lookup without texture units and an exceeded instruction budget. After an exception the batch's
+//    lookup without texture units, a thread whose floating-point
+//    environment is not SPEC 7.1's (flush-to-zero, denormals-are-zero, a
+//    rounding mode other than nearest: formats::math::fp_environment_problem)
+//    and an exceeded instruction budget. After an exception the batch's
 //    outputs are unspecified; the worker stays usable.
 //  - Threads. A LevelEngine is immutable once created: make_worker() and
 //    shape() may be called from any thread at once. A LevelWorker holds
@@ -102,8 +105,9 @@ class LevelWorker {
 
  protected:
   explicit LevelWorker(std::shared_ptr<const LevelShape> shape);
-  // Called by run() with a batch and constants of the right shape and
-  // texture units where the program needs them.
+  // Called by run() with a batch and constants of the right shape, texture
+  // units where the program needs them, in a conforming floating-point
+  // environment.
   virtual void execute(Batch& batch, std::span<const formats::Vec4> constants, TextureUnits* textures,
                        Stats* stats) = 0;
 
