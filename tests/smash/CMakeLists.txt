@@ -6,6 +6,7 @@ add_executable(smash_unit_test
   control_flow_test.cpp
   host_program_test.cpp
   extremes_test.cpp
+  loop_mask_test.cpp
   engine_test.cpp
 )
 target_link_libraries(smash_unit_test PRIVATE smash formats GTest::gtest_main)

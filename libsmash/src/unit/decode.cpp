@@ -152,7 +152,7 @@ DecodedProgram decode(const formats::Module& m, const formats::Level& level, std
   p.layout.constants = uint32_t(p.broadcast_constants.size());
   const RowMap rows{p.layout, slot_of};
 
-  const std::vector<bool> unmasked = unmasked_writes(code);
+  const std::vector<bool> unmasked = unmasked_writes(code, p.fragment);
   const std::vector<bool> compact = compacting_loops(code, p.fragment);
   p.code.reserve(code.size());
   for (size_t pc = 0; pc < code.size(); ++pc) {

@@ -51,9 +51,19 @@ class ComponentSet {
 
 // The components a write in the direct body of `loop` must leave as they
 // are in the lanes it does not run for, because some lane can still read
-// them there: those read after the loop before an unconditional write (a
-// lane that left the loop reads its own value).
-ComponentSet components_masks_keep(std::span<const Instruction> code, const LoopSpan& loop) {
+// them there:
+//  - those read after the loop before an unconditional write (a lane that
+//    left the loop reads its own value);
+//  - at a fragment level, everything a quad-reading instruction (DDX, DDY,
+//    a lookup with implicit derivatives) reads from the loop on, whatever
+//    is written in between. Such an instruction reads the register of every
+//    lane of its quad, active or not (SPEC 7.4): inside the loop that
+//    includes neighbours that have left it, which must still hold what they
+//    last wrote; after it, neighbours that did not run an overwriting write
+//    hold what the loop left (padding lanes of a partial quad; and killed
+//    lanes, were KIL to stop a lane as SPEC 7.5 reads rather than demote it
+//    as this machine does).
+ComponentSet components_masks_keep(std::span<const Instruction> code, const LoopSpan& loop, bool fragment) {
   ComponentSet keep, overwritten;
   int depth = 0;
   for (size_t q = loop.end + 1; q < code.size(); ++q) {
@@ -65,6 +75,8 @@ ComponentSet components_masks_keep(std::span<const Instruction> code, const Loop
       for (int c = 0; c < 4; ++c)
         if (in.dst.mask >> c & 1) overwritten.add(in.dst.file, in.dst.index, c);
   }
+  for (size_t q = loop.begin; q < code.size(); ++q)
+    if (reads_quad(code[q], fragment)) keep.add_sources(code[q]);
   return keep;
 }
 
@@ -107,10 +119,10 @@ bool reads_quad(const Instruction& in, bool fragment) { return fragment && in.in
 // plain store instead of a blend. In libsh's loops this holds for the
 // body's temporaries, all but the loop-carried values read after the loop.
 // Outputs are reported at the end, so their writes always keep the mask.
-std::vector<bool> unmasked_writes(std::span<const Instruction> code) {
+std::vector<bool> unmasked_writes(std::span<const Instruction> code, bool fragment) {
   std::vector<bool> unmasked(code.size(), false);
   for (const LoopSpan& loop : outermost_loops(code)) {
-    const ComponentSet keep = components_masks_keep(code, loop);
+    const ComponentSet keep = components_masks_keep(code, loop, fragment);
     int depth = 1;
     for (size_t q = loop.begin + 1; q < loop.end; ++q) {
       const Instruction& in = code[q];

@@ -35,7 +35,7 @@ bool reads_quad(const formats::Instruction& in, bool fragment);
 
 // Per instruction: its write may store every lane of a lane group, active
 // or not (see the definition for when no lane can tell the difference).
-std::vector<bool> unmasked_writes(std::span<const formats::Instruction> code);
+std::vector<bool> unmasked_writes(std::span<const formats::Instruction> code, bool fragment);
 
 // Per instruction: true at the LOOP and the ENDLOOP of a loop whose lanes
 // may be moved between lane groups at its back edge.
