@@ -1,10 +1,12 @@
 // The SMASH shader unit: runs one level's program over a batch of lanes.
 //
-// Registers are stored structure-of-arrays: for every register and
-// component a contiguous array of kBatchWidth lanes, so one decoded
-// instruction does the work of all lanes in a tight loop. The program is
-// decoded once, when the unit is bound (register pointers, swizzles,
-// modifiers, masks and control-flow targets resolved); running a batch does
+// A ShaderUnit is the interpreter engine with one worker (the pipeline runs
+// engines through libsmash/src/unit/engine.h; docs/engine.md). Registers are
+// stored structure-of-arrays: for every register and component a contiguous
+// array of kBatchWidth lanes, so one decoded instruction does the work of
+// all lanes in a tight loop. The program is decoded once, when the unit is
+// bound (register pointers, swizzles, modifiers, masks, control-flow
+// targets and each instruction's handler resolved); running a batch does
 // no table lookups and no index checks (the module was validated by
 // formats::read_smb).
 //
@@ -128,8 +130,10 @@ class ShaderUnit {
   // Runs every lane of `batch`. `constants` is the constant table (the
   // module's, with attributes updated): at least as many registers as the
   // module's table. `textures` may be null when the program does no lookup.
-  // Throws MachineError (budget exceeded, lookup without texture units) and
-  // std::invalid_argument (batch shaped for another program).
+  // Throws MachineError (budget exceeded, lookup without texture units, a
+  // thread whose floating-point environment is not SPEC 7.1's:
+  // formats::math::fp_environment_problem) and std::invalid_argument (batch
+  // shaped for another program).
   void run(Batch& batch, std::span<const formats::Vec4> constants, TextureUnits* textures = nullptr,
            Stats* stats = nullptr);
 
