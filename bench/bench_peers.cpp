@@ -369,7 +369,7 @@ void main() {
 }
 )";
 
-// Ken Perlin's improved noise (the machine's NOISE, libsmash/src/math/noise.cpp),
+// Ken Perlin's improved noise (the machine's NOISE, formats/src/math/noise.cpp),
 // the permutation table in a uniform array.
 const char* kMarbleFs = R"(#version 330 core
 in vec4 ax;

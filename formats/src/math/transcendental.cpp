@@ -1,4 +1,4 @@
-// The machine's transcendental functions, accurate and fast (see smash_math.h).
+// The machine's transcendental functions, accurate and fast (see formats/semantics/math.h).
 //
 // Determinism: everything here is plain IEEE arithmetic (+ - * / and sqrt,
 // on float, double and integers), compiled with -ffp-contract=off and
@@ -483,7 +483,7 @@ void cos_accurate(const float* x, float* out, std::size_t n) {
 
 // =============================================================== fast
 // (flush_denormal, rcp_fast, rsqrt_fast and sqrt_fast are inline in
-// smash_math.h.)
+// formats/semantics/math.h.)
 
 float exp2_fast(float x) {
   x = ftz(x);

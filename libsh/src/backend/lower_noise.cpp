@@ -3,7 +3,7 @@
 //
 // The texture "sh_noise_hash" is 1D, 512 texels, one channel: texel i holds
 // P[i & 255] / 255 with P the permutation of the reference implementation
-// (the same table the machine uses, libsmash/src/math/noise.cpp), so every
+// (the same table the machine uses, formats/src/math/noise.cpp), so every
 // index the algorithm forms (at most 511) is in range whatever the wrap
 // mode, and u8 storage holds the values exactly. A lookup samples texel i
 // at its centre (i + 0.5) / 512 with TXD and zero derivatives, so MIP level

@@ -25,7 +25,8 @@
 //
 // Precision (smash/precision.h): Reference computes in double, Accurate and
 // Fast in float with the machine's own transcendentals, Half in float with
-// every value written to a temporary or output rounded to binary16.
+// every register a binary16 value (inputs and constants rounded as they are
+// loaded, results as they are stored).
 //
 // A ShaderUnit holds its register file: use one per thread.
 #pragma once

@@ -6,7 +6,7 @@
 // compiler's side (-ffp-contract=off, no fast-math: checked here at compile
 // time); the thread's side (flush-to-zero, denormals-are-zero and the
 // rounding mode, which a host application may change) is checked at run
-// time by check_fp_environment before the machine or the compiler computes.
+// time by fp_environment_problem before the machine or the compiler computes.
 #pragma once
 
 #include <string>
