@@ -66,11 +66,23 @@ TEST(Engine, AutoIsTheInterpreterAndNativeIsNotBuilt) {
   EXPECT_EQ(e->kind(), smash::EngineKind::Interpreter);
   EXPECT_EQ(smash::make_level_engine(smash::EngineKind::Interpreter, m, 0, "i", Precision::Half)->kind(),
             smash::EngineKind::Interpreter);
-  EXPECT_THROW(smash::make_level_engine(smash::EngineKind::Native, m, 0, "n", Precision::Accurate),
-               smash::MachineError);
+  try {
+    smash::make_level_engine(smash::EngineKind::Native, m, 0, "n", Precision::Accurate);
+    ADD_FAILURE() << "Native made an engine in a build without one";
+  } catch (const smash::EngineUnavailable& err) {
+    const std::string what = err.what();
+    // What, why and what to do, all three.
+    EXPECT_NE(what.find("no trusted native code for program 'n' level 0"), std::string::npos) << what;
+    EXPECT_NE(what.find("no native engine"), std::string::npos) << what;
+    EXPECT_NE(what.find("choose the engine 'auto' or 'interpreter'"), std::string::npos) << what;
+  }
   EXPECT_THROW(smash::make_level_engine(smash::EngineKind::Auto, m, 1, "none", Precision::Accurate),
                std::invalid_argument);
   EXPECT_EQ(smash::engine_kind_name(smash::EngineKind::Native), "native");
+  for (smash::EngineKind k : {smash::EngineKind::Auto, smash::EngineKind::Interpreter, smash::EngineKind::Native})
+    EXPECT_EQ(smash::engine_kind_from_name(smash::engine_kind_name(k)), k);
+  EXPECT_FALSE(smash::engine_kind_from_name("Native"));  // names are exact, as precision names are
+  EXPECT_FALSE(smash::engine_kind_from_name(""));
 }
 
 TEST(Engine, ShapeDescribesTheLevel) {

@@ -28,11 +28,13 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "formats/module.h"
+#include "smash/engine_kind.h"
 #include "smash/framebuffer.h"
 #include "smash/precision.h"
 #include "smash/raster.h"
@@ -61,6 +63,7 @@ struct RenderStats {
 
 struct ContextOptions {
   Precision precision = Precision::Accurate;
+  EngineKind engine = EngineKind::Auto;  // Context::set_engine
   uint32_t threads = 1;     // 0 = the cores available
   bool debug = false;       // check every vertex against the program's input layout
   bool stats = false;       // gather RenderStats
@@ -80,6 +83,19 @@ class Context {
   Context& operator=(const Context&) = delete;
 
   ContextOptions& options();
+
+  // The engine the next draws run their programs with (docs/engine.md).
+  // Any listed kind is accepted here, Native too: whether native code exists
+  // is a property of each program, so a draw that needs an engine the
+  // program lacks throws EngineUnavailable, before it writes any pixel.
+  // Throws ApiError for a value outside EngineKind.
+  void set_engine(EngineKind engine);
+  EngineKind engine() const;
+  // The engine that ran level `level` (0 vertex, 1 fragment) in the last
+  // draw that completed since the program was bound; nullopt before one.
+  // Never Auto: Auto resolves to the engine it picked. Throws ApiError for
+  // another level.
+  std::optional<EngineKind> last_engine(uint32_t level) const;
 
   // Binds an artifact (validated by formats::read_smb) under `name`: its
   // programs are downloaded to the units, its constants reset to the

@@ -8,10 +8,12 @@
 //   fragment stage FragmentBatch -> level-1 engine inputs -> outputs
 //   compositor     depth test and framebuffer write, in primitive order
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstring>
 #include <map>
+#include <optional>
 #include <thread>
 #include <utility>
 
@@ -178,6 +180,10 @@ class Context::Impl {
   uint32_t fragment_in_words = 0, fragment_out_words = 0;  // payload words of level 1's packets
   Precision units_precision = Precision::Accurate;
   uint64_t units_budget = 0;
+  EngineKind units_engine = EngineKind::Auto;
+  // The programs as the units received them, kept for make_units.
+  std::optional<formats::Module> vertex_module, fragment_module;
+  std::array<std::optional<EngineKind>, 2> last_engine;  // of the last completed draw
 
   // Immediate mode.
   bool in_primitive = false;
@@ -221,27 +227,47 @@ class Context::Impl {
     after_vertex.for_each([&](const PacketHeader& h, std::span<const uint32_t> p) { fragment_store.accept(h, p, after_fragment); });
     formats::ReadOptions ro;
     ro.source_name = name;
-    uint32_t n = thread_count();
-    vertex_workers.clear();
-    fragment_workers.clear();
-    vertex_engine.reset();
-    fragment_engine.reset();
-    vertex_batches.assign(n, Batch{});
-    UnitOptions uo;
-    uo.instruction_budget = options.instruction_budget;
-    formats::Module vm = formats::read_smb(vertex_store.bytes(), ro);
-    vertex_engine = make_level_engine(EngineKind::Auto, vm, 0, name, options.precision, uo);
-    for (uint32_t t = 0; t < n; ++t) vertex_workers.push_back(vertex_engine->make_worker());
+    drop_units();
+    vertex_module = formats::read_smb(vertex_store.bytes(), ro);
+    fragment_module.reset();
     if (m.levels.size() > 1) {
-      formats::Module fm = formats::read_smb(fragment_store.bytes(), ro);
-      fragment_engine = make_level_engine(EngineKind::Auto, fm, 1, name, options.precision, uo);
-      for (uint32_t t = 0; t < n; ++t) fragment_workers.push_back(fragment_engine->make_worker());
+      fragment_module = formats::read_smb(fragment_store.bytes(), ro);
       fragment_position_passes = position_passes_through(m.levels[1]);
       fragment_in_words = formats::plan_layout(m.levels[1].inputs).words;
       fragment_out_words = formats::plan_layout(m.levels[1].outputs).words;
     }
+  }
+
+  void drop_units() {
+    vertex_workers.clear();
+    fragment_workers.clear();
+    vertex_engine.reset();
+    fragment_engine.reset();
+  }
+
+  // Makes the engines of the downloaded program for the current options.
+  // Deferred from the download to the first draw that needs them, because
+  // the chosen engine may not exist for this program (EngineUnavailable)
+  // and that is the draw's failure, not the bind's; made before the draw
+  // touches anything, so a failure leaves the framebuffer as it was.
+  void make_units() {
+    drop_units();
+    uint32_t n = thread_count();
+    UnitOptions uo;
+    uo.instruction_budget = options.instruction_budget;
+    std::unique_ptr<LevelEngine> v = make_level_engine(options.engine, *vertex_module, 0, name, options.precision, uo);
+    std::unique_ptr<LevelEngine> f;
+    if (fragment_module)
+      f = make_level_engine(options.engine, *fragment_module, 1, name, options.precision, uo);
+    vertex_batches.assign(n, Batch{});
+    for (uint32_t t = 0; t < n; ++t) vertex_workers.push_back(v->make_worker());
+    if (f)
+      for (uint32_t t = 0; t < n; ++t) fragment_workers.push_back(f->make_worker());
+    vertex_engine = std::move(v);
+    fragment_engine = std::move(f);
     units_precision = options.precision;
     units_budget = options.instruction_budget;
+    units_engine = options.engine;
     if (!pool || pool_threads != n) {
       pool = std::make_unique<detail::ThreadPool>(n);
       pool_threads = n;
@@ -542,9 +568,9 @@ class Context::Impl {
     if (module.levels.size() < 2) throw ApiError("draw: the program '" + name + "' has no fragment level");
     if (fb.width() == 0) throw ApiError("draw: no framebuffer; call set_framebuffer (smFramebuffer) first");
     if (depth_test != DepthTest::Off) fb.ensure_depth();
-    if (units_precision != options.precision || pool_threads != thread_count() ||
-        units_budget != options.instruction_budget)
-      download(module);  // options changed since the program was bound
+    if (!vertex_engine || units_precision != options.precision || pool_threads != thread_count() ||
+        units_budget != options.instruction_budget || units_engine != options.engine)
+      make_units();  // first draw since the bind, or options changed
     if (hidden_precision != options.precision) recompute_hidden();  // the host program computes in the mode
     if (options.stats) {
       stats.host_to_vertex.packets += host.packets();
@@ -622,6 +648,7 @@ class Context::Impl {
         stats.raster.fragments_live += b.fragments_live;
       }
     }
+    last_engine = {vertex_engine->kind(), fragment_engine->kind()};
   }
 
   Precision hidden_precision = Precision::Accurate;  // the mode the hidden attributes were computed in
@@ -637,6 +664,22 @@ Context::~Context() = default;
 
 ContextOptions& Context::options() { return impl_->options; }
 
+void Context::set_engine(EngineKind engine) {
+  if (engine != EngineKind::Auto && engine != EngineKind::Interpreter && engine != EngineKind::Native)
+    throw ApiError("set_engine: " + std::to_string(unsigned(engine)) +
+                   " is not an engine; choose auto, interpreter or native");
+  impl_->options.engine = engine;
+}
+
+EngineKind Context::engine() const { return impl_->options.engine; }
+
+std::optional<EngineKind> Context::last_engine(uint32_t level) const {
+  if (level > 1)
+    throw ApiError("last_engine: level " + std::to_string(level) + " does not exist; a draw runs level 0 (vertex) "
+                   "and level 1 (fragment)");
+  return impl_->last_engine[level];
+}
+
 void Context::bind_program(const formats::Module& module, std::string name) {
   Impl& s = *impl_;
   if (s.in_primitive) throw ApiError("bind_program: called between begin and end");
@@ -644,6 +687,7 @@ void Context::bind_program(const formats::Module& module, std::string name) {
   s.module = module;
   s.vertex_in_plan = s.module.levels.empty() ? LayoutPlan{} : formats::plan_layout(s.module.levels[0].inputs);
   s.download(module);
+  s.last_engine = {};
   s.constants = module.constants;
   s.attribute_index.clear();
   for (size_t i = 0; i < module.attributes.size(); ++i) s.attribute_index[module.attributes[i].name] = i;

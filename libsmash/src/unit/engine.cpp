@@ -20,6 +20,12 @@ std::string_view engine_kind_name(EngineKind kind) {
   return "?";
 }
 
+std::optional<EngineKind> engine_kind_from_name(std::string_view name) {
+  for (EngineKind k : {EngineKind::Auto, EngineKind::Interpreter, EngineKind::Native})
+    if (engine_kind_name(k) == name) return k;
+  return std::nullopt;
+}
+
 const formats::Level& find_level(const formats::Module& m, uint32_t level, const std::string& name) {
   for (const formats::Level& l : m.levels)
     if (l.level == level) return l;
@@ -76,10 +82,16 @@ LevelEngine::~LevelEngine() = default;
 
 std::unique_ptr<LevelEngine> make_level_engine(EngineKind kind, const formats::Module& m, uint32_t level,
                                                std::string name, Precision precision, UnitOptions options) {
+  // Native code is loaded only from the trusted per-user cache or a path the
+  // host names (docs/engine.md); this build has no native engine, so no such
+  // code can exist and the failure names the way out rather than falling
+  // back: a host that asked for Native wants to know it did not get it.
   if (kind == EngineKind::Native)
-    throw MachineError("program '" + name + "': the native engine is not part of this build (issue 17); use " +
-                       std::string(engine_kind_name(EngineKind::Auto)) + " or " +
-                       std::string(engine_kind_name(EngineKind::Interpreter)));
+    throw EngineUnavailable("no trusted native code for program '" + name + "' level " + std::to_string(level) +
+                            ": this build of libsmash has no native engine, so no native code can be loaded "
+                            "(issue 17); choose the engine '" + std::string(engine_kind_name(EngineKind::Auto)) +
+                            "' or '" + std::string(engine_kind_name(EngineKind::Interpreter)) +
+                            "', or build the program's native code with shc build once it can make it");
   return interpreter::make_interpreter(m, level, std::move(name), precision, options);
 }
 

@@ -57,17 +57,12 @@
 #include <string_view>
 
 #include "formats/module.h"
+#include "smash/engine_kind.h"
 #include "smash/precision.h"
 #include "smash/shader_unit.h"
 #include "smash/texture_units.h"
 
 namespace smash {
-
-// Which engine runs a context's shader units. Auto: the fastest available
-// that supports the program (today the interpreter); Native: code
-// generated per program (issue 17), an error where it is not available.
-enum class EngineKind : uint8_t { Auto, Interpreter, Native };
-std::string_view engine_kind_name(EngineKind kind);
 
 // What every engine knows of the level program it runs, the same for all.
 struct LevelShape {
@@ -137,7 +132,7 @@ class LevelEngine {
 
 // The engine of kind `kind` for level `level` of a validated module.
 // Throws std::invalid_argument if the module has no such level, and
-// MachineError for Native where no native engine is available.
+// EngineUnavailable for Native where the program has no trusted native code.
 std::unique_ptr<LevelEngine> make_level_engine(EngineKind kind, const formats::Module& m, uint32_t level,
                                                std::string name, Precision precision, UnitOptions options = {});
 
