@@ -425,6 +425,9 @@ RUNTIME_ERRORS = {
     "capi-instruction-budget": ("capi", "`load`, `smash_set_instruction_budget(ctx, 4)`, then a draw",
         "Raise the budget (`smash_set_instruction_budget`) if the program is meant to run longer; otherwise fix "
         "the loop that never ends."),
+    "capi-engine-unavailable": ("capi", "`load`, `smash_set_engine(ctx, SMASH_ENGINE_NATIVE)`, then a draw",
+        "Choose `SMASH_ENGINE_AUTO` or `SMASH_ENGINE_INTERPRETER` (`smash_set_engine`); this build has no native "
+        "engine (docs/engine.md, \"Choosing the engine\"). The framebuffer is left as it was."),
     "capi-read-framebuffer-size": ("capi", "`smash_read_framebuffer(ctx, buf, 64 * 48 * 3)` on a 64x48 framebuffer",
         "Pass exactly width x height x 4 bytes (floats for `smash_read_framebuffer_float`)."),
     "capi-read-without-framebuffer": ("capi", "`smash_read_framebuffer_float(ctx, buf, 16)` with no framebuffer",

@@ -211,6 +211,17 @@ std::vector<std::pair<const char*, std::function<smash_status(smash_context*)>>>
       {"set_depth_test", [](smash_context* c) { return smash_set_depth_test(c, SMASH_DEPTH_LESS); }},
       {"set_cull", [](smash_context* c) { return smash_set_cull(c, SMASH_CULL_BACK); }},
       {"set_precision", [](smash_context* c) { return smash_set_precision(c, SMASH_PRECISION_FAST); }},
+      {"set_engine", [](smash_context* c) { return smash_set_engine(c, SMASH_ENGINE_INTERPRETER); }},
+      {"get_engine",
+       [](smash_context* c) {
+         smash_engine e;
+         return smash_get_engine(c, &e);
+       }},
+      {"last_engine",
+       [](smash_context* c) {
+         smash_engine e;
+         return smash_last_engine(c, 0, &e);
+       }},
       {"set_threads", [](smash_context* c) { return smash_set_threads(c, 2); }},
       {"set_instruction_budget", [](smash_context* c) { return smash_set_instruction_budget(c, 100); }},
       {"draw_elements",
@@ -826,6 +837,57 @@ TEST(CApi, Stats) {
   EXPECT_EQ(smash_get_stats(ctx, nullptr), SMASH_ERROR_INVALID_ARGUMENT);
   EXPECT_EQ(smash_set_stats(ctx, 0), SMASH_OK);
   EXPECT_EQ(smash_context_destroy(ctx), SMASH_OK);
+}
+
+TEST(CApi, EngineChoice) {
+  Ctx ctx;
+  smash_engine e = SMASH_ENGINE_NATIVE;
+  ASSERT_EQ(smash_get_engine(ctx, &e), SMASH_OK);
+  EXPECT_EQ(e, SMASH_ENGINE_AUTO);
+  EXPECT_EQ(smash_set_engine(ctx, static_cast<smash_engine>(3)), SMASH_ERROR_INVALID_ARGUMENT);
+  EXPECT_TRUE(contains(ctx.error(), "smash_set_engine: engine 3 is not one of 0..2")) << ctx.error();
+  EXPECT_EQ(smash_set_engine(ctx, SMASH_ENGINE_MAX_ENUM), SMASH_ERROR_INVALID_ARGUMENT);
+  ASSERT_EQ(smash_get_engine(ctx, &e), SMASH_OK);
+  EXPECT_EQ(e, SMASH_ENGINE_AUTO);  // refused values change nothing
+  EXPECT_EQ(smash_get_engine(ctx, nullptr), SMASH_ERROR_INVALID_ARGUMENT);
+
+  ASSERT_EQ(smash_load(ctx, kPhong.c_str(), nullptr), SMASH_OK);
+  EXPECT_EQ(smash_last_engine(ctx, 0, &e), SMASH_ERROR_STATE);  // nothing drawn yet
+  EXPECT_TRUE(contains(ctx.error(), "no draw has completed")) << ctx.error();
+  setup_scene(ctx, 32);
+  Mesh m = sphere(16, 8);
+  ASSERT_EQ(draw_sphere(ctx, m), SMASH_OK) << ctx.error();
+  for (uint32_t level : {0u, 1u}) {
+    e = SMASH_ENGINE_AUTO;
+    ASSERT_EQ(smash_last_engine(ctx, level, &e), SMASH_OK) << ctx.error();
+    EXPECT_EQ(e, SMASH_ENGINE_INTERPRETER) << "AUTO reports what it picked, level " << level;
+  }
+  EXPECT_EQ(smash_last_engine(ctx, 2, &e), SMASH_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(smash_last_engine(ctx, 0, nullptr), SMASH_ERROR_INVALID_ARGUMENT);
+  const std::vector<uint8_t> auto_image = read_rgba8(ctx);
+
+  // Native is a valid choice; the draw that needs it fails and draws nothing.
+  ASSERT_EQ(smash_set_engine(ctx, SMASH_ENGINE_NATIVE), SMASH_OK) << ctx.error();
+  ASSERT_EQ(smash_get_engine(ctx, &e), SMASH_OK);
+  EXPECT_EQ(e, SMASH_ENGINE_NATIVE);
+  const float red[4] = {1, 0, 0, 1};
+  ASSERT_EQ(smash_clear(ctx, red), SMASH_OK);
+  const std::vector<uint8_t> before = read_rgba8(ctx);
+  EXPECT_EQ(draw_sphere(ctx, m), SMASH_ERROR_STATE);
+  EXPECT_TRUE(contains(ctx.error(), "smash_draw_elements: no trusted native code for program")) << ctx.error();
+  EXPECT_TRUE(contains(ctx.error(), "level 0")) << ctx.error();
+  EXPECT_TRUE(contains(ctx.error(), "'auto' or 'interpreter'")) << ctx.error();
+  EXPECT_EQ(read_rgba8(ctx), before);
+  ASSERT_EQ(smash_last_engine(ctx, 1, &e), SMASH_OK);  // still the last completed draw's
+  EXPECT_EQ(e, SMASH_ENGINE_INTERPRETER);
+
+  // Interpreter gives Auto's bytes, and the context is usable again.
+  ASSERT_EQ(smash_set_engine(ctx, SMASH_ENGINE_INTERPRETER), SMASH_OK);
+  setup_scene(ctx, 32);
+  ASSERT_EQ(draw_sphere(ctx, m), SMASH_OK) << ctx.error();
+  EXPECT_EQ(read_rgba8(ctx), auto_image);
+  ASSERT_EQ(smash_last_engine(ctx, 0, &e), SMASH_OK);
+  EXPECT_EQ(e, SMASH_ENGINE_INTERPRETER);
 }
 
 // ---- errors are per context and per thread; contexts run in parallel --------------------

@@ -541,6 +541,14 @@ const std::vector<CapiTrigger>& capi_triggers() {
          Arrays a;
          return smash_draw_arrays(ctx, SMASH_TRIANGLES, 3, a.params, a.components, 0, 3);
        }},
+      {"capi-engine-unavailable",
+       [](smash_context*& ctx) {
+         load_phong(ctx);
+         smash_set_framebuffer(ctx, 64, 64);
+         smash_set_engine(ctx, SMASH_ENGINE_NATIVE);
+         Arrays a;
+         return smash_draw_arrays(ctx, SMASH_TRIANGLES, 3, a.params, a.components, 0, 3);
+       }},
       {"capi-read-framebuffer-size",
        [](smash_context*& ctx) {
          smash_set_framebuffer(ctx, 64, 48);

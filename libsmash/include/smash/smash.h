@@ -21,7 +21,7 @@
  *    SMASH_ERROR_INVALID_HANDLE. Handle values are never reused.
  *  - After any error the context is left usable, in the state it had before
  *    the failing call (a draw that fails half way may have written part of
- *    the framebuffer).
+ *    the framebuffer; one whose engine is unavailable writes nothing).
  *  - Contexts are independent: two contexts may be used from two threads at
  *    once. Calls on one context are serialized by a lock in the context, but
  *    a host should not depend on interleaving calls on one context from
@@ -87,6 +87,14 @@ typedef enum smash_precision {
   SMASH_PRECISION_HALF = 3,      /* fp16 storage of temporaries and outputs */
   SMASH_PRECISION_MAX_ENUM = 0x7FFFFFFF
 } smash_precision;
+
+/* Which engine runs the programs (smash_set_engine, docs/engine.md). */
+typedef enum smash_engine {
+  SMASH_ENGINE_AUTO = 0,        /* the fastest available for the program (today the interpreter) */
+  SMASH_ENGINE_INTERPRETER = 1, /* always the interpreter */
+  SMASH_ENGINE_NATIVE = 2,      /* native code built per program; a draw fails where there is none */
+  SMASH_ENGINE_MAX_ENUM = 0x7FFFFFFF
+} smash_engine;
 
 typedef enum smash_primitive {
   SMASH_TRIANGLES = 0,
@@ -295,6 +303,21 @@ SMASH_API smash_status smash_clear(smash_context* ctx, const float rgba[4]);
 SMASH_API smash_status smash_set_depth_test(smash_context* ctx, smash_depth_test test);
 SMASH_API smash_status smash_set_cull(smash_context* ctx, smash_cull cull);
 SMASH_API smash_status smash_set_precision(smash_context* ctx, smash_precision precision);
+/* The engine of the later draws; default SMASH_ENGINE_AUTO. Any listed value
+ * is accepted (SMASH_ENGINE_NATIVE too): native code belongs to a program,
+ * so it is the draw that needs it which fails, with SMASH_ERROR_STATE and a
+ * message naming the program and level ("no trusted native code for
+ * program ..."), before it writes any pixel. This build has no native
+ * engine: every draw with SMASH_ENGINE_NATIVE fails so; choose
+ * SMASH_ENGINE_AUTO or SMASH_ENGINE_INTERPRETER. A value outside the enum
+ * gives SMASH_ERROR_INVALID_ARGUMENT. */
+SMASH_API smash_status smash_set_engine(smash_context* ctx, smash_engine engine);
+SMASH_API smash_status smash_get_engine(smash_context* ctx, smash_engine* out);
+/* The engine that ran level `level` (0 vertex, 1 fragment) in the last draw
+ * that completed since smash_load: SMASH_ENGINE_INTERPRETER or
+ * SMASH_ENGINE_NATIVE, never AUTO (AUTO reports what it picked). Before such
+ * a draw: SMASH_ERROR_STATE; another level: SMASH_ERROR_INVALID_ARGUMENT. */
+SMASH_API smash_status smash_last_engine(smash_context* ctx, uint32_t level, smash_engine* out);
 /* 0 = every core. The image is the same bytes for every thread count. */
 SMASH_API smash_status smash_set_threads(smash_context* ctx, uint32_t threads);
 SMASH_API smash_status smash_set_instruction_budget(smash_context* ctx, uint64_t budget);

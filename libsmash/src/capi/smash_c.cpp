@@ -17,6 +17,7 @@
 #include <memory>
 #include <mutex>
 #include <new>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -144,6 +145,10 @@ smash_status guard(const char* fn, ContextObject* obj, Body&& body, bool draw = 
     return record(obj, f.status, fn, f.message);
   } catch (const formats::FormatError& e) {
     return record(obj, status_of_format_error(e), fn, e.what());
+  } catch (const smash::EngineUnavailable& e) {
+    // The program did not fail: the context's engine choice does not fit
+    // it, which the host changes (smash_set_engine) like any other state.
+    return record(obj, SMASH_ERROR_STATE, fn, e.what());
   } catch (const smash::MachineError& e) {
     return record(obj, SMASH_ERROR_MACHINE, fn, e.what());
   } catch (const smash::TextureError& e) {
@@ -734,6 +739,30 @@ SMASH_API smash_status smash_set_cull(smash_context* ctx, smash_cull cull) {
 SMASH_API smash_status smash_set_precision(smash_context* ctx, smash_precision precision) {
   return with_context("smash_set_precision", ctx, [&](smash::Context& c) {
     c.options().precision = checked_enum<smash::Precision>(precision, 4, "precision");
+  });
+}
+
+SMASH_API smash_status smash_set_engine(smash_context* ctx, smash_engine engine) {
+  return with_context("smash_set_engine", ctx, [&](smash::Context& c) {
+    c.set_engine(checked_enum<smash::EngineKind>(engine, 3, "engine"));
+  });
+}
+
+SMASH_API smash_status smash_get_engine(smash_context* ctx, smash_engine* out) {
+  return with_context("smash_get_engine", ctx, [&](smash::Context& c) {
+    need(out, "out");
+    *out = static_cast<smash_engine>(c.engine());
+  });
+}
+
+SMASH_API smash_status smash_last_engine(smash_context* ctx, uint32_t level, smash_engine* out) {
+  return with_context("smash_last_engine", ctx, [&](smash::Context& c) {
+    need(out, "out");
+    if (level > 1)
+      fail(SMASH_ERROR_INVALID_ARGUMENT, "level " + std::to_string(level) + " does not exist; give 0 (vertex) or 1 (fragment)");
+    std::optional<smash::EngineKind> k = c.last_engine(level);
+    if (!k) fail(SMASH_ERROR_STATE, "no draw has completed since the program was loaded; draw first");
+    *out = static_cast<smash_engine>(*k);
   });
 }
 
