@@ -6,6 +6,7 @@ import pytest
 
 import render_phong
 import smash
+from smash.geometry import make_sphere
 
 
 @pytest.fixture
@@ -152,3 +153,29 @@ def test_limits(artifacts):
 def assert_usable_after_load(ctx, artifacts):
     ctx.load(artifacts / "phong.smb", artifacts / "phong.json")
     assert_usable(ctx)
+
+
+def test_native_engine_is_unavailable_and_draws_nothing(ctx):
+    ctx.set_engine("native")  # a valid choice: the draw that needs native code fails
+    assert ctx.engine is smash.Engine.NATIVE
+    render_phong.setup(ctx, 16)
+    ctx.clear([1, 0, 0, 1])
+    before = ctx.framebuffer()
+    s = make_sphere(8, 4)
+    with pytest.raises(smash.StateError, match=r"no trusted native code for program .* level 0") as e:
+        ctx.draw_elements("triangles", [s.uvs, s.normals, s.positions], s.indices)
+    assert "'auto' or 'interpreter'" in e.value.message
+    assert np.array_equal(ctx.framebuffer(), before)
+    assert ctx.last_engine(0) is None
+    ctx.set_engine(smash.Engine.AUTO)
+    render_phong.render(ctx, 16)
+    assert ctx.last_engine(1) is smash.Engine.INTERPRETER
+
+
+def test_bad_engine():
+    with pytest.raises(smash.InvalidArgumentError, match="engine: 'gpu' is not one of auto, interpreter, native"):
+        smash.Context(engine="gpu")
+    with smash.Context() as c:
+        with pytest.raises(smash.InvalidArgumentError, match="engine"):
+            c.set_engine(7)
+        assert c.engine is smash.Engine.AUTO

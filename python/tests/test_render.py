@@ -87,3 +87,26 @@ def test_stats_and_precision(artifacts):
 def test_library_found():
     assert smash.version() == "0.1.0"
     assert smash.library_path()
+
+
+def test_engine_choice_and_stats(artifacts):
+    with render(artifacts, 32, stats=True) as auto:
+        assert auto.engine is smash.Engine.AUTO
+        st = auto.stats()
+        # AUTO reports what it picked for each level, never AUTO itself.
+        assert st["vertex_engine"] is smash.Engine.INTERPRETER
+        assert st["fragment_engine"] is smash.Engine.INTERPRETER
+        expected = auto.framebuffer()
+    with render(artifacts, 32, engine="interpreter") as ctx:
+        assert ctx.engine is smash.Engine.INTERPRETER
+        assert ctx.last_engine(0) is smash.Engine.INTERPRETER
+        assert np.array_equal(ctx.framebuffer(), expected)
+
+
+def test_engine_before_a_draw(artifacts):
+    with smash.Context() as ctx:
+        ctx.load(artifacts / "phong.smb", artifacts / "phong.json")
+        assert ctx.last_engine(0) is None and ctx.last_engine(1) is None
+        assert ctx.stats()["fragment_engine"] is None
+        ctx.engine = smash.Engine.INTERPRETER
+        assert ctx.engine is smash.Engine.INTERPRETER

@@ -23,7 +23,7 @@ from ._lib import LibraryNotFound, library_path
 __all__ = [
     "Context", "Texture", "Error", "InvalidHandleError", "InvalidArgumentError", "SmashIOError",
     "FormatError", "MismatchError", "UnknownNameError", "StateError", "MachineError", "InternalError",
-    "LibraryNotFound", "Status", "Precision", "Primitive", "DepthTest", "Cull", "TextureTarget", "TexelFormat",
+    "LibraryNotFound", "Status", "Precision", "Engine", "Primitive", "DepthTest", "Cull", "TextureTarget", "TexelFormat",
     "Filter", "MipFilter", "Wrap", "version", "library_path", "limit_names",
 ]
 
@@ -50,6 +50,15 @@ class Precision(enum.IntEnum):
     ACCURATE = 1
     FAST = 2
     HALF = 3
+
+
+class Engine(enum.IntEnum):
+    """Which engine runs the programs (docs/engine.md): AUTO picks the fastest available for the program
+    (today the interpreter); NATIVE makes a draw fail with StateError where the program has no trusted
+    native code, which in this build is always."""
+    AUTO = 0
+    INTERPRETER = 1
+    NATIVE = 2
 
 
 class Primitive(enum.IntEnum):
@@ -364,12 +373,12 @@ class Context:
     """A SMASH machine with its state (program, attributes, textures, framebuffer).
 
     Context(precision="accurate", threads=1, instruction_budget=None,
-    debug=False, stats=False); threads=0 uses every core (the image does not
+    debug=False, stats=False, engine="auto"); threads=0 uses every core (the image does not
     depend on the thread count). Use it as a context manager, or call close().
     """
 
     def __init__(self, precision: Any = "accurate", threads: int = 1, instruction_budget: Optional[int] = None,
-                 debug: bool = False, stats: bool = False):
+                 debug: bool = False, stats: bool = False, engine: Any = "auto"):
         self._handle = None
         lib = _lib.lib()
         opts = _lib.Options()
@@ -380,9 +389,11 @@ class Context:
             opts.instruction_budget = int(instruction_budget)
         opts.debug = 1 if debug else 0
         opts.stats = 1 if stats else 0
+        kind = _enum(Engine, engine, "engine")  # before creating: a bad name leaves nothing to close
         out = ctypes.c_void_p()
         _raise(lib.smash_context_create(ctypes.byref(opts), ctypes.byref(out)))
         self._handle = out
+        self.set_engine(kind)
 
     # -- lifetime
     def close(self) -> None:
@@ -541,6 +552,35 @@ class Context:
     def set_precision(self, precision: Any) -> None:
         self._call("smash_set_precision", int(_enum(Precision, precision, "precision")))
 
+    def set_engine(self, engine: Any) -> None:
+        """Engine.AUTO, INTERPRETER or NATIVE (or its name). NATIVE is accepted here; the draw that needs
+        native code the program lacks raises StateError and leaves the framebuffer as it was."""
+        self._call("smash_set_engine", int(_enum(Engine, engine, "engine")))
+
+    @property
+    def engine(self) -> Engine:
+        out = ctypes.c_int()
+        self._call("smash_get_engine", ctypes.byref(out))
+        return Engine(out.value)
+
+    @engine.setter
+    def engine(self, engine: Any) -> None:
+        self.set_engine(engine)
+
+    def last_engine(self, level: int) -> Optional[Engine]:
+        """The engine that ran level 0 (vertex) or 1 (fragment) in the last draw that completed since
+        load(), never AUTO; None before such a draw."""
+        if level not in (0, 1):
+            raise InvalidArgumentError(Status.INVALID_ARGUMENT,
+                                       f"last_engine: level {level!r} does not exist; give 0 (vertex) or 1 (fragment)")
+        out = ctypes.c_int()
+        h = self._h()
+        status = _lib.lib().smash_last_engine(h, int(level), ctypes.byref(out))
+        if status == Status.STATE:
+            return None
+        _raise(status, h)
+        return Engine(out.value)
+
     def set_threads(self, threads: int) -> None:
         self._call("smash_set_threads", int(threads))
 
@@ -616,10 +656,13 @@ class Context:
     def set_stats(self, enable: bool = True) -> None:
         self._call("smash_set_stats", 1 if enable else 0)
 
-    def stats(self) -> Dict[str, int]:
+    def stats(self) -> Dict[str, Any]:
+        """The counters of the draws so far, and vertex_engine / fragment_engine: the Engine that ran each
+        level in the last completed draw (None before one)."""
         s = _lib.Stats()
         self._call("smash_get_stats", ctypes.byref(s))
         return {"vertices": s.vertices, "triangles": s.triangles, "vertex_instructions": s.instructions[0],
                 "fragment_instructions": s.instructions[1], "fragments_shaded": s.fragments_shaded,
                 "fragments_killed": s.fragments_killed, "fragments_written": s.fragments_written,
-                "helper_lanes": s.helper_lanes, "texture_lookups": s.texture_lookups}
+                "helper_lanes": s.helper_lanes, "texture_lookups": s.texture_lookups,
+                "vertex_engine": self.last_engine(0), "fragment_engine": self.last_engine(1)}
