@@ -44,6 +44,7 @@ struct Result {
   double median_ms = 0;
   uint32_t vertex_bytes = 0, fragment_bytes = 0;
   double max_abs = 0, rmse = 0, psnr = 0, bad_share = 0;
+  std::string engines[2];  // what ran levels 0 and 1 (Auto resolved)
 };
 
 smash::Texture convert(const smash::Texture& t, smash::TexelFormat f) {
@@ -79,9 +80,11 @@ struct Image {
   std::vector<float> rgba;
 };
 
-Image render(const smash::Scene& s, smash::Precision p, uint32_t threads, int runs, double& median_ms) {
+Image render(const smash::Scene& s, smash::Precision p, smash::EngineKind engine, uint32_t threads, int runs,
+             Result& r) {
   smash::ContextOptions o;
   o.precision = p;
+  o.engine = engine;
   o.threads = threads;
   smash::Context ctx(o);
   std::vector<double> ms;
@@ -91,7 +94,11 @@ Image render(const smash::Scene& s, smash::Precision p, uint32_t threads, int ru
     ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a).count());
   }
   std::sort(ms.begin(), ms.end());
-  median_ms = ms[ms.size() / 2];
+  r.median_ms = ms[ms.size() / 2];
+  for (uint32_t level : {0u, 1u}) {
+    std::optional<smash::EngineKind> e = ctx.last_engine(level);
+    r.engines[level] = e ? std::string(smash::engine_kind_name(*e)) : "none";
+  }
   return {ctx.framebuffer().width(), ctx.framebuffer().height(), ctx.framebuffer().color()};
 }
 
@@ -186,7 +193,7 @@ void plot(const std::string& path, const std::vector<Result>& rs, const std::str
 void add_bench_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("bench", "Measure speed against accuracy for a scene: every precision mode and storage variant");
   struct Args {
-    std::string scene, modes = "reference,accurate,fast,half", csv, json, plot, size;
+    std::string scene, modes = "reference,accurate,fast,half", csv, json, plot, size, engine = "auto";
     int runs = 3, threads = 1;
     bool no_storage = false;
   };
@@ -196,12 +203,19 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--runs", a->runs, "Renders per variant (the median is reported)")->check(CLI::Range(1, 1000))->capture_default_str();
   cmd->add_option("--threads", a->threads, "Threads to shade with (0 = the cores available)")->check(CLI::Range(0, 64))->capture_default_str();
   cmd->add_option("--size", a->size, "Resolution WIDTHxHEIGHT (overrides the scene)");
+  cmd->add_option("--engine", a->engine,
+                  "Engine of every variant: auto (the fastest available; today the interpreter), interpreter, "
+                  "or native (fails: this build has no native engine)")
+      ->capture_default_str();
   cmd->add_option("--csv", a->csv, "Write the table as CSV");
   cmd->add_option("--json", a->json, "Write the table as JSON");
   cmd->add_option("--plot", a->plot, "Write a plot of error against time (PNG)");
   cmd->add_flag("--no-storage", a->no_storage, "Measure only the precision modes");
   add_limit_option(cmd);
   cmd->callback([a] {
+    std::optional<smash::EngineKind> engine = smash::engine_kind_from_name(a->engine);
+    if (!engine)
+      throw std::runtime_error("--engine '" + a->engine + "' is not an engine; use auto, interpreter or native");
     smash::Scene base = smash::load_scene(a->scene, reader_limits());
     if (!a->size.empty()) {
       size_t x = a->size.find('x');
@@ -238,7 +252,7 @@ void add_bench_command(CLI::App& app) {
       smash::Scene s = apply(base, v);
       Result r;
       r.variant = v;
-      Image img = render(s, v.precision, uint32_t(a->threads), a->runs, r.median_ms);
+      Image img = render(s, v.precision, *engine, uint32_t(a->threads), a->runs, r);
       if (results.empty()) reference = img;
       compare(reference, img, r);
       r.vertex_bytes = packet_bytes(s.module.levels[0].outputs);
@@ -248,7 +262,8 @@ void add_bench_command(CLI::App& app) {
     const double base_ms = results.front().median_ms;
     const double mpix = double(base.width) * base.height / 1e6;
     std::cout << a->scene << ": " << base.width << "x" << base.height << ", " << a->runs << " runs per variant, "
-              << a->threads << " thread(s); errors against the reference render\n";
+              << a->threads << " thread(s), engine " << a->engine << " (ran: level 0 " << results.front().engines[0]
+              << ", level 1 " << results.front().engines[1] << "); errors against the reference render\n";
     std::cout << std::left << std::setw(30) << "variant" << std::right << std::setw(10) << "ms" << std::setw(10)
               << "Mpix/s" << std::setw(9) << "speedup" << std::setw(8) << "B/vtx" << std::setw(8) << "B/frag"
               << std::setw(10) << "max abs" << std::setw(11) << "RMSE" << std::setw(9) << "PSNR" << std::setw(9)
@@ -270,7 +285,7 @@ void add_bench_command(CLI::App& app) {
       js.push_back({{"variant", r.variant.name}, {"median_ms", r.median_ms}, {"speedup", speedup},
                     {"bytes_per_vertex_packet", r.vertex_bytes}, {"bytes_per_fragment_packet", r.fragment_bytes},
                     {"max_abs", r.max_abs}, {"rmse", r.rmse}, {"psnr_db", std::isinf(r.psnr) ? nlohmann::json(nullptr) : nlohmann::json(r.psnr)},
-                    {"share_over_1_255", r.bad_share}});
+                    {"share_over_1_255", r.bad_share}, {"engines", nlohmann::json::array({r.engines[0], r.engines[1]})}});
     }
     if (!a->csv.empty()) write_text(a->csv, csv.str());
     if (!a->json.empty()) write_text(a->json, js.dump(2) + "\n");

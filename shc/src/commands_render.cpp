@@ -8,6 +8,7 @@
 #include <iomanip>
 #include <iostream>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -76,7 +77,8 @@ void parse_size(const std::string& text, uint32_t& w, uint32_t& h) {
 
 uint32_t packet_bytes(const formats::PacketLayout& layout) { return 4 * (1 + formats::plan_layout(layout).words); }
 
-void print_stats(const smash::RenderStats& s, const smash::Scene& scene, std::ostream& out) {
+void print_stats(const smash::Context& ctx, const smash::Scene& scene, std::ostream& out) {
+  const smash::RenderStats& s = ctx.stats();
   auto row = [&](const std::string& name, uint64_t v, const std::string& note = "") {
     out << "  " << std::left << std::setw(30) << name << std::right << std::setw(14) << v << (note.empty() ? "" : "  " + note)
         << "\n";
@@ -88,6 +90,11 @@ void print_stats(const smash::RenderStats& s, const smash::Scene& scene, std::os
   };
   const auto& levels = scene.module.levels;
   out << "render statistics\n";
+  for (uint32_t level : {0u, 1u}) {
+    std::optional<smash::EngineKind> e = ctx.last_engine(level);
+    out << "  " << std::left << std::setw(30) << ("engine, level " + std::to_string(level)) << std::right
+        << std::setw(14) << (e ? smash::engine_kind_name(*e) : "none") << "\n";
+  }
   row("vertices shaded", s.vertices);
   row("triangles", s.raster.triangles_in);
   row("  culled", s.raster.triangles_culled);
@@ -121,7 +128,7 @@ void print_stats(const smash::RenderStats& s, const smash::Scene& scene, std::os
 void add_render_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("render", "Render a scene file (docs/scene.md) and write the image");
   struct Args {
-    std::string scene, output, precision, size;
+    std::string scene, output, precision, size, engine = "auto";
     int threads = -1;
     bool stats = false, quiet = false;
   };
@@ -129,6 +136,10 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("scene", a->scene, "Scene file (JSON) to render")->required();
   cmd->add_option("-o,--output", a->output, "Image to write (default: the scene's \"output\", else the scene with .png)");
   cmd->add_option("--precision", a->precision, "Precision mode: reference, accurate, fast or half (overrides the scene)");
+  cmd->add_option("--engine", a->engine,
+                  "Engine to run the programs with: auto (the fastest available; today the interpreter), "
+                  "interpreter, or native (fails: this build has no native engine)")
+      ->capture_default_str();
   cmd->add_option("--threads", a->threads, "Threads to shade with, 0 = the cores available (overrides the scene)")
       ->check(CLI::Range(0, 64));
   cmd->add_option("--size", a->size, "Resolution WIDTHxHEIGHT (overrides the scene)");
@@ -136,6 +147,9 @@ void add_render_command(CLI::App& app) {
   cmd->add_flag("--quiet", a->quiet, "Print nothing but errors");
   add_limit_option(cmd);
   cmd->callback([a] {
+    std::optional<smash::EngineKind> engine = smash::engine_kind_from_name(a->engine);
+    if (!engine)
+      throw std::runtime_error("--engine '" + a->engine + "' is not an engine; use auto, interpreter or native");
     smash::Scene scene = smash::load_scene(a->scene, reader_limits());
     if (!a->precision.empty()) {
       scene.precision = smash::precision_from_name(a->precision);
@@ -153,6 +167,7 @@ void add_render_command(CLI::App& app) {
     options.precision = scene.precision.value_or(smash::Precision::Accurate);
     options.threads = scene.threads.value_or(0);
     options.stats = a->stats;
+    options.engine = *engine;
     smash::Context ctx(options);
     auto start = std::chrono::steady_clock::now();
     {
@@ -172,7 +187,7 @@ void add_render_command(CLI::App& app) {
                 << smash::precision_name(ctx.options().precision) << ", " << std::fixed << std::setprecision(2)
                 << seconds << " s)\n";
     }
-    if (a->stats) print_stats(ctx.stats(), scene, std::cout);
+    if (a->stats) print_stats(ctx, scene, std::cout);
   });
 }
 

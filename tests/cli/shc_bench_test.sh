@@ -25,7 +25,9 @@ rows = {r['variant']: r for r in json.load(open('$work/t.json'))}
 assert rows['reference']['psnr_db'] is None and rows['reference']['speedup'] == 1.0
 assert rows['half']['rmse'] > 0, rows['half']
 assert rows['accurate']['bytes_per_vertex_packet'] > 0
+assert all(r['engines'] == ['interpreter', 'interpreter'] for r in rows.values()), rows
 "
+check "the header names the engine" grep -q "engine auto (ran: level 0 interpreter, level 1 interpreter)" "$work/table.txt"
 check "the plot is a PNG" bash -c "head -c 8 '$work/t.png' | od -An -c | grep -q 'P   N   G'"
 check "no temporary files left" bash -c "! ls '$work' | grep -q tmp"
 
@@ -35,4 +37,11 @@ if [ $? -ne 0 ] && grep -q "'turbo' is not a precision mode" "$work/err.txt"; th
 "$shc" bench "$work/julia.json" --size 32by32 >"$work/out.txt" 2>"$work/err.txt"
 if [ $? -ne 0 ] && grep -q "expected WIDTHxHEIGHT" "$work/err.txt"; then passed=$((passed + 1)); else
   failed=$((failed + 1)); echo "FAILED: a bad size is refused"; cat "$work/err.txt"; fi
+"$shc" bench "$work/julia.json" --engine jit --runs 1 >"$work/out.txt" 2>"$work/err.txt"
+if [ $? -ne 0 ] && grep -q -- "--engine 'jit' is not an engine; use auto, interpreter or native" "$work/err.txt"; then
+  passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAILED: an unknown engine is refused"; cat "$work/err.txt"; fi
+"$shc" bench "$work/julia.json" --engine native --size 8x8 --runs 1 --no-storage >"$work/out.txt" 2>"$work/err.txt"
+if [ $? -ne 0 ] && grep -q "no trusted native code for program .* level 0" "$work/err.txt"; then
+  passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAILED: --engine native says it is unavailable"; cat "$work/err.txt"; fi
+check "--engine interpreter runs" bash -c "'$shc' bench '$work/julia.json' --engine interpreter --size 16x16 --runs 1 --no-storage --modes accurate | grep -q 'engine interpreter (ran: level 0 interpreter'"
 summary "shc bench"

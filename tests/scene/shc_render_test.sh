@@ -46,6 +46,12 @@ check "--stats prints the table" bash -c "'$shc' render '$work/scene.json' -o '$
   grep -Eq 'culled +[1-9]' '$work/stats.txt' && grep -Eq 'fragments shaded +[1-9]' '$work/stats.txt' &&
   grep -Eq 'texture lookups +[1-9]' '$work/stats.txt' && grep -Eq 'host -> vertex +11906 +[0-9]+ +36' '$work/stats.txt' &&
   grep -q 'bytes/packet' '$work/stats.txt'"
+check "--stats names the engine of each level" bash -c "'$shc' render '$work/scene.json' -o '$work/e.png' --size 32x32 --stats |
+  grep -Eq 'engine, level 0 +interpreter' && '$shc' render '$work/scene.json' -o '$work/e.png' --size 32x32 --stats |
+  grep -Eq 'engine, level 1 +interpreter'"
+check "--engine interpreter gives auto's image" bash -c "'$shc' render '$work/scene.json' -o '$work/ei.png' --size 64x64 --engine interpreter --quiet &&
+  '$shc' render '$work/scene.json' -o '$work/ea.png' --size 64x64 --engine auto --quiet && cmp '$work/ei.png' '$work/ea.png'"
+check "--help lists --engine" bash -c "'$shc' render --help | grep -q -- '--engine'"
 check "the julia scene renders" bash -c "'$shc' render '$work/julia_scene.json' --size 64x64 | grep -q julia_scene.png"
 check "a scene without output writes SCENE.png" bash -c "grep -v '\"output\"' '$work/scene.json' | sed 's/\"cull\": \"back\",/\"cull\": \"back\"/' >'$work/noout.json' &&
   '$shc' render '$work/noout.json' --size 32x32 --quiet && test -s '$work/noout.png'"
@@ -78,6 +84,11 @@ sed 's|"phong.smb"|"absent.smb"|' "$work/scene.json" >"$work/absent.json"
 fails_with "missing artifact" "/artifact: the artifact .*absent.smb' does not exist" "$shc" render "$work/absent.json" -o "$work/bad.png"
 fails_with "bad --size" "--size '12': expected WIDTHxHEIGHT" "$shc" render "$work/scene.json" -o "$work/bad.png" --size 12
 fails_with "bad --precision" "--precision 'double' is not a precision mode" "$shc" render "$work/scene.json" -o "$work/bad.png" --precision double
+fails_with "bad --engine" "--engine 'gpu' is not an engine; use auto, interpreter or native" \
+  "$shc" render "$work/scene.json" -o "$work/bad.png" --engine gpu
+fails_with "--engine native: no native code, no image" \
+  "no trusted native code for program .* level 0: .*choose the engine 'auto' or 'interpreter'" \
+  "$shc" render "$work/scene.json" -o "$work/bad.png" --size 8x8 --engine native
 fails_with "unwritable output" "junk.png" "$shc" render "$work/scene.json" -o "$work/junk.png/bad.png" --size 8x8
 fails_with "unknown image format" "bad.png.xyz|xyz" "$shc" render "$work/scene.json" -o "$work/bad.png.xyz" --size 8x8
 
