@@ -881,6 +881,14 @@ TEST(CApi, EngineChoice) {
   ASSERT_EQ(smash_last_engine(ctx, 1, &e), SMASH_OK);  // still the last completed draw's
   EXPECT_EQ(e, SMASH_ENGINE_INTERPRETER);
 
+  // The choice outlives the program: a load with Native chosen succeeds (it
+  // needs no engine), and its first draw fails the same way.
+  ASSERT_EQ(smash_load(ctx, kPhong.c_str(), nullptr), SMASH_OK) << ctx.error();
+  EXPECT_EQ(smash_last_engine(ctx, 0, &e), SMASH_ERROR_STATE);  // a new program has run nowhere yet
+  setup_scene(ctx, 32);
+  EXPECT_EQ(draw_sphere(ctx, m), SMASH_ERROR_STATE);
+  EXPECT_TRUE(contains(ctx.error(), "no trusted native code for program")) << ctx.error();
+
   // Interpreter gives Auto's bytes, and the context is usable again.
   ASSERT_EQ(smash_set_engine(ctx, SMASH_ENGINE_INTERPRETER), SMASH_OK);
   setup_scene(ctx, 32);
