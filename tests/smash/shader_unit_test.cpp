@@ -232,6 +232,26 @@ TEST(Quads, DdxDdyWithinEachQuad) {
   }
 }
 
+// A batch whose count is not a multiple of 4 ends in a partial quad: its
+// missing lanes never execute and read as zeros (Batch::live), not as what
+// an earlier run of the same unit left in the temporaries.
+TEST(Quads, APartialLastQuadReadsZerosNotAnEarlierRun) {
+  formats::Module m = load(fragment_text("", "  ADD r0, i0, i0\n  DDY o0, r0\n  DDX o1, r0.x"));
+  for (Precision p : kAllModes) {
+    smash::ShaderUnit unit(m, 1, "partial", p);
+    std::vector<Vec4> full(8), part(6);
+    for (size_t l = 0; l < full.size(); ++l) full[l] = {float(100 + l), 0, 0, 0};
+    for (size_t l = 0; l < part.size(); ++l) part[l] = {float(l + 1), 0, 0, 0};
+    run(unit, m, quad_lanes(full));  // leaves r0 = 200.. in every lane
+    auto out = run(unit, m, quad_lanes(part));
+    // Lanes 4 and 5 are the top row of quad 1; its bottom row is missing.
+    EXPECT_EQ(out[4][0][0], 0.0f - 10.0f) << "DDY of lane 4 in " << smash::precision_name(p);
+    EXPECT_EQ(out[5][0][0], 0.0f - 12.0f) << "DDY of lane 5 in " << smash::precision_name(p);
+    EXPECT_EQ(out[4][1][0], 12.0f - 10.0f);
+    EXPECT_EQ(out[0][0][0], 6.0f - 2.0f);  // a whole quad is unaffected
+  }
+}
+
 TEST(Quads, KilWithHelpersAndDerivativesFromKilledLanes) {
   formats::Module m = load(fragment_text(kConsts, "  KIL i0\n  DDX r0, i1\n  MOV o0, r0\n  MOV o1.x, c4.x"));
   smash::ShaderUnit unit(m, 1, "kil", Precision::Accurate);

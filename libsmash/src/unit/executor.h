@@ -113,6 +113,12 @@ template <class P> class Executor final : public LevelWorker {
       for (uint32_t l = n; l < W; ++l) d[l] = T(0);
     }
     for (uint32_t r : p.rows_to_clear) std::fill(m_.row(r), m_.row(r + 1), T(0));
+    // The lanes past n never execute, but a partial last quad's lanes read
+    // them through DDX/DDY and implicit-LOD lookups: they read zeros, not
+    // what the previous chunk left (Batch::live's promise). Only the last
+    // chunk of a run can be partial, so this costs nothing per lane.
+    if (n < W)
+      for (uint32_t r = 0; r < m_.lane_rows; ++r) std::fill(m_.row(r) + n, m_.row(r + 1), T(0));
     if (p.compacts) {  // a chunk stopped by the budget may have left lanes moved
       for (uint32_t l = 0; l < W; ++l) m_.perm[l] = l;
       m_.permuted = false;
