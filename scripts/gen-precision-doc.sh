@@ -99,8 +99,9 @@ enforces these numbers is `tests/smash_math/`.
   kept, |x| >= 65520 becomes inf, NaN stays NaN), exact; checked on all 65536
   halfs and on every midpoint between adjacent halfs.
 
-Every result is the same bits on every host: plain IEEE binary32/binary64
-arithmetic, no FMA contraction (`-ffp-contract=off`), no libm.
+Every accurate, fast and half result is the same bits on every host: plain
+IEEE binary32/binary64 arithmetic, no FMA contraction (`-ffp-contract=off`),
+no libm. Reference uses the host's libm and may differ between libms.
 
 ## Folded, host-computed and run-time values
 

@@ -236,25 +236,26 @@ Ref emit(Opcode op, int size, formats::Semantic sem, std::initializer_list<Ref> 
   }
   const formats::OpInfo& info = formats::op_info(op);
   const bool evaluable = info.has(formats::kHost) || op == Opcode::Noise;
+  // The sources' values now (literals and attributes only).
+  auto source_values = [&] {
+    std::array<Vec4, 3> in{};
+    int i = 0;
+    for (const Ref& r : srcs) in[size_t(i++)] = read(r);
+    return in;
+  };
   if (!g.current) {
     // Outside definitions (section 3): evaluated now, in accurate mode
     // (SPEC 7.10), like any host C++ expression.
     if (!all_uniform || !evaluable)
       throw DefinitionError(current_loc(), std::string(info.mnemonic) +
                                                " cannot be evaluated outside a shader definition");
-    std::array<Vec4, 3> in{};
-    int i = 0;
-    for (const Ref& r : srcs) in[size_t(i++)] = read(r);
-    Vec4 out = eval_alu(op, control, in);
+    Vec4 out = eval_alu(op, control, source_values());
     return whole(new_literal(out.data(), size, sem));
   }
   if (all_literal && info.foldable && info.has(formats::kLevel)) {
     // Literals inside a definition: folded when every precision mode
     // computes the same value (SPEC 7.9), else computed where it runs.
-    std::array<Vec4, 3> in{};
-    int i = 0;
-    for (const Ref& r : srcs) in[size_t(i++)] = read(r);
-    const FoldResult out = fold_alu(op, control, in);
+    const FoldResult out = fold_alu(op, control, source_values());
     const uint8_t wanted = uint8_t((1u << size) - 1u);
     if ((out.agree & wanted) == wanted) return whole(new_literal(out.value.data(), size, sem));
   }
@@ -270,10 +271,7 @@ Ref emit(Opcode op, int size, formats::Semantic sem, std::initializer_list<Ref> 
     std::string mnem(info.mnemonic);
     std::transform(mnem.begin(), mnem.end(), mnem.begin(), [](unsigned char c) { return char(std::tolower(c)); });
     h->name = mnem + "(" + text + ")";
-    std::array<Vec4, 3> in{};
-    int i = 0;
-    for (const Ref& r : srcs) in[size_t(i++)] = read(r);
-    Vec4 out = eval_alu(op, control, in);
+    Vec4 out = eval_alu(op, control, source_values());
     std::copy(out.begin(), out.end(), h->value.begin());
     return whole(h);
   }

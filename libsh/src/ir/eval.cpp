@@ -14,10 +14,14 @@ namespace {
 using formats::Opcode;
 namespace mx = formats::matrix;
 
-void require_evaluable(Opcode op, const char* who) {
+// The compiler only evaluates what evaluate() defines; anything else is a
+// bug of the caller.
+void require_evaluable(Opcode op, uint8_t control, const char* who) {
   if (!formats::semantics::evaluable(op))
     throw InternalError(std::string(who) + ": opcode " + std::string(formats::op_info(op).mnemonic) +
                         " is not an ALU opcode");
+  if (op == Opcode::Noise && (control < 1 || control > 3))
+    throw InternalError(std::string(who) + ": NOISE dimension " + std::to_string(control) + " (must be 1..3)");
 }
 
 mx::Mat widen(const Mat4& a) {
@@ -36,16 +40,12 @@ Mat4 narrow(const mx::Mat& m) {
 }  // namespace
 
 Vec4 eval_alu(Opcode op, uint8_t control, const std::array<Vec4, 3>& src) {
-  require_evaluable(op, "eval_alu");
-  if (op == Opcode::Noise && (control < 1 || control > 3))
-    throw InternalError("eval_alu: NOISE dimension " + std::to_string(control) + " (must be 1..3)");
+  require_evaluable(op, control, "eval_alu");
   return formats::semantics::evaluate_stored<formats::modes::Accurate>(op, control, src);
 }
 
 FoldResult fold_alu(Opcode op, uint8_t control, const std::array<Vec4, 3>& src) {
-  require_evaluable(op, "fold_alu");
-  if (op == Opcode::Noise && (control < 1 || control > 3))
-    throw InternalError("fold_alu: NOISE dimension " + std::to_string(control) + " (must be 1..3)");
+  require_evaluable(op, control, "fold_alu");
   const formats::semantics::EveryMode r = formats::semantics::evaluate_in_every_mode(op, control, src);
   return {r.value, r.agree};
 }

@@ -11,12 +11,12 @@
 #pragma once
 
 #include <array>
-#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <vector>
 
 #include "formats/isa.h"
+#include "formats/semantics/ops.h"
 #include "sh/ir.h"
 
 namespace sh::passes::util {
@@ -92,12 +92,7 @@ inline bool block_has_matrix_op(const ir::Block& b) {
 inline formats::Vec4 literal_operand(const ir::Program& p, const ir::Operand& o) {
   const formats::Vec4& l = p.literals[p.values[o.value].index];
   formats::Vec4 v{};
-  for (size_t k = 0; k < 4; ++k) {
-    float x = l[o.swizzle[k] & 3];
-    if (o.abs) x = std::fabs(x);  // clears the sign bit (NaN too)
-    if (o.negate) x = -x;
-    v[k] = x;
-  }
+  for (size_t k = 0; k < 4; ++k) v[k] = formats::ops::modified(l[o.swizzle[k] & 3], o.abs, o.negate);
   return v;
 }
 

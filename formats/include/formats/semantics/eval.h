@@ -33,7 +33,6 @@ inline bool evaluable(Opcode op) {
 template <class M>
 Lane4<M> evaluate(Opcode op, uint8_t control, const Lane4<M>& a, const Lane4<M>& b, const Lane4<M>& c) {
   using T = typename M::T;
-  using S = ops::Scalar<M>;
   const OpInfo& info = op_info(op);
   Lane4<M> d{};
   auto A = [&](int k) { return a[size_t(k)]; };
@@ -80,14 +79,14 @@ Lane4<M> evaluate(Opcode op, uint8_t control, const Lane4<M>& a, const Lane4<M>&
     case Opcode::Nrm3:
       for (int k = 0; k < 4; ++k) d[size_t(k)] = ops::normalize3<M>(A, k);
       return d;
-    case Opcode::Rcp: return splat(S::rcp(a[0]));
-    case Opcode::Rsq: return splat(S::rsq(a[0]));
-    case Opcode::Sqrt: return splat(S::sqrt(a[0]));
-    case Opcode::Ex2: return splat(S::ex2(a[0]));
-    case Opcode::Lg2: return splat(S::lg2(a[0]));
-    case Opcode::Pow: return splat(S::pow(a[0], b[0]));
-    case Opcode::Sin: return splat(S::sin(a[0]));
-    case Opcode::Cos: return splat(S::cos(a[0]));
+    case Opcode::Rcp: return splat(M::rcp(a[0]));
+    case Opcode::Rsq: return splat(M::rsq(a[0]));
+    case Opcode::Sqrt: return splat(M::sqrt(a[0]));
+    case Opcode::Ex2: return splat(M::ex2(a[0]));
+    case Opcode::Lg2: return splat(M::lg2(a[0]));
+    case Opcode::Pow: return splat(M::pow(a[0], b[0]));
+    case Opcode::Sin: return splat(M::sin(a[0]));
+    case Opcode::Cos: return splat(M::cos(a[0]));
     case Opcode::Noise: {
       if (control < 1 || control > 3)
         throw std::invalid_argument("NOISE dimension " + std::to_string(control) + " (must be 1..3)");

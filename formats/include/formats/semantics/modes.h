@@ -47,7 +47,8 @@ struct Reference : LaneByLane<Reference, double> {
   static T store(T x) { return x; }
   // Applied to inputs and constants as they are loaded into registers.
   static T load(T x) { return x; }
-  // load is the identity on float registers: inputs are copied as they are.
+  // Whether loading a float input is a plain copy into a register of the
+  // same type (not here: the registers are double).
   static constexpr bool kLoadIsCopy = false;
   static T rcp(T x) { return 1.0 / x; }
   static T rsq(T x) { return 1.0 / std::sqrt(x); }

@@ -144,20 +144,9 @@ template <class M, class A> inline typename M::T normalize3(const A& a, int k) {
   return M::nrm(a(k), length_squared3(a));
 }
 
-// ---- scalar functions (SPEC 7.3): the mode's, read a.x (and b.x) ----------
-// The opcode's function in mode M, for one lane; the interpreter also uses
-// M's batch forms, which are bit for bit these.
-template <class M> struct Scalar {
-  using T = typename M::T;
-  static T rcp(T x) { return M::rcp(x); }
-  static T rsq(T x) { return M::rsq(x); }
-  static T sqrt(T x) { return M::sqrt(x); }
-  static T ex2(T x) { return M::ex2(x); }
-  static T lg2(T x) { return M::lg2(x); }
-  static T pow(T x, T y) { return M::pow(x, y); }
-  static T sin(T x) { return M::sin(x); }
-  static T cos(T x) { return M::cos(x); }
-};
+// Scalar functions (SPEC 7.3) differ between modes: they are the mode's
+// own (modes.h: M::rcp ... M::cos per lane, and batch forms over a lane
+// group that are bit for bit the per-lane ones).
 
 // ---- NOISE (SPEC 7.7): d[k] = noise_n(2^k p) -------------------------------
 // The point component k samples: 2^k times the first `dims` coordinates,
