@@ -149,9 +149,12 @@ struct Ours {
   std::unique_ptr<smash::Context> ctx;
   std::vector<smash::Context::VertexArrays> arrays;
 
-  Ours(const smash::Scene& s, uint32_t threads) : scene(s) {
+  Ours(const smash::Scene& s, uint32_t threads, smash::EngineKind engine = smash::EngineKind::Interpreter,
+       smash::Precision precision = smash::Precision::Accurate)
+      : scene(s) {
     smash::ContextOptions o;
-    o.precision = smash::Precision::Accurate;
+    o.precision = precision;
+    o.engine = engine;
     o.threads = threads;
     ctx = std::make_unique<smash::Context>(o);
     smash::render_scene(scene, *ctx);  // binds, sets state, and draws once (warm-up: MIP chains, pools)
@@ -857,16 +860,31 @@ int main(int argc, char** argv) {
       s.width = s.height = size;
       for (uint32_t threads : opt.threads) {
         std::fprintf(stderr, "%s %ux%u, %u thread(s): ", ps.name.c_str(), size, size, threads);
-        Ours ours(s, threads);
+        // Our variants: the interpreter, and the native engine in accurate
+        // and fast (when the artifact's native code is in the cache).
+        struct Variant {
+          std::string name;
+          std::unique_ptr<Ours> ours;
+          std::vector<double> t;
+        };
+        std::vector<Variant> variants;
+        variants.push_back({"ours interpreter", std::make_unique<Ours>(s, threads), {}});
+        try {
+          variants.push_back({"ours native", std::make_unique<Ours>(s, threads, smash::EngineKind::Native), {}});
+          variants.push_back({"ours native fast",
+                              std::make_unique<Ours>(s, threads, smash::EngineKind::Native, smash::Precision::Fast), {}});
+        } catch (const smash::EngineUnavailable& e) {
+          std::printf("no native rows for %s: %s\n", ps.name.c_str(), e.what());
+        }
         std::optional<JuliaLoop> loop;
         if (ps.full_screen) loop.emplace(s);
-        std::vector<double> t_ours, t_soft, t_llvm, t_loop;
+        std::vector<double> t_soft, t_llvm, t_loop;
         std::optional<Image> img_soft, img_llvm;
         [[maybe_unused]] bool do_soft = opt.softpipe && threads == opt.threads.front();
         std::string soft_error, llvm_error;
         for (int run = 0; run < opt.runs; ++run) {
           [[maybe_unused]] const bool last = run + 1 == opt.runs;
-          t_ours.push_back(ours.frame());
+          for (Variant& v : variants) v.t.push_back(v.ours->frame());
 #if SH_HAVE_MESA
           if (do_soft && soft_error.empty() && run < opt.softpipe_runs) {
             MesaResult r = mesa_frame("softpipe", 1, s, ps.vs, ps.fs, run + 1 == std::min(opt.runs, opt.softpipe_runs));
@@ -897,15 +915,18 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "\n");
         if (!soft_error.empty()) std::printf("softpipe unavailable for %s: %s\n", ps.name.c_str(), soft_error.c_str());
         if (!llvm_error.empty()) std::printf("llvmpipe unavailable for %s: %s\n", ps.name.c_str(), llvm_error.c_str());
-        const double ours_ms = median(t_ours);
-        Image img_ours = ours.image();
+        // The ratio column compares our default path: native code where it
+        // exists (accurate), else the interpreter.
+        const Variant& main_variant = variants.size() > 1 ? variants[1] : variants[0];
+        const double ours_ms = median(main_variant.t);
+        Image img_ours = main_variant.ours->image();
         auto add = [&](const std::string& name, const std::vector<double>& t, const std::optional<Image>& im) {
           if (t.empty()) return;
           Row r{ps.name, size, threads, name, median(t), ours_ms, std::nan("")};
           if (im && img_llvm && name != "llvmpipe") r.psnr = psnr(*im, *img_llvm);
           rows.push_back(r);
         };
-        add("ours (accurate)", t_ours, img_ours);
+        for (const Variant& v : variants) add(v.name, v.t, v.ours->image());
         add("softpipe", t_soft, img_soft);
         add("llvmpipe", t_llvm, img_llvm);
         if (loop) add("C++ loop", t_loop, loop->out);
@@ -927,8 +948,9 @@ int main(int argc, char** argv) {
     else
       std::printf("%s: %s\n", k.c_str(), v.c_str());
   }
-  std::printf("medians per frame over %d runs (softpipe: %d); ours/it = our time over its time\n", opt.runs,
-              std::min(opt.runs, opt.softpipe_runs));
+  std::printf("medians per frame over %d runs (softpipe: %d); ours/it = our time (native code, accurate, where "
+              "the artifact has it; else the interpreter) over its time\n",
+              opt.runs, std::min(opt.runs, opt.softpipe_runs));
   std::printf("%-7s %-9s %-7s %-16s %11s %9s %14s\n", "scene", "size", "threads", "renderer", "median ms", "ours/it",
               "PSNR vs llvm");
   for (const Row& r : rows) {

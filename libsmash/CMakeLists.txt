@@ -9,6 +9,8 @@ add_library(smash STATIC
   src/unit/interpreter.cpp
   src/unit/shader_unit.cpp
   src/unit/host_program.cpp
+  src/native/emit.cpp
+  src/native/native_engine.cpp
   src/texture/texture.cpp
   src/texture/sample.cpp
   src/texture/image_io.cpp
@@ -23,9 +25,28 @@ add_library(smash STATIC
   src/pipeline/geometry.cpp
   src/scene/scene.cpp
 )
-target_include_directories(smash PUBLIC include PRIVATE src)
-target_link_libraries(smash PUBLIC formats Threads::Threads PRIVATE OpenImageIO::OpenImageIO glm::glm
+target_include_directories(smash PUBLIC include PRIVATE src ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(smash PUBLIC formats Threads::Threads ${CMAKE_DL_LIBS} PRIVATE OpenImageIO::OpenImageIO glm::glm
                                                                  tinyobjloader::tinyobjloader)
+# The native engine's key names the compiler objects are built with and the
+# semantics they compute (smash/native.h): a change to any header the
+# generated code includes changes the key, so no stale object is loaded.
+file(GLOB _smash_semantics_headers CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/formats/include/formats/semantics/*.h
+     ${PROJECT_SOURCE_DIR}/formats/include/formats/native/*.h
+     ${PROJECT_SOURCE_DIR}/formats/include/formats/isa.h
+     ${PROJECT_SOURCE_DIR}/formats/include/formats/isa.def)
+list(SORT _smash_semantics_headers)
+set(_smash_semantics_text "")
+foreach(_h IN LISTS _smash_semantics_headers)
+  file(SHA256 ${_h} _h_sha)
+  get_filename_component(_h_name ${_h} NAME)
+  string(APPEND _smash_semantics_text "${_h_name} ${_h_sha}\n")
+endforeach()
+string(SHA256 SMASH_NATIVE_SEMANTICS_SHA256 "${_smash_semantics_text}")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_smash_semantics_headers})
+configure_file(src/native/native_config.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/smash_native_config.h @ONLY)
+
 # No FMA contraction (results must not depend on the compiler); nothing reads
 # errno, so sqrt can vectorize.
 target_compile_options(smash PRIVATE -ffp-contract=off -fno-math-errno)

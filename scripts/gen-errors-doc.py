@@ -426,8 +426,9 @@ RUNTIME_ERRORS = {
         "Raise the budget (`smash_set_instruction_budget`) if the program is meant to run longer; otherwise fix "
         "the loop that never ends."),
     "capi-engine-unavailable": ("capi", "`load`, `smash_set_engine(ctx, SMASH_ENGINE_NATIVE)`, then a draw",
-        "Choose `SMASH_ENGINE_AUTO` or `SMASH_ENGINE_INTERPRETER` (`smash_set_engine`); this build has no native "
-        "engine (docs/engine.md, \"Choosing the engine\"). The framebuffer is left as it was."),
+        "Build the program's native code (`shc native ARTIFACT.smb`, or `shc build`) into the per-user cache, or "
+        "choose `SMASH_ENGINE_AUTO` (native code where it exists, else the interpreter) or "
+        "`SMASH_ENGINE_INTERPRETER` (`smash_set_engine`; docs/native.md). The framebuffer is left as it was."),
     "capi-read-framebuffer-size": ("capi", "`smash_read_framebuffer(ctx, buf, 64 * 48 * 3)` on a 64x48 framebuffer",
         "Pass exactly width x height x 4 bytes (floats for `smash_read_framebuffer_float`)."),
     "capi-read-without-framebuffer": ("capi", "`smash_read_framebuffer_float(ctx, buf, 16)` with no framebuffer",
@@ -600,7 +601,10 @@ def sh_sections(sh_errors):
 def runtime_sections(runtime_errors):
     """Scenes, the C++ API and the C ABI, from the trigger program's lines:
     `ID<TAB>message`, or `ID<TAB>STATUS<TAB>message` for the C ABI."""
-    p = subprocess.run([runtime_errors, ROOT], capture_output=True, text=True)
+    # A cache folder that does not exist: the native engine's refusal then
+    # reads the same on every machine.
+    env = dict(os.environ, SMASH_NATIVE_CACHE="/nonexistent/smash-native-cache")
+    p = subprocess.run([runtime_errors, ROOT], capture_output=True, text=True, env=env)
     if p.returncode != 0:
         raise SystemExit(f"{runtime_errors} failed (exit {p.returncode}):\n{p.stderr}")
     printed = {}

@@ -29,6 +29,7 @@ sh_warnings(image_bits_equal)
 add_subdirectory(cli)
 
 add_subdirectory(smash)
+add_subdirectory(native)
 add_subdirectory(smash_math)
 add_subdirectory(smash_texture)
 add_subdirectory(smash_raster)

@@ -1,6 +1,9 @@
 """Failures raise smash.Error subclasses with the status and the library's message,
 and leave the context usable."""
 
+import os
+import subprocess
+
 import numpy as np
 import pytest
 
@@ -170,6 +173,36 @@ def test_native_engine_is_unavailable_and_draws_nothing(ctx):
     ctx.set_engine(smash.Engine.AUTO)
     render_phong.render(ctx, 16)
     assert ctx.last_engine(1) is smash.Engine.INTERPRETER
+
+
+def test_native_object_named_by_the_host_gives_the_interpreters_bytes(ctx, artifacts, tmp_path):
+    """shc native -o writes an object; set_native_object names it; the native engine runs it and renders the
+    interpreter's bytes (docs/native.md)."""
+    shc = os.environ.get("SMASH_SHC")
+    if not shc:
+        pytest.skip("no shc: set SMASH_SHC")
+    obj = tmp_path / "phong.so"
+    subprocess.run([shc, "native", str(artifacts / "phong.smb"), "--isa", "host", "-o", str(obj)], check=True,
+                   capture_output=True)
+    images = {}
+    for engine in ("interpreter", "native"):
+        c = smash.Context(engine=engine)
+        c.load(artifacts / "phong.smb", artifacts / "phong.json")
+        if engine == "native":
+            c.set_native_object(str(obj))
+        render_phong.render(c, 32)
+        assert c.last_engine(1) is smash.Engine[engine.upper()]
+        images[engine] = c.framebuffer()
+    assert np.array_equal(images["interpreter"].view(np.uint32), images["native"].view(np.uint32))
+    # Another program's object is refused by the draw.
+    julia_obj = tmp_path / "julia.so"
+    subprocess.run([shc, "native", str(artifacts / "julia.smb"), "--isa", "host", "-o", str(julia_obj)], check=True,
+                   capture_output=True)
+    c = smash.Context(engine="native")
+    c.load(artifacts / "phong.smb", artifacts / "phong.json")
+    c.set_native_object(str(julia_obj))
+    with pytest.raises(smash.StateError, match="holds the native code of another program"):
+        render_phong.render(c, 16)
 
 
 def test_bad_engine():

@@ -16,6 +16,7 @@ void add_info_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_build_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
+void add_native_command(CLI::App& app);
 
 // The .smb reader's limits (docs/limits.md), as --limit NAME=VALUE sets them.
 formats::Limits& reader_limits();

@@ -204,8 +204,8 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--threads", a->threads, "Threads to shade with (0 = the cores available)")->check(CLI::Range(0, 64))->capture_default_str();
   cmd->add_option("--size", a->size, "Resolution WIDTHxHEIGHT (overrides the scene)");
   cmd->add_option("--engine", a->engine,
-                  "Engine of every variant: auto (the fastest available; today the interpreter), interpreter, "
-                  "or native (fails: this build has no native engine)")
+                  "Engine of every variant: auto (native code where the program has trusted native code, else the "
+                  "interpreter), interpreter, or native (fails where there is no trusted native code)")
       ->capture_default_str();
   cmd->add_option("--csv", a->csv, "Write the table as CSV");
   cmd->add_option("--json", a->json, "Write the table as JSON");

@@ -21,10 +21,13 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <sstream>
 
 #include "commands.h"
+#include "native_build.h"
+#include "toolchain.h"
 #include "formats/manifest.h"
 #include "formats/smb.h"
 #include "shc_build_config.h"
@@ -45,13 +48,8 @@ struct BuildOptions {
   std::string opt_level = "1";
   bool keep_generator = false;
   bool verbose = false;
-};
-
-// What the generator is compiled and linked with.
-struct Toolchain {
-  std::string where;  // "build tree" or "install at PREFIX"
-  std::vector<std::string> includes;
-  std::vector<std::string> libs;
+  bool native = true;
+  std::string native_isa = "all";
 };
 
 [[noreturn]] void fail(const std::string& what, int code = 1) {
@@ -74,31 +72,6 @@ std::string command_text(const std::vector<std::string>& argv) {
   return s;
 }
 
-// Runs argv (no shell), stdout and stderr inherited; returns the exit
-// status, or 128 + the signal that ended it.
-int run_process(const std::vector<std::string>& argv, bool verbose) {
-  if (verbose) std::cerr << "+ " << command_text(argv) << "\n";
-  std::cout << std::flush;
-  std::cerr << std::flush;
-  std::vector<char*> args;
-  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  pid_t pid = ::fork();
-  if (pid < 0) fail(std::string("cannot start a process: ") + std::strerror(errno));
-  if (pid == 0) {
-    std::signal(SIGPIPE, SIG_DFL);
-    ::execvp(args[0], args.data());
-    std::fprintf(stderr, "shc build: cannot run %s: %s\n", args[0], std::strerror(errno));
-    ::_exit(127);
-  }
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) fail(std::string("waiting for a process failed: ") + std::strerror(errno));
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
-  return 1;
-}
-
 fs::path self_exe() {
   std::error_code ec;
   fs::path p = fs::read_symlink("/proc/self/exe", ec);
@@ -109,40 +82,6 @@ fs::path self_exe() {
 bool same_file(const fs::path& a, const fs::path& b) {
   std::error_code ec;
   return fs::equivalent(a, b, ec);
-}
-
-Toolchain find_toolchain(bool verbose) {
-  fs::path exe = self_exe();
-  Toolchain t;
-  if (same_file(exe, cfg::build_shc)) {
-    t.where = "build tree";
-    t.includes = cfg::build_includes;
-    t.libs = cfg::build_libs;
-  } else {
-    fs::path prefix = exe.parent_path();
-    for (const auto& part : fs::path(cfg::install_bindir)) {
-      (void)part;
-      prefix = prefix.parent_path();
-    }
-    t.where = "install at " + prefix.string();
-    t.includes = {(prefix / cfg::install_includedir).string()};
-    for (const std::string& lib : cfg::install_libs) t.libs.push_back((prefix / cfg::install_libdir / lib).string());
-    std::error_code ec;
-    if (!fs::exists(prefix / cfg::install_includedir / "sh" / "stub.h", ec))
-      fail("cannot find libsh's headers for the shc at " + exe.string() + " (no " +
-           (prefix / cfg::install_includedir / "sh/stub.h").string() +
-           "); install Sh with `cmake --install BUILD --prefix PREFIX` and run PREFIX/" + cfg::install_bindir +
-           "/shc, or run shc from its build tree");
-  }
-  for (const std::string& lib : t.libs) {
-    std::error_code ec;
-    if (!fs::exists(lib, ec))
-      fail("the library " + lib + " that generators link with is missing (" + t.where +
-           "); build the target sh_stub (or reinstall)");
-  }
-  for (const std::string& d : cfg::dep_includes) t.includes.push_back(d);
-  if (verbose) std::cerr << "shc build: libsh from the " << t.where << "\n";
-  return t;
 }
 
 fs::path cache_root() {
@@ -345,6 +284,15 @@ fs::path build_generator(const BuildOptions& o, const Toolchain& t) {
   return generator;
 }
 
+// The .smb files in `dir` with their stamps.
+std::map<std::string, std::string> artifact_stamps(const std::string& dir) {
+  std::map<std::string, std::string> out;
+  std::error_code ec;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec))
+    if (e.path().extension() == ".smb") out[e.path().string()] = stamp_of(e.path().string());
+  return out;
+}
+
 void run_build(const BuildOptions& o) {
   // Checked before anything is compiled: a typo must not cost a build.
   if (o.opt_level != "0" && o.opt_level != "1")
@@ -367,12 +315,84 @@ void run_build(const BuildOptions& o) {
   if (!o.target.empty()) argv.insert(argv.end(), {"--target", o.target});
   for (const std::string& m : o.only) argv.insert(argv.end(), {"--only", m});
   argv.push_back("-O" + o.opt_level);
+  const std::map<std::string, std::string> before = artifact_stamps(o.out_dir);
   int rc = run_process(argv, o.verbose);
   if (rc > 128) fail("the generator was killed by signal " + std::to_string(rc - 128), 1);
   if (rc != 0) throw Exit{rc};
+  if (!o.native) return;
+  // The artifacts this run wrote: new, or rewritten (every run writes its
+  // outputs afresh, so their stamps change).
+  std::vector<std::string> written;
+  for (const auto& [path, stamp] : artifact_stamps(o.out_dir)) {
+    auto it = before.find(path);
+    if (it == before.end() || it->second != stamp) written.push_back(path);
+  }
+  NativeOptions n;
+  n.isa = o.native_isa;
+  n.verbose = o.verbose;
+  build_native(written, n);
 }
 
 }  // namespace
+
+// Runs argv (no shell), stdout and stderr inherited; returns the exit
+// status, or 128 + the signal that ended it.
+int run_process(const std::vector<std::string>& argv, bool verbose) {
+  if (verbose) std::cerr << "+ " << command_text(argv) << "\n";
+  std::cout << std::flush;
+  std::cerr << std::flush;
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = ::fork();
+  if (pid < 0) fail(std::string("cannot start a process: ") + std::strerror(errno));
+  if (pid == 0) {
+    std::signal(SIGPIPE, SIG_DFL);
+    ::execvp(args[0], args.data());
+    std::fprintf(stderr, "shc build: cannot run %s: %s\n", args[0], std::strerror(errno));
+    ::_exit(127);
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) fail(std::string("waiting for a process failed: ") + std::strerror(errno));
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return 1;
+}
+
+Toolchain find_toolchain(bool verbose) {
+  fs::path exe = self_exe();
+  Toolchain t;
+  if (same_file(exe, cfg::build_shc)) {
+    t.where = "build tree";
+    t.includes = cfg::build_includes;
+    t.libs = cfg::build_libs;
+  } else {
+    fs::path prefix = exe.parent_path();
+    for (const auto& part : fs::path(cfg::install_bindir)) {
+      (void)part;
+      prefix = prefix.parent_path();
+    }
+    t.where = "install at " + prefix.string();
+    t.includes = {(prefix / cfg::install_includedir).string()};
+    for (const std::string& lib : cfg::install_libs) t.libs.push_back((prefix / cfg::install_libdir / lib).string());
+    std::error_code ec;
+    if (!fs::exists(prefix / cfg::install_includedir / "sh" / "stub.h", ec))
+      fail("cannot find libsh's headers for the shc at " + exe.string() + " (no " +
+           (prefix / cfg::install_includedir / "sh/stub.h").string() +
+           "); install Sh with `cmake --install BUILD --prefix PREFIX` and run PREFIX/" + cfg::install_bindir +
+           "/shc, or run shc from its build tree");
+  }
+  for (const std::string& lib : t.libs) {
+    std::error_code ec;
+    if (!fs::exists(lib, ec))
+      fail("the library " + lib + " that generators link with is missing (" + t.where +
+           "); build the target sh_stub (or reinstall)");
+  }
+  for (const std::string& d : cfg::dep_includes) t.includes.push_back(d);
+  if (verbose) std::cerr << "shc build: libsh from the " << t.where << "\n";
+  return t;
+}
 
 void add_build_command(CLI::App& app) {
   auto o = std::make_shared<BuildOptions>();
@@ -397,6 +417,11 @@ void add_build_command(CLI::App& app) {
   cmd->add_flag("--keep-generator", o->keep_generator,
                 "also copy the compiled generator into the output directory as STEM-generator");
   cmd->add_flag("-v,--verbose", o->verbose, "print the commands run and whether the cached generator was used");
+  cmd->add_flag("!--no-native", o->native,
+                "do not compile the artifacts to native code (by default each is compiled into the per-user cache "
+                "the runtime loads native code from, as `shc native` does)");
+  cmd->add_option("--native-isa", o->native_isa, "the instruction sets of the native code: all (the default), host, "
+                  "x86-64 or x86-64-avx2");
   cmd->callback([o] { run_build(*o); });
 }
 

@@ -128,7 +128,7 @@ void print_stats(const smash::Context& ctx, const smash::Scene& scene, std::ostr
 void add_render_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("render", "Render a scene file (docs/scene.md) and write the image");
   struct Args {
-    std::string scene, output, precision, size, engine = "auto";
+    std::string scene, output, precision, size, engine = "auto", native_object;
     int threads = -1;
     bool stats = false, quiet = false;
   };
@@ -137,9 +137,12 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("-o,--output", a->output, "Image to write (default: the scene's \"output\", else the scene with .png)");
   cmd->add_option("--precision", a->precision, "Precision mode: reference, accurate, fast or half (overrides the scene)");
   cmd->add_option("--engine", a->engine,
-                  "Engine to run the programs with: auto (the fastest available; today the interpreter), "
-                  "interpreter, or native (fails: this build has no native engine)")
+                  "Engine to run the programs with: auto (native code where the program has trusted native code, "
+                  "else the interpreter), interpreter, or native (fails where there is no trusted native code)")
       ->capture_default_str();
+  cmd->add_option("--native-object", a->native_object,
+                  "Take the native code from this object (made by shc native -o) instead of the per-user cache "
+                  "(docs/native.md)");
   cmd->add_option("--threads", a->threads, "Threads to shade with, 0 = the cores available (overrides the scene)")
       ->check(CLI::Range(0, 64));
   cmd->add_option("--size", a->size, "Resolution WIDTHxHEIGHT (overrides the scene)");
@@ -168,6 +171,7 @@ void add_render_command(CLI::App& app) {
     options.threads = scene.threads.value_or(0);
     options.stats = a->stats;
     options.engine = *engine;
+    options.native_object = a->native_object;
     smash::Context ctx(options);
     auto start = std::chrono::steady_clock::now();
     {

@@ -53,6 +53,8 @@ set(capi_python_env
   SMASH_SHC=$<TARGET_FILE:shc>
   SMASH_PHONG_SPHERE=$<TARGET_FILE:phong_sphere>
   PYTHONPATH=${PROJECT_SOURCE_DIR}/python/src
+  # An empty native-code cache: the tests decide which engine may run.
+  SMASH_NATIVE_CACHE=${CMAKE_CURRENT_BINARY_DIR}/python-native-cache
   PYTHONDONTWRITEBYTECODE=1)
 if(SH_SANITIZE)
   execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so

@@ -32,3 +32,8 @@ add_test(NAME cmake_project
 add_test(NAME shc_bench
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/shc_bench_test.sh $<TARGET_FILE:shc> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/bench_work ${Python3_EXECUTABLE})
+
+# Native code: shc build / shc native, both engines on every example scene.
+add_test(NAME shc_native
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/shc_native_test.sh $<TARGET_FILE:shc> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/native_work $<TARGET_FILE:image_bits_equal>)

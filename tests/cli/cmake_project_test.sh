@@ -10,6 +10,7 @@ rm -rf "$work" && mkdir -p "$work" && work=$(realpath "$work")
 source "$src/tests/lib/cli_checks.sh"
 prefix=$work/prefix
 export SHC_CACHE_DIR=$work/cache
+export SMASH_NATIVE_CACHE=$work/native-cache
 
 check "cmake --install" "$cmake" --install "$build" --prefix "$prefix"
 check "installed ShConfig.cmake" test -f "$prefix/lib/cmake/Sh/ShConfig.cmake"

@@ -11,6 +11,7 @@ rm -rf "$work" && mkdir -p "$work"
 source "$src/tests/lib/cli_checks.sh"
 inputs=$src/tests/cli/build_inputs
 export SHC_CACHE_DIR=$work/cache
+export SMASH_NATIVE_CACHE=$work/native-cache
 
 fails_with() {  # fails_with NAME PATTERN COMMAND...: non-zero exit and stderr matching PATTERN
   local name=$1 pattern=$2

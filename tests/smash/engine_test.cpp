@@ -4,6 +4,9 @@
 // floating-point environment a run refuses.
 #include <gtest/gtest.h>
 
+#include <stdlib.h>
+#include <unistd.h>
+
 #include <cfenv>
 #include <cstring>
 #include <memory>
@@ -60,7 +63,12 @@ bool same_bits(const std::vector<float>& a, const std::vector<float>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
 }
 
-TEST(Engine, AutoIsTheInterpreterAndNativeIsNotBuilt) {
+TEST(Engine, AutoIsTheInterpreterWhereThereIsNoNativeCode) {
+  // A cache folder with nothing in it (docs/native.md): no native code for
+  // this program can be trusted.
+  char dir[] = "/tmp/smash-engine-test.XXXXXX";
+  ASSERT_NE(::mkdtemp(dir), nullptr);
+  ::setenv("SMASH_NATIVE_CACHE", dir, 1);
   formats::Module m = load(vertex_text(kConsts, kLoop));
   auto e = smash::make_level_engine(smash::EngineKind::Auto, m, 0, "auto", Precision::Accurate);
   EXPECT_EQ(e->kind(), smash::EngineKind::Interpreter);
@@ -68,12 +76,13 @@ TEST(Engine, AutoIsTheInterpreterAndNativeIsNotBuilt) {
             smash::EngineKind::Interpreter);
   try {
     smash::make_level_engine(smash::EngineKind::Native, m, 0, "n", Precision::Accurate);
-    ADD_FAILURE() << "Native made an engine in a build without one";
+    ADD_FAILURE() << "Native made an engine without native code";
   } catch (const smash::EngineUnavailable& err) {
     const std::string what = err.what();
     // What, why and what to do, all three.
     EXPECT_NE(what.find("no trusted native code for program 'n' level 0"), std::string::npos) << what;
-    EXPECT_NE(what.find("no native engine"), std::string::npos) << what;
+    EXPECT_NE(what.find("no native object for it in the cache " + std::string(dir)), std::string::npos) << what;
+    EXPECT_NE(what.find("build it with `shc native ARTIFACT.smb`"), std::string::npos) << what;
     EXPECT_NE(what.find("choose the engine 'auto' or 'interpreter'"), std::string::npos) << what;
   }
   EXPECT_THROW(smash::make_level_engine(smash::EngineKind::Auto, m, 1, "none", Precision::Accurate),
@@ -83,6 +92,8 @@ TEST(Engine, AutoIsTheInterpreterAndNativeIsNotBuilt) {
     EXPECT_EQ(smash::engine_kind_from_name(smash::engine_kind_name(k)), k);
   EXPECT_FALSE(smash::engine_kind_from_name("Native"));  // names are exact, as precision names are
   EXPECT_FALSE(smash::engine_kind_from_name(""));
+  ::unsetenv("SMASH_NATIVE_CACHE");
+  ::rmdir(dir);
 }
 
 TEST(Engine, ShapeDescribesTheLevel) {

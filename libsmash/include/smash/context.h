@@ -64,6 +64,10 @@ struct RenderStats {
 struct ContextOptions {
   Precision precision = Precision::Accurate;
   EngineKind engine = EngineKind::Auto;  // Context::set_engine
+  // A native object the host vouches for (smash/native.h, docs/native.md):
+  // when set, the native engine takes its code from this file instead of the
+  // per-user cache. It must hold the bound program's code.
+  std::string native_object;
   uint32_t threads = 1;     // 0 = the cores available
   bool debug = false;       // check every vertex against the program's input layout
   bool stats = false;       // gather RenderStats

@@ -307,12 +307,18 @@ SMASH_API smash_status smash_set_precision(smash_context* ctx, smash_precision p
  * is accepted (SMASH_ENGINE_NATIVE too): native code belongs to a program,
  * so it is the draw that needs it which fails, with SMASH_ERROR_STATE and a
  * message naming the program and level ("no trusted native code for
- * program ..."), before it writes any pixel. This build has no native
- * engine: every draw with SMASH_ENGINE_NATIVE fails so; choose
- * SMASH_ENGINE_AUTO or SMASH_ENGINE_INTERPRETER. A value outside the enum
- * gives SMASH_ERROR_INVALID_ARGUMENT. */
+ * program ..." and why: no object in the per-user cache, an untrusted
+ * cache folder), before it writes any pixel. SMASH_ENGINE_AUTO runs native
+ * code where the program has trusted native code (shc native / shc build
+ * put it in the per-user cache, docs/native.md) and the interpreter
+ * otherwise. A value outside the enum gives SMASH_ERROR_INVALID_ARGUMENT. */
 SMASH_API smash_status smash_set_engine(smash_context* ctx, smash_engine engine);
 SMASH_API smash_status smash_get_engine(smash_context* ctx, smash_engine* out);
+/* The native object later draws take their native code from, instead of
+ * the per-user cache (docs/native.md): a file `shc native -o` wrote, which
+ * the host vouches for; it must hold the bound program's code. NULL or ""
+ * goes back to the cache. Nothing is loaded until a draw needs it. */
+SMASH_API smash_status smash_set_native_object(smash_context* ctx, const char* path);
 /* The engine that ran level `level` (0 vertex, 1 fragment) in the last draw
  * that completed since smash_load: SMASH_ENGINE_INTERPRETER or
  * SMASH_ENGINE_NATIVE, never AUTO (AUTO reports what it picked). Before such

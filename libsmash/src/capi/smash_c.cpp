@@ -748,6 +748,11 @@ SMASH_API smash_status smash_set_engine(smash_context* ctx, smash_engine engine)
   });
 }
 
+SMASH_API smash_status smash_set_native_object(smash_context* ctx, const char* path) {
+  return with_context("smash_set_native_object", ctx,
+                      [&](smash::Context& c) { c.options().native_object = path ? path : ""; });
+}
+
 SMASH_API smash_status smash_get_engine(smash_context* ctx, smash_engine* out) {
   return with_context("smash_get_engine", ctx, [&](smash::Context& c) {
     need(out, "out");

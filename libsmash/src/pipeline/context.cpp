@@ -181,6 +181,7 @@ class Context::Impl {
   Precision units_precision = Precision::Accurate;
   uint64_t units_budget = 0;
   EngineKind units_engine = EngineKind::Auto;
+  std::string units_native_object;
   // The programs as the units received them, kept for make_units.
   std::optional<formats::Module> vertex_module, fragment_module;
   std::array<std::optional<EngineKind>, 2> last_engine;  // of the last completed draw
@@ -255,10 +256,11 @@ class Context::Impl {
     uint32_t n = thread_count();
     UnitOptions uo;
     uo.instruction_budget = options.instruction_budget;
-    std::unique_ptr<LevelEngine> v = make_level_engine(options.engine, *vertex_module, 0, name, options.precision, uo);
+    std::unique_ptr<LevelEngine> v = make_level_engine(options.engine, *vertex_module, 0, name, options.precision, uo,
+                                                       options.native_object);
     std::unique_ptr<LevelEngine> f;
     if (fragment_module)
-      f = make_level_engine(options.engine, *fragment_module, 1, name, options.precision, uo);
+      f = make_level_engine(options.engine, *fragment_module, 1, name, options.precision, uo, options.native_object);
     vertex_batches.assign(n, Batch{});
     for (uint32_t t = 0; t < n; ++t) vertex_workers.push_back(v->make_worker());
     if (f)
@@ -268,6 +270,7 @@ class Context::Impl {
     units_precision = options.precision;
     units_budget = options.instruction_budget;
     units_engine = options.engine;
+    units_native_object = options.native_object;
     if (!pool || pool_threads != n) {
       pool = std::make_unique<detail::ThreadPool>(n);
       pool_threads = n;
@@ -569,7 +572,8 @@ class Context::Impl {
     if (fb.width() == 0) throw ApiError("draw: no framebuffer; call set_framebuffer (smFramebuffer) first");
     if (depth_test != DepthTest::Off) fb.ensure_depth();
     if (!vertex_engine || units_precision != options.precision || pool_threads != thread_count() ||
-        units_budget != options.instruction_budget || units_engine != options.engine)
+        units_budget != options.instruction_budget || units_engine != options.engine ||
+        units_native_object != options.native_object)
       make_units();  // first draw since the bind, or options changed
     if (hidden_precision != options.precision) recompute_hidden();  // the host program computes in the mode
     if (options.stats) {

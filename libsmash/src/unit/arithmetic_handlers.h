@@ -7,6 +7,7 @@
 #include <type_traits>
 
 #include "formats/isa.h"
+#include "formats/semantics/scalar.h"
 #include "unit/chunk_state.h"
 
 namespace smash::interpreter {
@@ -103,49 +104,14 @@ template <class P, int NS, class F> Handler<P> per_component_handler(const Bound
 
 // ---- Scalar: f of the sources' x components, replicated.
 
-// The mode function each Scalar-class opcode computes: lane(x) per lane
-// (the IEEE operations, inline so the loop over lanes vectorizes), or
-// rows(a, r, n) over a lane group at once (the modes' batch forms).
-template <formats::Opcode> struct ScalarFunction;
-template <> struct ScalarFunction<formats::Opcode::Rcp> {
-  template <class P, class T> static T lane(T x) { return P::rcp(x); }
-};
-template <> struct ScalarFunction<formats::Opcode::Rsq> {
-  template <class P, class T> static T lane(T x) { return P::rsq(x); }
-};
-template <> struct ScalarFunction<formats::Opcode::Sqrt> {
-  template <class P, class T> static T lane(T x) { return P::sqrt(x); }
-};
-template <> struct ScalarFunction<formats::Opcode::Ex2> {
-  template <class P, class T> static void rows(const T* const* a, T* r, uint32_t n) { P::ex2(a[0], r, n); }
-};
-template <> struct ScalarFunction<formats::Opcode::Lg2> {
-  template <class P, class T> static void rows(const T* const* a, T* r, uint32_t n) { P::lg2(a[0], r, n); }
-};
-template <> struct ScalarFunction<formats::Opcode::Sin> {
-  template <class P, class T> static void rows(const T* const* a, T* r, uint32_t n) { P::sin(a[0], r, n); }
-};
-template <> struct ScalarFunction<formats::Opcode::Cos> {
-  template <class P, class T> static void rows(const T* const* a, T* r, uint32_t n) { P::cos(a[0], r, n); }
-};
-template <> struct ScalarFunction<formats::Opcode::Pow> {
-  template <class P, class T> static void rows(const T* const* a, T* r, uint32_t n) { P::pow(a[0], a[1], r, n); }
-};
-
-template <class F, class P>
-concept RowsForm = requires(const typename P::T* const* a, typename P::T* r) { F::template rows<P>(a, r, 1u); };
-
-template <class P, int NS, class F> size_t scalar(ChunkState<P>& m, const BoundInstruction<P>& I, size_t pc) {
+template <class P, int NS, formats::Opcode op> size_t scalar(ChunkState<P>& m, const BoundInstruction<P>& I, size_t pc) {
   using T = typename P::T;
   for_lanes(m, [&](uint32_t l0, auto len) SMASH_INLINE_LAMBDA {
     constexpr uint32_t L = decltype(len)::value;
     T buf[NS][L], r[L];
     const T* a[NS];
     for (int k = 0; k < NS; ++k) a[k] = load_source<L>(I.s[k], 0, l0, buf[k]);
-    if constexpr (RowsForm<F, P>)
-      F::template rows<P>(a, r, L);
-    else
-      for (uint32_t i = 0; i < L; ++i) r[i] = F::template lane<P>(a[0][i]);
+    ops::scalar_rows<op, P>(a, r, L);
     write_replicated<L>(m, I, l0, r);
   });
   return pc + 1;

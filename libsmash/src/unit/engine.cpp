@@ -7,6 +7,8 @@
 
 #include "formats/semantics/fp_env.h"
 #include "smash/machine_error.h"
+#include "formats/text.h"
+#include "native/native_engine.h"
 #include "unit/interpreter.h"
 
 namespace smash {
@@ -80,18 +82,31 @@ void LevelWorker::run(Batch& batch, std::span<const formats::Vec4> constants, Te
 LevelEngine::LevelEngine(std::shared_ptr<const LevelShape> shape) : shape_(std::move(shape)) {}
 LevelEngine::~LevelEngine() = default;
 
+void throw_budget_exceeded(const LevelShape& shape, const formats::Instruction& in, size_t pc) {
+  throw MachineError("program '" + shape.name + "' level " + std::to_string(shape.level) +
+                     ": instruction budget exceeded at instruction #" + std::to_string(pc) + " (" +
+                     std::string(in.info().mnemonic) + ": " + formats::format_instruction(in) +
+                     "): a lane ran more than " + std::to_string(shape.options.instruction_budget) +
+                     " instructions; a LOOP probably never ends (raise "
+                     "UnitOptions::instruction_budget if it is meant to run longer)");
+}
+
 std::unique_ptr<LevelEngine> make_level_engine(EngineKind kind, const formats::Module& m, uint32_t level,
-                                               std::string name, Precision precision, UnitOptions options) {
-  // Native code is loaded only from the trusted per-user cache or a path the
-  // host names (docs/engine.md); this build has no native engine, so no such
-  // code can exist and the failure names the way out rather than falling
-  // back: a host that asked for Native wants to know it did not get it.
-  if (kind == EngineKind::Native)
-    throw EngineUnavailable("no trusted native code for program '" + name + "' level " + std::to_string(level) +
-                            ": this build of libsmash has no native engine, so no native code can be loaded "
-                            "(issue 17); choose the engine '" + std::string(engine_kind_name(EngineKind::Auto)) +
-                            "' or '" + std::string(engine_kind_name(EngineKind::Interpreter)) +
-                            "', or build the program's native code with shc build once it can make it");
+                                               std::string name, Precision precision, UnitOptions options,
+                                               const std::string& native_object) {
+  if (kind != EngineKind::Interpreter) {
+    std::string why_not;
+    if (std::unique_ptr<LevelEngine> e =
+            native::make_native_engine(m, level, name, precision, options, native_object, &why_not))
+      return e;
+    // A host that asked for Native wants to know it did not get it; Auto
+    // takes the interpreter, which runs every program.
+    if (kind == EngineKind::Native)
+      throw EngineUnavailable("no trusted native code for program '" + name + "' level " + std::to_string(level) +
+                              ": " + why_not + "; build it with `shc native ARTIFACT.smb` (or shc build), or "
+                              "choose the engine '" + std::string(engine_kind_name(EngineKind::Auto)) + "' or '" +
+                              std::string(engine_kind_name(EngineKind::Interpreter)) + "'");
+  }
   return interpreter::make_interpreter(m, level, std::move(name), precision, options);
 }
 

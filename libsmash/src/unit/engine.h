@@ -130,10 +130,18 @@ class LevelEngine {
   std::shared_ptr<const LevelShape> shape_;
 };
 
-// The engine of kind `kind` for level `level` of a validated module.
-// Throws std::invalid_argument if the module has no such level, and
-// EngineUnavailable for Native where the program has no trusted native code.
+// The MachineError of a run that exceeded UnitOptions::instruction_budget
+// at instruction `pc` (the same words from every engine).
+[[noreturn]] void throw_budget_exceeded(const LevelShape& shape, const formats::Instruction& in, size_t pc);
+
+// The engine of kind `kind` for level `level` of a validated module: Auto
+// takes the native engine where the program has trusted native code (from
+// `native_object` when not empty, else the per-user cache: smash/native.h)
+// and the interpreter otherwise. Throws std::invalid_argument if the module
+// has no such level, and EngineUnavailable for Native where the program has
+// no trusted native code (saying why).
 std::unique_ptr<LevelEngine> make_level_engine(EngineKind kind, const formats::Module& m, uint32_t level,
-                                               std::string name, Precision precision, UnitOptions options = {});
+                                               std::string name, Precision precision, UnitOptions options = {},
+                                               const std::string& native_object = {});
 
 }  // namespace smash

@@ -10,7 +10,6 @@
 #include <string>
 #include <utility>
 
-#include "formats/text.h"
 #include "unit/chunk_state.h"
 #include "unit/decoded_program.h"
 #include "unit/engine.h"
@@ -106,10 +105,7 @@ template <class P> class Executor final : public LevelWorker {
     for (uint32_t r = 0; r < 4 * p.layout.inputs; ++r) {
       T* d = m_.row(p.layout.input_row() + r);
       const float* s = b.inputs.data() + size_t(r) * b.count + base;
-      if constexpr (P::kLoadIsCopy)
-        std::memcpy(d, s, n * sizeof(float));
-      else
-        for (uint32_t l = 0; l < n; ++l) d[l] = P::load(static_cast<T>(s[l]));
+      for (uint32_t l = 0; l < n; ++l) d[l] = P::load(static_cast<T>(s[l]));
       for (uint32_t l = n; l < W; ++l) d[l] = T(0);
     }
     for (uint32_t r : p.rows_to_clear) std::fill(m_.row(r), m_.row(r + 1), T(0));
@@ -184,15 +180,7 @@ template <class P> class Executor final : public LevelWorker {
     }
   }
 
-  [[noreturn]] void budget_exceeded(size_t pc) const {
-    const formats::Instruction& in = program_->source[pc];
-    throw MachineError("program '" + shape().name + "' level " + std::to_string(shape().level) +
-                       ": instruction budget exceeded at instruction #" + std::to_string(pc) + " (" +
-                       std::string(in.info().mnemonic) + ": " + formats::format_instruction(in) +
-                       "): a lane ran more than " + std::to_string(shape().options.instruction_budget) +
-                       " instructions; a LOOP probably never ends (raise "
-                       "UnitOptions::instruction_budget if it is meant to run longer)");
-  }
+  [[noreturn]] void budget_exceeded(size_t pc) const { throw_budget_exceeded(shape(), program_->source[pc], pc); }
 
   std::shared_ptr<const DecodedProgram> program_;
   ChunkState<P> m_;

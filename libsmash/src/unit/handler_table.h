@@ -73,7 +73,7 @@ Handler<P> choose_handler(const BoundInstruction<P>& I) {
   if constexpr (cls == OpClass::PerComponent) {
     return per_component_handler<P, kSources, typename PerComponentFunction<op>::type>(I);
   } else if constexpr (cls == OpClass::Scalar) {
-    return &scalar<P, kSources, ScalarFunction<op>>;
+    return &scalar<P, kSources, op>;
   } else if constexpr (cls == OpClass::Dot) {
     // DPH's second source reads one component more: its w is added.
     return &dot<P, kReads0, (kReads1 > kReads0)>;

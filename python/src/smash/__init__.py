@@ -567,6 +567,11 @@ class Context:
     def engine(self, engine: Any) -> None:
         self.set_engine(engine)
 
+    def set_native_object(self, path: Optional[str]) -> None:
+        """Take native code from this object (made by `shc native -o`) instead of the per-user cache;
+        None goes back to the cache (docs/native.md)."""
+        self._call("smash_set_native_object", None if path is None else os.fsencode(path))
+
     def last_engine(self, level: int) -> Optional[Engine]:
         """The engine that ran level 0 (vertex) or 1 (fragment) in the last draw that completed since
         load(), never AUTO; None before such a draw."""

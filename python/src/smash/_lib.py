@@ -88,6 +88,7 @@ _PROTOTYPES = {
     "smash_set_cull": (S, [ctx_p, c_int]),
     "smash_set_precision": (S, [ctx_p, c_int]),
     "smash_set_engine": (S, [ctx_p, c_int]),
+    "smash_set_native_object": (S, [ctx_p, ctypes.c_char_p]),
     "smash_get_engine": (S, [ctx_p, ctypes.POINTER(c_int)]),
     "smash_last_engine": (S, [ctx_p, ctypes.c_uint32, ctypes.POINTER(c_int)]),
     "smash_set_threads": (S, [ctx_p, ctypes.c_uint32]),

@@ -277,12 +277,19 @@ TEST(EvalAlu, SpecialValues) {
   Vec4 n = sh::eval_alu(Opcode::Nrm3, 0, {Vec4{0, 0, 0, 5}, Vec4{}, Vec4{}});
   EXPECT_TRUE(std::isnan(n[0]) && std::isnan(n[1]) && std::isnan(n[2]));
   EXPECT_EQ(n[3], 0.0f);
-  // MOV keeps NaN payloads
-  uint32_t payload = 0x7fc01234u;
-  float p;
-  std::memcpy(&p, &payload, 4);
-  Vec4 mv = sh::eval_alu(Opcode::Mov, 0, {Vec4{p, 0, 0, 0}, Vec4{}, Vec4{}});
-  EXPECT_TRUE(same_bits(mv[0], p));
+  // A NaN is written as the canonical quiet NaN, whatever its sign and
+  // payload (SPEC 7.1), MOV's too.
+  const uint32_t canonical = 0x7fc00000u;
+  float q;
+  std::memcpy(&q, &canonical, 4);
+  for (uint32_t payload : {0x7fc01234u, 0xffc00000u, 0x7f800001u}) {
+    float p;
+    std::memcpy(&p, &payload, 4);
+    Vec4 mv = sh::eval_alu(Opcode::Mov, 0, {Vec4{p, 0, 0, 0}, Vec4{}, Vec4{}});
+    EXPECT_TRUE(same_bits(mv[0], q)) << std::hex << payload;
+    Vec4 sum = sh::eval_alu(Opcode::Add, 0, {Vec4{p, 0, 0, 0}, Vec4{p, 0, 0, 0}, Vec4{}});
+    EXPECT_TRUE(same_bits(sum[0], q)) << std::hex << payload;
+  }
   // XPD w = 0, scalar ops replicate
   EXPECT_EQ(sh::eval_alu(Opcode::Xpd, 0, {Vec4{1, 0, 0, 7}, Vec4{0, 1, 0, 7}, Vec4{}}), (Vec4{0, 0, 1, 0}));
   EXPECT_EQ(sh::eval_alu(Opcode::Rcp, 0, {Vec4{4, 2, 1, 8}, Vec4{}, Vec4{}}), (Vec4{0.25f, 0.25f, 0.25f, 0.25f}));

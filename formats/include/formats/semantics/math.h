@@ -81,6 +81,21 @@ inline double floor_exact(double x) {
 inline float floor_exact_branchless(float x) { return detail::floor_branchless(x); }
 inline double floor_exact_branchless(double x) { return detail::floor_branchless(x); }
 
+// The canonical quiet NaN for a NaN x (binary32 0x7FC00000, binary64
+// 0x7FF8000000000000), x otherwise: what every register holds for a NaN
+// (SPEC 7.1). C++ compilers treat a NaN's sign and payload as
+// insignificant (GCC commutes the operands of + and *, whose NaN result
+// x86 takes from the first, and folds a / -b into -a / b), so no engine
+// written in C++ could promise them; canonical NaNs make the bits the same
+// in every engine, at every vector width and under every optimization.
+// Bit operations only, so loops of it vectorize.
+template <class T> inline T canonical_nan(T x) {
+  using B = typename detail::FloatBits<T>::type;
+  constexpr B kQuietNaN = sizeof(T) == 8 ? B(0x7FF8000000000000ull) : B(0x7FC00000u);
+  const B is_nan = B(0) - B(x != x);
+  return std::bit_cast<T>((std::bit_cast<B>(x) & ~is_nan) | (kQuietNaN & is_nan));
+}
+
 // Accurate mode (measured against MPFR by tests/smash_math, enforced there):
 // rcp (1/x) and sqrt are correctly rounded (<= 0.5 ULP); rsqrt, exp2, log2,
 // pow, sin and cos are computed in double and rounded once, <= 0.501 ULP over

@@ -42,14 +42,12 @@ struct Reference : LaneByLane<Reference, double> {
   SMASH_LANE_BY_LANE(Reference, double);
   using T = double;
   static constexpr const char* kName = "reference";
-  // Applied to every value written to a register (temporary or output).
-  static constexpr bool kStoreTransform = false;
-  static T store(T x) { return x; }
-  // Applied to inputs and constants as they are loaded into registers.
-  static T load(T x) { return x; }
-  // Whether loading a float input is a plain copy into a register of the
-  // same type (not here: the registers are double).
-  static constexpr bool kLoadIsCopy = false;
+  // Applied to every value written to a register (temporary or output):
+  // in every mode at least a NaN becomes the canonical NaN (SPEC 7.1).
+  static T store(T x) { return math::canonical_nan(x); }
+  // Applied to inputs and constants as they are loaded into registers (the
+  // same NaN rule, so where a value lives never changes its bits).
+  static T load(T x) { return math::canonical_nan(x); }
   static T rcp(T x) { return 1.0 / x; }
   static T rsq(T x) { return 1.0 / std::sqrt(x); }
   static T sqrt(T x) { return std::sqrt(x); }
@@ -70,10 +68,8 @@ struct Reference : LaneByLane<Reference, double> {
 struct Accurate {
   using T = float;
   static constexpr const char* kName = "accurate";
-  static constexpr bool kStoreTransform = false;
-  static T store(T x) { return x; }
-  static T load(T x) { return x; }
-  static constexpr bool kLoadIsCopy = true;
+  static T store(T x) { return math::canonical_nan(x); }
+  static T load(T x) { return math::canonical_nan(x); }
   static T rcp(T x) { return 1.0f / x; }
   static T rsq(T x) { return math::rsqrt_accurate(x); }
   static T sqrt(T x) { return std::sqrt(x); }
@@ -99,12 +95,10 @@ struct Fast : LaneByLane<Fast, float> {
   SMASH_LANE_BY_LANE(Fast, float);
   using T = float;
   static constexpr const char* kName = "fast";
-  static constexpr bool kStoreTransform = true;
-  static T store(T x) { return math::flush_denormal(x); }
+  static T store(T x) { return math::canonical_nan(math::flush_denormal(x)); }
   // SPEC 7.1: in a flush-to-zero mode a subnormal input counts as a zero of
   // the same sign, so subnormal inputs and constants are flushed on load.
-  static T load(T x) { return math::flush_denormal(x); }
-  static constexpr bool kLoadIsCopy = false;
+  static T load(T x) { return math::canonical_nan(math::flush_denormal(x)); }
   static T rcp(T x) { return math::rcp_fast(x); }
   static T rsq(T x) { return math::rsqrt_fast(x); }
   static T sqrt(T x) { return math::sqrt_fast(x); }
@@ -125,10 +119,8 @@ struct Fast : LaneByLane<Fast, float> {
 // cannot change an image.
 struct Half : Accurate {
   static constexpr const char* kName = "half";
-  static constexpr bool kStoreTransform = true;
-  static T store(T x) { return math::round_to_half(x); }
-  static T load(T x) { return math::round_to_half(x); }
-  static constexpr bool kLoadIsCopy = false;
+  static T store(T x) { return math::canonical_nan(math::round_to_half(x)); }
+  static T load(T x) { return math::canonical_nan(math::round_to_half(x)); }
 };
 
 // The modes by name at run time, in the order of smash::Precision and the

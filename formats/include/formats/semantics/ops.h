@@ -25,12 +25,15 @@ namespace formats::ops {
 template <class T> using Bits = std::conditional_t<sizeof(T) == 8, uint64_t, uint32_t>;
 
 // ---- source modifiers (SPEC 7.1): sign-bit operations, exact for NaN -----
+// IEEE 754's abs and negate, which change the sign bit only (NaN included),
+// written as the operators rather than as integer operations on the bits:
+// GCC 12's vectorizer miscompiles `x == bit_cast(bit_cast(x) ^ sign)` (a
+// comparison of a value with its own negation, SEQ r0, i0, -i0) into a
+// constant, which the native engine's differential test found.
 template <class T> inline T modified(T x, bool abs, bool negate) {
-  constexpr Bits<T> kSign = Bits<T>(1) << (8 * sizeof(T) - 1);
-  Bits<T> b = std::bit_cast<Bits<T>>(x);
-  if (abs) b &= ~kSign;
-  if (negate) b ^= kSign;
-  return std::bit_cast<T>(b);
+  if (abs) x = std::fabs(x);
+  if (negate) x = -x;
+  return x;
 }
 
 // ---- per-component operations (SPEC 7.2): d.c = f(a.c, b.c, c'.c) --------

@@ -1,0 +1,131 @@
+// What the C++ that `shc native` writes for a SMASH program is built from
+// (docs/native.md): one gang of N lanes in structure-of-arrays form, its
+// execution mask, and the runtime table. The emitter
+// (libsmash/src/native/emit.cpp) writes each instruction as loops over the
+// gang's lanes that call formats/semantics (ops.h, modes.h, scalar.h), the
+// same definitions the interpreter calls, so the two engines agree bit for
+// bit by construction; the control flow follows the interpreter's handlers
+// (libsmash/src/unit/control_handlers.h) lane for lane.
+//
+// Only generated code includes this header, in a translation unit of its
+// own: it defines the out-of-line functions of formats/semantics/math.h as
+// calls into the runtime table.
+#pragma once
+
+#include <atomic>
+#include <bit>
+#include <cstdint>
+#include <cstring>
+
+#include "formats/isa.h"
+#include "formats/native/abi.h"
+#include "formats/semantics/modes.h"
+#include "formats/semantics/ops.h"
+#include "formats/semantics/scalar.h"
+
+namespace formats::native {
+
+// Set by the entry point before any run; the same table for every call.
+inline std::atomic<const smash_native_runtime*> g_runtime{nullptr};
+inline const smash_native_runtime& rt() { return *g_runtime.load(std::memory_order_relaxed); }
+
+// The gang's execution state. mask/live/killed are 1 or 0 per lane (as
+// the interpreter's), sel the mask as all-ones words of T's width (the
+// blend of a masked write).
+template <class M, uint32_t N> struct Gang {
+  using T = typename M::T;
+  using B = ops::Bits<T>;
+  uint32_t mask[N];
+  uint32_t live[N];
+  uint32_t killed[N];
+  B sel[N];
+  uint32_t active = 0;  // lanes in the mask
+
+  void update() {
+    uint32_t a = 0;
+    for (uint32_t i = 0; i < N; ++i) {
+      sel[i] = B(0) - B(mask[i]);
+      a += mask[i];
+    }
+    active = a;
+  }
+  // Lanes [0, n) run; live lanes as the batch says (null: all).
+  void begin(uint32_t n, const uint8_t* live_bytes) {
+    for (uint32_t i = 0; i < N; ++i) {
+      mask[i] = i < n ? 1u : 0u;
+      live[i] = i < n && (!live_bytes || live_bytes[i] != 0) ? 1u : 0u;
+      killed[i] = 0;
+    }
+    update();
+  }
+  // d = M::store(r) where the lane is active, d where not.
+  void write(T* d, const T* r) const {
+    for (uint32_t i = 0; i < N; ++i) {
+      const B v = std::bit_cast<B>(M::store(r[i])), old = std::bit_cast<B>(d[i]);
+      d[i] = std::bit_cast<T>((v & sel[i]) | (old & ~sel[i]));
+    }
+  }
+  void assign(const uint32_t* m) {
+    for (uint32_t i = 0; i < N; ++i) mask[i] = m[i];
+    update();
+  }
+};
+
+// One input row of a gang: lanes [0, n) loaded (M::load), the rest 0.
+template <class M, uint32_t N> inline void load_row(typename M::T* d, const float* s, uint32_t n) {
+  using T = typename M::T;
+  for (uint32_t i = 0; i < N; ++i) d[i] = i < n ? M::load(static_cast<T>(s[i])) : T(0);
+}
+// One output row back to the batch: lanes [0, n) that are live and not
+// killed; the others keep the batch's value.
+template <class M, uint32_t N>
+inline void store_row(float* d, const typename M::T* s, const uint32_t* keep, uint32_t n) {
+  for (uint32_t i = 0; i < n; ++i) {
+    const uint32_t v = std::bit_cast<uint32_t>(static_cast<float>(s[i])), old = std::bit_cast<uint32_t>(d[i]);
+    d[i] = std::bit_cast<float>((v & keep[i]) | (old & ~keep[i]));
+  }
+}
+
+// After a BRK or ENDIF inside a loop left no lane active: whether lanes
+// remain in the loop (frame `saved` minus the lanes that left, `gone`).
+template <uint32_t N> inline bool lanes_remain(const uint32_t* saved, const uint32_t* gone) {
+  uint32_t r = 0;
+  for (uint32_t i = 0; i < N; ++i) r |= saved[i] & ~gone[i] & 1u;
+  return r != 0;
+}
+
+}  // namespace formats::native
+
+// formats/semantics/math.h's out-of-line functions, through the runtime:
+// the machine code that computes them is the runtime's own.
+namespace formats::math {
+float rcp_accurate(float x) { return native::rt().rcp_accurate(x); }
+float rsqrt_accurate(float x) { return native::rt().rsqrt_accurate(x); }
+float sqrt_accurate(float x) { return native::rt().sqrt_accurate(x); }
+float exp2_accurate(float x) { return native::rt().exp2_accurate(x); }
+float log2_accurate(float x) { return native::rt().log2_accurate(x); }
+float pow_accurate(float x, float y) { return native::rt().pow_accurate(x, y); }
+float sin_accurate(float x) { return native::rt().sin_accurate(x); }
+float cos_accurate(float x) { return native::rt().cos_accurate(x); }
+void exp2_accurate(const float* x, float* out, std::size_t n) { native::rt().exp2_accurate_n(x, out, n); }
+void log2_accurate(const float* x, float* out, std::size_t n) { native::rt().log2_accurate_n(x, out, n); }
+void pow_accurate(const float* x, const float* y, float* out, std::size_t n) {
+  native::rt().pow_accurate_n(x, y, out, n);
+}
+void sin_accurate(const float* x, float* out, std::size_t n) { native::rt().sin_accurate_n(x, out, n); }
+void cos_accurate(const float* x, float* out, std::size_t n) { native::rt().cos_accurate_n(x, out, n); }
+float exp2_fast(float x) { return native::rt().exp2_fast(x); }
+float log2_fast(float x) { return native::rt().log2_fast(x); }
+float pow_fast(float x, float y) { return native::rt().pow_fast(x, y); }
+float sin_fast(float x) { return native::rt().sin_fast(x); }
+float cos_fast(float x) { return native::rt().cos_fast(x); }
+float round_to_half(float x) { return native::rt().round_to_half(x); }
+float perlin_noise(float x, float y, float z) { return native::rt().perlin_noise_f(x, y, z); }
+double perlin_noise(double x, double y, double z) { return native::rt().perlin_noise_d(x, y, z); }
+void perlin_noise(const float* x, const float* y, const float* z, float* out, std::size_t n) {
+  native::rt().perlin_noise_fn(x, y, z, out, n);
+}
+void perlin_noise(const double* x, const double* y, const double* z, double* out, std::size_t n) {
+  native::rt().perlin_noise_dn(x, y, z, out, n);
+}
+}  // namespace formats::math

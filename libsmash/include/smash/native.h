@@ -1,0 +1,62 @@
+// Native code for SMASH programs (docs/native.md): what `shc native` and
+// `shc build` need to make it, and where the runtime trusts it from.
+//
+// Native code is code execution, and an artifact can come from anywhere, so
+// the runtime never loads an object because it lies beside an artifact. It
+// loads one only from
+//  - the per-user cache (cache_dir()): a folder the user owns that no one
+//    else may write (mode 0700 when created here), holding each object under
+//    a key of everything that went into it (cache_key), or
+//  - a path the host names (Context::set_native_object, smash_set_native_object,
+//    shc render --native-object), which the host vouches for.
+// An object is used only when it says it was made from the same program
+// bytes, by this emitter, for this ABI and for an instruction set this CPU
+// has; otherwise the interpreter runs (engine Auto) or the draw fails
+// (engine Native).
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "formats/module.h"
+
+namespace smash::native {
+
+// The SHA-256 (hex) of formats::write_smb(m): the program's identity.
+std::string program_sha256(const formats::Module& m);
+
+// The instruction sets objects are built for: "x86-64" (baseline) and
+// "x86-64-avx2". The runtime takes the best one the CPU has.
+std::vector<std::string> isas();
+bool cpu_supports(std::string_view isa);
+
+// The compiler libsmash was configured with and the flags objects are
+// compiled with (pinned: no fast-math, no contraction into FMA).
+struct Toolchain {
+  std::string compiler;     // the C++ compiler's path
+  std::string compiler_id;  // e.g. "GNU 12.2.0"
+  std::vector<std::string> flags(std::string_view isa) const;
+};
+const Toolchain& toolchain();
+
+// The emitter's C++ for `m` (every level, every precision mode), recorded
+// as made for `isa`; `name` is for comments.
+std::string generate_source(const formats::Module& m, std::string_view isa, std::string_view name);
+
+// The per-user cache: $SMASH_NATIVE_CACHE, else $XDG_CACHE_HOME/smash/native,
+// else $HOME/.cache/smash/native.
+std::filesystem::path cache_dir();
+// The key of the object for `m` on `isa`: the SHA-256 of the program bytes,
+// the emitter version, the ABI, the semantics headers, the compiler and its
+// flags, and the ISA.
+std::string cache_key(const formats::Module& m, std::string_view isa);
+std::filesystem::path cache_path(const formats::Module& m, std::string_view isa);
+// Creates the cache folder (mode 0700) if missing; throws std::runtime_error
+// when it exists but may not be trusted (why not, and what to do).
+void prepare_cache_dir(const std::filesystem::path& dir);
+// "" when `dir` is a folder the runtime trusts objects in, else why not.
+std::string untrusted_cache_dir(const std::filesystem::path& dir);
+
+}  // namespace smash::native

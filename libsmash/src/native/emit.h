@@ -1,0 +1,44 @@
+// The native engine's code generator: C++ for every level program of a
+// module, in gangs of kGang lanes, built from formats/native/gang.h and
+// formats/semantics (docs/native.md).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "formats/module.h"
+
+namespace smash::native {
+
+// Written into every object and into its cache key: a change to what the
+// emitter writes (or to gang.h) must change it, so that no object made by
+// an older emitter is ever taken for a new one's.
+inline constexpr std::string_view kEmitterVersion = "smash-native-emitter 1";
+// Lanes per gang: two quads, one AVX register of floats.
+inline constexpr uint32_t kGang = 8;
+
+// What emit_program writes besides the code.
+struct EmitOptions {
+  // Bit k: the run functions of formats::modes::Mode k (the others are
+  // null in the object). Objects for the runtime have all four.
+  uint32_t modes = 0xF;
+  // Appended to the entry point's name: a test's object holds many
+  // programs, one entry each (the runtime's objects have one, unsuffixed).
+  std::string entry_suffix;
+};
+
+// The C++ translation unit of the native object for `m` (a validated
+// module): one run function per level and precision mode and the entry
+// point SMASH_NATIVE_ENTRY. `program_sha256` (program_sha256(m)) and `isa`
+// are recorded in the object; `name` appears in comments only.
+std::string emit_source(const formats::Module& m, std::string_view program_sha256, std::string_view isa,
+                        std::string_view name);
+// The parts of one: the includes (once per translation unit), then each
+// program (in a namespace of its own, with the entry named
+// SMASH_NATIVE_ENTRY + options.entry_suffix).
+std::string emit_prologue();
+std::string emit_program(const formats::Module& m, std::string_view program_sha256, std::string_view isa,
+                         std::string_view name, const EmitOptions& options = {});
+
+}  // namespace smash::native

@@ -1,0 +1,219 @@
+// shc native: compiles SMASH artifacts to native code (docs/native.md).
+//
+// For each artifact and instruction set it writes the emitter's C++
+// (smash/native.h), compiles it with the pinned flags into a shared object
+// and puts it in the per-user cache under its key, where the runtime looks;
+// or, with -o, at a path the user names (and later gives the runtime). The
+// compilers run in parallel, one per core. `shc build` calls this for the
+// artifacts it writes.
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <thread>
+
+#include "commands.h"
+#include "formats/smb.h"
+#include "native_build.h"
+#include "smash/native.h"
+#include "toolchain.h"
+
+namespace shc {
+namespace {
+
+namespace fs = std::filesystem;
+
+[[noreturn]] void fail(const std::string& what, int code = 1) {
+  std::cerr << "shc native: " << what << "\n";
+  throw Exit{code};
+}
+
+struct Job {
+  std::string artifact;
+  std::string isa;
+  fs::path source, object, destination;
+  pid_t pid = -1;
+};
+
+// Starts the compiler for one job; returns its pid.
+pid_t start_compiler(const Job& j, const std::vector<std::string>& includes, bool verbose) {
+  const smash::native::Toolchain& tc = smash::native::toolchain();
+  std::vector<std::string> argv{tc.compiler};
+  for (const std::string& f : tc.flags(j.isa)) argv.push_back(f);
+  for (const std::string& d : includes) argv.push_back("-I" + d);
+  argv.insert(argv.end(), {j.source.string(), "-o", j.object.string()});
+  if (verbose) {
+    std::string text;
+    for (const std::string& a : argv) text += (text.empty() ? "" : " ") + a;
+    std::cerr << "+ " << text << "\n";
+  }
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  std::cout << std::flush;
+  std::cerr << std::flush;
+  const pid_t pid = ::fork();
+  if (pid < 0) fail(std::string("cannot start the compiler: ") + std::strerror(errno));
+  if (pid == 0) {
+    ::execvp(args[0], args.data());
+    std::fprintf(stderr, "shc native: cannot run %s: %s\n", args[0], std::strerror(errno));
+    ::_exit(127);
+  }
+  return pid;
+}
+
+struct NativeCli {
+  std::vector<std::string> files;
+  std::string output;
+  std::string isa = "all";
+  bool verbose = false;
+};
+
+}  // namespace
+
+void build_native(const std::vector<std::string>& artifacts, const NativeOptions& o) {
+  const std::vector<std::string> all = smash::native::isas();
+  std::vector<std::string> isas;
+  if (o.isa == "all") {
+    isas = all;
+  } else if (o.isa == "host") {
+    isas = {all.front()};
+    for (const std::string& i : all)
+      if (smash::native::cpu_supports(i)) isas = {i};
+  } else if (std::find(all.begin(), all.end(), o.isa) != all.end()) {
+    isas = {o.isa};
+  } else {
+    std::string names;
+    for (const std::string& i : all) names += ", " + i;
+    fail("--isa " + o.isa + ": not an instruction set; use all, host" + names, 2);
+  }
+  if (!o.output.empty() && (artifacts.size() != 1 || isas.size() != 1))
+    fail("-o names one object: give one artifact and one --isa (host, or an instruction set)", 2);
+
+  fs::path cache;
+  if (o.output.empty()) {
+    cache = smash::native::cache_dir();
+    try {
+      smash::native::prepare_cache_dir(cache);
+    } catch (const std::exception& e) {
+      fail(e.what());
+    }
+  }
+  // The work folder: in the cache (so the rename into place is atomic and
+  // the object is never seen half-written), or beside -o's file.
+  const fs::path work_parent = o.output.empty() ? cache : fs::absolute(o.output).parent_path();
+  std::string pattern = (work_parent / "native.tmp.XXXXXX").string();
+  if (!::mkdtemp(pattern.data()))
+    fail("cannot create a work folder in " + work_parent.string() + ": " + std::strerror(errno));
+  const fs::path work = pattern;
+  struct Cleanup {
+    fs::path p;
+    ~Cleanup() {
+      std::error_code ec;
+      fs::remove_all(p, ec);
+    }
+  } cleanup{work};
+
+  std::vector<Job> jobs;
+  for (const std::string& file : artifacts) {
+    formats::ReadOptions ro;
+    ro.limits = reader_limits();
+    ro.source_name = file;
+    formats::Module m;
+    try {
+      m = formats::read_smb(formats::read_file_bytes(file, ro.limits.max_file_bytes), ro);
+    } catch (const std::exception& e) {
+      fail(std::string(e.what()) + " (nothing compiled)");
+    }
+    for (const std::string& isa : isas) {
+      Job j;
+      j.artifact = file;
+      j.isa = isa;
+      j.destination = o.output.empty() ? smash::native::cache_path(m, isa) : fs::path(o.output);
+      std::error_code ec;
+      if (o.output.empty() && fs::exists(j.destination, ec)) {
+        if (o.verbose) std::cerr << "shc native: " << file << " (" << isa << ") up to date: " << j.destination.string() << "\n";
+        continue;
+      }
+      const std::string stem = std::to_string(jobs.size());
+      j.source = work / (stem + ".cpp");
+      j.object = work / (stem + ".so");
+      std::ofstream out(j.source);
+      out << smash::native::generate_source(m, isa, fs::path(file).filename().string());
+      if (!out) fail("cannot write " + j.source.string());
+      jobs.push_back(std::move(j));
+    }
+  }
+  if (jobs.empty()) return;
+  const Toolchain tc = find_toolchain(o.verbose);
+  const size_t parallel = std::max<size_t>(1, std::thread::hardware_concurrency());
+  size_t next = 0, running = 0, failed = 0;
+  while (next < jobs.size() || running > 0) {
+    while (next < jobs.size() && running < parallel) {
+      jobs[next].pid = start_compiler(jobs[next], tc.includes, o.verbose);
+      ++next;
+      ++running;
+    }
+    int status = 0;
+    const pid_t done = ::wait(&status);
+    if (done < 0) {
+      if (errno == EINTR) continue;
+      break;
+    }
+    for (Job& j : jobs) {
+      if (j.pid != done) continue;
+      --running;
+      j.pid = -1;
+      const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+      if (!ok) {
+        std::cerr << "shc native: the C++ compiler failed on the native code of " << j.artifact << " (" << j.isa
+                  << "); the generated source was " << j.source.string() << "\n";
+        ++failed;
+        continue;
+      }
+      // Only its owner may write it: the runtime refuses anything else.
+      ::chmod(j.object.c_str(), 0700);
+      std::error_code ec;
+      fs::rename(j.object, j.destination, ec);
+      if (ec) {
+        std::cerr << "shc native: cannot move the object to " << j.destination.string() << ": " << ec.message() << "\n";
+        ++failed;
+        continue;
+      }
+      std::cout << "native " << j.artifact << " (" << j.isa << "): " << j.destination.string() << "\n";
+    }
+  }
+  if (failed) fail(std::to_string(failed) + " native object(s) not built");
+}
+
+void add_native_command(CLI::App& app) {
+  auto o = std::make_shared<NativeCli>();
+  CLI::App* cmd = app.add_subcommand(
+      "native",
+      "Compile SMASH artifacts to native code: each level program in every precision mode, for the baseline x86-64 "
+      "and AVX2, into the per-user cache the runtime loads it from (docs/native.md)");
+  cmd->add_option("files", o->files, ".smb artifacts")->required()->check(CLI::ExistingFile);
+  cmd->add_option("-o,--output", o->output,
+                  "write the object to this path instead of the cache (one artifact, one --isa); the runtime loads "
+                  "it only when the host names it (shc render --native-object)");
+  cmd->add_option("--isa", o->isa, "all (the default), host (the best this CPU has), x86-64 or x86-64-avx2");
+  cmd->add_flag("-v,--verbose", o->verbose, "print the compiler commands");
+  add_limit_option(cmd);
+  cmd->callback([o] {
+    NativeOptions n;
+    n.output = o->output;
+    n.isa = o->isa;
+    n.verbose = o->verbose;
+    build_native(o->files, n);
+  });
+}
+
+}  // namespace shc
