@@ -18,6 +18,11 @@ add_library(smash STATIC
   src/pipeline/stream.cpp
   src/pipeline/thread_pool.cpp
   src/pipeline/framebuffer.cpp
+  src/pipeline/program_download.cpp
+  src/pipeline/vertex_stage.cpp
+  src/pipeline/primitive_assembly.cpp
+  src/pipeline/fragment_stage.cpp
+  src/pipeline/compositor.cpp
   src/pipeline/context.cpp
   src/pipeline/sm_api.cpp
   src/pipeline/geometry.cpp

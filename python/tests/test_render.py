@@ -80,6 +80,14 @@ def test_stats_and_precision(artifacts):
         st = ctx.stats()
         assert st["triangles"] == make_sphere(64, 32).triangle_count
         assert st["fragments_written"] > 0
+        # Every index of the draw is referenced once; per level the vertex and fragment levels.
+        assert st["indices_referenced"] == 3 * st["triangles"]
+        assert len(st["levels"]) == 2
+        assert st["levels"][0]["invocations"] == st["vertices"]
+        assert st["levels"][0]["instructions"] == st["vertex_instructions"]
+        assert st["levels"][1]["invocations"] == st["fragments_shaded"] + st["helper_lanes"]
+        assert st["levels"][1]["instructions"] == st["fragment_instructions"]
+        assert sum(level["texture_lookups"] for level in st["levels"]) == st["texture_lookups"]
         ctx.set_precision(smash.Precision.HALF)
         ctx.set_threads(2)
 

@@ -96,14 +96,17 @@ void print_stats(const smash::Context& ctx, const smash::Scene& scene, std::ostr
         << std::setw(14) << (e ? smash::engine_kind_name(*e) : "none") << "\n";
   }
   row("vertices shaded", s.vertices);
+  row("indices referenced", s.indices_referenced, per(s.indices_referenced, s.vertices) + " per vertex shaded");
   row("triangles", s.raster.triangles_in);
   row("  culled", s.raster.triangles_culled);
   row("  clipped", s.raster.triangles_clipped);
   row("  drawn", s.raster.triangles_drawn);
   row("quads rasterized", s.raster.quads);
-  row("instructions, level 0", s.instructions[0], per(s.instructions[0], s.vertices) + " per vertex");
-  row("instructions, level 1", s.instructions[1],
-      per(s.instructions[1], s.fragments_shaded + s.helper_lanes) + " per lane");
+  for (size_t level = 0; level < s.levels.size(); ++level) {
+    const smash::LevelStats& l = s.levels[level];
+    row("instructions, level " + std::to_string(level), l.instructions,
+        per(l.instructions, l.invocations) + (level == 0 ? " per vertex" : " per lane"));
+  }
   row("fragments shaded", s.fragments_shaded);
   row("  killed", s.fragments_killed);
   row("  written", s.fragments_written);

@@ -237,6 +237,17 @@ std::vector<std::pair<const char*, std::function<smash_status(smash_context*)>>>
          smash_stats s;
          return smash_get_stats(c, &s);
        }},
+      {"get_level_stats",
+       [](smash_context* c) {
+         smash_level_stats l[2];
+         uint32_t n = 0;
+         return smash_get_level_stats(c, l, 2, &n);
+       }},
+      {"get_indices_referenced",
+       [](smash_context* c) {
+         uint64_t n = 0;
+         return smash_get_indices_referenced(c, &n);
+       }},
   };
 }
 
@@ -835,6 +846,35 @@ TEST(CApi, Stats) {
   EXPECT_GT(s.fragments_written, 0u);
   EXPECT_GT(s.texture_lookups, 0u);
   EXPECT_EQ(smash_get_stats(ctx, nullptr), SMASH_ERROR_INVALID_ARGUMENT);
+
+  // Every index of the draw is referenced once.
+  uint64_t referenced = 0;
+  ASSERT_EQ(smash_get_indices_referenced(ctx, &referenced), SMASH_OK);
+  EXPECT_EQ(referenced, m.indices.size());
+  EXPECT_EQ(smash_get_indices_referenced(ctx, nullptr), SMASH_ERROR_INVALID_ARGUMENT);
+
+  // Per level, as many levels as the program has; the count alone first.
+  uint32_t count = 0;
+  ASSERT_EQ(smash_get_level_stats(ctx, nullptr, 0, &count), SMASH_OK);
+  EXPECT_EQ(count, 2u);
+  smash_level_stats levels[3] = {};
+  levels[2].invocations = 99;  // past the count: left alone
+  ASSERT_EQ(smash_get_level_stats(ctx, levels, 3, &count), SMASH_OK);
+  EXPECT_EQ(count, 2u);
+  EXPECT_EQ(levels[0].invocations, s.vertices);
+  EXPECT_EQ(levels[0].instructions, s.instructions[0]);
+  EXPECT_EQ(levels[1].invocations, s.fragments_shaded + s.helper_lanes);
+  EXPECT_EQ(levels[1].instructions, s.instructions[1]);
+  EXPECT_EQ(levels[0].texture_lookups + levels[1].texture_lookups, s.texture_lookups);
+  EXPECT_EQ(levels[2].invocations, 99u);
+  smash_level_stats first = {};
+  ASSERT_EQ(smash_get_level_stats(ctx, &first, 1, &count), SMASH_OK);  // a shorter array: its part
+  EXPECT_EQ(count, 2u);
+  EXPECT_EQ(first.instructions, s.instructions[0]);
+  EXPECT_EQ(smash_get_level_stats(ctx, nullptr, 1, &count), SMASH_ERROR_INVALID_ARGUMENT);
+  EXPECT_STREQ(smash_last_error(ctx), "smash_get_level_stats: levels (with a capacity above 0) is NULL");
+  EXPECT_EQ(smash_get_level_stats(ctx, levels, 3, nullptr), SMASH_ERROR_INVALID_ARGUMENT);
+
   EXPECT_EQ(smash_set_stats(ctx, 0), SMASH_OK);
   EXPECT_EQ(smash_context_destroy(ctx), SMASH_OK);
 }

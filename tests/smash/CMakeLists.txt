@@ -23,3 +23,18 @@ target_include_directories(smash_render_test PRIVATE ${PROJECT_SOURCE_DIR}/examp
 target_compile_definitions(smash_render_test PRIVATE SH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 sh_warnings(smash_render_test)
 gtest_discover_tests(smash_render_test DISCOVERY_TIMEOUT 60)
+
+# The pipeline's stages, each alone (libsmash/src/pipeline/: program
+# download, vertex stage, primitive assembly, fragment stage, compositor).
+add_executable(smash_pipeline_test
+  pipeline/program_download_test.cpp
+  pipeline/vertex_stage_test.cpp
+  pipeline/primitive_assembly_test.cpp
+  pipeline/fragment_stage_test.cpp
+  pipeline/compositor_test.cpp
+)
+target_link_libraries(smash_pipeline_test PRIVATE smash formats GTest::gtest_main)
+# The stages are internal to libsmash.
+target_include_directories(smash_pipeline_test PRIVATE ${PROJECT_SOURCE_DIR}/libsmash/src ${CMAKE_CURRENT_SOURCE_DIR})
+sh_warnings(smash_pipeline_test)
+gtest_discover_tests(smash_pipeline_test DISCOVERY_TIMEOUT 60)

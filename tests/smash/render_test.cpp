@@ -105,6 +105,13 @@ TEST(Render, StatisticsAreTheSameForEveryThreadCount) {
     SCOPED_TRACE(std::to_string(t) + " threads");
     const smash::RenderStats s = stats(t);
     EXPECT_EQ(s.vertices, one.vertices);
+    EXPECT_EQ(s.indices_referenced, one.indices_referenced);
+    ASSERT_EQ(s.levels.size(), one.levels.size());
+    for (size_t l = 0; l < s.levels.size(); ++l) {
+      EXPECT_EQ(s.levels[l].invocations, one.levels[l].invocations) << "level " << l;
+      EXPECT_EQ(s.levels[l].instructions, one.levels[l].instructions) << "level " << l;
+      EXPECT_EQ(s.levels[l].texture_lookups, one.levels[l].texture_lookups) << "level " << l;
+    }
     EXPECT_EQ(s.triangles, one.triangles);
     EXPECT_EQ(s.instructions[0], one.instructions[0]);
     EXPECT_EQ(s.instructions[1], one.instructions[1]);
@@ -201,6 +208,17 @@ TEST(Render, StatisticsCountWhatHappened) {
   // Per vertex a header and 8 payload words (ui f32x2, nm f32x3, pm f32x3);
   // BeginPrimitive is 2 words, EndPrimitive 1.
   EXPECT_EQ(s.host_to_vertex.words, s.vertices * 9 + 3);
+  // Immediate mode sends, and shades, every vertex it references.
+  EXPECT_EQ(s.indices_referenced, s.vertices);
+  // Per level: the vertex and fragment levels' invocations and
+  // instructions; the fields of the two-level days agree with them.
+  ASSERT_EQ(s.levels.size(), 2u);
+  EXPECT_EQ(s.levels[0].invocations, s.vertices);
+  EXPECT_EQ(s.levels[1].invocations, s.fragments_shaded + s.helper_lanes);
+  EXPECT_EQ(s.levels[0].instructions, s.instructions[0]);
+  EXPECT_EQ(s.levels[1].instructions, s.instructions[1]);
+  EXPECT_EQ(s.levels[0].texture_lookups, 0u);
+  EXPECT_EQ(s.levels[1].texture_lookups, s.texture_lookups);
 }
 
 TEST(Api, ErrorsLeaveTheContextUsable) {
@@ -343,7 +361,7 @@ TEST(Api, TraceRecordsAStreamReadably) {
   EXPECT_NE(t.find("END-PRIMITIVE [0 words]"), std::string::npos);
   size_t vertices = 0;
   for (size_t at = t.find("VERTEX ["); at != std::string::npos; at = t.find("VERTEX [", at + 1)) ++vertices;
-  EXPECT_EQ(vertices, smash::make_sphere(6, 3).indices.size());
+  EXPECT_EQ(vertices, smash::make_sphere(6, 3).indices.size());  // immediate mode: one per reference
 
   o.trace = smash::ContextOptions::TraceStream::VertexToRaster;
   smash::Context ctx2(o);

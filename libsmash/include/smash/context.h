@@ -52,13 +52,41 @@ class ApiError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// What the programs of one level did.
+struct LevelStats {
+  uint64_t invocations = 0;      // lanes run: vertices shaded at level 0; fragment lanes, helpers included, after
+  uint64_t instructions = 0;     // lane-instructions (summed over the lanes active at each)
+  uint64_t texture_lookups = 0;  // lanes active at a lookup, summed
+  LevelStats& operator+=(const LevelStats& o) {
+    invocations += o.invocations;
+    instructions += o.instructions;
+    texture_lookups += o.texture_lookups;
+    return *this;
+  }
+};
+
+// Counters of the draws since the context was made (or reset_stats), with
+// ContextOptions::stats on (docs/engine.md, "Statistics").
 struct RenderStats {
-  uint64_t vertices = 0, triangles = 0;
-  uint64_t instructions[2] = {0, 0};  // per level, lane-instructions
+  // vertices: vertices shaded (level-0 invocations). indices_referenced: the
+  // vertices the primitives referenced: every index of draw_elements (which
+  // shades each distinct index once per draw), every vertex of begin/end
+  // and draw_arrays. A draw's indices_referenced / vertices is its reuse.
+  uint64_t vertices = 0, indices_referenced = 0, triangles = 0;
+  // Per level of the programs drawn, as many as the most levels of any:
+  // levels[l] is level l's.
+  std::vector<LevelStats> levels;
+  // levels[0].instructions and levels[1].instructions, from when the count
+  // was fixed at two; kept for the callers that read them.
+  uint64_t instructions[2] = {0, 0};
   uint64_t fragments_shaded = 0, fragments_killed = 0, fragments_written = 0, helper_lanes = 0;
-  uint64_t texture_lookups = 0;
+  uint64_t texture_lookups = 0;  // every level's
   StreamStats host_to_vertex, vertex_to_raster, raster_to_fragment, fragment_to_compositor;
   RasterStats raster;
+
+  // Adds `s` to level `level`'s counters (growing `levels` to reach it),
+  // to the sums over levels and to the fields kept for two levels.
+  void add_level(uint32_t level, const LevelStats& s);
 };
 
 struct ContextOptions {

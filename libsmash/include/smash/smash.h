@@ -171,17 +171,27 @@ typedef struct smash_sampler {
   smash_wrap wrap[3]; /* s, t, r */
 } smash_sampler;
 
-/* Counters of the draws since the context was created (options.stats). */
+/* Counters of the draws since the context was created (options.stats).
+ * Its layout is fixed by SMASH_ABI_VERSION 1; what came later has calls of
+ * its own: smash_get_level_stats (any number of levels) and
+ * smash_get_indices_referenced. */
 typedef struct smash_stats {
-  uint64_t vertices;
+  uint64_t vertices;        /* vertices shaded: smash_draw_elements shades each distinct index once per draw */
   uint64_t triangles;
-  uint64_t instructions[2]; /* lane-instructions of the vertex and fragment levels */
+  uint64_t instructions[2]; /* lane-instructions of levels 0 and 1 (smash_get_level_stats: every level) */
   uint64_t fragments_shaded;
   uint64_t fragments_killed;
   uint64_t fragments_written;
   uint64_t helper_lanes;
   uint64_t texture_lookups;
 } smash_stats;
+
+/* Counters of one level of the programs drawn (smash_get_level_stats). */
+typedef struct smash_level_stats {
+  uint64_t invocations;     /* lanes run: vertices shaded at level 0, fragment lanes (helpers included) at 1 */
+  uint64_t instructions;    /* lane-instructions */
+  uint64_t texture_lookups; /* lanes active at a lookup, summed */
+} smash_level_stats;
 
 /* ---- library ------------------------------------------------------------ */
 
@@ -353,6 +363,16 @@ SMASH_API smash_status smash_write_image_channels(smash_context* ctx, const char
 /* Statistics (gathered only with options.stats, or after smash_set_stats). */
 SMASH_API smash_status smash_set_stats(smash_context* ctx, int32_t enable);
 SMASH_API smash_status smash_get_stats(smash_context* ctx, smash_stats* out);
+/* The counters of every level: *count is the number of levels counted (the
+ * most levels of any program drawn since the counters started), and level
+ * l's are written to levels[l] for l < min(*count, capacity). levels may be
+ * NULL when capacity is 0 (to ask for the count). */
+SMASH_API smash_status smash_get_level_stats(smash_context* ctx, smash_level_stats* levels, uint32_t capacity,
+                                             uint32_t* count);
+/* The vertices the primitives referenced: every index of smash_draw_elements,
+ * every vertex of smash_draw_arrays. Over smash_stats.vertices (vertices
+ * shaded) it is the draws' vertex reuse. */
+SMASH_API smash_status smash_get_indices_referenced(smash_context* ctx, uint64_t* out);
 
 #ifdef __cplusplus
 } /* extern "C" */

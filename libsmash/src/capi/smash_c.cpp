@@ -874,4 +874,23 @@ SMASH_API smash_status smash_get_stats(smash_context* ctx, smash_stats* out) {
   });
 }
 
+SMASH_API smash_status smash_get_level_stats(smash_context* ctx, smash_level_stats* levels, uint32_t capacity,
+                                             uint32_t* count) {
+  return with_context("smash_get_level_stats", ctx, [&](smash::Context& c) {
+    need(count, "count");
+    if (capacity > 0) need(levels, "levels (with a capacity above 0)");
+    const std::vector<smash::LevelStats>& counted = c.stats().levels;
+    *count = uint32_t(counted.size());
+    for (uint32_t l = 0; l < std::min(capacity, *count); ++l)
+      levels[l] = {counted[l].invocations, counted[l].instructions, counted[l].texture_lookups};
+  });
+}
+
+SMASH_API smash_status smash_get_indices_referenced(smash_context* ctx, uint64_t* out) {
+  return with_context("smash_get_indices_referenced", ctx, [&](smash::Context& c) {
+    need(out, "out");
+    *out = c.stats().indices_referenced;
+  });
+}
+
 }  // extern "C"

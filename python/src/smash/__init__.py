@@ -658,10 +658,21 @@ class Context:
 
     def stats(self) -> Dict[str, Any]:
         """The counters of the draws so far, and vertex_engine / fragment_engine: the Engine that ran each
-        level in the last completed draw (None before one)."""
+        level in the last completed draw (None before one). vertices: vertices shaded (draw_elements shades
+        each distinct index once per draw); indices_referenced: the vertices the primitives referenced;
+        levels: per level of the programs drawn, a dict of invocations, instructions and texture_lookups."""
         s = _lib.Stats()
         self._call("smash_get_stats", ctypes.byref(s))
-        return {"vertices": s.vertices, "triangles": s.triangles, "vertex_instructions": s.instructions[0],
+        count = ctypes.c_uint32()
+        self._call("smash_get_level_stats", None, 0, ctypes.byref(count))
+        levels = (_lib.LevelStats * max(1, count.value))()
+        self._call("smash_get_level_stats", levels, count.value, ctypes.byref(count))
+        indices = ctypes.c_uint64()
+        self._call("smash_get_indices_referenced", ctypes.byref(indices))
+        return {"vertices": s.vertices, "indices_referenced": indices.value,
+                "levels": [{"invocations": lv.invocations, "instructions": lv.instructions,
+                            "texture_lookups": lv.texture_lookups} for lv in levels[:count.value]],
+                "triangles": s.triangles, "vertex_instructions": s.instructions[0],
                 "fragment_instructions": s.instructions[1], "fragments_shaded": s.fragments_shaded,
                 "fragments_killed": s.fragments_killed, "fragments_written": s.fragments_written,
                 "helper_lanes": s.helper_lanes, "texture_lookups": s.texture_lookups,

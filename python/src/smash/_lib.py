@@ -44,6 +44,14 @@ class Stats(ctypes.Structure):
     ]
 
 
+class LevelStats(ctypes.Structure):
+    _fields_ = [
+        ("invocations", ctypes.c_uint64),
+        ("instructions", ctypes.c_uint64),
+        ("texture_lookups", ctypes.c_uint64),
+    ]
+
+
 ctx_p = ctypes.c_void_p
 tex_p = ctypes.c_void_p
 S = c_int  # smash_status
@@ -102,6 +110,8 @@ _PROTOTYPES = {
     "smash_write_image_channels": (S, [ctx_p, ctypes.c_char_p, ctypes.c_uint32]),
     "smash_set_stats": (S, [ctx_p, ctypes.c_int32]),
     "smash_get_stats": (S, [ctx_p, ctypes.POINTER(Stats)]),
+    "smash_get_level_stats": (S, [ctx_p, ctypes.POINTER(LevelStats), ctypes.c_uint32, c_uint32_p]),
+    "smash_get_indices_referenced": (S, [ctx_p, ctypes.POINTER(ctypes.c_uint64)]),
 }
 
 

@@ -1,0 +1,51 @@
+// Primitive assembly: the primitives of the host stream over the shaded
+// vertices, to triangles (the vertices of each, in primitive order) for the
+// rasterizer, which clips them (raster/clip.h). The triangles of a mode are
+// assemble_triangles' (smash/raster.h). (Internal to libsmash.)
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "formats/packet.h"
+#include "pipeline/vertex_stage.h"
+#include "smash/raster.h"
+#include "smash/stream.h"
+
+namespace smash::detail {
+
+// One BeginPrimitive .. EndPrimitive of the host stream.
+struct Primitive {
+  formats::PrimitiveMode mode = formats::PrimitiveMode::Triangles;
+  // Its vertices: the Vertex packets first .. first + count - 1 of the stream.
+  uint32_t first = 0, count = 0;
+  // The vertices it references, in order, each relative to `first`
+  // (draw_elements, which sends each distinct index once); empty: every
+  // vertex once, in order.
+  std::vector<uint32_t> elements;
+  // How many vertex references the primitive's mode assembles.
+  uint32_t references() const { return elements.empty() ? count : uint32_t(elements.size()); }
+};
+
+// The primitives of `host`, in order. `elements` (may be empty) become the
+// element list of the last one: the primitive draw_elements sent. Throws
+// std::invalid_argument for an element naming no vertex of that primitive.
+std::vector<Primitive> read_primitives(const PacketStream& host, std::vector<uint32_t> elements);
+
+// Calls sink(v0, v1, v2) with the outputs (ShadedVertices::vertex) of each
+// triangle's vertices, the primitives in order and each one's triangles in
+// the order its mode makes them.
+template <typename Sink>
+void assemble(std::span<const Primitive> primitives, const ShadedVertices& vertices, Sink&& sink) {
+  for (const Primitive& p : primitives) {
+    auto vertex = [&](uint32_t reference) {
+      return vertices.vertex(p.first + (p.elements.empty() ? reference : p.elements[reference]));
+    };
+    for (const auto& t : assemble_triangles(p.mode, p.references())) sink(vertex(t[0]), vertex(t[1]), vertex(t[2]));
+  }
+}
+
+}  // namespace smash::detail
