@@ -80,8 +80,10 @@ def test_stats_and_precision(artifacts):
         st = ctx.stats()
         assert st["triangles"] == make_sphere(64, 32).triangle_count
         assert st["fragments_written"] > 0
-        # Every index of the draw is referenced once; per level the vertex and fragment levels.
+        # Every index of the draw is referenced once, and each distinct one shaded once (the sphere's
+        # 65 x 33 vertices but the two no triangle uses); per level the vertex and fragment levels.
         assert st["indices_referenced"] == 3 * st["triangles"]
+        assert st["vertices"] == 65 * 33 - 2
         assert len(st["levels"]) == 2
         assert st["levels"][0]["invocations"] == st["vertices"]
         assert st["levels"][0]["instructions"] == st["vertex_instructions"]

@@ -847,10 +847,12 @@ TEST(CApi, Stats) {
   EXPECT_GT(s.texture_lookups, 0u);
   EXPECT_EQ(smash_get_stats(ctx, nullptr), SMASH_ERROR_INVALID_ARGUMENT);
 
-  // Every index of the draw is referenced once.
+  // Every index of the draw is referenced once; each distinct one is shaded
+  // once: the sphere's 17 x 9 vertices but the two no triangle uses.
   uint64_t referenced = 0;
   ASSERT_EQ(smash_get_indices_referenced(ctx, &referenced), SMASH_OK);
   EXPECT_EQ(referenced, m.indices.size());
+  EXPECT_EQ(s.vertices, 17u * 9u - 2u);
   EXPECT_EQ(smash_get_indices_referenced(ctx, nullptr), SMASH_ERROR_INVALID_ARGUMENT);
 
   // Per level, as many levels as the program has; the count alone first.

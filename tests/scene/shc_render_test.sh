@@ -41,10 +41,17 @@ check "the image exists" test -s "$work/phong_scene.png"
 check "-o and --size" bash -c "'$shc' render '$work/scene.json' -o '$work/sub/dir/small.png' --size 64x48 --precision fast --threads 2 | grep -q '64x48, fast'"
 check "the -o image exists" test -s "$work/sub/dir/small.png"
 check "--quiet prints nothing" bash -c "[ -z \"\$('$shc' render '$work/scene.json' -o '$work/q.png' --quiet)\" ] && test -s '$work/q.png'"
+# The scene's 64x32 sphere: 3968 triangles reference 11904 indices into its
+# 65x33 vertices, of which 2143 are used (one at each pole is not);
+# draw_elements shades each of those once and sends it once (2143 vertex
+# packets and the begin/end pair host -> vertex).
 check "--stats prints the table" bash -c "'$shc' render '$work/scene.json' -o '$work/s.png' --size 128x128 --stats >'$work/stats.txt' &&
-  grep -q 'render statistics' '$work/stats.txt' && grep -Eq 'vertices shaded +11904' '$work/stats.txt' &&
+  grep -q 'render statistics' '$work/stats.txt' && grep -Eq 'vertices shaded +2143\$' '$work/stats.txt' &&
+  grep -Eq 'indices referenced +11904 +5.6 per vertex shaded' '$work/stats.txt' &&
+  grep -Eq 'instructions, level 0 +55718 +26.0 per vertex' '$work/stats.txt' &&
+  grep -Eq 'instructions, level 1 +[1-9][0-9]* +[0-9.]+ per lane' '$work/stats.txt' &&
   grep -Eq 'culled +[1-9]' '$work/stats.txt' && grep -Eq 'fragments shaded +[1-9]' '$work/stats.txt' &&
-  grep -Eq 'texture lookups +[1-9]' '$work/stats.txt' && grep -Eq 'host -> vertex +11906 +[0-9]+ +36' '$work/stats.txt' &&
+  grep -Eq 'texture lookups +[1-9]' '$work/stats.txt' && grep -Eq 'host -> vertex +2145 +[0-9]+ +36' '$work/stats.txt' &&
   grep -q 'bytes/packet' '$work/stats.txt'"
 check "--stats names the engine of each level" bash -c "'$shc' render '$work/scene.json' -o '$work/e.png' --size 32x32 --stats |
   grep -Eq 'engine, level 0 +interpreter' && '$shc' render '$work/scene.json' -o '$work/e.png' --size 32x32 --stats |

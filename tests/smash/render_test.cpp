@@ -221,6 +221,74 @@ TEST(Render, StatisticsCountWhatHappened) {
   EXPECT_EQ(s.levels[1].texture_lookups, s.texture_lookups);
 }
 
+// draw_elements shades each distinct index once per draw, as GPUs do: the
+// sphere's triangles reference each inner vertex six times but it is sent
+// down the host stream and shaded once. The image is immediate mode's.
+TEST(Render, DrawElementsShadesEachDistinctIndexOnce) {
+  smash::ContextOptions o;
+  o.stats = true;
+  smash::Context immediate(o), arrays(o);
+  immediate.bind_program(phong_module(), "phong.smb");
+  arrays.bind_program(phong_module(), "phong.smb");
+  phong_scene::render(immediate, 64, 24, 12);
+  phong_scene::setup(arrays, 64);
+  smash::Mesh m = smash::make_sphere(24, 12);
+  smash::Context::VertexArrays va{{m.uvs, m.normals, m.positions}, {2, 3, 3}};
+  arrays.draw_elements(formats::PrimitiveMode::Triangles, va, m.indices);
+  EXPECT_TRUE(arrays.framebuffer().rgba8() == immediate.framebuffer().rgba8());
+  const smash::RenderStats& s = arrays.stats();
+  // 25 x 13 vertices, of which the first of the top row and the last of
+  // the bottom row are referenced by no triangle.
+  const uint64_t distinct = 25 * 13 - 2;
+  EXPECT_EQ(s.vertices, distinct);
+  EXPECT_EQ(s.indices_referenced, m.indices.size());
+  EXPECT_EQ(s.triangles, m.triangle_count());
+  EXPECT_EQ(s.instructions[0], uint64_t(26) * distinct);
+  EXPECT_EQ(s.host_to_vertex.packets, distinct + 2);
+  EXPECT_EQ(s.host_to_vertex.words, distinct * 9 + 3);
+  EXPECT_EQ(s.vertex_to_raster.packets, distinct);
+  // Everything after assembly is as immediate mode's, which sent a vertex
+  // per reference.
+  const smash::RenderStats& i = immediate.stats();
+  EXPECT_EQ(i.vertices, m.indices.size());
+  EXPECT_EQ(s.instructions[1], i.instructions[1]);
+  EXPECT_EQ(s.fragments_written, i.fragments_written);
+  EXPECT_EQ(s.raster.quads, i.raster.quads);
+  // Reuse is per draw: a second draw shades its vertices again.
+  arrays.draw_elements(formats::PrimitiveMode::Triangles, va, m.indices);
+  EXPECT_EQ(arrays.stats().vertices, 2 * distinct);
+}
+
+// Repeated indices within a strip: each distinct one is shaded once, and
+// the strip is assembled over the indices as given.
+TEST(Render, DrawElementsAssemblesTheIndicesAsGiven) {
+  smash::ContextOptions o;
+  o.stats = true;
+  auto draw = [&](const std::vector<uint32_t>& indices, smash::RenderStats* stats) {
+    smash::Context ctx(o);
+    ctx.bind_program(phong_module(), "phong.smb");
+    phong_scene::setup(ctx, 32);
+    ctx.set_attribute("modelview", phong_scene::rows(glm::mat4(1)));
+    ctx.set_attribute("perspective", phong_scene::rows(glm::mat4(1)));
+    ctx.set_cull(smash::CullMode::None);
+    ctx.clear({0, 0, 0, 1});
+    std::vector<float> uv = {0, 0, 1, 0, 0, 1, 1, 1}, n = {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1},
+                       p = {-0.5f, 0.5f, 0, 0.5f, 0.5f, 0, -0.5f, -0.5f, 0, 0.5f, -0.5f, 0};
+    ctx.draw_elements(formats::PrimitiveMode::TriangleStrip, {{uv, n, p}, {2, 3, 3}}, indices);
+    if (stats) *stats = ctx.stats();
+    return ctx.framebuffer().rgba8();
+  };
+  smash::RenderStats reused;
+  // The strip's triangles (3 2 1) (1 2 0), the quad, then (1 0 1) (1 0 0)
+  // of zero area, over 4 distinct vertices.
+  const std::vector<uint8_t> image = draw({3, 2, 1, 0, 1, 0}, &reused);
+  EXPECT_EQ(reused.vertices, 4u);
+  EXPECT_EQ(reused.indices_referenced, 6u);
+  EXPECT_EQ(reused.triangles, 4u);
+  EXPECT_EQ(reused.raster.triangles_culled, 2u);  // the degenerate pair
+  EXPECT_TRUE(image == draw({3, 2, 1, 0}, nullptr));
+}
+
 TEST(Api, ErrorsLeaveTheContextUsable) {
   smash::Context ctx;
   EXPECT_THROW(ctx.begin(formats::PrimitiveMode::Triangles), smash::ApiError);  // no program

@@ -158,7 +158,11 @@ class Context {
 
   // Vertex arrays: `params[i]` holds the values of input parameter i for
   // every vertex, `components[i]` per vertex (the position is the last
-  // parameter). draw_elements reads vertices through `indices`.
+  // parameter). draw_elements reads vertices through `indices`; it sends
+  // each distinct index down the host stream once per draw, in the order of
+  // its first reference, so each is shaded once (RenderStats::vertices),
+  // and assembles the primitive over the indices as given. In debug mode
+  // an error's "vertex N" counts the vertices sent.
   struct VertexArrays {
     std::vector<std::span<const float>> params;
     std::vector<uint32_t> components;

@@ -498,9 +498,30 @@ void Context::draw_elements(formats::PrimitiveMode mode, const VertexArrays& arr
     for (size_t p = 0; p < arrays.params.size(); ++p)
       if ((size_t(i) + 1) * arrays.components[p] > arrays.params[p].size())
         throw ApiError("draw_elements: index " + std::to_string(i) + " is past the end of array " + std::to_string(p));
+  // Each distinct index is sent, and so shaded, once per draw, in the order
+  // of its first reference; the primitive references the sent vertices
+  // through its element list (primitive_assembly.h), so the triangles are
+  // the ones the indices make.
+  constexpr uint32_t kUnsent = ~0u;
+  uint32_t max_index = 0;
+  for (uint32_t i : indices) max_index = std::max(max_index, i);
+  std::vector<uint32_t> sent_as(indices.empty() ? 0 : size_t(max_index) + 1, kUnsent);  // index -> vertex sent
+  std::vector<uint32_t> sent;  // the indices, in the order sent
+  std::vector<uint32_t> elements;
+  elements.reserve(indices.size());
+  for (uint32_t i : indices) {
+    if (sent_as[i] == kUnsent) {
+      sent_as[i] = uint32_t(sent.size());
+      sent.push_back(i);
+    }
+    elements.push_back(sent_as[i]);
+  }
+  // Without a repeated index the elements are 0, 1, 2, ...: the primitive's
+  // vertices in order, which an empty element list says.
+  if (sent.size() == indices.size()) elements.clear();
   begin(mode);
   try {
-    for (uint32_t i : indices) {
+    for (uint32_t i : sent) {
       for (size_t p = 0; p < arrays.params.size(); ++p) {
         uint32_t c = arrays.components[p];
         auto v = arrays.params[p].subspan(size_t(i) * c, c);
@@ -515,6 +536,7 @@ void Context::draw_elements(formats::PrimitiveMode mode, const VertexArrays& arr
     s.host.clear();
     throw;
   }
+  s.host_elements = std::move(elements);
   end();
 }
 
