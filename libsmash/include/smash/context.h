@@ -4,11 +4,12 @@
 // wrappers over a current Context).
 //
 // A draw runs the pipeline, each stage a module joined to the next by a
-// stream:
+// stream (docs/pipeline.md; libsmash/src/pipeline/):
 //
 //   host command stream (vertex packets, packed by the level-0 input layout)
 //     -> vertex unit(s)         (level 0: packets in, packets out)
-//     -> primitive assembly and clipping, rasterizer (smash/raster.h)
+//     -> primitive assembly (draw_elements' element lists), clipping and
+//        rasterizer (smash/raster.h)
 //     -> fragment unit(s)       (level 1, 2x2 quads)
 //     -> compositor             (depth test, framebuffer write)
 //
@@ -66,7 +67,7 @@ struct LevelStats {
 };
 
 // Counters of the draws since the context was made (or reset_stats), with
-// ContextOptions::stats on (docs/engine.md, "Statistics").
+// ContextOptions::stats on (docs/pipeline.md, "Statistics").
 struct RenderStats {
   // vertices: vertices shaded (level-0 invocations). indices_referenced: the
   // vertices the primitives referenced: every index of draw_elements (which
