@@ -21,6 +21,7 @@ add_library(smash STATIC
   src/pipeline/program_download.cpp
   src/pipeline/vertex_stage.cpp
   src/pipeline/primitive_assembly.cpp
+  src/pipeline/binning.cpp
   src/pipeline/fragment_stage.cpp
   src/pipeline/compositor.cpp
   src/pipeline/context.cpp

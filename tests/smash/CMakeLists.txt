@@ -25,11 +25,13 @@ sh_warnings(smash_render_test)
 gtest_discover_tests(smash_render_test DISCOVERY_TIMEOUT 60)
 
 # The pipeline's stages, each alone (libsmash/src/pipeline/: program
-# download, vertex stage, primitive assembly, fragment stage, compositor).
+# download, vertex stage, primitive assembly, binning, fragment stage,
+# compositor).
 add_executable(smash_pipeline_test
   pipeline/program_download_test.cpp
   pipeline/vertex_stage_test.cpp
   pipeline/primitive_assembly_test.cpp
+  pipeline/binning_test.cpp
   pipeline/fragment_stage_test.cpp
   pipeline/compositor_test.cpp
 )

@@ -77,18 +77,23 @@ TEST(Render, PhongSphereIsLitAndTextured) {
   EXPECT_GE(switches, 4);
 }
 
+// With several threads the triangles are binned into 64x64 tiles and the
+// threads take tiles; 200 pixels is 3 whole tiles and a part one on a side.
 TEST(Render, ImageIsBitIdenticalForEveryThreadCount) {
-  smash::ContextOptions o;
-  o.threads = 1;
-  std::vector<uint8_t> one = render(o);
-  for (uint32_t t : {2u, 3u, 8u}) {
-    o.threads = t;
-    EXPECT_TRUE(render(o) == one) << t << " threads";
+  for (uint32_t size : {128u, 200u}) {
+    smash::ContextOptions o;
+    o.threads = 1;
+    std::vector<uint8_t> one = render(o, size);
+    for (uint32_t t : {2u, 3u, 8u}) {
+      o.threads = t;
+      EXPECT_TRUE(render(o, size) == one) << t << " threads, " << size << " pixels";
+    }
   }
 }
 
 // Statistics do not depend on the thread count either (with several
-// threads each renders a band of rows; see Context's draw).
+// threads each renders tiles, a triangle in as many as it touches, while
+// one item counts the triangles; see Context's draw).
 TEST(Render, StatisticsAreTheSameForEveryThreadCount) {
   auto stats = [](uint32_t threads) {
     smash::ContextOptions o;
@@ -128,8 +133,9 @@ TEST(Render, StatisticsAreTheSameForEveryThreadCount) {
 }
 
 // A fragment program that moves its fragments (here: writes its position
-// transposed, so a fragment lands in another row) cannot be split into row
-// bands; it still renders the same image with any number of threads.
+// transposed, so a fragment lands in another row) cannot be split into
+// tiles (it keeps one rasterizer); it still renders the same image with any
+// number of threads.
 TEST(Render, MovedFragmentsAreTheSameForEveryThreadCount) {
   std::string text = read_text(std::string(SH_SOURCE_DIR) + "/examples/asm/phong.sasm");
   const std::string mov = "MOV o2.xy, i5";

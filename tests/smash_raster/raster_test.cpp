@@ -168,6 +168,60 @@ TEST(RasterBands, EachBandEmitsItsStripesOfTheUnbandedFragments) {
   }
 }
 
+// Scissors (tiles): each tile emits exactly the quads of the unscissored
+// rasterizer that lie in it, bit for bit and in the same order, so tiles
+// cover every pixel once; an empty scissor emits nothing and still counts
+// every triangle as the unscissored one does.
+TEST(RasterScissor, EachTileEmitsItsQuadsOfTheUnscissoredFragments) {
+  constexpr uint32_t W = 61, H = 47;  // odd: the last tiles reach past the edge
+  std::mt19937 rng(78);
+  std::uniform_real_distribution<double> pos(-1.3, 1.3), w(0.2, 3.0), val(-10, 10);
+  std::vector<Tri> tris;
+  for (int i = 0; i < 80; ++i) {
+    Tri t;
+    for (auto& v : t) {
+      const double ww = i % 11 == 0 ? w(rng) - 1.0 : w(rng);  // some behind the eye
+      v = clip_vertex(pos(rng) * ww, pos(rng) * ww, pos(rng) * ww * 0.5, ww, {float(val(rng)), float(val(rng)), float(val(rng)), float(val(rng))});
+    }
+    tris.push_back(t);
+  }
+  const Output base = render(W, H, 1, tris);
+  ASSERT_EQ(base.bad_lanes, 0u);
+  ASSERT_GT(base.stats.quads, 500u);
+  for (uint32_t size : {2u, 16u, 64u}) {
+    uint64_t quads = 0;
+    for (uint32_t ty = 0; ty * size < H; ++ty)
+      for (uint32_t tx = 0; tx * size < W; ++tx) {
+        SCOPED_TRACE("tiles of " + std::to_string(size) + ", tile " + std::to_string(tx) + "," + std::to_string(ty));
+        RasterConfig sc;
+        sc.scissor_x0 = tx * size;
+        sc.scissor_y0 = ty * size;
+        sc.scissor_x1 = (tx + 1) * size;
+        sc.scissor_y1 = (ty + 1) * size;
+        const Output o = render(W, H, 1, tris, CullMode::None, 64, sc);
+        EXPECT_EQ(o.bad_lanes, 0u);
+        std::vector<Frag> expected;
+        for (size_t q = 0; q + 4 <= base.frags.size(); q += 4)
+          if (base.frags[q].x / size == tx && base.frags[q].y / size == ty)  // a quad's first lane holds its corner
+            expected.insert(expected.end(), base.frags.begin() + q, base.frags.begin() + q + 4);
+        EXPECT_TRUE(o.frags == expected) << o.frags.size() << " fragments against " << expected.size();
+        EXPECT_EQ(o.stats.triangles_drawn, base.stats.triangles_drawn);
+        quads += o.stats.quads;
+      }
+    EXPECT_EQ(quads, base.stats.quads) << "tiles of " << size;
+  }
+  RasterConfig empty;
+  empty.scissor_x1 = empty.scissor_y1 = 0;
+  const Output none = render(W, H, 1, tris, CullMode::Back, 64, empty);
+  const Output all = render(W, H, 1, tris, CullMode::Back);
+  EXPECT_TRUE(none.frags.empty());
+  EXPECT_EQ(none.stats.triangles_in, all.stats.triangles_in);
+  EXPECT_EQ(none.stats.triangles_culled, all.stats.triangles_culled);
+  EXPECT_EQ(none.stats.triangles_clipped, all.stats.triangles_clipped);
+  EXPECT_EQ(none.stats.triangles_drawn, all.stats.triangles_drawn);
+  EXPECT_GT(all.stats.triangles_culled, 0u);
+}
+
 // Without whole quads (a fragment program that takes no derivatives) only
 // the covered pixels are emitted: exactly the live lanes of the whole-quad
 // rasterizer, bit for bit and in the same order, with the same statistics,
@@ -237,6 +291,18 @@ TEST(RasterConfigErrors, BadBands) {
     c.band_count = count;
     c.band_index = index;
     EXPECT_THROW(Rasterizer(c, 1, 64, nullptr), std::invalid_argument) << rows << " " << count << " " << index;
+  }
+}
+
+TEST(RasterConfigErrors, OddScissorEdges) {
+  RasterConfig c;
+  c.width = c.height = 16;
+  for (auto [x0, y0, x1, y1] : {std::array<uint32_t, 4>{1, 0, 8, 8}, {0, 3, 8, 8}, {0, 0, 7, 8}, {0, 0, 8, 9}}) {
+    c.scissor_x0 = x0;
+    c.scissor_y0 = y0;
+    c.scissor_x1 = x1;
+    c.scissor_y1 = y1;
+    EXPECT_THROW(Rasterizer(c, 1, 64, nullptr), std::invalid_argument) << x0 << " " << y0 << " " << x1 << " " << y1;
   }
 }
 

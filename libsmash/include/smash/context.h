@@ -18,12 +18,12 @@
 // forwards the others with the counter decremented.
 //
 // Threads: vertex batches are shaded by a pool of units, one per thread.
-// After the vertex stage each thread rasterizes, shades and composites its
-// own band of framebuffer rows (interleaved stripes), in primitive order
-// within the band; a fragment program that may move fragments to other
-// pixels instead keeps one rasterizer whose batches are shaded in parallel
-// and composited in order. Either way the image (and RenderStats) are
-// bit-identical for every thread count.
+// After the vertex stage the triangles are binned into 64x64 tiles of the
+// framebuffer and the threads take tiles: each rasterizes, shades and
+// composites its tile's triangles, in primitive order; a fragment program
+// that may move fragments to other pixels instead keeps one rasterizer
+// whose batches are shaded in parallel and composited in order. Either way
+// the image (and RenderStats) are bit-identical for every thread count.
 #pragma once
 
 #include <array>

@@ -58,6 +58,14 @@ struct RasterConfig {
   uint32_t band_rows = 16;
   uint32_t band_count = 1;
   uint32_t band_index = 0;
+  // Scissor, for rendering one framebuffer tile by tile: only the quads of
+  // pixels in [scissor_x0, scissor_x1) x [scissor_y0, scissor_y1) are
+  // emitted (the edges even, so quads stay whole; they may lie past the
+  // framebuffer). As with bands, the union over tiles is the unscissored
+  // rasterizer's fragments; an empty scissor emits nothing but still
+  // classifies every triangle (RasterStats' triangle counts).
+  uint32_t scissor_x0 = 0, scissor_y0 = 0;
+  uint32_t scissor_x1 = kMaxFramebufferSize, scissor_y1 = kMaxFramebufferSize;
   // false: only covered pixels are emitted (no helper lanes; lanes are then
   // not in quads), for fragment programs that take no derivatives. The live
   // lanes and their values are the same as with whole quads, in the same
@@ -106,9 +114,9 @@ class Rasterizer {
   // `varyings` = the number of vertex outputs before the position.
   // Fragments are delivered to `sink` in batches of `batch_lanes` lanes.
   // Throws std::invalid_argument if batch_lanes is not a positive multiple of
-  // 4, the framebuffer is larger than kMaxFramebufferSize, or the band
+  // 4, the framebuffer is larger than kMaxFramebufferSize, the band
   // settings are inconsistent (band_rows odd or 0, band_count 0,
-  // band_index >= band_count).
+  // band_index >= band_count) or a scissor edge is odd.
   //
   // Per-pixel results are a pure function of the triangle and the pixel
   // (never of batching or emission order): barycentrics are the exact int64

@@ -16,6 +16,7 @@
 #include <utility>
 
 #include "formats/smb.h"
+#include "pipeline/binning.h"
 #include "pipeline/compositor.h"
 #include "pipeline/fragment_stage.h"
 #include "pipeline/packet_trace.h"
@@ -47,6 +48,7 @@ namespace {
 
 constexpr uint32_t kFragmentLanes = 256;  // lanes per fragment batch
 constexpr uint32_t kWindowBatches = 64;   // fragment batches shaded in parallel, then composited
+constexpr uint32_t kTileSize = 64;        // pixels on a side of a tile (as llvmpipe's)
 
 }  // namespace
 
@@ -261,38 +263,65 @@ class Context::Impl {
     // A program that needs no quads has no use for helper lanes; without
     // them the lanes shaded (and the statistics) do not depend on batching.
     rc.whole_quads = detail::needs_quads(level(1), textures);
-    auto feed = [&](Rasterizer& raster) {
-      detail::assemble(prims, shaded_vertices,
-                       [&](std::span<const float> v0, std::span<const float> v1, std::span<const float> v2) {
-                         raster.triangle(v0, v1, v2);
-                       });
-      raster.flush();
-    };
+    const auto vertex = [&](uint32_t v) { return shaded_vertices.vertex(v); };
     std::vector<RasterStats> raster_stats;
     detail::FragmentCounters fragment_counted;
     if (pool->size() > 1 && fragment_position_passes) {
-      // Every thread rasterizes, shades and composites its own band of
-      // rows (interleaved stripes, so the work evens out), so no stage is
-      // left to one thread. Per-pixel results do not depend on the band
-      // and each pixel belongs to one band, so the image is the one a
-      // single thread makes.
-      const uint32_t bands = pool->size();
-      raster_stats.resize(bands);
-      std::vector<detail::FragmentCounters> band_counted(bands);
-      pool->parallel_for(bands, [&](uint32_t band, uint32_t worker) {
-        RasterConfig brc = rc;
-        brc.band_count = bands;
-        brc.band_index = band;
-        detail::ShadedFragments s;
-        Rasterizer raster(brc, nout - 1, kFragmentLanes, [&](FragmentBatch& f) {
+      // Tiles: the triangles are binned into the framebuffer's tiles, and
+      // the threads take tiles; each rasterizes, shades and composites its
+      // tile's triangles in primitive order, so no stage after the vertex
+      // stage is left to one thread. Per-pixel results do not depend on the
+      // tile and each pixel belongs to one tile, so the image is the one a
+      // single rasterizer makes.
+      std::vector<std::array<uint32_t, 3>> triangles;
+      detail::assemble(prims, [&](uint32_t a, uint32_t b, uint32_t c) { triangles.push_back({a, b, c}); });
+      detail::Bins bins({rc.width, rc.height, kTileSize});
+      const uint32_t position = (nout - 1) * 4;
+      for (uint32_t t = 0; t < triangles.size(); ++t)
+        bins.add(t, &vertex(triangles[t][0])[position], &vertex(triangles[t][1])[position],
+                 &vertex(triangles[t][2])[position]);
+      const uint32_t tiles = bins.grid().count();
+      // Item `tiles` classifies every triangle for the statistics with an
+      // empty scissor (a triangle may be in several tiles or in none).
+      raster_stats.resize(tiles + 1);
+      std::vector<detail::FragmentCounters> tile_counted(tiles);
+      std::vector<detail::ShadedFragments> shading(pool->size());
+      pool->parallel_for(tiles + 1, [&](uint32_t tile, uint32_t worker) {
+        RasterConfig trc = rc;
+        std::span<const uint32_t> binned;
+        if (tile == tiles) {
+          if (!options.stats) return;
+          trc.scissor_x1 = trc.scissor_y1 = 0;
+          binned = std::span<const uint32_t>();
+        } else {
+          binned = bins.tile(tile);
+          if (binned.empty()) return;
+          const detail::TileGrid::Rect r = bins.grid().rect(tile);
+          trc.scissor_x0 = r.x0;
+          trc.scissor_y0 = r.y0;
+          trc.scissor_x1 = r.x1;
+          trc.scissor_y1 = r.y1;
+        }
+        detail::ShadedFragments& s = shading[worker];
+        Rasterizer raster(trc, nout - 1, kFragmentLanes, [&](FragmentBatch& f) {
           std::swap(s.frags, f);
           shade(s, worker);
-          composite(s, band_counted[band]);
+          composite(s, tile_counted[tile]);
         });
-        feed(raster);
-        raster_stats[band] = raster.stats();
+        auto draw_triangle = [&](uint32_t t) {
+          raster.triangle(vertex(triangles[t][0]), vertex(triangles[t][1]), vertex(triangles[t][2]));
+        };
+        if (tile == tiles)
+          for (uint32_t t = 0; t < triangles.size(); ++t) draw_triangle(t);
+        else
+          for (uint32_t t : binned) draw_triangle(t);
+        raster.flush();
+        raster_stats[tile] = raster.stats();
       });
-      for (const detail::FragmentCounters& b : band_counted) fragment_counted += b;
+      for (const detail::FragmentCounters& c : tile_counted) fragment_counted += c;
+      // Triangle counts are the classifying item's; quads and fragments are
+      // the tiles' (each quad lies in one tile).
+      std::rotate(raster_stats.begin(), raster_stats.end() - 1, raster_stats.end());
     } else {
       // One rasterizer; its batches are shaded in parallel a window at a
       // time and composited in the order they were produced.
@@ -302,13 +331,16 @@ class Context::Impl {
         std::swap(window[used++].frags, f);
         if (used == kWindowBatches) drain(window, used, fragment_counted);
       });
-      feed(raster);
+      detail::assemble(prims, [&](uint32_t a, uint32_t b, uint32_t c) {
+        raster.triangle(vertex(a), vertex(b), vertex(c));
+      });
+      raster.flush();
       drain(window, used, fragment_counted);
       raster_stats.push_back(raster.stats());
     }
     if (options.stats) {
       fragment_counted.add_to(stats, 1);
-      // Every band sees every triangle: triangle counts are any band's.
+      // Triangle counts are the first rasterizer's, which saw every triangle.
       const RasterStats& r = raster_stats[0];
       stats.triangles += r.triangles_in;
       stats.raster.triangles_in += r.triangles_in;

@@ -1,5 +1,5 @@
-// Primitive assembly: the primitives of the host stream over the shaded
-// vertices, to triangles (the vertices of each, in primitive order) for the
+// Primitive assembly: the primitives of the host stream to triangles (the
+// numbers of their vertices, in primitive order) for binning and the
 // rasterizer, which clips them (raster/clip.h). The triangles of a mode are
 // assemble_triangles' (smash/raster.h). (Internal to libsmash.)
 #pragma once
@@ -11,7 +11,6 @@
 #include <vector>
 
 #include "formats/packet.h"
-#include "pipeline/vertex_stage.h"
 #include "smash/raster.h"
 #include "smash/stream.h"
 
@@ -35,15 +34,13 @@ struct Primitive {
 // std::invalid_argument for an element naming no vertex of that primitive.
 std::vector<Primitive> read_primitives(const PacketStream& host, std::vector<uint32_t> elements);
 
-// Calls sink(v0, v1, v2) with the outputs (ShadedVertices::vertex) of each
-// triangle's vertices, the primitives in order and each one's triangles in
-// the order its mode makes them.
+// Calls sink(v0, v1, v2) with the vertex numbers (in the vertex stage's
+// order, ShadedVertices::vertex) of each triangle, the primitives in order
+// and each one's triangles in the order its mode makes them.
 template <typename Sink>
-void assemble(std::span<const Primitive> primitives, const ShadedVertices& vertices, Sink&& sink) {
+void assemble(std::span<const Primitive> primitives, Sink&& sink) {
   for (const Primitive& p : primitives) {
-    auto vertex = [&](uint32_t reference) {
-      return vertices.vertex(p.first + (p.elements.empty() ? reference : p.elements[reference]));
-    };
+    auto vertex = [&](uint32_t reference) { return p.first + (p.elements.empty() ? reference : p.elements[reference]); };
     for (const auto& t : assemble_triangles(p.mode, p.references())) sink(vertex(t[0]), vertex(t[1]), vertex(t[2]));
   }
 }

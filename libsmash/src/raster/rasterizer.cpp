@@ -90,6 +90,11 @@ Rasterizer::Rasterizer(const RasterConfig& config, uint32_t varyings, uint32_t b
                                 std::to_string(config.band_count) + " with stripes of " +
                                 std::to_string(config.band_rows) +
                                 " rows: the stripe height must be even and positive and the band index below the count");
+  if ((config.scissor_x0 | config.scissor_y0 | config.scissor_x1 | config.scissor_y1) & 1)
+    throw std::invalid_argument("Rasterizer: scissor [" + std::to_string(config.scissor_x0) + ", " +
+                                std::to_string(config.scissor_x1) + ") x [" + std::to_string(config.scissor_y0) +
+                                ", " + std::to_string(config.scissor_y1) +
+                                "): every edge must be even, so quads stay whole");
   batch_.reset(varyings, batch_lanes);
   stride_ = (varyings + 1) * 4;
   if (config.width > 0 && config.height > 0) {
@@ -196,16 +201,17 @@ void Rasterizer::raster_triangle(uint32_t i0, uint32_t i1, uint32_t i2) {
   const int64_t area = doubled_area(x0, y0, x1, y1, x2, y2);  // > 0
   const Edge e0(x1, y1, x2, y2), e1(x2, y2, x0, y0), e2(x0, y0, x1, y1);
 
-  // Pixels whose centre lies in the bounding box, clamped to the framebuffer.
+  // Pixels whose centre lies in the bounding box, clamped to the framebuffer
+  // and the scissor (whose even edges keep the quads the unscissored ones).
   const int64_t W = config_.width, H = config_.height;
   int64_t px_lo = ceil_div(std::min({x0, x1, x2}) - kHalf, kOne);
   int64_t px_hi = floor_div(std::max({x0, x1, x2}) - kHalf, kOne);
   int64_t py_lo = ceil_div(std::min({y0, y1, y2}) - kHalf, kOne);
   int64_t py_hi = floor_div(std::max({y0, y1, y2}) - kHalf, kOne);
-  px_lo = std::max<int64_t>(px_lo, 0);
-  py_lo = std::max<int64_t>(py_lo, 0);
-  px_hi = std::min(px_hi, W - 1);
-  py_hi = std::min(py_hi, H - 1);
+  px_lo = std::max<int64_t>(px_lo, config_.scissor_x0);
+  py_lo = std::max<int64_t>(py_lo, config_.scissor_y0);
+  px_hi = std::min({px_hi, W - 1, int64_t(config_.scissor_x1) - 1});
+  py_hi = std::min({py_hi, H - 1, int64_t(config_.scissor_y1) - 1});
   if (px_lo > px_hi || py_lo > py_hi) return;
   const int64_t stripe = config_.band_rows, bands = config_.band_count, band = config_.band_index;
   // This band's first quad row at or after qy (a multiple of 2).

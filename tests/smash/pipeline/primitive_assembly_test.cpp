@@ -9,26 +9,14 @@
 using namespace smash_test;
 using formats::PrimitiveMode;
 using smash::detail::Primitive;
-using smash::detail::ShadedVertices;
 
 namespace {
 
 const formats::PacketLayout kOneParam{{formats::ParamDecl{"p", formats::Semantic::Point, formats::Storage::F32, 4, true}}};
 
-// n vertices of one register whose x is the vertex's number.
-ShadedVertices numbered(uint32_t n) {
-  ShadedVertices v;
-  v.registers = 1;
-  v.count = n;
-  for (uint32_t i = 0; i < n; ++i) v.values.insert(v.values.end(), {float(i), 0, 0, 1});
-  return v;
-}
-
-std::vector<std::array<int, 3>> triangles(const std::vector<Primitive>& prims, const ShadedVertices& v) {
+std::vector<std::array<int, 3>> triangles(const std::vector<Primitive>& prims) {
   std::vector<std::array<int, 3>> out;
-  smash::detail::assemble(prims, v, [&](std::span<const float> a, std::span<const float> b, std::span<const float> c) {
-    out.push_back({int(a[0]), int(b[0]), int(c[0])});
-  });
+  smash::detail::assemble(prims, [&](uint32_t a, uint32_t b, uint32_t c) { out.push_back({int(a), int(b), int(c)}); });
   return out;
 }
 
@@ -50,7 +38,7 @@ TEST(PrimitiveAssembly, ReadsThePrimitivesOfTheStream) {
   EXPECT_EQ(prims[1].count, 3u);
   EXPECT_EQ(prims[1].references(), 3u);
   // Strip (0 1 2) (2 1 3), then the fan of vertices 4..6.
-  EXPECT_EQ(triangles(prims, numbered(7)), (std::vector<std::array<int, 3>>{{0, 1, 2}, {2, 1, 3}, {4, 5, 6}}));
+  EXPECT_EQ(triangles(prims), (std::vector<std::array<int, 3>>{{0, 1, 2}, {2, 1, 3}, {4, 5, 6}}));
 }
 
 TEST(PrimitiveAssembly, ElementsReferenceTheVerticesSent) {
@@ -60,7 +48,7 @@ TEST(PrimitiveAssembly, ElementsReferenceTheVerticesSent) {
   ASSERT_EQ(prims.size(), 1u);
   EXPECT_EQ(prims[0].count, 4u);
   EXPECT_EQ(prims[0].references(), 6u);
-  EXPECT_EQ(triangles(prims, numbered(4)), (std::vector<std::array<int, 3>>{{0, 1, 2}, {2, 1, 3}}));
+  EXPECT_EQ(triangles(prims), (std::vector<std::array<int, 3>>{{0, 1, 2}, {2, 1, 3}}));
 }
 
 TEST(PrimitiveAssembly, ModesAssembleTheReferencesNotTheVertices) {
@@ -68,7 +56,7 @@ TEST(PrimitiveAssembly, ModesAssembleTheReferencesNotTheVertices) {
   // two references (winding kept), whichever vertices they name.
   std::vector<Primitive> prims = smash::detail::read_primitives(
       host_stream(kOneParam, any_vertices(3), PrimitiveMode::TriangleStrip), {0, 1, 2, 1});
-  EXPECT_EQ(triangles(prims, numbered(3)), (std::vector<std::array<int, 3>>{{0, 1, 2}, {2, 1, 1}}));
+  EXPECT_EQ(triangles(prims), (std::vector<std::array<int, 3>>{{0, 1, 2}, {2, 1, 1}}));
 }
 
 TEST(PrimitiveAssembly, AnElementPastTheVerticesSentIsRefused) {

@@ -1,0 +1,51 @@
+// Binning: triangles into the framebuffer's tiles, so that each tile can be
+// rasterized, shaded and composited on its own (by any thread) with only
+// the triangles that may cover it, in primitive order. (Internal.)
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace smash::detail {
+
+// The framebuffer cut into square tiles of `size` pixels (even, so quads
+// stay whole), row-major; the last column and row may reach past the edge.
+struct TileGrid {
+  uint32_t width = 0, height = 0, size = 64;
+  uint32_t columns() const { return (width + size - 1) / size; }
+  uint32_t rows() const { return (height + size - 1) / size; }
+  uint32_t count() const { return columns() * rows(); }
+  // Tile t's pixels: [x0, x1) x [y0, y1), edges even, clipped to nothing.
+  struct Rect {
+    uint32_t x0, y0, x1, y1;
+  };
+  Rect rect(uint32_t t) const {
+    const uint32_t cx = t % columns(), cy = t / columns();
+    return {cx * size, cy * size, (cx + 1) * size, (cy + 1) * size};
+  }
+};
+
+class Bins {
+ public:
+  explicit Bins(TileGrid grid);
+
+  // Adds triangle `triangle` (its number, in primitive order) to every tile
+  // it may cover, from its vertices' clip-space positions (x, y, z, w). The
+  // test is conservative: with every w at or above the rasterizer's clip
+  // plane w = kMinW the triangle, clipped or not, lies within the window
+  // box of its projected vertices (widened a pixel for the snapping); with
+  // any w below it, or a position not finite, it goes to every tile and
+  // the rasterizer decides.
+  void add(uint32_t triangle, const float* p0, const float* p1, const float* p2);
+
+  const TileGrid& grid() const { return grid_; }
+  // The triangles of tile t, in the order added.
+  std::span<const uint32_t> tile(uint32_t t) const { return bins_[t]; }
+
+ private:
+  TileGrid grid_;
+  std::vector<std::vector<uint32_t>> bins_;
+};
+
+}  // namespace smash::detail
