@@ -51,6 +51,11 @@ std::string format_packet(const formats::PacketHeader& h, std::span<const uint32
 struct StreamStats {
   uint64_t packets = 0;
   uint64_t words = 0;  // headers included
+  StreamStats& operator+=(const StreamStats& o) {
+    packets += o.packets;
+    words += o.words;
+    return *this;
+  }
 };
 
 }  // namespace smash

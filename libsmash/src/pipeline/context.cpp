@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <array>
 #include <map>
+#include <numeric>
 #include <optional>
 #include <string>
 #include <thread>
@@ -230,8 +231,7 @@ class Context::Impl {
       make_units();  // first draw since the bind, or options changed
     if (hidden_precision != options.precision) recompute_hidden();  // the host program computes in the mode
     if (options.stats) {
-      stats.host_to_vertex.packets += host.packets();
-      stats.host_to_vertex.words += host.words();
+      stats.host_to_vertex += StreamStats{host.packets(), host.words()};
     }
     trace.set_limit(options.trace_limit);
     if (options.trace == ContextOptions::TraceStream::HostToVertex) {
@@ -251,8 +251,7 @@ class Context::Impl {
       stats.vertices += vertex_counted.level.invocations;
       for (const detail::Primitive& p : prims) stats.indices_referenced += p.references();
       stats.add_level(0, vertex_counted.level);
-      stats.vertex_to_raster.packets += vertex_counted.to_raster.packets;
-      stats.vertex_to_raster.words += vertex_counted.to_raster.words;
+      stats.vertex_to_raster += vertex_counted.to_raster;
     }
 
     const uint32_t nout = shaded_vertices.registers;
@@ -281,47 +280,39 @@ class Context::Impl {
         bins.add(t, &vertex(triangles[t][0])[position], &vertex(triangles[t][1])[position],
                  &vertex(triangles[t][2])[position]);
       const uint32_t tiles = bins.grid().count();
-      // Item `tiles` classifies every triangle for the statistics with an
-      // empty scissor (a triangle may be in several tiles or in none).
+      // Item 0 classifies every triangle, through an empty scissor, for the
+      // statistics' triangle counts (a triangle may lie in several tiles or
+      // in none); item 1 + t renders tile t.
+      std::vector<uint32_t> every(options.stats ? triangles.size() : 0);
+      std::iota(every.begin(), every.end(), 0u);
       raster_stats.resize(tiles + 1);
-      std::vector<detail::FragmentCounters> tile_counted(tiles);
-      std::vector<detail::ShadedFragments> shading(pool->size());
-      pool->parallel_for(tiles + 1, [&](uint32_t tile, uint32_t worker) {
+      std::vector<detail::FragmentCounters> item_counted(tiles + 1);
+      std::vector<detail::ShadedFragments> shading(pool->size());  // per worker
+      pool->parallel_for(tiles + 1, [&](uint32_t item, uint32_t worker) {
         RasterConfig trc = rc;
-        std::span<const uint32_t> binned;
-        if (tile == tiles) {
-          if (!options.stats) return;
+        std::span<const uint32_t> binned = every;
+        if (item == 0) {
           trc.scissor_x1 = trc.scissor_y1 = 0;
-          binned = std::span<const uint32_t>();
         } else {
-          binned = bins.tile(tile);
-          if (binned.empty()) return;
-          const detail::TileGrid::Rect r = bins.grid().rect(tile);
+          binned = bins.tile(item - 1);
+          const detail::TileGrid::Rect r = bins.grid().rect(item - 1);
           trc.scissor_x0 = r.x0;
           trc.scissor_y0 = r.y0;
           trc.scissor_x1 = r.x1;
           trc.scissor_y1 = r.y1;
         }
+        if (binned.empty()) return;
         detail::ShadedFragments& s = shading[worker];
         Rasterizer raster(trc, nout - 1, kFragmentLanes, [&](FragmentBatch& f) {
           std::swap(s.frags, f);
           shade(s, worker);
-          composite(s, tile_counted[tile]);
+          composite(s, item_counted[item]);
         });
-        auto draw_triangle = [&](uint32_t t) {
-          raster.triangle(vertex(triangles[t][0]), vertex(triangles[t][1]), vertex(triangles[t][2]));
-        };
-        if (tile == tiles)
-          for (uint32_t t = 0; t < triangles.size(); ++t) draw_triangle(t);
-        else
-          for (uint32_t t : binned) draw_triangle(t);
+        for (uint32_t t : binned) raster.triangle(vertex(triangles[t][0]), vertex(triangles[t][1]), vertex(triangles[t][2]));
         raster.flush();
-        raster_stats[tile] = raster.stats();
+        raster_stats[item] = raster.stats();
       });
-      for (const detail::FragmentCounters& c : tile_counted) fragment_counted += c;
-      // Triangle counts are the classifying item's; quads and fragments are
-      // the tiles' (each quad lies in one tile).
-      std::rotate(raster_stats.begin(), raster_stats.end() - 1, raster_stats.end());
+      for (const detail::FragmentCounters& c : item_counted) fragment_counted += c;
     } else {
       // One rasterizer; its batches are shaded in parallel a window at a
       // time and composited in the order they were produced.
@@ -340,7 +331,8 @@ class Context::Impl {
     }
     if (options.stats) {
       fragment_counted.add_to(stats, 1);
-      // Triangle counts are the first rasterizer's, which saw every triangle.
+      // Triangle counts are the first rasterizer's, which saw every triangle;
+      // quads and fragments are every rasterizer's (each quad in one tile).
       const RasterStats& r = raster_stats[0];
       stats.triangles += r.triangles_in;
       stats.raster.triangles_in += r.triangles_in;

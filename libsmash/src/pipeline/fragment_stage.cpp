@@ -13,10 +13,8 @@ FragmentCounters& FragmentCounters::operator+=(const FragmentCounters& o) {
   killed += o.killed;
   written += o.written;
   level += o.level;
-  for (auto [to, from] : {std::pair{&to_fragment, &o.to_fragment}, std::pair{&to_compositor, &o.to_compositor}}) {
-    to->packets += from->packets;
-    to->words += from->words;
-  }
+  to_fragment += o.to_fragment;
+  to_compositor += o.to_compositor;
   return *this;
 }
 
@@ -26,11 +24,8 @@ void FragmentCounters::add_to(RenderStats& stats, uint32_t level_index) const {
   stats.fragments_killed += killed;
   stats.fragments_written += written;
   stats.add_level(level_index, level);
-  for (auto [to, from] : {std::pair{&stats.raster_to_fragment, &to_fragment},
-                          std::pair{&stats.fragment_to_compositor, &to_compositor}}) {
-    to->packets += from->packets;
-    to->words += from->words;
-  }
+  stats.raster_to_fragment += to_fragment;
+  stats.fragment_to_compositor += to_compositor;
 }
 
 FragmentStage::FragmentStage(const formats::Level& level1)
