@@ -294,6 +294,26 @@ TEST(RasterConfigErrors, BadBands) {
   }
 }
 
+// Coverage per block: a large right triangle has blocks outside its
+// hypotenuse, blocks across it and blocks wholly inside, and covers exactly
+// the pixel centres inside it (px + py <= 62: the centres' px + py + 1 is
+// never the hypotenuse's 63.95), each once, with no lane test in the full
+// blocks.
+TEST(RasterBlocks, EmptyPartialAndFullBlocksCoverTheSamePixels) {
+  constexpr uint32_t S = 64;
+  const Tri t = {win_vertex(S, S, 0.25, 0.25), win_vertex(S, S, 0.25, 63.7), win_vertex(S, S, 63.7, 0.25)};
+  const Output o = render(S, S, 0, {t});
+  ASSERT_EQ(o.bad_lanes, 0u);
+  EXPECT_GT(o.stats.blocks_empty, 0u);
+  EXPECT_GT(o.stats.blocks_partial, 0u);
+  EXPECT_GT(o.stats.blocks_full, 0u);
+  // Every quad of the triangle's box visited: rows of 32 quads, 8 blocks.
+  EXPECT_EQ(o.stats.blocks_empty + o.stats.blocks_partial + o.stats.blocks_full, 32u * 8u);
+  const std::vector<int> live = live_counts(o);
+  for (uint32_t py = 0; py < S; ++py)
+    for (uint32_t px = 0; px < S; ++px) ASSERT_EQ(live[py * S + px], px + py <= 62 ? 1 : 0) << px << "," << py;
+}
+
 TEST(RasterConfigErrors, OddScissorEdges) {
   RasterConfig c;
   c.width = c.height = 16;

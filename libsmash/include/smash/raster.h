@@ -104,9 +104,15 @@ using FragmentSink = std::function<void(FragmentBatch&)>;
 // removed by the cull mode. Clipped: crossed a clip plane (counted whether or
 // not anything was left). Drawn: reached scan conversion (it may still cover
 // no pixel centre). quads: 2x2 quads emitted; fragments_live: live lanes.
+// blocks_*: the coverage blocks (4 quads of a quad row) scan conversion
+// visited, by class: outside an edge (skipped), partly covered (a test per
+// lane) and fully covered (no test). Where blocks start depends on the
+// scissor and bands, so these are the rasterizer's own and are not summed
+// into RenderStats.
 struct RasterStats {
   uint64_t triangles_in = 0, triangles_culled = 0, triangles_clipped = 0, triangles_drawn = 0;
   uint64_t quads = 0, fragments_live = 0;
+  uint64_t blocks_empty = 0, blocks_partial = 0, blocks_full = 0;
 };
 
 class Rasterizer {

@@ -32,6 +32,10 @@ namespace {
 
 constexpr int64_t kOne = int64_t(1) << kSubpixelBits;  // one pixel in fixed point
 constexpr int64_t kHalf = kOne / 2;                    // a pixel centre's offset
+// Quads per coverage block: a block is kBlockQuads quads of one quad row
+// (8 x 2 pixels), classified at its corners before its quads are visited.
+constexpr int64_t kBlockQuads = 4;
+enum class Block : uint8_t { Empty, Partial, Full };
 
 int64_t floor_div(int64_t a, int64_t b) {  // b > 0
   int64_t q = a / b;
@@ -247,6 +251,7 @@ void Rasterizer::raster_triangle(uint32_t i0, uint32_t i1, uint32_t i2) {
   // four lanes, so the compiler can pair the double operations.
   const int64_t step[3] = {e0.a * kOne, e1.a * kOne, e2.a * kOne};
   const Edge* edges[3] = {&e0, &e1, &e2};
+  const int64_t qx_last = px_hi & ~int64_t(1);  // the x of a row's last quad
   for (int64_t qy = qy_first; qy <= py_hi; qy += 2) {
     if (bands > 1 && (qy = own_row(qy)) > py_hi) break;
     const int64_t qx0 = px_lo & ~int64_t(1);
@@ -255,16 +260,40 @@ void Rasterizer::raster_triangle(uint32_t i0, uint32_t i1, uint32_t i2) {
     for (int k = 0; k < 3; ++k)
       for (int l = 0; l < 4; ++l)
         e[k][l] = edges[k]->at((qx0 + (l & 1)) * kOne + kHalf, (qy + (l >> 1)) * kOne + kHalf);
+    Block block = Block::Partial;
     for (int64_t qx = qx0; qx <= px_hi; qx += 2) {
       if (qx != qx0)
         for (int k = 0; k < 3; ++k)
           for (int l = 0; l < 4; ++l) e[k][l] += 2 * step[k];
-      bool covered[4];
-      uint32_t ncovered = 0;
-      for (int l = 0; l < 4; ++l) {
-        const int64_t px = qx + (l & 1), py = qy + (l >> 1);
-        covered[l] = px < W && py < H && e[0][l] >= e0.min && e[1][l] >= e1.min && e[2][l] >= e2.min;
-        ncovered += covered[l] ? 1u : 0u;
+      // Coverage per block of kBlockQuads quads (one quad row): an edge
+      // function is linear, so over the block's pixel centres it is least
+      // and greatest at the corners. A block outside an edge at all four is
+      // empty; one inside every edge at all four (and inside the
+      // framebuffer) is fully covered and needs no per-lane test. The quads
+      // are still visited in order, so the emission order is unchanged.
+      if ((qx - qx0) % (2 * kBlockQuads) == 0) {
+        const int64_t last = std::min(qx + 2 * (kBlockQuads - 1), qx_last);
+        bool empty = false, full = last + 1 < W && qy + 1 < H;
+        for (int k = 0; k < 3; ++k) {
+          const int64_t right = (last - qx) * step[k];
+          const int64_t c[4] = {e[k][0], e[k][2], e[k][1] + right, e[k][3] + right};
+          const int64_t lo = std::min({c[0], c[1], c[2], c[3]}), hi = std::max({c[0], c[1], c[2], c[3]});
+          empty = empty || hi < edges[k]->min;
+          full = full && lo >= edges[k]->min;
+        }
+        block = empty ? Block::Empty : full ? Block::Full : Block::Partial;
+        ++(empty ? stats_.blocks_empty : full ? stats_.blocks_full : stats_.blocks_partial);
+      }
+      if (block == Block::Empty) continue;
+      bool covered[4] = {true, true, true, true};
+      uint32_t ncovered = 4;
+      if (block == Block::Partial) {
+        ncovered = 0;
+        for (int l = 0; l < 4; ++l) {
+          const int64_t px = qx + (l & 1), py = qy + (l >> 1);
+          covered[l] = px < W && py < H && e[0][l] >= e0.min && e[1][l] >= e1.min && e[2][l] >= e2.min;
+          ncovered += covered[l] ? 1u : 0u;
+        }
       }
       if (ncovered == 0) continue;
 
