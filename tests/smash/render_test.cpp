@@ -77,18 +77,23 @@ TEST(Render, PhongSphereIsLitAndTextured) {
   EXPECT_GE(switches, 4);
 }
 
+// With several threads the triangles are binned into 64x64 tiles and the
+// threads take tiles; 200 pixels is 3 whole tiles and a part one on a side.
 TEST(Render, ImageIsBitIdenticalForEveryThreadCount) {
-  smash::ContextOptions o;
-  o.threads = 1;
-  std::vector<uint8_t> one = render(o);
-  for (uint32_t t : {2u, 3u, 8u}) {
-    o.threads = t;
-    EXPECT_TRUE(render(o) == one) << t << " threads";
+  for (uint32_t size : {128u, 200u}) {
+    smash::ContextOptions o;
+    o.threads = 1;
+    std::vector<uint8_t> one = render(o, size);
+    for (uint32_t t : {2u, 3u, 8u}) {
+      o.threads = t;
+      EXPECT_TRUE(render(o, size) == one) << t << " threads, " << size << " pixels";
+    }
   }
 }
 
 // Statistics do not depend on the thread count either (with several
-// threads each renders a band of rows; see Context's draw).
+// threads each renders tiles, a triangle in as many as it touches, while
+// one item counts the triangles; see Context's draw).
 TEST(Render, StatisticsAreTheSameForEveryThreadCount) {
   auto stats = [](uint32_t threads) {
     smash::ContextOptions o;
@@ -105,6 +110,13 @@ TEST(Render, StatisticsAreTheSameForEveryThreadCount) {
     SCOPED_TRACE(std::to_string(t) + " threads");
     const smash::RenderStats s = stats(t);
     EXPECT_EQ(s.vertices, one.vertices);
+    EXPECT_EQ(s.indices_referenced, one.indices_referenced);
+    ASSERT_EQ(s.levels.size(), one.levels.size());
+    for (size_t l = 0; l < s.levels.size(); ++l) {
+      EXPECT_EQ(s.levels[l].invocations, one.levels[l].invocations) << "level " << l;
+      EXPECT_EQ(s.levels[l].instructions, one.levels[l].instructions) << "level " << l;
+      EXPECT_EQ(s.levels[l].texture_lookups, one.levels[l].texture_lookups) << "level " << l;
+    }
     EXPECT_EQ(s.triangles, one.triangles);
     EXPECT_EQ(s.instructions[0], one.instructions[0]);
     EXPECT_EQ(s.instructions[1], one.instructions[1]);
@@ -121,8 +133,9 @@ TEST(Render, StatisticsAreTheSameForEveryThreadCount) {
 }
 
 // A fragment program that moves its fragments (here: writes its position
-// transposed, so a fragment lands in another row) cannot be split into row
-// bands; it still renders the same image with any number of threads.
+// transposed, so a fragment lands in another row) cannot be split into
+// tiles (it keeps one rasterizer); it still renders the same image with any
+// number of threads.
 TEST(Render, MovedFragmentsAreTheSameForEveryThreadCount) {
   std::string text = read_text(std::string(SH_SOURCE_DIR) + "/examples/asm/phong.sasm");
   const std::string mov = "MOV o2.xy, i5";
@@ -201,6 +214,85 @@ TEST(Render, StatisticsCountWhatHappened) {
   // Per vertex a header and 8 payload words (ui f32x2, nm f32x3, pm f32x3);
   // BeginPrimitive is 2 words, EndPrimitive 1.
   EXPECT_EQ(s.host_to_vertex.words, s.vertices * 9 + 3);
+  // Immediate mode sends, and shades, every vertex it references.
+  EXPECT_EQ(s.indices_referenced, s.vertices);
+  // Per level: the vertex and fragment levels' invocations and
+  // instructions; the fields of the two-level days agree with them.
+  ASSERT_EQ(s.levels.size(), 2u);
+  EXPECT_EQ(s.levels[0].invocations, s.vertices);
+  EXPECT_EQ(s.levels[1].invocations, s.fragments_shaded + s.helper_lanes);
+  EXPECT_EQ(s.levels[0].instructions, s.instructions[0]);
+  EXPECT_EQ(s.levels[1].instructions, s.instructions[1]);
+  EXPECT_EQ(s.levels[0].texture_lookups, 0u);
+  EXPECT_EQ(s.levels[1].texture_lookups, s.texture_lookups);
+}
+
+// draw_elements shades each distinct index once per draw, as GPUs do: the
+// sphere's triangles reference each inner vertex six times but it is sent
+// down the host stream and shaded once. The image is immediate mode's.
+TEST(Render, DrawElementsShadesEachDistinctIndexOnce) {
+  smash::ContextOptions o;
+  o.stats = true;
+  smash::Context immediate(o), arrays(o);
+  immediate.bind_program(phong_module(), "phong.smb");
+  arrays.bind_program(phong_module(), "phong.smb");
+  phong_scene::render(immediate, 64, 24, 12);
+  phong_scene::setup(arrays, 64);
+  smash::Mesh m = smash::make_sphere(24, 12);
+  smash::Context::VertexArrays va{{m.uvs, m.normals, m.positions}, {2, 3, 3}};
+  arrays.draw_elements(formats::PrimitiveMode::Triangles, va, m.indices);
+  EXPECT_TRUE(arrays.framebuffer().rgba8() == immediate.framebuffer().rgba8());
+  const smash::RenderStats& s = arrays.stats();
+  // 25 x 13 vertices, of which the first of the top row and the last of
+  // the bottom row are referenced by no triangle.
+  const uint64_t distinct = 25 * 13 - 2;
+  EXPECT_EQ(s.vertices, distinct);
+  EXPECT_EQ(s.indices_referenced, m.indices.size());
+  EXPECT_EQ(s.triangles, m.triangle_count());
+  EXPECT_EQ(s.instructions[0], uint64_t(26) * distinct);
+  EXPECT_EQ(s.host_to_vertex.packets, distinct + 2);
+  EXPECT_EQ(s.host_to_vertex.words, distinct * 9 + 3);
+  EXPECT_EQ(s.vertex_to_raster.packets, distinct);
+  // Everything after assembly is as immediate mode's, which sent a vertex
+  // per reference.
+  const smash::RenderStats& i = immediate.stats();
+  EXPECT_EQ(i.vertices, m.indices.size());
+  EXPECT_EQ(s.instructions[1], i.instructions[1]);
+  EXPECT_EQ(s.fragments_written, i.fragments_written);
+  EXPECT_EQ(s.raster.quads, i.raster.quads);
+  // Reuse is per draw: a second draw shades its vertices again.
+  arrays.draw_elements(formats::PrimitiveMode::Triangles, va, m.indices);
+  EXPECT_EQ(arrays.stats().vertices, 2 * distinct);
+}
+
+// Repeated indices within a strip: each distinct one is shaded once, and
+// the strip is assembled over the indices as given.
+TEST(Render, DrawElementsAssemblesTheIndicesAsGiven) {
+  smash::ContextOptions o;
+  o.stats = true;
+  auto draw = [&](const std::vector<uint32_t>& indices, smash::RenderStats* stats) {
+    smash::Context ctx(o);
+    ctx.bind_program(phong_module(), "phong.smb");
+    phong_scene::setup(ctx, 32);
+    ctx.set_attribute("modelview", phong_scene::rows(glm::mat4(1)));
+    ctx.set_attribute("perspective", phong_scene::rows(glm::mat4(1)));
+    ctx.set_cull(smash::CullMode::None);
+    ctx.clear({0, 0, 0, 1});
+    std::vector<float> uv = {0, 0, 1, 0, 0, 1, 1, 1}, n = {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1},
+                       p = {-0.5f, 0.5f, 0, 0.5f, 0.5f, 0, -0.5f, -0.5f, 0, 0.5f, -0.5f, 0};
+    ctx.draw_elements(formats::PrimitiveMode::TriangleStrip, {{uv, n, p}, {2, 3, 3}}, indices);
+    if (stats) *stats = ctx.stats();
+    return ctx.framebuffer().rgba8();
+  };
+  smash::RenderStats reused;
+  // The strip's triangles (3 2 1) (1 2 0), the quad, then (1 0 1) (1 0 0)
+  // of zero area, over 4 distinct vertices.
+  const std::vector<uint8_t> image = draw({3, 2, 1, 0, 1, 0}, &reused);
+  EXPECT_EQ(reused.vertices, 4u);
+  EXPECT_EQ(reused.indices_referenced, 6u);
+  EXPECT_EQ(reused.triangles, 4u);
+  EXPECT_EQ(reused.raster.triangles_culled, 2u);  // the degenerate pair
+  EXPECT_TRUE(image == draw({3, 2, 1, 0}, nullptr));
 }
 
 TEST(Api, ErrorsLeaveTheContextUsable) {
@@ -343,7 +435,7 @@ TEST(Api, TraceRecordsAStreamReadably) {
   EXPECT_NE(t.find("END-PRIMITIVE [0 words]"), std::string::npos);
   size_t vertices = 0;
   for (size_t at = t.find("VERTEX ["); at != std::string::npos; at = t.find("VERTEX [", at + 1)) ++vertices;
-  EXPECT_EQ(vertices, smash::make_sphere(6, 3).indices.size());
+  EXPECT_EQ(vertices, smash::make_sphere(6, 3).indices.size());  // immediate mode: one per reference
 
   o.trace = smash::ContextOptions::TraceStream::VertexToRaster;
   smash::Context ctx2(o);

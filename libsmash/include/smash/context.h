@@ -4,11 +4,12 @@
 // wrappers over a current Context).
 //
 // A draw runs the pipeline, each stage a module joined to the next by a
-// stream:
+// stream (docs/pipeline.md; libsmash/src/pipeline/):
 //
 //   host command stream (vertex packets, packed by the level-0 input layout)
 //     -> vertex unit(s)         (level 0: packets in, packets out)
-//     -> primitive assembly and clipping, rasterizer (smash/raster.h)
+//     -> primitive assembly (draw_elements' element lists), clipping and
+//        rasterizer (smash/raster.h)
 //     -> fragment unit(s)       (level 1, 2x2 quads)
 //     -> compositor             (depth test, framebuffer write)
 //
@@ -17,12 +18,12 @@
 // forwards the others with the counter decremented.
 //
 // Threads: vertex batches are shaded by a pool of units, one per thread.
-// After the vertex stage each thread rasterizes, shades and composites its
-// own band of framebuffer rows (interleaved stripes), in primitive order
-// within the band; a fragment program that may move fragments to other
-// pixels instead keeps one rasterizer whose batches are shaded in parallel
-// and composited in order. Either way the image (and RenderStats) are
-// bit-identical for every thread count.
+// After the vertex stage the triangles are binned into 64x64 tiles of the
+// framebuffer and the threads take tiles: each rasterizes, shades and
+// composites its tile's triangles, in primitive order; a fragment program
+// that may move fragments to other pixels instead keeps one rasterizer
+// whose batches are shaded in parallel and composited in order. Either way
+// the image (and RenderStats) are bit-identical for every thread count.
 #pragma once
 
 #include <array>
@@ -52,13 +53,41 @@ class ApiError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// What the programs of one level did.
+struct LevelStats {
+  uint64_t invocations = 0;      // lanes run: vertices shaded at level 0; fragment lanes, helpers included, after
+  uint64_t instructions = 0;     // lane-instructions (summed over the lanes active at each)
+  uint64_t texture_lookups = 0;  // lanes active at a lookup, summed
+  LevelStats& operator+=(const LevelStats& o) {
+    invocations += o.invocations;
+    instructions += o.instructions;
+    texture_lookups += o.texture_lookups;
+    return *this;
+  }
+};
+
+// Counters of the draws since the context was made (or reset_stats), with
+// ContextOptions::stats on (docs/pipeline.md, "Statistics").
 struct RenderStats {
-  uint64_t vertices = 0, triangles = 0;
-  uint64_t instructions[2] = {0, 0};  // per level, lane-instructions
+  // vertices: vertices shaded (level-0 invocations). indices_referenced: the
+  // vertices the primitives referenced: every index of draw_elements (which
+  // shades each distinct index once per draw), every vertex of begin/end
+  // and draw_arrays. A draw's indices_referenced / vertices is its reuse.
+  uint64_t vertices = 0, indices_referenced = 0, triangles = 0;
+  // Per level of the programs drawn, as many as the most levels of any:
+  // levels[l] is level l's.
+  std::vector<LevelStats> levels;
+  // levels[0].instructions and levels[1].instructions, from when the count
+  // was fixed at two; kept for the callers that read them.
+  uint64_t instructions[2] = {0, 0};
   uint64_t fragments_shaded = 0, fragments_killed = 0, fragments_written = 0, helper_lanes = 0;
-  uint64_t texture_lookups = 0;
+  uint64_t texture_lookups = 0;  // every level's
   StreamStats host_to_vertex, vertex_to_raster, raster_to_fragment, fragment_to_compositor;
   RasterStats raster;
+
+  // Adds `s` to level `level`'s counters (growing `levels` to reach it),
+  // to the sums over levels and to the fields kept for two levels.
+  void add_level(uint32_t level, const LevelStats& s);
 };
 
 struct ContextOptions {
@@ -134,7 +163,11 @@ class Context {
 
   // Vertex arrays: `params[i]` holds the values of input parameter i for
   // every vertex, `components[i]` per vertex (the position is the last
-  // parameter). draw_elements reads vertices through `indices`.
+  // parameter). draw_elements reads vertices through `indices`; it sends
+  // each distinct index down the host stream once per draw, in the order of
+  // its first reference, so each is shaded once (RenderStats::vertices),
+  // and assembles the primitive over the indices as given. In debug mode
+  // an error's "vertex N" counts the vertices sent.
   struct VertexArrays {
     std::vector<std::span<const float>> params;
     std::vector<uint32_t> components;

@@ -32,6 +32,10 @@ namespace {
 
 constexpr int64_t kOne = int64_t(1) << kSubpixelBits;  // one pixel in fixed point
 constexpr int64_t kHalf = kOne / 2;                    // a pixel centre's offset
+// Quads per coverage block: a block is kBlockQuads quads of one quad row
+// (8 x 2 pixels), classified at its corners before its quads are visited.
+constexpr int64_t kBlockQuads = 4;
+enum class Block : uint8_t { Empty, Partial, Full };
 
 int64_t floor_div(int64_t a, int64_t b) {  // b > 0
   int64_t q = a / b;
@@ -90,6 +94,11 @@ Rasterizer::Rasterizer(const RasterConfig& config, uint32_t varyings, uint32_t b
                                 std::to_string(config.band_count) + " with stripes of " +
                                 std::to_string(config.band_rows) +
                                 " rows: the stripe height must be even and positive and the band index below the count");
+  if ((config.scissor_x0 | config.scissor_y0 | config.scissor_x1 | config.scissor_y1) & 1)
+    throw std::invalid_argument("Rasterizer: scissor [" + std::to_string(config.scissor_x0) + ", " +
+                                std::to_string(config.scissor_x1) + ") x [" + std::to_string(config.scissor_y0) +
+                                ", " + std::to_string(config.scissor_y1) +
+                                "): every edge must be even, so quads stay whole");
   batch_.reset(varyings, batch_lanes);
   stride_ = (varyings + 1) * 4;
   if (config.width > 0 && config.height > 0) {
@@ -196,16 +205,17 @@ void Rasterizer::raster_triangle(uint32_t i0, uint32_t i1, uint32_t i2) {
   const int64_t area = doubled_area(x0, y0, x1, y1, x2, y2);  // > 0
   const Edge e0(x1, y1, x2, y2), e1(x2, y2, x0, y0), e2(x0, y0, x1, y1);
 
-  // Pixels whose centre lies in the bounding box, clamped to the framebuffer.
+  // Pixels whose centre lies in the bounding box, clamped to the framebuffer
+  // and the scissor (whose even edges keep the quads the unscissored ones).
   const int64_t W = config_.width, H = config_.height;
   int64_t px_lo = ceil_div(std::min({x0, x1, x2}) - kHalf, kOne);
   int64_t px_hi = floor_div(std::max({x0, x1, x2}) - kHalf, kOne);
   int64_t py_lo = ceil_div(std::min({y0, y1, y2}) - kHalf, kOne);
   int64_t py_hi = floor_div(std::max({y0, y1, y2}) - kHalf, kOne);
-  px_lo = std::max<int64_t>(px_lo, 0);
-  py_lo = std::max<int64_t>(py_lo, 0);
-  px_hi = std::min(px_hi, W - 1);
-  py_hi = std::min(py_hi, H - 1);
+  px_lo = std::max<int64_t>(px_lo, config_.scissor_x0);
+  py_lo = std::max<int64_t>(py_lo, config_.scissor_y0);
+  px_hi = std::min({px_hi, W - 1, int64_t(config_.scissor_x1) - 1});
+  py_hi = std::min({py_hi, H - 1, int64_t(config_.scissor_y1) - 1});
   if (px_lo > px_hi || py_lo > py_hi) return;
   const int64_t stripe = config_.band_rows, bands = config_.band_count, band = config_.band_index;
   // This band's first quad row at or after qy (a multiple of 2).
@@ -241,6 +251,7 @@ void Rasterizer::raster_triangle(uint32_t i0, uint32_t i1, uint32_t i2) {
   // four lanes, so the compiler can pair the double operations.
   const int64_t step[3] = {e0.a * kOne, e1.a * kOne, e2.a * kOne};
   const Edge* edges[3] = {&e0, &e1, &e2};
+  const int64_t qx_last = px_hi & ~int64_t(1);  // the x of a row's last quad
   for (int64_t qy = qy_first; qy <= py_hi; qy += 2) {
     if (bands > 1 && (qy = own_row(qy)) > py_hi) break;
     const int64_t qx0 = px_lo & ~int64_t(1);
@@ -249,16 +260,40 @@ void Rasterizer::raster_triangle(uint32_t i0, uint32_t i1, uint32_t i2) {
     for (int k = 0; k < 3; ++k)
       for (int l = 0; l < 4; ++l)
         e[k][l] = edges[k]->at((qx0 + (l & 1)) * kOne + kHalf, (qy + (l >> 1)) * kOne + kHalf);
+    Block block = Block::Partial;
     for (int64_t qx = qx0; qx <= px_hi; qx += 2) {
       if (qx != qx0)
         for (int k = 0; k < 3; ++k)
           for (int l = 0; l < 4; ++l) e[k][l] += 2 * step[k];
-      bool covered[4];
-      uint32_t ncovered = 0;
-      for (int l = 0; l < 4; ++l) {
-        const int64_t px = qx + (l & 1), py = qy + (l >> 1);
-        covered[l] = px < W && py < H && e[0][l] >= e0.min && e[1][l] >= e1.min && e[2][l] >= e2.min;
-        ncovered += covered[l] ? 1u : 0u;
+      // Coverage per block of kBlockQuads quads (one quad row): an edge
+      // function is linear, so over the block's pixel centres it is least
+      // and greatest at the corners. A block outside an edge at all four is
+      // empty; one inside every edge at all four (and inside the
+      // framebuffer) is fully covered and needs no per-lane test. The quads
+      // are still visited in order, so the emission order is unchanged.
+      if ((qx - qx0) % (2 * kBlockQuads) == 0) {
+        const int64_t last = std::min(qx + 2 * (kBlockQuads - 1), qx_last);
+        bool empty = false, full = last + 1 < W && qy + 1 < H;
+        for (int k = 0; k < 3; ++k) {
+          const int64_t right = (last - qx) * step[k];
+          const int64_t c[4] = {e[k][0], e[k][2], e[k][1] + right, e[k][3] + right};
+          const int64_t lo = std::min({c[0], c[1], c[2], c[3]}), hi = std::max({c[0], c[1], c[2], c[3]});
+          empty = empty || hi < edges[k]->min;
+          full = full && lo >= edges[k]->min;
+        }
+        block = empty ? Block::Empty : full ? Block::Full : Block::Partial;
+        ++(empty ? stats_.blocks_empty : full ? stats_.blocks_full : stats_.blocks_partial);
+      }
+      if (block == Block::Empty) continue;
+      bool covered[4] = {true, true, true, true};
+      uint32_t ncovered = 4;
+      if (block == Block::Partial) {
+        ncovered = 0;
+        for (int l = 0; l < 4; ++l) {
+          const int64_t px = qx + (l & 1), py = qy + (l >> 1);
+          covered[l] = px < W && py < H && e[0][l] >= e0.min && e[1][l] >= e1.min && e[2][l] >= e2.min;
+          ncovered += covered[l] ? 1u : 0u;
+        }
       }
       if (ncovered == 0) continue;
 
