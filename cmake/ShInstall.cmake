@@ -34,7 +34,8 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/formats/include/formats DESTINATION ${CM
 install(EXPORT ShTargets NAMESPACE Sh:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Sh)
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/ShConfig.cmake.in
                               ${CMAKE_CURRENT_BINARY_DIR}/ShConfig.cmake
-                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Sh)
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Sh
+                              PATH_VARS CMAKE_INSTALL_BINDIR)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/ShConfigVersion.cmake
                                  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ShConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/ShConfigVersion.cmake

@@ -8,7 +8,10 @@
 #                  [MODULES phong ...]          # the modules to build (--only), and the
 #                                               # outputs others may depend on
 #                  [TARGET_DESCRIPTION file]    # --target file
-#                  [OPTIMIZE ON|OFF])           # OFF: -O0, without the optimizer
+#                  [OPTIMIZE ON|OFF]            # OFF: -O0, without the optimizer
+#                  [NATIVE ON|OFF])             # ON (the default where shc is found): also
+#                                               # compile each artifact to native code
+#                                               # (shc native, into the per-user cache)
 #
 # makes an executable `name_generator` from SOURCES linked with Sh::sh_stub,
 # and a target `name` (built by default) that runs it. With MODULES, the
@@ -16,8 +19,12 @@
 # without, a stamp file stands for "every module the sources define".
 # OPTIMIZE (default ON) is the optimizer of `shc build -O1`; OFF compiles
 # without it, to check on the user's shaders that it changes no image.
+# NATIVE (default ON where shc is found: the target `shc` in Sh's own tree,
+# else the shc installed beside this package) runs `shc native` on
+# OUTPUT_DIR after the generator, as `shc build` does (docs/native.md); the
+# runtime loads native code only from the per-user cache it fills.
 function(sh_add_shaders)
-  cmake_parse_arguments(PARSE_ARGV 0 SH "" "TARGET;OUTPUT_DIR;TARGET_DESCRIPTION;OPTIMIZE" "SOURCES;PARAMS;MODULES")
+  cmake_parse_arguments(PARSE_ARGV 0 SH "" "TARGET;OUTPUT_DIR;TARGET_DESCRIPTION;OPTIMIZE;NATIVE" "SOURCES;PARAMS;MODULES")
   if(SH_UNPARSED_ARGUMENTS)
     message(FATAL_ERROR "sh_add_shaders: unknown arguments: ${SH_UNPARSED_ARGUMENTS}")
   endif()
@@ -61,9 +68,25 @@ function(sh_add_shaders)
     list(APPEND outputs ${SH_OUTPUT_DIR}/${m}.smb ${SH_OUTPUT_DIR}/${m}.json)
   endforeach()
   list(APPEND args -O${opt_level})
+  # Native code: the shc of Sh's own tree, or the one installed with it.
+  set(native_command)
+  if(NOT DEFINED SH_NATIVE OR SH_NATIVE)
+    if(TARGET shc)
+      set(shc_exe $<TARGET_FILE:shc>)
+    elseif(DEFINED Sh_SHC_EXECUTABLE AND EXISTS "${Sh_SHC_EXECUTABLE}")
+      set(shc_exe ${Sh_SHC_EXECUTABLE})
+    elseif(DEFINED SH_NATIVE)
+      message(FATAL_ERROR "sh_add_shaders(TARGET ${SH_TARGET}): NATIVE ${SH_NATIVE} needs shc, which is not "
+                          "installed with this Sh package; install shc, or give NATIVE OFF")
+    endif()
+    if(shc_exe)
+      set(native_command COMMAND ${shc_exe} native ${SH_OUTPUT_DIR} --isa all)
+    endif()
+  endif()
   set(stamp ${CMAKE_CURRENT_BINARY_DIR}/${SH_TARGET}.shaders.stamp)
   add_custom_command(OUTPUT ${stamp} ${outputs}
     COMMAND $<TARGET_FILE:${gen}> ${args}
+    ${native_command}
     COMMAND ${CMAKE_COMMAND} -E touch ${stamp}
     DEPENDS ${deps}
     COMMENT "Generating SMASH artifacts of ${SH_TARGET} in ${SH_OUTPUT_DIR}"

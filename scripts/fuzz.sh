@@ -19,18 +19,21 @@ corpus_of() {  # the seed files for one target
     fuzz_asm) files=(tests/golden/*.sasm examples/asm/*.sasm tests/error/*.sasm tests/regression/*.sasm) ;;
     fuzz_manifest) files=(tests/golden/*.json tests/regression/*.json) ;;
     fuzz_scene) files=(tests/fuzz/scene_seeds/*.json) ;;
+    fuzz_native) files=(tests/fuzz/scene_seeds/*.json) ;;  # any bytes: they seed the program generator
   esac
   printf '%s\n' "${files[@]}"
 }
 
 status=0
 mkdir -p build-fuzz/findings
-for target in fuzz_smb fuzz_asm fuzz_manifest fuzz_execute fuzz_scene; do
+for target in fuzz_smb fuzz_asm fuzz_manifest fuzz_execute fuzz_scene fuzz_native; do
   corpus=build-fuzz/corpus/$target
   mkdir -p "$corpus"
   corpus_of "$target" | xargs -r cp -t "$corpus"
   log=build-fuzz/$target.log
-  if build-fuzz/tests/fuzz/$target -max_total_time="$seconds" -print_final_stats=1 -timeout=10 -rss_limit_mb=2048 \
+  timeout=10
+  [ "$target" = fuzz_native ] && timeout=120  # each input runs the C++ compiler
+  if build-fuzz/tests/fuzz/$target -max_total_time="$seconds" -print_final_stats=1 -timeout="$timeout" -rss_limit_mb=2048 \
        -artifact_prefix=build-fuzz/findings/$target- "$corpus" >"$log" 2>&1; then
     execs=$(grep -o 'stat::number_of_executed_units: [0-9]*' "$log" | awk '{print $2}')
     cov=$(grep -Eo 'cov: [0-9]+' "$log" | tail -1 | awk '{print $2}')

@@ -337,7 +337,7 @@ void run_build(const BuildOptions& o) {
 
 // Runs argv (no shell), stdout and stderr inherited; returns the exit
 // status, or 128 + the signal that ended it.
-int run_process(const std::vector<std::string>& argv, bool verbose) {
+pid_t start_process(const std::vector<std::string>& argv, bool verbose) {
   if (verbose) std::cerr << "+ " << command_text(argv) << "\n";
   std::cout << std::flush;
   std::cerr << std::flush;
@@ -349,15 +349,24 @@ int run_process(const std::vector<std::string>& argv, bool verbose) {
   if (pid == 0) {
     std::signal(SIGPIPE, SIG_DFL);
     ::execvp(args[0], args.data());
-    std::fprintf(stderr, "shc build: cannot run %s: %s\n", args[0], std::strerror(errno));
+    std::fprintf(stderr, "shc: cannot run %s: %s\n", args[0], std::strerror(errno));
     ::_exit(127);
   }
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) fail(std::string("waiting for a process failed: ") + std::strerror(errno));
+  return pid;
+}
+
+int exit_status(int status) {
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
   return 1;
+}
+
+int run_process(const std::vector<std::string>& argv, bool verbose) {
+  const pid_t pid = start_process(argv, verbose);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) fail(std::string("waiting for a process failed: ") + std::strerror(errno));
+  return exit_status(status);
 }
 
 Toolchain find_toolchain(bool verbose) {

@@ -50,24 +50,7 @@ pid_t start_compiler(const Job& j, const std::vector<std::string>& includes, boo
   for (const std::string& f : tc.flags(j.isa)) argv.push_back(f);
   for (const std::string& d : includes) argv.push_back("-I" + d);
   argv.insert(argv.end(), {j.source.string(), "-o", j.object.string()});
-  if (verbose) {
-    std::string text;
-    for (const std::string& a : argv) text += (text.empty() ? "" : " ") + a;
-    std::cerr << "+ " << text << "\n";
-  }
-  std::vector<char*> args;
-  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  std::cout << std::flush;
-  std::cerr << std::flush;
-  const pid_t pid = ::fork();
-  if (pid < 0) fail(std::string("cannot start the compiler: ") + std::strerror(errno));
-  if (pid == 0) {
-    ::execvp(args[0], args.data());
-    std::fprintf(stderr, "shc native: cannot run %s: %s\n", args[0], std::strerror(errno));
-    ::_exit(127);
-  }
-  return pid;
+  return start_process(argv, verbose);
 }
 
 struct NativeCli {
@@ -122,8 +105,25 @@ void build_native(const std::vector<std::string>& artifacts, const NativeOptions
     }
   } cleanup{work};
 
+  // A folder stands for the .smb files in it (sh_add_shaders passes its
+  // OUTPUT_DIR).
+  std::vector<std::string> files;
+  for (const std::string& a : artifacts) {
+    std::error_code ec;
+    if (!fs::is_directory(a, ec)) {
+      files.push_back(a);
+      continue;
+    }
+    std::vector<std::string> in_dir;
+    for (const fs::directory_entry& e : fs::directory_iterator(a, ec))
+      if (e.path().extension() == ".smb" && e.is_regular_file(ec)) in_dir.push_back(e.path().string());
+    std::sort(in_dir.begin(), in_dir.end());
+    files.insert(files.end(), in_dir.begin(), in_dir.end());
+  }
+  if (!o.output.empty() && files.size() != 1)
+    fail("-o names one object: give one artifact and one --isa (host, or an instruction set)", 2);
   std::vector<Job> jobs;
-  for (const std::string& file : artifacts) {
+  for (const std::string& file : files) {
     formats::ReadOptions ro;
     ro.limits = reader_limits();
     ro.source_name = file;
@@ -172,8 +172,7 @@ void build_native(const std::vector<std::string>& artifacts, const NativeOptions
       if (j.pid != done) continue;
       --running;
       j.pid = -1;
-      const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-      if (!ok) {
+      if (exit_status(status) != 0) {
         std::cerr << "shc native: the C++ compiler failed on the native code of " << j.artifact << " (" << j.isa
                   << "); the generated source was " << j.source.string() << "\n";
         ++failed;
@@ -200,7 +199,7 @@ void add_native_command(CLI::App& app) {
       "native",
       "Compile SMASH artifacts to native code: each level program in every precision mode, for the baseline x86-64 "
       "and AVX2, into the per-user cache the runtime loads it from (docs/native.md)");
-  cmd->add_option("files", o->files, ".smb artifacts")->required()->check(CLI::ExistingFile);
+  cmd->add_option("files", o->files, ".smb artifacts, or folders of them")->required()->check(CLI::ExistingPath);
   cmd->add_option("-o,--output", o->output,
                   "write the object to this path instead of the cache (one artifact, one --isa); the runtime loads "
                   "it only when the host names it (shc render --native-object)");

@@ -3,6 +3,8 @@
 // install prefix this shc belongs to).
 #pragma once
 
+#include <sys/types.h>
+
 #include <string>
 #include <vector>
 
@@ -18,8 +20,12 @@ struct Toolchain {
 // else the install prefix's; exits with a message when they are missing.
 Toolchain find_toolchain(bool verbose);
 
-// Runs argv (no shell), stdout and stderr inherited; returns the exit
-// status, or 128 + the signal that ended it.
+// Starts argv (no shell), stdout and stderr inherited; returns its pid.
+pid_t start_process(const std::vector<std::string>& argv, bool verbose);
+// A waitpid status as an exit status: the process's, or 128 + the signal
+// that ended it.
+int exit_status(int status);
+// Runs argv to the end; returns exit_status.
 int run_process(const std::vector<std::string>& argv, bool verbose);
 
 }  // namespace shc

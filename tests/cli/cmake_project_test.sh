@@ -28,6 +28,10 @@ check "phong.json written" test -s "$art/phong.json"
 check "installed shc validates it" bash -c "'$prefix/bin/shc' validate '$art/phong.smb' | grep -q 'manifest .* matches'"
 check "installed shc info reads it" bash -c "'$prefix/bin/shc' info '$art/phong.json' | grep -q light_position"
 check "a second build does nothing" bash -c "! '$cmake' --build '$work/example' | grep -q Generating"
+# sh_add_shaders compiled the artifact's native code with the installed shc
+# (NATIVE defaults to ON): the installed shc finds it up to date.
+check "sh_add_shaders wrote native code" bash -c "ls '$SMASH_NATIVE_CACHE'/*.so | grep -q ."
+check "the native code is phong's" bash -c "'$prefix/bin/shc' native '$art/phong.smb' -v 2>&1 | grep -q 'up to date'"
 
 # The installed shc build: same source, same parameter, same bytes.
 check "installed shc build" "$prefix/bin/shc" build "$src/examples/cmake-project/shaders.cpp" -o "$work/shc-out" -p exp=64 -v

@@ -13,19 +13,6 @@ inputs=$src/tests/cli/build_inputs
 export SHC_CACHE_DIR=$work/cache
 export SMASH_NATIVE_CACHE=$work/native-cache
 
-fails_with() {  # fails_with NAME PATTERN COMMAND...: non-zero exit and stderr matching PATTERN
-  local name=$1 pattern=$2
-  shift 2
-  "$@" >"$work/out.txt" 2>"$work/err.txt"
-  local rc=$?
-  if [ $rc -ne 0 ] && grep -Eq -- "$pattern" "$work/err.txt"; then
-    passed=$((passed + 1))
-  else
-    failed=$((failed + 1))
-    echo "FAILED: $name (exit $rc, wanted non-zero and stderr matching '$pattern')"
-    sed 's/^/  | /' "$work/out.txt" "$work/err.txt"
-  fi
-}
 no_partial() {  # no_partial DIR: no temporary or staged file left
   ! find "$1" \( -name '*.tmp*' -o -name '*.staged*' \) | grep -q .
 }

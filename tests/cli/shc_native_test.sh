@@ -12,19 +12,6 @@ source "$src/tests/lib/cli_checks.sh"
 export SHC_CACHE_DIR=$work/shc-cache
 export SMASH_NATIVE_CACHE=$work/native-cache
 
-fails_with() {  # fails_with NAME PATTERN COMMAND...
-  local name=$1 pattern=$2
-  shift 2
-  "$@" >"$work/out.txt" 2>"$work/err.txt"
-  local rc=$?
-  if [ $rc -ne 0 ] && grep -Eq -- "$pattern" "$work/err.txt"; then
-    passed=$((passed + 1))
-  else
-    failed=$((failed + 1))
-    echo "FAILED: $name (exit $rc, wanted non-zero and stderr matching '$pattern')"
-    sed 's/^/  | /' "$work/out.txt" "$work/err.txt"
-  fi
-}
 
 # The Figure 1 artifacts, where the scenes' relative paths find them
 # (scenes copied to $work/s/f/g/ read ../../../out/shaders/).

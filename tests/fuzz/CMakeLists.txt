@@ -15,3 +15,11 @@ add_executable(fuzz_scene fuzz_scene.cpp)
 target_link_libraries(fuzz_scene PRIVATE smash formats)
 target_compile_definitions(fuzz_scene PRIVATE SH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_options(fuzz_scene PRIVATE -fsanitize=fuzzer)
+
+# Random valid programs through both engines (compiles native code per input).
+add_executable(fuzz_native fuzz_native.cpp)
+target_link_libraries(fuzz_native PRIVATE smash formats)
+target_include_directories(fuzz_native PRIVATE ${PROJECT_SOURCE_DIR}/tests/native ${PROJECT_SOURCE_DIR}/libsmash/src
+                                               ${CMAKE_BINARY_DIR}/libsmash/generated)
+target_compile_definitions(fuzz_native PRIVATE SH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_options(fuzz_native PRIVATE -fsanitize=fuzzer)

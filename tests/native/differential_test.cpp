@@ -1,277 +1,19 @@
 // The native engine against the interpreter (docs/native.md, issue 17's
 // bit-identity): the same batches through both, compared bit for bit:
-// outputs, killed flags, the per-lane statistics and the arguments of every
-// lookup. Programs: every opcode with source modifiers, swizzles and write
-// masks under mask patterns (all lanes, none, one, alternating, lanes
-// leaving a loop at different iterations, KIL, derivatives and implicit-LOD
-// lookups after loops), and 500 random valid programs, in every precision
-// mode, with batches that end in a partial gang and that hold helper lanes.
+// outputs, killed flags, the per-lane statistics and (through the texture's
+// answers) the arguments of every lookup. Programs: every opcode with source
+// modifiers, swizzles and write masks under mask patterns (all lanes, none,
+// one, alternating, lanes leaving a loop at different iterations, KIL,
+// derivatives and implicit-LOD lookups after loops), and 500 random valid
+// programs, in every precision mode, with batches that end in a partial gang
+// and that hold helper lanes.
 #include <gtest/gtest.h>
 
-#include <bit>
-#include <cmath>
-#include <limits>
-#include <random>
-#include <sstream>
-
-#include "formats/semantics/math.h"
-#include "native_test_util.h"
+#include "differential.h"
 
 namespace {
 
 using namespace native_test;
-using smash::Precision;
-
-constexpr Precision kModes[] = {Precision::Reference, Precision::Accurate, Precision::Fast, Precision::Half};
-
-// Lookups answer with a mix of every argument of the lane, so a difference
-// in coordinates, derivatives, bias or activity shows in the outputs.
-class MixTextures : public smash::TextureUnits {
- public:
-  uint64_t calls = 0;
-  void sample(uint32_t unit, formats::TextureTarget target, const smash::LookupArgs& a) override {
-    ++calls;
-    for (uint32_t l = 0; l < a.lanes; ++l) {
-      if (!a.active[l]) continue;
-      for (int c = 0; c < 4; ++c) {
-        float v = a.coord[c][l] + float(unit) * 10.0f + float(int(target));
-        if (a.ddx[c]) v += 3.0f * a.ddx[c][l] + 5.0f * a.ddy[c][l];
-        if (a.bias) v += 7.0f * a.bias[l];
-        if (a.explicit_derivatives) v = -v;
-        // Canonical: which NaN a sum of two NaNs gives depends on operand
-        // order, which differs between this loop's vector and scalar paths
-        // (the engines call it with different lane counts).
-        a.out[c][l] = formats::math::canonical_nan(v);
-      }
-    }
-  }
-};
-
-const std::string kTextures = ".texture \"ramp\" 1D 4 t0\n.texture \"image\" 2D 4 t1\n.texture \"vol\" 3D 4 t2\n"
-                              ".texture \"sky\" CUBE 4 t3\n";
-const std::string kConsts =
-    ".const c0 -1.25 2.75 -0.5 3\n.const c1 1.5 0 0.25 -0\n.const c2 0 1 0.5 0.25\n.const c3 4 2 0.5 8\n"
-    ".const c4 1e-40 -1e-42 65504 70000\n.const c5 inf -inf nan 1e30\n.const c6 0.1 0.5 3 0.75\n"
-    ".const c7 -2 5 1e-7 -0.001\n";
-
-std::string fragment_module(const std::string& code, int temps = 6) {
-  return ".smash 1.0\n" + kConsts + kTextures +
-         "\n.level 0 temps 0\n.input \"a\" param f32x4\n.input \"b\" param f32x4\n"
-         ".output \"a\" param f32x4\n.output \"b\" param f32x4\n.output \"pd\" point f32x4\n"
-         "  MOV o0, i0\n  MOV o1, i1\n  MOV o2, i0\n"
-         "\n.level 1 temps " + std::to_string(temps) +
-         "\n.input \"a\" param f32x4\n.input \"b\" param f32x4\n.input \"pdz\" param f32x1\n"
-         ".input \"pdxy\" param f32x2\n.output \"fc\" color f32x4\n.output \"fpdz\" param f32x1\n"
-         ".output \"fpdxy\" param f32x2\n" + code + "\n";
-}
-std::string vertex_module(const std::string& code, int temps = 6) {
-  return ".smash 1.0\n" + kConsts + kTextures + "\n.level 0 temps " + std::to_string(temps) +
-         "\n.input \"a\" param f32x4\n.input \"b\" param f32x4\n"
-         ".output \"r\" param f32x4\n.output \"s\" param f32x4\n.output \"pd\" point f32x4\n" + code + "\n";
-}
-
-// Inputs: special values (zeros, subnormals, infinities, NaN, half range
-// edges) mixed with ordinary ones, different per lane and component.
-float input_value(std::mt19937& rng) {
-  static const float special[] = {0.0f, -0.0f, 1.0f, -1.0f, 0.5f, 2.0f, -2.0f, 1e-40f, -1e-40f, FLT_MIN,
-                                  3e38f, -3e38f, 65504.0f, 65520.0f, 6e-8f,
-                                  std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity(),
-                                  std::numeric_limits<float>::quiet_NaN(), 8388607.5f, 1e7f};
-  const uint32_t pick = uint32_t(rng() % 64);
-  if (pick < std::size(special)) return special[pick];
-  return std::uniform_real_distribution<float>(-4.0f, 4.0f)(rng);
-}
-
-struct Outcome {
-  std::vector<uint32_t> outputs;
-  std::vector<uint8_t> killed;
-  smash::Stats stats;
-  std::string error;
-};
-
-Outcome run(smash::LevelWorker& w, const formats::Module& m, const smash::Batch& in, MixTextures& tex) {
-  Outcome o;
-  smash::Batch b = in;
-  try {
-    w.run(b, m.constants, &tex, &o.stats);
-  } catch (const smash::MachineError& e) {
-    o.error = e.what();
-    return o;
-  }
-  for (float f : b.outputs) o.outputs.push_back(std::bit_cast<uint32_t>(f));
-  o.killed = b.killed;
-  return o;
-}
-
-smash::Batch make_batch(const smash::LevelShape& s, uint32_t count, std::mt19937& rng, bool helpers) {
-  smash::Batch b(count, s.inputs, s.outputs);
-  for (float& v : b.inputs) v = input_value(rng);
-  for (float& v : b.outputs) v = -7.0f;  // what helper and killed lanes must keep
-  if (helpers) {
-    b.live.assign(count, 1);
-    for (uint32_t l = 0; l < count; ++l)
-      if (rng() % 5 == 0) b.live[l] = 0;
-  }
-  return b;
-}
-
-// Both engines on the same batches; every difference is a failure.
-void expect_same(const formats::Module& m, uint32_t level, Precision p, const fs::path& object,
-                 const std::string& suffix, uint32_t seed, const std::string& what) {
-  smash::UnitOptions options;
-  options.instruction_budget = 1u << 16;
-  auto interp = smash::make_level_engine(smash::EngineKind::Interpreter, m, level, "test", p, options);
-  auto native = native_engine(m, level, p, object, suffix, options);
-  ASSERT_EQ(native->kind(), smash::EngineKind::Native);
-  auto wi = interp->make_worker();
-  auto wn = native->make_worker();
-  std::mt19937 rng(seed);
-  // 1 lane, a partial gang, a full chunk plus a partial one.
-  for (uint32_t count : {1u, 13u, 200u}) {
-    const smash::Batch b = make_batch(interp->shape(), count, rng, level >= 1 && count > 1);
-    MixTextures ti, tn;
-    const Outcome a = run(*wi, m, b, ti), n = run(*wn, m, b, tn);
-    const std::string where = what + " (" + std::string(smash::precision_name(p)) + ", " + std::to_string(count) +
-                              " lanes)";
-    if (!a.error.empty() || !n.error.empty()) {
-      // These programs' loops end well within the budget, so neither may
-      // stop (near it, one engine may stop where the other does not:
-      // docs/engine.md).
-      EXPECT_EQ(a.error, "") << where;
-      EXPECT_EQ(n.error, "") << where;
-      continue;
-    }
-    ASSERT_EQ(a.outputs.size(), n.outputs.size());
-    size_t diffs = 0, first = 0;
-    for (size_t k = 0; k < a.outputs.size(); ++k)
-      if (a.outputs[k] != n.outputs[k] && diffs++ == 0) first = k;
-    EXPECT_EQ(diffs, 0u) << where << ": first at output row " << first / count << " lane " << first % count
-                         << ": interpreter " << std::bit_cast<float>(a.outputs[first]) << ", native "
-                         << std::bit_cast<float>(n.outputs[first]);
-    EXPECT_EQ(a.killed, n.killed) << where;
-    EXPECT_EQ(a.stats.lanes, n.stats.lanes) << where;
-    EXPECT_EQ(a.stats.lane_instructions, n.stats.lane_instructions) << where;
-    EXPECT_EQ(a.stats.lanes_killed, n.stats.lanes_killed) << where;
-    EXPECT_EQ(a.stats.texture_lookups, n.stats.texture_lookups) << where;
-    if (diffs) return;
-  }
-}
-
-// ---- programs ------------------------------------------------------------------
-
-class ProgramWriter {
- public:
-  ProgramWriter(uint32_t seed, bool fragment) : rng_(seed), fragment_(fragment) {}
-
-  std::string program() {
-    std::ostringstream out;
-    const int n = 6 + int(rng_() % 18);
-    // Every temporary written once first, as the compiler's output would.
-    for (int t = 0; t < kTemps; ++t) out << "  MOV r" << t << ", " << source() << "\n";
-    for (int k = 0; k < n; ++k) statement(out, 0);
-    out << "  MOV o0, " << source() << "\n";
-    if (fragment_) out << "  MOV o1.x, i2.x\n  MOV o2.xy, i3\n";
-    else out << "  MOV o1, " << source() << "\n  MOV o2, " << source() << "\n";
-    return out.str();
-  }
-
- private:
-  static constexpr int kTemps = 6;
-  uint32_t pick(uint32_t n) { return uint32_t(rng_() % n); }
-
-  std::string reg() {
-    const uint32_t k = pick(10);
-    if (k < 2) return "i" + std::to_string(k);
-    if (k < 4) return "c" + std::to_string(pick(8));
-    return "r" + std::to_string(pick(kTemps));
-  }
-  std::string swizzle() {
-    if (pick(3) == 0) return "";
-    static const char* const kLetters = "xyzw";
-    std::string s = ".";
-    const int len = pick(2) ? 4 : 1;
-    for (int i = 0; i < len; ++i) s += kLetters[pick(4)];
-    return s;
-  }
-  std::string source() {
-    std::string s = reg() + swizzle();
-    if (pick(5) == 0) s = "|" + s + "|";
-    if (pick(4) == 0) s = "-" + s;
-    return s;
-  }
-  std::string dest() {
-    const std::string r = pick(8) == 0 ? "o0" : "r" + std::to_string(pick(kTemps));
-    const uint32_t mask = 1 + pick(15);
-    if (mask == 15) return r;
-    std::string s = r + ".";
-    for (int c = 0; c < 4; ++c)
-      if (mask >> c & 1) s += "xyzw"[c];
-    return s;
-  }
-
-  void statement(std::ostringstream& out, int depth) {
-    const uint32_t k = pick(depth < 2 ? 24 : 20);
-    if (k < 20) {
-      arithmetic(out);
-    } else if (k < 22) {
-      out << "  IF " << source() << "\n";
-      for (int i = 0, n = 1 + int(pick(3)); i < n; ++i) statement(out, depth + 1);
-      if (pick(2)) {
-        out << "  ELSE\n";
-        for (int i = 0, n = 1 + int(pick(3)); i < n; ++i) statement(out, depth + 1);
-      }
-      out << "  ENDIF\n";
-    } else {
-      // A counter the loop breaks on, so every lane leaves (lanes leave at
-      // different iterations when the limit comes from the inputs).
-      const std::string counter = "r" + std::to_string(kTemps + depth);  // no statement writes it
-      out << "  MOV " << counter << ".w, c2.x\n  LOOP\n";
-      for (int i = 0, n = 1 + int(pick(3)); i < n; ++i) statement(out, depth + 1);
-      out << "  ADD " << counter << ".w, " << counter << ".w, c2.y\n"
-          << "  SGE r5.z, " << counter << ".w, c3.x\n  BRK r5.z\n";
-      if (pick(2)) out << "  SGE r5.z, |" << reg() << swizzle() << "|, c2.z\n  BRK r5.z\n";
-      out << "  ENDLOOP\n";
-    }
-  }
-
-  void arithmetic(std::ostringstream& out) {
-    static const char* const kUnary[] = {"MOV", "ABS", "FLR", "FRC", "RCP", "RSQ", "SQRT", "EX2", "LG2", "SIN",
-                                         "COS", "NRM3"};
-    static const char* const kBinary[] = {"ADD", "MUL", "DP2", "DP3", "DP4", "DPH", "XPD", "MIN",
-                                          "MAX", "SLT", "SGE", "SEQ", "SNE", "POW"};
-    static const char* const kTernary[] = {"MAD", "CMP", "LRP"};
-    const uint32_t k = pick(fragment_ ? 40 : 34);
-    if (k < 12) {
-      out << "  " << kUnary[pick(std::size(kUnary))] << " " << dest() << ", " << source() << "\n";
-    } else if (k < 24) {
-      out << "  " << kBinary[pick(std::size(kBinary))] << " " << dest() << ", " << source() << ", " << source() << "\n";
-    } else if (k < 28) {
-      out << "  " << kTernary[pick(std::size(kTernary))] << " " << dest() << ", " << source() << ", " << source()
-          << ", " << source() << "\n";
-    } else if (k < 30) {
-      out << "  NOISE." << 1 + pick(3) << "D " << dest() << ", " << source() << "\n";
-    } else if (k < 34) {
-      static const char* const kTargets[] = {"1D", "2D", "3D", "CUBE"};
-      const uint32_t t = pick(4);
-      const uint32_t form = t == 3 ? pick(2) * 2 : pick(4);  // TXP takes no cube map
-      const std::string unit = ", t" + std::to_string(t);
-      if (form == 0) out << "  TEX." << kTargets[t] << " " << dest() << ", " << source() << unit << "\n";
-      if (form == 1) out << "  TXP." << kTargets[t] << " " << dest() << ", " << source() << unit << "\n";
-      if (form == 2)
-        out << "  TXB." << kTargets[t] << " " << dest() << ", " << source() << ", " << source() << unit << "\n";
-      if (form == 3)
-        out << "  TXD." << kTargets[t] << " " << dest() << ", " << source() << ", " << source() << ", " << source()
-            << unit << "\n";
-    } else if (k < 38) {
-      out << "  " << (pick(2) ? "DDX " : "DDY ") << dest() << ", " << source() << "\n";
-    } else {
-      out << "  KIL " << source() << "\n";
-    }
-  }
-
-  std::mt19937 rng_;
-  bool fragment_;
-};
 
 // Each opcode alone with a modifier, a swizzle and a partial write mask,
 // then under the mask patterns of its level.
@@ -335,9 +77,9 @@ void check_programs(const std::vector<std::string>& texts, bool fragment, size_t
       const size_t k = first + j;
       for (int mode = 0; mode < 4; ++mode) {
         if (!(modes[j] >> mode & 1)) continue;
-        expect_same(modules[j], fragment ? 1 : 0, kModes[mode], object, "_" + std::to_string(j), uint32_t(k * 7 + 1),
-                    what + " #" + std::to_string(k) + ":\n" + texts[k]);
-        if (::testing::Test::HasFailure()) return;
+        const std::string diff = compare_engines(modules[j], fragment ? 1 : 0, kModes[mode], object,
+                                                 "_" + std::to_string(j), uint32_t(k * 7 + 1));
+        ASSERT_EQ(diff, "") << what << " #" << k << ":\n" << texts[k];
       }
     }
   }

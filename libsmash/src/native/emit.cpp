@@ -170,15 +170,18 @@ class LevelEmitter {
     }
   }
 
-  // Writes res[c] (c in the write mask) under the mask.
-  static void write_all(std::ostream& out, uint32_t dst, uint8_t mask) {
+  // Writes res[c] (c in the write mask) under the mask, or, where the
+  // interpreter's analysis finds that no lane the mask excludes reads the
+  // destination again (DecodedInstruction::unmasked), to every lane.
+  void write_all(std::ostream& out, uint32_t dst, uint8_t mask) const {
     for (int c = 0; c < 4; ++c)
-      if (mask >> c & 1) out << "      g.write(R[" << dst + uint32_t(c) << "], res[" << c << "]);\n";
+      if (mask >> c & 1) out << "      g." << writer() << "(R[" << dst + uint32_t(c) << "], res[" << c << "]);\n";
   }
-  static void write_replicated(std::ostream& out, uint32_t dst, uint8_t mask) {
+  void write_replicated(std::ostream& out, uint32_t dst, uint8_t mask) const {
     for (int c = 0; c < 4; ++c)
-      if (mask >> c & 1) out << "      g.write(R[" << dst + uint32_t(c) << "], r);\n";
+      if (mask >> c & 1) out << "      g." << writer() << "(R[" << dst + uint32_t(c) << "], r);\n";
   }
+  const char* writer() const { return decoded_.code[pc_].unmasked ? "write_all_lanes" : "write"; }
   // The four components of source k at lane i, as an array named `name`.
   std::string vec(const Instruction& in, int k, const std::string& name) const {
     return "const T " + name + "[4] = {" + src(in, k, 0) + ", " + src(in, k, 1) + ", " + src(in, k, 2) + ", " +
@@ -194,6 +197,7 @@ class LevelEmitter {
   }
 
   void emit_instruction(std::ostream& out, size_t pc) {
+    pc_ = pc;
     const Instruction& in = level_.program.code[pc];
     const interpreter::DecodedInstruction& d = decoded_.code[pc];
     const formats::OpInfo& info = in.info();
@@ -364,6 +368,7 @@ class LevelEmitter {
   uint32_t inputs_ = 0, outputs_ = 0, temps_ = 0;
   std::map<uint32_t, uint32_t> slot_;  // constant register -> slot in K
   std::set<size_t> targets_;           // instructions some goto names
+  size_t pc_ = 0;                      // the instruction being written
 };
 
 }  // namespace

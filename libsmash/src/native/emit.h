@@ -14,9 +14,14 @@ namespace smash::native {
 // Written into every object and into its cache key: a change to what the
 // emitter writes (or to gang.h) must change it, so that no object made by
 // an older emitter is ever taken for a new one's.
-inline constexpr std::string_view kEmitterVersion = "smash-native-emitter 1";
-// Lanes per gang: two quads, one AVX register of floats.
-inline constexpr uint32_t kGang = 8;
+inline constexpr std::string_view kEmitterVersion = "smash-native-emitter 2";
+// Lanes per gang: 16 quads, 8 AVX registers of floats per register
+// component. Chosen by measurement (bench_peers, 512x512, one thread, in
+// one run each): against the interpreter, gangs of 8 made the Phong sphere
+// 1.8x slower (a texture lookup per 8 lanes costs the sampler's setup each
+// time) and Julia 1.2x faster; 32 and 64 made all three scenes faster, 64
+// the most on marble (docs/native.md, "Speed").
+inline constexpr uint32_t kGang = 64;
 
 // What emit_program writes besides the code.
 struct EmitOptions {

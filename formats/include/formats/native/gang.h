@@ -65,6 +65,11 @@ template <class M, uint32_t N> struct Gang {
       d[i] = std::bit_cast<T>((v & sel[i]) | (old & ~sel[i]));
     }
   }
+  // d = M::store(r) in every lane: a write no lane outside the mask can
+  // tell from a masked one (the interpreter's unmasked_writes analysis).
+  void write_all_lanes(T* d, const T* r) const {
+    for (uint32_t i = 0; i < N; ++i) d[i] = M::store(r[i]);
+  }
   void assign(const uint32_t* m) {
     for (uint32_t i = 0; i < N; ++i) mask[i] = m[i];
     update();
