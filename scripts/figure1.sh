@@ -33,9 +33,10 @@ echo "== factor_brdf: material 0 (satin along the tangent), material 1 (along th
   -o out/brdf/satin_v >> "$report.tmp"
 python3 scripts/brdf-scenes.py out/brdf/satin_u out/brdf/satin_v out/scenes
 
-# 3. The five panels.
+# 3. The five panels. The scenes write into out/, outside their own folders:
+# --allow-output-outside (docs/scene.md, "Where a scene writes").
 for scene in examples/scenes/figure1/{phong,marble,wood,julia}.json out/scenes/brdf_conditional.json; do
-  "$shc" render "$scene" --quiet
+  "$shc" render "$scene" --quiet --allow-output-outside
 done
 "$shc" render out/scenes/brdf_unrolled.json -o out/brdf/unrolled.png --stats > out/brdf/unrolled_stats.txt
 "$shc" render out/scenes/brdf_conditional.json -o out/brdf/conditional.png --stats > out/brdf/conditional_stats.txt
@@ -71,8 +72,8 @@ for mode in reference accurate fast half; do
   "$shc" render examples/scenes/figure1/julia.json --precision "$mode" -o "out/julia/julia_$mode.png" --quiet
 done
 for mode in accurate fast half; do compare "julia: $mode against reference" out/julia/julia_reference.png "out/julia/julia_$mode.png"; done
-"$shc" render examples/scenes/figure1/marble_8.json --quiet
-"$shc" render examples/scenes/figure1/marble_nonoise.json --quiet
+"$shc" render examples/scenes/figure1/marble_8.json --quiet --allow-output-outside
+"$shc" render examples/scenes/figure1/marble_nonoise.json --quiet --allow-output-outside
 compare "marble: noise from the hash texture (no NOISE opcode) against NOISE" out/figure1/marble.png out/noise/marble_nonoise.png
 compare "marble: 8 octaves against 4" out/figure1/marble.png out/noise/marble_8.png
 compare "brdf: SH_IF (5.2.3) against unrolled (5.2.2)" out/brdf/conditional.png out/brdf/unrolled.png

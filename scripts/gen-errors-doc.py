@@ -20,6 +20,7 @@ trigger produces.
 import argparse
 import difflib
 import html
+import json
 import os
 import shutil
 import struct
@@ -223,6 +224,10 @@ RUNTIME_ERRORS = {
         "Write numbers a double can hold."),
     "scene-not-an-object": ("scene", "the text `[\"phong.smb\"]`",
         "Write the scene as a JSON object: `{\"artifact\": ..., \"geometry\": [...]}`."),
+    "scene-duplicate-key": ("scene", "the text `{\"artifact\": \"phong.smb\", ..., \"artifact\": \"julia.smb\"}`",
+        "Give each key once per object (JSON parsers differ on which copy wins; a scene refuses both)."),
+    "scene-key-nul": ("scene", "a key `\"out\\u0000put\"` (a NUL in a key)",
+        "Write keys without NUL or other control characters; the message shows them escaped."),
     "scene-unknown-key": ("scene", "`\"colour\": [1, 0, 0]` added",
         "Fix the spelling: the message lists the keys allowed at that place (`docs/scene.md` documents them)."),
     "scene-missing-artifact": ("scene", "`\"artifact\"` removed",
@@ -240,6 +245,11 @@ RUNTIME_ERRORS = {
     "scene-manifest-mismatch": ("scene", "`\"artifact\": \"other.smb\"`, beside which `other.json` describes "
         "another artifact",
         "Rebuild the pair (the `.smb` and the `.json` beside it) together, or remove the stale manifest."),
+    "scene-manifest-field-mismatch": ("scene", "`\"artifact\": \"edited.smb\"`, beside which `edited.json` has "
+        "the right SHA-256 but an attribute renamed",
+        "Regenerate the manifest from the artifact (shc asm, shc build); a manifest is never edited by hand."),
+    "scene-artifact-not-regular": ("scene", "`\"artifact\": \"fifo.smb\"`, a FIFO (named pipe)",
+        "Name a regular file: a FIFO, device, socket or folder is never read (it could block or never end)."),
     "scene-unknown-attribute": ("scene", "`\"attributes\": {\"light_colour\": [1, 1, 1]}`",
         "Use an attribute the message lists (`shc info` lists them too)."),
     "scene-hidden-attribute": ("scene", "`\"attributes\": {\"inverse(modelview)\": [16 values]}`",
@@ -281,6 +291,14 @@ RUNTIME_ERRORS = {
         "Leave `target` out, or give the target the program samples."),
     "scene-texture-file-not-found": ("scene", "`\"phong_kd\": {\"file\": \"wood.png\"}`, which does not exist",
         "Fix the path (relative to the scene file's folder)."),
+    "scene-texture-not-regular": ("scene", "`\"phong_kd\": {\"file\": \"/dev/zero\"}`",
+        "Name an image file; devices, FIFOs and folders are never read."),
+    "scene-texture-format": ("scene", "`\"phong_kd\": {\"file\": \"notes.png\"}`, a text file",
+        "Convert the image to PNG, TIFF or OpenEXR (JPEG, Radiance HDR and PFM are read too); other formats are refused "
+        "by their first bytes, whatever the extension."),
+    "scene-texture-header-lies": ("scene", "`\"phong_kd\": {\"file\": \"lie.png\"}`, a 65-byte PNG whose header "
+        "claims 8192x8192 RGBA texels",
+        "Write the image again: it is truncated, or its header lies. Nothing was allocated for the texels it claims."),
     "scene-bad-enum-value": ("scene", "`\"sampler\": {\"wrap\": \"repeated\"}` added to `phong_kd`",
         "Use one of the names the message lists (the same for filters, depth tests, cull modes, ...)."),
     "scene-texture-color-channels": ("scene", "a `checkerboard` with `\"colors\": [[1, 1, 1], [0, 0, 0, 1]]`",
@@ -301,6 +319,8 @@ RUNTIME_ERRORS = {
         "positions only",
         "Draw a mesh that has the arrays the program's inputs read (an OBJ file with `vt` and `vn`), or map the "
         "inputs to other arrays with `\"inputs\"`."),
+    "scene-obj-not-regular": ("scene", "`\"geometry\": [{\"obj\": \"fifo.obj\"}]`, a FIFO (named pipe)",
+        "Name a regular OBJ file."),
     "scene-inputs-count": ("scene", "`\"inputs\": [\"uv\", \"position\"]`",
         "Name one mesh array per level-0 input, in order (or leave `\"inputs\"` out: `\"auto\"`)."),
     "scene-inputs-array-name": ("scene", "`\"inputs\": [\"uv\", \"normal\", \"vertex\"]`",
@@ -316,6 +336,12 @@ RUNTIME_ERRORS = {
     "scene-file-not-found": ("scene", "`smash::load_scene(\"missing.json\")`, which does not exist",
         "Check the path of the scene file."),
     # ---- the C++ API
+    "scene-file-not-regular": ("scene", "`smash::load_scene(\"fifo.json\")`, a FIFO (named pipe)",
+        "Name a regular file; a FIFO, device or folder is refused before anything is read."),
+    "scene-output-outside": ("scene", "`\"output\": \"../victim/important.png\"` in `scenes/scene.json`, then "
+        "`smash::check_output_inside_scene_folder(scene)` (what `shc render` does without `-o`)",
+        "Name the image on the command line (`shc render -o OUT`), or pass `--allow-output-outside` to trust the "
+        "scene (docs/scene.md, \"Where a scene writes\")."),
     "api-no-current-context": ("api", "`smBegin(SM_TRIANGLES)` with no `smMakeCurrent` on the thread",
         "Call `smMakeCurrent(&context)` on each thread before its `sm*` calls."),
     "api-no-program": ("api", "`smBegin(SM_TRIANGLES)` on a context with no program bound",
@@ -380,6 +406,15 @@ RUNTIME_ERRORS = {
         "Pass the manifest shc wrote (rebuild the pair)."),
     "capi-manifest-mismatch": ("capi", "`smash_load(ctx, \"phong.smb\", \"julia.json\")`",
         "Pass the manifest written together with the artifact (rebuild both)."),
+    "capi-manifest-field-mismatch": ("capi", "`smash_load(ctx, \"edited.smb\", NULL)`, beside which "
+        "`edited.json` has the right SHA-256 but an attribute renamed",
+        "Regenerate the manifest from the artifact (rebuild both); never edit a manifest."),
+    "capi-smb-not-regular": ("capi", "`smash_load(ctx, \"fifo.smb\", NULL)`, a FIFO (named pipe)",
+        "Pass the path of a regular file."),
+    "capi-context-busy": ("capi", "`smash_set_cull(ctx, SMASH_CULL_BACK)` while another thread is inside "
+        "`smash_draw_elements(ctx, ...)`",
+        "Calls on one context must not overlap: wait for the other call to return (or give each thread its own "
+        "context). Nothing was changed; the message is the calling thread's (`smash_last_global_error`)."),
     "capi-limit-exceeded": ("capi", "`smash_set_limit(ctx, \"max_file_bytes\", 64)`, then `load`",
         "If the file is trusted, raise the limit the message names with `smash_set_limit` (`docs/limits.md` lists "
         "the limits); otherwise refuse the file."),
@@ -540,11 +575,24 @@ def generate(shc, sh_errors, runtime_errors):
         shutil.copy(os.path.join(ROOT, "tests/golden/julia.json"), work)
         open(os.path.join(work, "broken.json"), "w").write("{ not json")
         shutil.copy(os.path.join(ROOT, "tests/golden/phong.smb"), os.path.join(work, "other.smb"))
+        os.mkfifo(os.path.join(work, "fifo.smb"))
+        # edited.json: the manifest of edited.smb with its hash kept and an attribute renamed.
+        subprocess.run([shc, "asm", os.path.join(ROOT, "examples/asm/phong.sasm"), "-o", "edited.smb"], cwd=work,
+                       check=True, capture_output=True)
+        with open(os.path.join(work, "edited.json")) as f:
+            edited = json.load(f)
+        edited["attributes"][2]["name"] = "light_colour"
+        with open(os.path.join(work, "edited.json"), "w") as f:
+            json.dump(edited, f, indent=2)
         for rule, args, todo in [
             ("manifest-hash-mismatch", ["validate", "phong.smb", "--manifest", "julia.json"], WHAT_TO_DO["manifest"]),
             ("manifest-json", ["validate", "other.smb", "--manifest", "broken.json"], WHAT_TO_DO["manifest"]),
             ("file-write", ["asm", os.path.join(ROOT, "examples/asm/phong.sasm"), "-o", "no/such/dir/x.smb"],
              WHAT_TO_DO["file"]),
+            ("file-not-regular", ["validate", "fifo.smb"],
+             "Name a regular file: a FIFO, device, socket or folder is never read (it could block forever)."),
+            ("manifest-field-mismatch", ["validate", "edited.smb"],
+             "Regenerate the manifest from the artifact (shc asm, shc build); never edit it by hand."),
         ]:
             msg = run(shc, args, work)
             shown = " ".join("ROOT/" + os.path.relpath(a, ROOT) if a.startswith(ROOT) else a for a in args)

@@ -3,6 +3,7 @@
 #include "formats/manifest.h"
 
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -365,6 +366,67 @@ void check_pair(const json& manifest, std::span<const uint8_t> smb_bytes,
                           std::string(smb_name) + " has SHA-256 " + actual +
                           "; the two files come from different builds: rebuild both (shc build) "
                           "or pass the matching pair");
+}
+
+namespace {
+
+std::string shown_value(const json& j) {
+  std::string d = j.dump(-1, ' ', true, json::error_handler_t::replace);
+  if (d.size() > 80) d = d.substr(0, 77) + "...";
+  return d;
+}
+
+// The JSON pointer token of an object key.
+std::string pointer_token(const std::string& key) {
+  std::string out;
+  for (char c : key) out += c == '~' ? std::string("~0") : c == '/' ? std::string("~1") : std::string(1, c);
+  return out;
+}
+
+// The first place where `given` differs from `expected`, as a JSON pointer
+// and a description; nullopt when they agree.
+std::optional<std::pair<std::string, std::string>> first_difference(const json& expected, const json& given,
+                                                                    const std::string& path) {
+  if (expected.is_object() && given.is_object()) {
+    for (auto it = expected.begin(); it != expected.end(); ++it) {
+      std::string at = path + "/" + pointer_token(it.key());
+      auto g = given.find(it.key());
+      if (g == given.end()) return std::make_pair(at, std::string("is missing"));
+      if (auto d = first_difference(it.value(), *g, at)) return d;
+    }
+    for (auto it = given.begin(); it != given.end(); ++it)
+      if (!expected.contains(it.key()))
+        return std::make_pair(path + "/" + pointer_token(it.key()), std::string("is not a field of a manifest"));
+    return std::nullopt;
+  }
+  if (expected.is_array() && given.is_array()) {
+    for (size_t i = 0; i < std::min(expected.size(), given.size()); ++i)
+      if (auto d = first_difference(expected[i], given[i], path + "/" + std::to_string(i))) return d;
+    if (expected.size() != given.size())
+      return std::make_pair(path, "has " + std::to_string(given.size()) + " entries, but the artifact has " +
+                                      std::to_string(expected.size()));
+    return std::nullopt;
+  }
+  if (expected == given) return std::nullopt;
+  return std::make_pair(path, "is " + shown_value(given) + ", but the artifact says " + shown_value(expected));
+}
+
+}  // namespace
+
+void check_manifest_matches(const json& manifest, const Module& module, std::span<const uint8_t> smb_bytes,
+                            std::string_view manifest_name, std::string_view smb_name) {
+  check_pair(manifest, smb_bytes, manifest_name, smb_name);
+  std::string file;
+  if (auto a = manifest.find("artifact"); a != manifest.end() && a->is_object())
+    if (auto f = a->find("file"); f != a->end() && f->is_string()) file = f->get<std::string>();
+  // Through text, as a manifest on disk is: non-finite defaults become the
+  // strings the schema gives them.
+  json expected = json::parse(make_manifest(module, smb_bytes, file).dump());
+  if (auto d = first_difference(expected, manifest, ""))
+    throw FormatError("manifest-field-mismatch", std::string(manifest_name),
+                      d->first + " " + d->second + " (" + std::string(smb_name) +
+                          "); the manifest was changed after it was written: regenerate it from the artifact "
+                          "(shc asm, shc build) and do not edit it");
 }
 
 }  // namespace formats

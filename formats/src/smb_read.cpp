@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "byte_io.h"
+#include "formats/printable.h"
 #include "formats/smb.h"
 #include "validate.h"
 
@@ -39,6 +40,9 @@ std::string ByteCursor::string(const char* what, const Limits& limits) {
   for (size_t i = n; i < padded; ++i)
     if (file_[pos_ + i] != 0) fail_at(pos_ + i, "nonzero-padding", std::string("padding after ") + what + " is not zero");
   if (s.find('\0') != std::string::npos) fail_at(at, "string-nul", std::string(what) + " contains a NUL byte");
+  if (auto problem = text_problem(s))
+    fail_at(at, "string-text", std::string(what) + " is not printable text: " + *problem +
+                                   "; names and strings are UTF-8 without control characters (SPEC section 2)");
   pos_ += padded;
   return s;
 }

@@ -1,6 +1,9 @@
 """Failures raise smash.Error subclasses with the status and the library's message,
 and leave the context usable."""
 
+import os
+import threading
+
 import numpy as np
 import pytest
 
@@ -179,3 +182,57 @@ def test_bad_engine():
         with pytest.raises(smash.InvalidArgumentError, match="engine"):
             c.set_engine(7)
         assert c.engine is smash.Engine.AUTO
+
+
+def test_files_that_are_not_files(ctx, tmp_path):
+    # A FIFO or a device is refused at once (issue 23), never read.
+    fifo = tmp_path / "fifo.smb"
+    os.mkfifo(fifo)
+    with pytest.raises(smash.SmashIOError, match=r"FIFO.*\[file-not-regular\]"):
+        ctx.load(fifo)
+    with pytest.raises(smash.FormatError, match=r"\[file-not-regular\]"):
+        smash.Texture.load("/dev/zero")
+    assert_usable(ctx)
+
+
+def test_overlapping_calls_on_one_context_raise_busy(artifacts):
+    # While one thread draws, another thread's call on the same Context raises
+    # BusyError with its own message (issue 23). No timing: the drawing thread
+    # draws until the other has been refused once.
+    with smash.Context() as c:
+        c.load(artifacts / "phong.smb", artifacts / "phong.json")
+        render_phong.render(c, 64)
+        s = make_sphere(64, 32)
+        refused = []
+        drawing = threading.Event()
+        done = threading.Event()
+
+        def other():
+            while not done.is_set():
+                if not drawing.wait(0.01):  # call only while a draw is under way
+                    continue
+                try:
+                    c.set_cull("back")
+                except smash.BusyError as e:
+                    refused.append(e)
+                    return
+
+        t = threading.Thread(target=other)
+        t.start()
+        for _ in range(2000):
+            if refused:
+                break
+            drawing.set()
+            try:
+                c.draw_elements("triangles", [s.uvs, s.normals, s.positions], s.indices)
+            except smash.BusyError:
+                pass  # the other thread's short call was in progress: nothing drawn
+            finally:
+                drawing.clear()
+        done.set()
+        t.join()
+        assert refused, "never refused"
+        e = refused[0]
+        assert e.status == smash.Status.BUSY
+        assert "smash_set_cull: the context is in use by another thread" in e.message
+        assert_usable(c)

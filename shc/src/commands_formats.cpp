@@ -6,8 +6,10 @@
 #include <sstream>
 
 #include "commands.h"
+#include "formats/file_io.h"
 #include "formats/limits.h"
 #include "formats/manifest.h"
+#include "formats/printable.h"
 #include "formats/smb.h"
 #include "formats/text.h"
 
@@ -52,8 +54,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string read_text(const std::string& path) {
-  std::vector<uint8_t> bytes = formats::read_file_bytes(path, 64u << 20);
+std::string read_text(const std::string& path, uint64_t max_bytes) {
+  std::vector<uint8_t> bytes = formats::read_file_bytes(path, max_bytes);
   return std::string(bytes.begin(), bytes.end());
 }
 
@@ -131,7 +133,7 @@ void add_asm_command(CLI::App& app) {
   cmd->callback([=] {
     std::string out = output->empty() ? fs::path(*input).replace_extension(".smb").string() : *output;
     std::string man = manifest->empty() ? sibling_manifest(out) : *manifest;
-    formats::Module m = formats::assemble(read_text(*input), *input);
+    formats::Module m = formats::assemble(read_text(*input, formats::kMaxTextFileBytes), *input);
     std::vector<uint8_t> bytes = formats::write_smb(m, *input + " (as assembled)");
     nlohmann::json j = formats::make_manifest(m, bytes, fs::path(out).filename().string());
     // One step (formats::write_files_atomic): both files are staged whole
@@ -176,8 +178,8 @@ void add_validate_command(CLI::App& app) {
     std::string man = *manifest;
     if (man.empty() && fs::exists(sibling_manifest(*input))) man = sibling_manifest(*input);
     if (!man.empty()) {
-      nlohmann::json j = formats::parse_manifest(read_text(man), man);
-      formats::check_pair(j, bytes, man, *input);
+      nlohmann::json j = formats::parse_manifest(read_text(man, formats::kMaxManifestBytes), man);
+      formats::check_manifest_matches(j, m, bytes, man, *input);
     }
     size_t instructions = m.host.code.size();
     for (const auto& l : m.levels) instructions += l.program.code.size();
@@ -198,16 +200,29 @@ void add_info_command(CLI::App& app) {
   cmd->callback([=] {
     nlohmann::json j;
     if (fs::path(*input).extension() == ".json") {
-      j = formats::parse_manifest(read_text(*input), *input);
+      j = formats::parse_manifest(read_text(*input, formats::kMaxManifestBytes), *input);
+      // With its artifact beside it, a manifest is printed only if it says
+      // what the artifact says.
+      std::string smb = fs::path(*input).replace_extension(".smb").string();
+      if (fs::exists(smb)) {
+        std::vector<uint8_t> bytes;
+        formats::Module m = load_smb(smb, &bytes);
+        formats::check_manifest_matches(j, m, bytes, *input, smb);
+      }
     } else {
       std::vector<uint8_t> bytes;
       formats::Module m = load_smb(*input, &bytes);
       j = formats::make_manifest(m, bytes, fs::path(*input).filename().string());
     }
-    if (*json)
-      std::cout << j.dump(2) << "\n";
-    else
-      print_manifest(j, std::cout);
+    if (*json) {
+      std::cout << j.dump(2) << "\n";  // JSON escapes control characters itself
+    } else {
+      // A manifest read alone may hold any text: escape what a terminal
+      // would interpret (formats/printable.h).
+      std::ostringstream text;
+      print_manifest(j, text);
+      std::cout << formats::printable(text.str(), true);
+    }
   });
 }
 

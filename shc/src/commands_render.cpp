@@ -130,7 +130,7 @@ void add_render_command(CLI::App& app) {
   struct Args {
     std::string scene, output, precision, size, engine = "auto";
     int threads = -1;
-    bool stats = false, quiet = false;
+    bool stats = false, quiet = false, allow_outside = false;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("scene", a->scene, "Scene file (JSON) to render")->required();
@@ -145,6 +145,8 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--size", a->size, "Resolution WIDTHxHEIGHT (overrides the scene)");
   cmd->add_flag("--stats", a->stats, "Print what the machine modeled and measured");
   cmd->add_flag("--quiet", a->quiet, "Print nothing but errors");
+  cmd->add_flag("--allow-output-outside", a->allow_outside,
+                "Let the scene's \"output\" lie outside the scene's folder (docs/scene.md)");
   add_limit_option(cmd);
   cmd->callback([a] {
     std::optional<smash::EngineKind> engine = smash::engine_kind_from_name(a->engine);
@@ -162,6 +164,14 @@ void add_render_command(CLI::App& app) {
     std::string out = !a->output.empty()   ? a->output
                       : !scene.output.empty() ? scene.output
                                               : fs::path(a->scene).replace_extension(".png").string();
+    // Where the image may go (docs/scene.md): the scene's own "output" only
+    // inside its folder, and never into a folder that does not exist.
+    if (a->output.empty() && !a->allow_outside) smash::check_output_inside_scene_folder(scene);
+    fs::path parent = fs::path(out).parent_path();
+    std::error_code ec;
+    if (!parent.empty() && !fs::is_directory(parent, ec))
+      throw std::runtime_error(out + ": the folder '" + parent.string() +
+                               "' does not exist; create it first (shc render does not create folders)");
 
     smash::ContextOptions options;
     options.precision = scene.precision.value_or(smash::Precision::Accurate);
@@ -175,12 +185,6 @@ void add_render_command(CLI::App& app) {
       smash::render_scene(scene, ctx);
     }
     double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    fs::path parent = fs::path(out).parent_path();
-    if (!parent.empty()) {
-      std::error_code ec;
-      fs::create_directories(parent, ec);
-      if (ec) throw std::runtime_error(out + ": cannot create the folder '" + parent.string() + "' for the image: " + ec.message());
-    }
     ctx.framebuffer().write_image(out);
     if (!a->quiet) {
       std::cout << "wrote " << out << " (" << scene.width << "x" << scene.height << ", "

@@ -4,6 +4,7 @@
 // error, and two threads rendering on two contexts at once.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -126,6 +127,8 @@ TEST(CApi, VersionAndStatusNames) {
   EXPECT_STREQ(smash_status_name(static_cast<smash_status>(99)), "SMASH_ERROR_?");
   EXPECT_EQ(SMASH_OK, 0);
   EXPECT_EQ(SMASH_ERROR_INTERNAL, 9);
+  EXPECT_EQ(SMASH_ERROR_BUSY, 10);
+  EXPECT_STREQ(smash_status_name(SMASH_ERROR_BUSY), "SMASH_ERROR_BUSY");
   smash_options_init(nullptr);  // no crash
   smash_sampler_init(nullptr);
   smash_sampler s;
@@ -935,6 +938,90 @@ TEST(CApi, TwoContextsOnTwoThreads) {
   t2.join();
   EXPECT_EQ(r1, reference);
   EXPECT_EQ(r2, reference);
+}
+
+// smash_last_error(ctx) while another thread fails on ctx (issue 23): every
+// read is a whole message of one of the failures (a copy, never the other
+// thread's string being replaced or freed), and each failing thread's own
+// message (smash_last_global_error) is always that of its own call. Run
+// under ThreadSanitizer by ./test.sh (--gtest_filter=*Thread*).
+TEST(CApi, LastErrorIsSafeWhileAnotherThreadFailsOnTheContext) {
+  Ctx ctx;
+  ASSERT_EQ(smash_load(ctx, kPhong.c_str(), nullptr), SMASH_OK) << ctx.error();
+  const std::string unknown = "smash_set_attribute: the program has no attribute named 'nope'";
+  const std::string threads = "smash_set_threads: 100000 threads; at most 1024";
+  std::atomic<bool> done{false};
+  std::atomic<int> bad_reads{0}, reads{0};
+  std::thread reader([&] {
+    while (!done.load()) {
+      std::string m = smash_last_error(ctx);
+      ++reads;
+      if (!m.empty() && m.rfind(unknown, 0) != 0 && m != threads) ++bad_reads;
+    }
+  });
+  int own_mismatch = 0;
+  const float v[1] = {1};
+  for (int i = 0; i < 2000; ++i) {
+    if (i % 2 == 0) {
+      EXPECT_EQ(smash_set_attribute(ctx, "nope", v, 1), SMASH_ERROR_UNKNOWN_NAME);
+      own_mismatch += std::string(smash_last_global_error()).rfind(unknown, 0) == 0 ? 0 : 1;
+    } else {
+      EXPECT_EQ(smash_set_threads(ctx, 100000), SMASH_ERROR_INVALID_ARGUMENT);
+      own_mismatch += smash_last_global_error() == threads ? 0 : 1;
+    }
+  }
+  done = true;
+  reader.join();
+  EXPECT_EQ(bad_reads.load(), 0) << "of " << reads.load() << " reads";
+  EXPECT_EQ(own_mismatch, 0);
+  EXPECT_EQ(ctx.error(), threads);  // the last failure, read after the threads are done
+}
+
+// Calls on one context must not overlap (issue 23): while one thread draws,
+// another thread's call on the same context is refused at once with
+// SMASH_ERROR_BUSY, recorded on that thread only, and changes nothing; the
+// drawing thread's results are unaffected. No timing: the drawing thread
+// keeps drawing until the other has been refused at least once.
+TEST(CApi, OverlappingCallsFromAnotherThreadAreRefusedAsBusy) {
+  Ctx ctx;
+  ASSERT_EQ(smash_load(ctx, kPhong.c_str(), kPhongJson.c_str()), SMASH_OK) << ctx.error();
+  setup_scene(ctx, 64);
+  const Mesh m = sphere(32, 16);
+  ASSERT_EQ(draw_sphere(ctx, m), SMASH_OK) << ctx.error();
+  const std::vector<uint8_t> reference = read_rgba8(ctx);
+  std::atomic<bool> refused{false}, drawing{false}, drawing_done{false};
+  std::string busy_message;
+  smash_status other_status = SMASH_OK;
+  std::thread other([&] {
+    while (!drawing_done.load()) {
+      if (!drawing.load()) {  // call only while a draw is under way
+        std::this_thread::yield();
+        continue;
+      }
+      smash_status st = smash_set_cull(ctx, SMASH_CULL_BACK);  // the state it already has
+      if (st == SMASH_OK) continue;
+      other_status = st;
+      busy_message = smash_last_global_error();
+      refused = true;
+      return;
+    }
+  });
+  int draws = 0;
+  for (; draws < 2000 && !refused.load(); ++draws) {
+    drawing = true;
+    smash_status st = draw_sphere(ctx, m);
+    drawing = false;
+    if (st == SMASH_ERROR_BUSY) continue;  // the other thread's short call was in progress: nothing drawn
+    ASSERT_EQ(st, SMASH_OK) << smash_last_global_error();
+  }
+  drawing_done = true;
+  other.join();
+  ASSERT_TRUE(refused.load()) << "never refused in " << draws << " draws";
+  EXPECT_EQ(other_status, SMASH_ERROR_BUSY);
+  EXPECT_TRUE(contains(busy_message, "smash_set_cull: the context is in use by another thread")) << busy_message;
+  EXPECT_TRUE(contains(busy_message, "calls on one context must not overlap")) << busy_message;
+  EXPECT_FALSE(contains(ctx.error(), "in use by another thread")) << ctx.error();  // the context's message is not the refusal's
+  EXPECT_EQ(read_rgba8(ctx), reference);
 }
 
 TEST(CApi, ContextDestroyedWhileAnotherThreadCreatesAndDestroys) {

@@ -13,7 +13,10 @@
 //
 // argv[1], when given, is the source tree (for examples/asm/*.sasm);
 // otherwise the tree this program was built from.
+#include <sys/stat.h>
+
 #include <array>
+#include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -21,6 +24,7 @@
 #include <fstream>
 #include <functional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -29,6 +33,7 @@
 #include "formats/smb.h"
 #include "formats/text.h"
 #include "smash/context.h"
+#include "smash/geometry.h"
 #include "smash/scene.h"
 #include "smash/sm.h"
 #include "smash/smash.h"
@@ -117,6 +122,8 @@ const std::vector<SceneTrigger>& scene_triggers() {
       {"scene-malformed-json", R"({"artifact": "phong.smb", })", true},
       {"scene-unreadable-json", R"({"resolution": [1e999, 1]})", true},
       {"scene-not-an-object", R"(["phong.smb"])", true},
+      {"scene-duplicate-key", R"({"artifact": "phong.smb", "geometry": [{"sphere": {}}], "artifact": "julia.smb"})", true},
+      {"scene-key-nul", R"({"artifact": "phong.smb", "geometry": [{"sphere": {}}], "out\u0000put": "x.png"})", true},
       {"scene-unknown-key", R"({"colour": [1, 0, 0]})"},
       {"scene-missing-artifact", R"({"artifact": null})"},
       {"scene-wrong-type", R"({"artifact": 42})"},
@@ -124,6 +131,8 @@ const std::vector<SceneTrigger>& scene_triggers() {
       {"scene-artifact-invalid", R"({"artifact": "notes.smb"})"},
       {"scene-artifact-vertex-only", R"({"artifact": "vertex_only.smb"})"},
       {"scene-manifest-mismatch", R"({"artifact": "other.smb"})"},
+      {"scene-manifest-field-mismatch", R"({"artifact": "edited.smb"})"},
+      {"scene-artifact-not-regular", R"({"artifact": "fifo.smb"})"},
       {"scene-unknown-attribute", R"({"attributes": {"light_colour": [1, 1, 1]}})"},
       {"scene-hidden-attribute",
        R"j({"attributes": {"inverse(modelview)": [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]}})j"},
@@ -150,6 +159,9 @@ const std::vector<SceneTrigger>& scene_triggers() {
        R"({"textures": {"phong_kd": {"constant": null, "checkerboard": {}, "gradient": {}}}})"},
       {"scene-texture-target", R"({"textures": {"phong_kd": {"target": "cube"}}})"},
       {"scene-texture-file-not-found", R"({"textures": {"phong_kd": {"constant": null, "file": "wood.png"}}})"},
+      {"scene-texture-not-regular", R"({"textures": {"phong_kd": {"constant": null, "file": "/dev/zero"}}})"},
+      {"scene-texture-format", R"({"textures": {"phong_kd": {"constant": null, "file": "notes.png"}}})"},
+      {"scene-texture-header-lies", R"({"textures": {"phong_kd": {"constant": null, "file": "lie.png"}}})"},
       {"scene-bad-enum-value", R"({"textures": {"phong_kd": {"sampler": {"wrap": "repeated"}}}})"},
       {"scene-texture-color-channels",
        R"({"textures": {"phong_kd": {"constant": null, "checkerboard": {"colors": [[1, 1, 1], [0, 0, 0, 1]]}}}})"},
@@ -160,6 +172,7 @@ const std::vector<SceneTrigger>& scene_triggers() {
       {"scene-too-many-vertices", R"({"geometry": [{"plane": {"n": 4096}}]})"},
       {"scene-obj-not-found", R"({"geometry": [{"obj": "bunny.obj"}]})"},
       {"scene-mesh-array-missing", R"({"geometry": [{"obj": "triangle.obj"}]})"},
+      {"scene-obj-not-regular", R"({"geometry": [{"obj": "fifo.obj"}]})"},
       {"scene-inputs-count", R"({"inputs": ["uv", "position"]})"},
       {"scene-inputs-array-name", R"({"inputs": ["uv", "normal", "vertex"]})"},
       {"scene-resolution", R"({"resolution": 512})"},
@@ -192,6 +205,29 @@ void scenes() {
     no_error("scene-file-not-found");
   } catch (const smash::SceneError& e) {
     print("scene-file-not-found", e.what());
+  }
+  try {
+    smash::load_scene(path("fifo.json"));
+    no_error("scene-file-not-regular");
+  } catch (const smash::SceneError& e) {
+    print("scene-file-not-regular", e.what());
+  }
+  try {
+    // A scene in scenes/ whose output climbs out of it.
+    json s = base_scene();
+    s["artifact"] = "../phong.smb";
+    s["output"] = "../victim/important.png";
+    fs::create_directories(path("scenes"));
+    smash::check_output_inside_scene_folder(smash::parse_scene(s.dump(), path("scenes/scene.json")));
+    no_error("scene-output-outside");
+  } catch (const smash::SceneError& e) {
+    // The folder is named resolved (symbolic links followed): show it as the
+    // work directory, which shown() removes.
+    std::string m = e.what();
+    const std::string real = fs::weakly_canonical(g_work).string();
+    for (size_t at = 0; (at = m.find(real, at)) != std::string::npos; at += g_work.size())
+      m.replace(at, real.size(), g_work);
+    print("scene-output-outside", m);
   }
 }
 
@@ -416,6 +452,51 @@ const std::vector<CapiTrigger>& capi_triggers() {
        [](smash_context*& ctx) {
          return smash_load(ctx, path("phong.smb").c_str(), path("phong-manifest.json").c_str());
        }},
+      {"capi-manifest-field-mismatch",
+       [](smash_context*& ctx) { return smash_load(ctx, path("edited.smb").c_str(), nullptr); }},
+      {"capi-smb-not-regular",
+       [](smash_context*& ctx) { return smash_load(ctx, path("fifo.smb").c_str(), nullptr); }},
+      {"capi-context-busy",
+       [](smash_context*& ctx) {
+         // One thread draws (again and again) while this one calls on the
+         // same context, until a call of this one is refused.
+         load_phong(ctx);
+         smash_set_framebuffer(ctx, 256, 256);
+         smash_texture* t = nullptr;
+         const float white[3] = {1, 1, 1};
+         smash_texture_create(1, 1, 3, SMASH_TEXEL_U8, white, &t);
+         smash_bind_texture(ctx, "phong_kd", t, nullptr);
+         smash_bind_texture(ctx, "phong_ks", t, nullptr);
+         smash_texture_destroy(t);
+         smash::Mesh m = smash::make_sphere(64, 32);
+         std::atomic<bool> stop{false}, drawing{false};
+         std::thread drawer([&] {
+           const float* params[3] = {m.uvs.data(), m.normals.data(), m.positions.data()};
+           const uint32_t components[3] = {2, 3, 3};
+           for (int i = 0; i < 10000 && !stop.load(); ++i) {
+             drawing = true;
+             smash_draw_elements(ctx, SMASH_TRIANGLES, 3, params, components, m.vertex_count(), m.indices.data(),
+                                 m.indices.size());
+             drawing = false;
+           }
+           stop = true;  // never refused: the catalogue reports the missing error
+         });
+         smash_status s = SMASH_OK;
+         while (s != SMASH_ERROR_BUSY && !stop.load()) {
+           if (!drawing.load()) {
+             std::this_thread::yield();
+             continue;
+           }
+           s = smash_set_cull(ctx, SMASH_CULL_BACK);
+           if (s != SMASH_OK && s != SMASH_ERROR_BUSY) break;
+         }
+         stop = true;
+         drawer.join();
+         // The refusal is the calling thread's message (the context's belongs
+         // to the call in progress): shown as smash_last_error(NULL) shows it.
+         ctx = nullptr;
+         return s;
+       }},
       {"capi-manifest-malformed",
        [](smash_context*& ctx) { return smash_load(ctx, path("phong.smb").c_str(), path("broken.json").c_str()); }},
       {"capi-manifest-mismatch",
@@ -606,6 +687,40 @@ void prepare(const fs::path& source) {
       "vertex_only.sasm");
   write_bytes("vertex_only.smb", formats::write_smb(g_vertex_only));
   write_file("triangle.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  // edited.smb: phong.smb beside a manifest with the right hash but an
+  // attribute renamed.
+  write_bytes("edited.smb", phong_bytes);
+  json edited = formats::make_manifest(g_phong, phong_bytes, "edited.smb");
+  edited["attributes"][2]["name"] = "light_colour";
+  write_file("edited.json", edited.dump(2));
+  write_file("notes.png", "these are notes, not an image\n");
+  // lie.png: a PNG header claiming 8192 x 8192 RGBA texels, in 65 bytes.
+  {
+    std::vector<uint8_t> png = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    auto be32 = [](std::vector<uint8_t>& v, uint32_t x) {
+      for (int sh = 24; sh >= 0; sh -= 8) v.push_back(uint8_t(x >> sh));
+    };
+    auto chunk = [&](const char* type, const std::vector<uint8_t>& data) {
+      be32(png, uint32_t(data.size()));
+      std::vector<uint8_t> body(type, type + 4);
+      body.insert(body.end(), data.begin(), data.end());
+      png.insert(png.end(), body.begin(), body.end());
+      be32(png, formats::crc32(body));
+    };
+    std::vector<uint8_t> ihdr;
+    be32(ihdr, 8192);
+    be32(ihdr, 8192);
+    ihdr.insert(ihdr.end(), {8, 6, 0, 0, 0});
+    chunk("IHDR", ihdr);
+    chunk("IDAT", {0x78, 0x9c, 0x03, 0x00, 0x00, 0x00, 0x00, 0x01});
+    chunk("IEND", {});
+    write_bytes("lie.png", png);
+  }
+  for (const char* f : {"fifo.smb", "fifo.obj", "fifo.json"})
+    if (::mkfifo(path(f).c_str(), 0600) != 0) {
+      std::perror("error_catalogue: mkfifo");
+      std::exit(2);
+    }
 }
 
 }  // namespace

@@ -46,6 +46,53 @@ fails_with "not an artifact" "\[bad-magic\]" "$shc" validate "$src/examples/asm/
 fails_with "manifest of another artifact" "\[manifest-hash-mismatch\]" \
   "$shc" validate "$work/phong.smb" --manifest "$work/julia.json"
 
+# Manifests that lie (issue 23): the right SHA-256, another content. Each
+# edited field is named; shc info refuses to print it beside its artifact.
+for edit in "attributes 0 name" "textures 0 unit" "artifact bytes" "capabilities"; do
+  cp "$work/phong.smb" "$work/lie.smb"
+  "$python" - "$work/phong.json" "$work/lie.json" $edit <<'PY'
+import json, sys
+m = json.load(open(sys.argv[1]))
+path = sys.argv[3:]
+if path == ["capabilities"]:
+    m["capabilities"].append("noise")
+else:
+    node = m
+    for k in path[:-1]:
+        node = node[int(k)] if k.isdigit() else node[k]
+    last = path[-1]
+    node[last] = node[last] + 7 if isinstance(node[last], int) else node[last] + "x"
+json.dump(m, open(sys.argv[2], "w"), indent=2)
+PY
+  pointer="/$(echo "$edit" | tr ' ' '/')"
+  fails_with "validate: a lying manifest ($pointer)" "lie.json: $pointer .*\[manifest-field-mismatch\]" "$shc" validate "$work/lie.smb"
+  fails_with "info: a lying manifest ($pointer)" "lie.json: $pointer .*\[manifest-field-mismatch\]" "$shc" info "$work/lie.json"
+done
+
+# Names that are not text (issue 23, SPEC section 2): refused by the reader
+# (and so by shc asm) with the rule; a manifest read alone is printed with
+# its control characters escaped.
+fails_with "asm: an ESC in a name" "attribute name is not printable text: byte 5 is the control character U\+001B.*\[string-text\]" \
+  "$shc" asm "$src/tests/error/string-text-control.sasm" -o "$work/esc.smb"
+fails_with "asm: a name that is not UTF-8" "texture name is not printable text: byte 3 \(0xe9\).*\[string-text\]" \
+  "$shc" asm "$src/tests/error/string-text-not-utf8.sasm" -o "$work/latin1.smb"
+mkdir -p "$work/alone"
+sed 's|"light_color"|"light\\u001b[31m\\u0007color"|' "$work/phong.json" >"$work/alone/esc.json"
+check "info escapes control characters" bash -c "'$shc' info '$work/alone/esc.json' >'$work/info.txt' &&
+  grep -qF 'light\\x1b[31m\\x07color' '$work/info.txt' && ! grep -q \$'\\x1b' '$work/info.txt' && ! grep -q \$'\\x07' '$work/info.txt'"
+
+# Files that are not files (issue 23): refused at once (timeout turns a hang
+# into a failure).
+# (In a folder of their own, removed after: later checks read every file of $work.)
+fifos="$work/fifos"
+mkdir -p "$fifos" && mkfifo "$fifos/fifo.smb" "$fifos/fifo.sasm" "$fifos/fifoman.json"
+cp "$work/phong.smb" "$fifos/fifoman.smb"
+fails_with "validate a FIFO" "fifo.smb: is a FIFO .*\[file-not-regular\]" timeout 20 "$shc" validate "$fifos/fifo.smb"
+fails_with "asm a FIFO" "fifo.sasm: is a FIFO .*\[file-not-regular\]" timeout 20 "$shc" asm "$fifos/fifo.sasm" -o "$fifos/f.smb"
+fails_with "validate /dev/zero" "/dev/zero: is a character device.*\[file-not-regular\]" timeout 20 "$shc" validate /dev/zero
+fails_with "validate with a FIFO manifest" "fifoman.json: is a FIFO .*\[file-not-regular\]" timeout 20 "$shc" validate "$fifos/fifoman.smb"
+rm -rf "$fifos"
+
 printf '.smash 1.0\n.host temps 0\n  ADD r0, r1\n' >"$work/bad.sasm"
 fails_with "asm error names file:line:col" "bad.sasm:3:[0-9]+: .*\[asm-syntax\]" \
   "$shc" asm "$work/bad.sasm" -o "$work/bad.smb"

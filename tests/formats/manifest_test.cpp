@@ -10,6 +10,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -328,6 +329,45 @@ TEST(CheckPair, RejectsManifestWithoutHash) {
   j["artifact"].erase("sha256");
   expect_rule([&] { formats::check_pair(j, kSmbBytes, "phong.json", "phong.smb"); },
               "manifest-field");
+}
+
+// A manifest that keeps the right SHA-256 but says something else than the
+// artifact (issue 23) is refused, naming the field; a renamed pair is not.
+TEST(CheckManifestMatches, EveryFieldIsCheckedAgainstTheArtifact) {
+  const formats::Module m = sample_module();
+  json good = formats::parse_manifest(sample_manifest().dump(2), "phong.json");
+  EXPECT_NO_THROW(formats::check_manifest_matches(good, m, kSmbBytes, "phong.json", "phong.smb"));
+  json renamed = good;
+  renamed["artifact"]["file"] = "other-name.smb";
+  EXPECT_NO_THROW(formats::check_manifest_matches(renamed, m, kSmbBytes, "phong.json", "phong.smb"));
+  struct Case {
+    std::function<void(json&)> edit;
+    std::string path;
+  };
+  const std::vector<Case> cases = {
+      {[](json& j) { j["attributes"][0]["name"] = "renamed"; }, "/attributes/0/name"},
+      {[](json& j) { j["attributes"][0]["hidden"] = !j["attributes"][0]["hidden"].get<bool>(); }, "/attributes/0/hidden"},
+      {[](json& j) { j["textures"][0]["unit"] = 7; }, "/textures/0/unit"},
+      {[](json& j) { j["capabilities"].push_back("noise"); }, "/capabilities"},
+      {[](json& j) { j["artifact"]["bytes"] = 1; }, "/artifact/bytes"},
+      {[](json& j) { j["levels"][0]["inputs"]["params"][0]["name"] = "q"; }, "/levels/0/inputs/params/0/name"},
+      {[](json& j) { j["host_program"]["temps"] = 99; }, "/host_program/temps"},
+      {[](json& j) { j["attributes"].erase(0); }, "/attributes/0"},
+  };
+  for (const Case& c : cases) {
+    json j = good;
+    c.edit(j);
+    FormatError e = expect_rule([&] { formats::check_manifest_matches(j, m, kSmbBytes, "phong.json", "phong.smb"); },
+                                "manifest-field-mismatch");
+    EXPECT_EQ(e.where(), "phong.json");
+    EXPECT_EQ(e.detail().rfind(c.path, 0), 0u) << c.path << " not first in: " << e.detail();
+    EXPECT_NE(e.detail().find("regenerate it"), std::string::npos) << e.detail();
+  }
+  // The hash is checked first: another artifact's manifest is still a hash mismatch.
+  std::vector<uint8_t> other = kSmbBytes;
+  other.back() ^= 1;
+  expect_rule([&] { formats::check_manifest_matches(good, m, other, "phong.json", "other.smb"); },
+              "manifest-hash-mismatch");
 }
 
 }  // namespace

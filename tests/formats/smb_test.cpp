@@ -1,11 +1,15 @@
 // .smb round trips and golden binaries, compared byte for byte.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 
+#include "formats/file_io.h"
 #include "formats/manifest.h"
+#include "formats/printable.h"
 #include "formats/smb.h"
 #include "formats/text.h"
 #include "test_util.h"
@@ -107,6 +111,76 @@ TEST(Header, FeaturesFollowTheCode) {
 TEST(Crc32, MatchesTheStandardCheckValue) {
   std::string s = "123456789";
   EXPECT_EQ(crc32(std::span(reinterpret_cast<const uint8_t*>(s.data()), s.size())), 0xCBF43926u);
+}
+
+// Names are UTF-8 without control characters (SPEC section 2): what is not
+// is described by byte, and escaped when it must be printed (issue 23).
+TEST(Printable, TextProblemsAndEscapes) {
+  EXPECT_FALSE(text_problem("light_color").has_value());
+  EXPECT_FALSE(text_problem("caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x98\x80").has_value());  // é, €, an emoji
+  EXPECT_EQ(text_problem("caf\xe9").value(), "byte 3 (0xe9) is not part of a UTF-8 character");
+  EXPECT_EQ(text_problem("a\x1b[31m").value(), "byte 1 is the control character U+001B");
+  EXPECT_EQ(text_problem("\xc2\x85").value(), "byte 0 is the control character U+0085");  // C1 (NEL)
+  EXPECT_TRUE(text_problem("\xc0\xaf").has_value());          // overlong '/'
+  EXPECT_TRUE(text_problem("\xed\xa0\x80").has_value());     // a surrogate
+  EXPECT_TRUE(text_problem("\xf4\x90\x80\x80").has_value()); // above U+10FFFF
+  EXPECT_TRUE(text_problem("\xe2\x82").has_value());          // cut short
+  EXPECT_EQ(printable("a\x1b[31mb\x07"), "a\\x1b[31mb\\x07");
+  EXPECT_EQ(printable(std::string("a\0b", 3)), "a\\x00b");
+  EXPECT_EQ(printable("caf\xe9 caf\xc3\xa9"), "caf\\xe9 caf\xc3\xa9");
+  EXPECT_EQ(printable("one\ntwo"), "one\\x0atwo");
+  EXPECT_EQ(printable("one\ntwo", true), "one\ntwo");
+}
+
+// Only regular files are read, and a FIFO with no writer does not block the
+// open (issue 23): each kind is refused with file-not-regular.
+TEST(FileIo, OnlyRegularFilesAreRead) {
+  namespace fs = std::filesystem;
+  fs::path dir = fs::temp_directory_path() / ("smb_test_regular_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  fs::path fifo = dir / "fifo.smb";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  for (const std::string& p : {fifo.string(), std::string("/dev/zero"), std::string("/dev/null"), dir.string()}) {
+    auto e = test_util::expect_format_error([&] { read_file_bytes(p, 1u << 20); });
+    EXPECT_EQ(e.rule(), "file-not-regular") << e.what();
+    EXPECT_EQ(e.where(), p);
+  }
+  // The size is checked on the open file before anything is read.
+  fs::path big = dir / "big.smb";
+  { std::ofstream(big.string()).flush(); }
+  fs::resize_file(big, uint64_t(1) << 32);  // sparse
+  auto e = test_util::expect_format_error([&] { read_file_bytes(big.string(), 1u << 20); });
+  EXPECT_EQ(e.rule(), "limit-exceeded");
+  InputFile f = open_input_file(big.string(), uint64_t(1) << 33, "max_file_bytes");
+  EXPECT_EQ(f.size(), uint64_t(1) << 32);
+  EXPECT_EQ(f.read_prefix(4), std::vector<uint8_t>(4, 0));
+  fs::remove_all(dir);
+}
+
+// The temporary of an atomic write has an unpredictable name and is created
+// with O_EXCL | O_NOFOLLOW: a symbolic link planted at the names the writer
+// used to use (PATH.tmp.PID) redirects nothing, and two temporaries beside
+// one target differ.
+TEST(FileIo, TemporariesCannotBeRedirected) {
+  namespace fs = std::filesystem;
+  fs::path dir = fs::temp_directory_path() / ("smb_test_tmp_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  fs::path victim = dir / "victim.txt";
+  { std::ofstream(victim.string()) << "important"; }
+  std::string path = (dir / "a.smb").string();
+  fs::create_symlink(victim, path + ".tmp." + std::to_string(::getpid()));
+  std::vector<uint8_t> bytes = {1, 2, 3};
+  write_file_atomic(path, bytes);
+  EXPECT_TRUE(read_file_bytes(path, 100) == bytes);
+  EXPECT_TRUE(read_file_bytes(victim.string(), 100) == std::vector<uint8_t>({'i', 'm', 'p', 'o', 'r', 't', 'a', 'n', 't'}));
+  TemporaryFile a = create_temporary_beside(path), b = create_temporary_beside(path);
+  EXPECT_NE(a.path, b.path);
+  EXPECT_EQ(fs::path(a.path).parent_path(), dir);
+  ::close(a.fd);
+  ::close(b.fd);
+  fs::remove_all(dir);
 }
 
 TEST(FileIo, AtomicWriteReplacesAndLeavesNoTemporary) {

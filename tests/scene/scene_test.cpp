@@ -3,6 +3,7 @@
 // same scene written in C++ (examples/render/phong_scene.h) renders.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -14,6 +15,7 @@
 #include <glm/glm.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "formats/file_io.h"
 #include "formats/manifest.h"
 #include "formats/smb.h"
 #include "formats/text.h"
@@ -516,6 +518,87 @@ TEST_F(SceneTest, CorruptArtifact) {
   write_text(dir_ / "phong.smb", "this file is not an artifact at all, only text");
   fs::remove(dir_ / "phong.json");
   expect_error(phong(), "/artifact", "bad-magic");
+}
+
+// Files that are not regular files (issue 23): a FIFO with no writer, a
+// device, a folder. Each is refused at once, naming the file and the rule,
+// where reading it would block forever or never end.
+TEST_F(SceneTest, OnlyRegularFilesAreRead) {
+  const fs::path fifo = dir_ / "fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  // The scene file itself.
+  for (const std::string& f : {fifo.string(), std::string("/dev/zero"), dir_.string()}) {
+    try {
+      smash::load_scene(f);
+      ADD_FAILURE() << f << ": no error";
+    } catch (const smash::SceneError& e) {
+      EXPECT_NE(std::string(e.what()).find("[file-not-regular]"), std::string::npos) << e.what();
+      EXPECT_EQ(e.file(), f);
+    }
+  }
+  // The artifact, a texture, an OBJ mesh: each a FIFO, then a device.
+  for (const std::string& bad : {std::string("fifo"), std::string("/dev/zero")}) {
+    json j = phong();
+    j["artifact"] = bad;
+    expect_error(j, "/artifact", "[file-not-regular]");
+    j = phong();
+    j["textures"]["phong_kd"] = {{"file", bad}};
+    expect_error(j, "/textures/phong_kd/file", "[file-not-regular]");
+    j = phong();
+    j["geometry"] = json::array({{{"obj", bad}}});
+    expect_error(j, "/geometry/0/obj", "[file-not-regular]");
+  }
+  // The manifest beside the artifact.
+  fs::remove(dir_ / "phong.json");
+  ASSERT_EQ(::mkfifo((dir_ / "phong.json").c_str(), 0600), 0);
+  expect_error(phong(), "/artifact", "[file-not-regular]");
+}
+
+// Keys json::parse would accept silently (issue 23): a key given twice (the
+// last would win), a NUL or an ESC in a key. Each is refused at its JSON
+// pointer, and the message holds no control character.
+TEST_F(SceneTest, DuplicateKeysAndControlCharactersInKeysAreRefused) {
+  auto error_of = [&](const std::string& text) {
+    write_text(dir_ / "keys.json", text);
+    try {
+      smash::load_scene((dir_ / "keys.json").string());
+    } catch (const smash::SceneError& e) {
+      return std::make_pair(e.json_path(), std::string(e.what()));
+    }
+    return std::make_pair(std::string("no error"), std::string());
+  };
+  auto [path, what] = error_of(R"({"artifact": "phong.smb", "geometry": [{"sphere": {}}], "artifact": "julia.smb"})");
+  EXPECT_EQ(path, "/artifact");
+  EXPECT_NE(what.find("given twice"), std::string::npos) << what;
+  std::tie(path, what) = error_of(R"({"artifact": "phong.smb", "geometry": [{"sphere": {}}, )"
+                                  R"({"torus": {"slices": 8, "slices": 9}}]})");
+  EXPECT_EQ(path, "/geometry/1/torus/slices");
+  std::tie(path, what) = error_of(R"({"artifact": "phong.smb", "geometry": [{"sphere": {}}], "a\u0000b": 1})");
+  EXPECT_EQ(path, std::string("/a\0b", 4));
+  EXPECT_NE(what.find("NUL"), std::string::npos) << what;
+  EXPECT_NE(what.find("/a\\x00b"), std::string::npos) << what;  // the whole message, the NUL escaped
+  std::tie(path, what) = error_of(R"({"artifact": "phong.smb", "geometry": [{"sphere": {}}], "\u001b[31mred": 1})");
+  EXPECT_NE(what.find("not printable text"), std::string::npos) << what;
+  for (char c : what) EXPECT_FALSE(static_cast<unsigned char>(c) < 0x20) << what;
+  // An unknown key with an ESC is refused as unknown, its ESC escaped.
+  std::tie(path, what) = error_of("{\"artifact\": \"phong.smb\", \"geometry\": [{\"sphere\": {}}], "
+                                  "\"textures\": {\"k\\u007fd\": {\"constant\": [1]}}}");
+  for (char c : what) EXPECT_FALSE(static_cast<unsigned char>(c) < 0x20 || c == 0x7f) << what;
+}
+
+// An image file is given to OpenImageIO only when its first bytes are those
+// of a supported format: a large sparse file of zeros is refused at once,
+// without running OpenImageIO's fallback readers over it.
+TEST_F(SceneTest, ImagesOfUnsupportedFormatsAreRefusedByTheirMagic) {
+  const fs::path zeros = dir_ / "zeros.png";
+  { std::ofstream(zeros.string()).flush(); }
+  fs::resize_file(zeros, uint64_t(256) << 20);  // sparse: no disk is used
+  json j = phong();
+  j["textures"]["phong_kd"] = {{"file", "zeros.png"}};
+  expect_error(j, "/textures/phong_kd/file", "[image-format]");
+  // A texture file over the size limit is refused before it is opened as an image.
+  fs::resize_file(zeros, formats::kMaxTextureFileBytes + 1);
+  expect_error(j, "/textures/phong_kd/file", "[limit-exceeded]");
 }
 
 // ------------------------------------------------------------------ render

@@ -16,7 +16,7 @@ fails_with() {
   "$@" >"$work/out.txt" 2>"$work/err.txt"
   local rc=$?
   if [ $rc -eq 1 ] && grep -Eq -- "$pattern" "$work/err.txt" && [ ! -e "$work/bad.png" ] &&
-    [ -z "$(ls "$work" | grep -E '^bad\.png.' || true)" ]; then
+    [ -z "$(ls -A "$work" | grep -E '^bad\.png.|\.tmp-' || true)" ]; then
     passed=$((passed + 1))
   else
     failed=$((failed + 1))
@@ -38,7 +38,7 @@ check "render --help" "$shc" render --help
 check "help lists render" bash -c "'$shc' --help | grep -q render"
 check "render writes the scene's output" bash -c "'$shc' render '$work/scene.json' | grep -q 'wrote .*phong_scene.png (512x512, accurate'"
 check "the image exists" test -s "$work/phong_scene.png"
-check "-o and --size" bash -c "'$shc' render '$work/scene.json' -o '$work/sub/dir/small.png' --size 64x48 --precision fast --threads 2 | grep -q '64x48, fast'"
+check "-o and --size" bash -c "mkdir -p '$work/sub/dir' && '$shc' render '$work/scene.json' -o '$work/sub/dir/small.png' --size 64x48 --precision fast --threads 2 | grep -q '64x48, fast'"
 check "the -o image exists" test -s "$work/sub/dir/small.png"
 check "--quiet prints nothing" bash -c "[ -z \"\$('$shc' render '$work/scene.json' -o '$work/q.png' --quiet)\" ] && test -s '$work/q.png'"
 check "--stats prints the table" bash -c "'$shc' render '$work/scene.json' -o '$work/s.png' --size 128x128 --stats >'$work/stats.txt' &&
@@ -91,5 +91,45 @@ fails_with "--engine native: no native code, no image" \
   "$shc" render "$work/scene.json" -o "$work/bad.png" --size 8x8 --engine native
 fails_with "unwritable output" "junk.png" "$shc" render "$work/scene.json" -o "$work/junk.png/bad.png" --size 8x8
 fails_with "unknown image format" "bad.png.xyz|xyz" "$shc" render "$work/scene.json" -o "$work/bad.png.xyz" --size 8x8
+
+# Files that are not regular files (issue 23): refused at once with the rule,
+# never read (timeout turns a hang into a failure).
+mkfifo "$work/fifo.json" "$work/fifo.png" "$work/fifo.obj"
+fails_with "a FIFO as the scene" "fifo.json: .*FIFO.*\[file-not-regular\]" timeout 20 "$shc" render "$work/fifo.json" -o "$work/bad.png"
+fails_with "/dev/zero as the scene" "/dev/zero: .*character device.*\[file-not-regular\]" timeout 20 "$shc" render /dev/zero -o "$work/bad.png"
+sed 's|"phong_kd": {"checkerboard": {[^}]*}}|"phong_kd": {"file": "fifo.png"}|' "$work/scene.json" >"$work/fifotex.json"
+fails_with "a FIFO as a texture" "/textures/phong_kd/file: .*\[file-not-regular\]" timeout 20 "$shc" render "$work/fifotex.json" -o "$work/bad.png"
+sed 's|"phong_kd": {"checkerboard": {[^}]*}}|"phong_kd": {"file": "/dev/zero"}|' "$work/scene.json" >"$work/zerotex.json"
+fails_with "/dev/zero as a texture" "/textures/phong_kd/file: .*\[file-not-regular\]" timeout 20 "$shc" render "$work/zerotex.json" -o "$work/bad.png"
+sed 's|"geometry": \[[^]]*\]|"geometry": [{"obj": "/dev/zero"}]|' "$work/scene.json" >"$work/zeroobj.json"
+fails_with "/dev/zero as an OBJ mesh" "/geometry/0/obj: .*\[file-not-regular\]" timeout 20 "$shc" render "$work/zeroobj.json" -o "$work/bad.png"
+sed 's|"geometry": \[[^]]*\]|"geometry": [{"obj": "fifo.obj"}]|' "$work/scene.json" >"$work/fifoobj.json"
+fails_with "a FIFO as an OBJ mesh" "/geometry/0/obj: .*\[file-not-regular\]" timeout 20 "$shc" render "$work/fifoobj.json" -o "$work/bad.png"
+
+# Where a scene writes (issue 23, docs/scene.md): only inside its own folder,
+# after resolving .. and symbolic links, unless -o or --allow-output-outside;
+# no folder is created.
+mkdir -p "$work/scenes" "$work/victim"
+echo "important" >"$work/victim/important.png"
+ln -sfn "$work/victim" "$work/scenes/link"
+outside() {  # outside NAME OUTPUT: a scene in scenes/ writing OUTPUT is refused, the victim unchanged
+  sed "s|\"phong.smb\"|\"../phong.smb\"|; s|\"output\": \"[^\"]*\"|\"output\": \"$2\"|" "$work/scene.json" >"$work/scenes/out.json"
+  fails_with "$1" "/output: .* is outside the scene's folder .*--allow-output-outside" \
+    "$shc" render "$work/scenes/out.json" --size 8x8
+  check "$1: the file outside is unchanged" grep -qx important "$work/victim/important.png"
+}
+outside "output with .." "../victim/important.png"
+outside "an absolute output" "$work/victim/important.png"
+outside "output through a symbolic link" "link/important.png"
+check "--allow-output-outside writes outside" bash -c "'$shc' render '$work/scenes/out.json' --size 8x8 --quiet --allow-output-outside &&
+  ! grep -qx important '$work/victim/important.png'"
+check "-o writes where it says" bash -c "'$shc' render '$work/scenes/out.json' --size 8x8 --quiet -o '$work/victim/o.png' && test -s '$work/victim/o.png'"
+sed "s|\"phong.smb\"|\"../phong.smb\"|; s|\"output\": \"[^\"]*\"|\"output\": \"sub/in.png\"|" "$work/scene.json" >"$work/scenes/in.json"
+fails_with "no folder is created" "sub/in.png: the folder .*sub' does not exist; create it first" \
+  "$shc" render "$work/scenes/in.json" --size 8x8
+check "the folder was not created" test ! -e "$work/scenes/sub"
+check "inside its folder is fine" bash -c "mkdir -p '$work/scenes/sub' && '$shc' render '$work/scenes/in.json' --size 8x8 --quiet && test -s '$work/scenes/sub/in.png'"
+fails_with "-o into a missing folder" "the folder .*nowhere' does not exist" "$shc" render "$work/scene.json" -o "$work/nowhere/bad.png" --size 8x8
+check "no temporaries left anywhere" bash -c "[ -z \"\$(find '$work' -name '*.tmp-*')\" ]"
 
 summary "shc render"

@@ -1,17 +1,22 @@
 // Lookups against hand-computed values: every target, wrap mode, filter and
 // texel format, special coordinates, cube faces, MIP chains, LOD, bindings.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <Imath/half.h>
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <random>
 #include <thread>
 #include <vector>
 
+#include "formats/smb.h"
 #include "smash/texture.h"
+#include "texture/texture_data.h"
 #include "texture_test_util.h"
 
 namespace {
@@ -598,4 +603,80 @@ TEST(TextureLimits, AHugeImageIsRefusedNotAllocated) {
   EXPECT_THROW(smash::Texture::create(formats::TextureTarget::Tex2D, smash::TexelFormat::F32, 4, 16384, 16384),
                smash::TextureError);  // 4 GiB
   EXPECT_NO_THROW(smash::Texture::create(formats::TextureTarget::Tex2D, smash::TexelFormat::U8, 1, 4096, 4096));
+}
+
+// The limit counts the MIP chain a sampler may build (issue 23), and is
+// checked from a file's header before any texel is allocated.
+TEST(TextureLimits, TheMipChainCountsAgainstTheLimit) {
+  using formats::TextureTarget;
+  using smash::TexelFormat;
+  EXPECT_EQ(smash::texture_bytes_with_mips(TextureTarget::Tex2D, TexelFormat::U8, 1, 4, 4, 1), 16u + 4 + 1);
+  EXPECT_EQ(smash::texture_bytes_with_mips(TextureTarget::Tex1D, TexelFormat::U8, 1, 8, 1, 1), 8u + 4 + 2 + 1);
+  EXPECT_EQ(smash::texture_bytes_with_mips(TextureTarget::Cube, TexelFormat::F16, 1, 4, 4, 6), 2u * 6 * (16 + 4 + 1));
+  EXPECT_EQ(smash::texture_bytes_with_mips(TextureTarget::Tex3D, TexelFormat::U8, 1, 4, 2, 1), 8u + 2 + 1);
+  // 16384^2 RGBA u8 is exactly 1 GiB: with its chain it is over the limit.
+  try {
+    smash::Texture::create(TextureTarget::Tex2D, TexelFormat::U8, 4, 16384, 16384);
+    ADD_FAILURE() << "no error";
+  } catch (const smash::TextureError& e) {
+    EXPECT_NE(std::string(e.what()).find("the image and its MIP chain would need 1431655764 bytes"), std::string::npos)
+        << e.what();
+  }
+}
+
+namespace {
+
+// A PNG made of a signature, an IHDR chunk claiming w x h RGBA u8 and one
+// tiny IDAT: a header that lies about the data behind it.
+std::vector<uint8_t> lying_png(uint32_t w, uint32_t h) {
+  std::vector<uint8_t> out = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  auto be32 = [&](std::vector<uint8_t>& v, uint32_t x) {
+    for (int s = 24; s >= 0; s -= 8) v.push_back(uint8_t(x >> s));
+  };
+  auto chunk = [&](const char* type, const std::vector<uint8_t>& data) {
+    be32(out, uint32_t(data.size()));
+    std::vector<uint8_t> body(type, type + 4);
+    body.insert(body.end(), data.begin(), data.end());
+    out.insert(out.end(), body.begin(), body.end());
+    be32(out, formats::crc32(body));
+  };
+  std::vector<uint8_t> ihdr;
+  be32(ihdr, w);
+  be32(ihdr, h);
+  ihdr.insert(ihdr.end(), {8, 6, 0, 0, 0});  // 8 bits, RGBA, deflate, no filter, no interlace
+  chunk("IHDR", ihdr);
+  chunk("IDAT", {0x78, 0x9c, 0x03, 0x00, 0x00, 0x00, 0x00, 0x01});
+  chunk("IEND", {});
+  return out;
+}
+
+}  // namespace
+
+TEST(TextureLimits, AnImageHeaderThatLiesIsRefusedBeforeAllocation) {
+  namespace fs = std::filesystem;
+  fs::path dir = fs::temp_directory_path() / ("texture_lies_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  auto load_error = [&](uint32_t w, uint32_t h) {
+    std::string path = (dir / ("lie" + std::to_string(w) + ".png")).string();
+    std::vector<uint8_t> png = lying_png(w, h);
+    std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(png.data()), std::streamsize(png.size()));
+    try {
+      smash::Texture::load(path, formats::TextureTarget::Tex2D);
+    } catch (const smash::TextureError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  // 16384^2 RGBA (1 GiB, over the limit with its MIP chain): refused from
+  // the header alone.
+  std::string huge = load_error(16384, 16384);
+  EXPECT_TRUE(huge.find("[image-truncated]") != std::string::npos || huge.find("MIP chain") != std::string::npos)
+      << huge;
+  // 8192^2 RGBA (256 MiB) in a file of about 70 bytes: more than it can hold.
+  std::string e = load_error(8192, 8192);
+  EXPECT_NE(e.find("[image-truncated]"), std::string::npos) << e;
+  EXPECT_NE(e.find("8192x8192"), std::string::npos) << e;
+  // A small lie is caught when the texels are read.
+  EXPECT_NE(load_error(64, 64).find("cannot read the texels"), std::string::npos);
+  fs::remove_all(dir);
 }

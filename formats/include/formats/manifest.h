@@ -33,6 +33,16 @@ nlohmann::json parse_manifest(std::string_view text, std::string_view source_nam
 void check_pair(const nlohmann::json& manifest, std::span<const uint8_t> smb_bytes,
                 std::string_view manifest_name, std::string_view smb_name);
 
+// check_pair, then every field of the manifest against what the artifact
+// itself says (make_manifest of `module`, read from smb_bytes): attributes,
+// textures, layouts, capabilities, sizes, producer. The artifact's recorded
+// file name may differ (a renamed pair stays a pair). Throws FormatError
+// manifest-field-mismatch naming the JSON path of the first field that
+// disagrees, so a manifest edited after it was written (keeping the right
+// hash) is refused rather than trusted.
+void check_manifest_matches(const nlohmann::json& manifest, const Module& module, std::span<const uint8_t> smb_bytes,
+                            std::string_view manifest_name, std::string_view smb_name);
+
 std::string sha256_hex(std::span<const uint8_t> bytes);
 
 }  // namespace formats

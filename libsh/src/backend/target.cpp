@@ -9,6 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "formats/error.h"
+#include "formats/file_io.h"
 #include "sh/error.h"
 #include "sh/target.h"
 
@@ -159,11 +161,14 @@ Target parse_target(std::string_view json_text, std::string_view source_name) {
 }
 
 Target load_target(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw std::runtime_error(path + ": cannot open the target description (check the path)");
-  std::ostringstream s;
-  s << f.rdbuf();
-  return parse_target(s.str(), path);
+  std::vector<uint8_t> bytes;
+  try {
+    bytes = formats::open_input_file(path, formats::kMaxTargetFileBytes).read_all();
+  } catch (const formats::FormatError& e) {
+    throw std::runtime_error(path + ": cannot read the target description: " + e.detail() + " [" + e.rule() +
+                             "] (check the path)");
+  }
+  return parse_target(std::string(bytes.begin(), bytes.end()), path);
 }
 
 const Target& default_target() {

@@ -122,6 +122,13 @@ Scene load_scene(const std::string& path, const formats::Limits& limits = {});
 // relative paths resolve against its folder.
 Scene parse_scene(std::string_view text, const std::string& path, const formats::Limits& limits = {});
 
+// The rule of a scene's "output" (docs/scene.md, "Where a scene writes"): a
+// scene writes only inside its own folder. Throws SceneError at /output when
+// scene.output, after resolving "..", symbolic links and absolute paths,
+// lies outside the folder of scene.file (shc render checks it unless -o or
+// --allow-output-outside is given). An empty output passes.
+void check_output_inside_scene_folder(const Scene& scene);
+
 // Binds the scene's program to `ctx` (with the scene's precision and
 // threads, when given), sets the framebuffer, render state, attributes and
 // textures, clears, and draws every object in order.

@@ -9,11 +9,14 @@
  * Rules of the ABI
  *  - Every function that can fail returns a smash_status. SMASH_OK is 0; any
  *    other value is an error, and a message naming what failed, where, and
- *    what to do is available from smash_last_error(ctx) (per context) and
- *    smash_last_global_error() (the last failure on the calling thread,
- *    whatever the call; the only source for calls without a valid context).
- *    A message stays valid until the next failing call on the same context
- *    (resp. thread) or until the context is destroyed.
+ *    what to do is available from smash_last_global_error() (the last
+ *    failure on the calling thread, whatever the call: always the message of
+ *    the call that just failed on this thread) and smash_last_error(ctx) (the
+ *    last failure on the context, whichever thread made it).
+ *    smash_last_global_error's message stays valid until the thread's next
+ *    failing call. smash_last_error(ctx) may be called from any thread, even
+ *    while another thread is inside a call on ctx: it returns a copy owned by
+ *    the calling thread, valid until that thread calls smash_last_error again.
  *  - No C++ exception ever crosses the ABI.
  *  - Handles are opaque tokens, never pointers the caller may dereference. A
  *    NULL handle gives SMASH_ERROR_INVALID_ARGUMENT; a handle that was
@@ -23,9 +26,11 @@
  *    the failing call (a draw that fails half way may have written part of
  *    the framebuffer; one whose engine is unavailable writes nothing).
  *  - Contexts are independent: two contexts may be used from two threads at
- *    once. Calls on one context are serialized by a lock in the context, but
- *    a host should not depend on interleaving calls on one context from
- *    several threads. A texture is an image shared by every context it is
+ *    once. Calls on one context must not overlap: a call made while another
+ *    thread is inside a call on the same context is refused at once with
+ *    SMASH_ERROR_BUSY (nothing is changed; the message is the calling
+ *    thread's, smash_last_global_error), never left to race or to wait.
+ *    A context may move between threads between calls. A texture is an image shared by every context it is
  *    bound to: do not modify it (smash_texture_write) while another thread
  *    draws with it.
  *  - Arrays of values are float; matrices are 16 (4x4) or 12 (3x4 affine)
@@ -77,6 +82,7 @@ typedef enum smash_status {
   SMASH_ERROR_STATE = 7,            /* e.g. a draw without a program or framebuffer */
   SMASH_ERROR_MACHINE = 8,          /* the program failed at run time (instruction budget...) */
   SMASH_ERROR_INTERNAL = 9,         /* a bug in libsmash (or out of memory): please report it */
+  SMASH_ERROR_BUSY = 10,            /* another thread is inside a call on the same context */
   SMASH_STATUS_MAX_ENUM = 0x7FFFFFFF
 } smash_status;
 

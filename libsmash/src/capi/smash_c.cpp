@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "formats/error.h"
+#include "formats/file_io.h"
 #include "formats/limits.h"
 #include "formats/manifest.h"
 #include "formats/smb.h"
@@ -46,6 +47,10 @@ struct Failure {
 [[noreturn]] void fail(smash_status status, std::string message) { throw Failure{status, std::move(message)}; }
 
 thread_local std::string t_last_error;
+// What smash_last_error(ctx) returned last on this thread: a copy of the
+// context's message, so another thread failing on the context meanwhile
+// cannot change or free what the caller is reading.
+thread_local std::string t_last_error_copy;
 
 // ---- objects and the registry -------------------------------------------------
 
@@ -53,10 +58,15 @@ enum class Kind : uint8_t { Context, Texture };
 
 struct ContextObject {
   explicit ContextObject(const smash::ContextOptions& o) : ctx(o) {}
-  std::mutex mutex;  // serializes calls on this context
+  // Held for the whole of a call on this context. A call that finds it held
+  // is refused (SMASH_ERROR_BUSY) rather than waiting or racing.
+  std::mutex mutex;
   smash::Context ctx;
-  std::string error;
   formats::Limits limits;  // what smash_load enforces (smash_set_limit)
+  // The last failure on this context. Guarded by its own lock, never held
+  // for long, so smash_last_error can read it while a call runs.
+  std::mutex error_mutex;
+  std::string error;
 };
 
 struct TextureObject {
@@ -118,8 +128,8 @@ bool remove(const void* handle, Kind kind, const char* what) {
 
 smash_status status_of_format_error(const formats::FormatError& e) {
   const std::string& rule = e.rule();
-  if (rule == "file-read" || rule == "file-write") return SMASH_ERROR_IO;
-  if (rule == "manifest-hash-mismatch") return SMASH_ERROR_MISMATCH;
+  if (rule == "file-read" || rule == "file-write" || rule == "file-not-regular") return SMASH_ERROR_IO;
+  if (rule == "manifest-hash-mismatch" || rule == "manifest-field-mismatch") return SMASH_ERROR_MISMATCH;
   return SMASH_ERROR_FORMAT;
 }
 
@@ -127,7 +137,10 @@ smash_status status_of_format_error(const formats::FormatError& e) {
 smash_status record(ContextObject* obj, smash_status status, const char* fn, const std::string& message) noexcept {
   try {
     std::string m = std::string(fn) + ": " + message;
-    if (obj) obj->error = m;
+    if (obj) {
+      std::lock_guard<std::mutex> lock(obj->error_mutex);
+      obj->error = m;
+    }
     t_last_error = std::move(m);
   } catch (...) {  // out of memory while building the message
   }
@@ -168,16 +181,21 @@ smash_status guard(const char* fn, ContextObject* obj, Body&& body, bool draw = 
 }
 
 // An entry point on a context: finds it (without a context to blame if the
-// handle is bad), locks it, runs body(object) (the C layer's state of the
-// context too: its limits).
+// handle is bad), takes it for the call, runs body(object) (the C layer's
+// state of the context too: its limits). Calls on one context must not
+// overlap: one that finds another thread's call in progress is refused with
+// SMASH_ERROR_BUSY, recorded on the calling thread only (the context's
+// message belongs to the call in progress).
 template <class Body>
 smash_status with_context_object(const char* fn, smash_context* handle, Body&& body, bool draw = false) noexcept {
   std::shared_ptr<ContextObject> obj;
   smash_status st = guard(fn, nullptr, [&] { obj = find(handle, Kind::Context, "the context").context; });
   if (st != SMASH_OK) return st;
-  std::unique_lock<std::mutex> lock(obj->mutex, std::defer_lock);
-  st = guard(fn, obj.get(), [&] { lock.lock(); });
-  if (st != SMASH_OK) return st;
+  std::unique_lock<std::mutex> lock(obj->mutex, std::try_to_lock);
+  if (!lock.owns_lock())
+    return record(nullptr, SMASH_ERROR_BUSY, fn,
+                  "the context is in use by another thread (a call on it has not returned); calls on one context "
+                  "must not overlap: wait for that call to return, or give each thread its own context");
   return guard(fn, obj.get(), [&] { body(*obj); }, draw);
 }
 
@@ -364,6 +382,7 @@ SMASH_API const char* smash_status_name(smash_status status) {
     case SMASH_ERROR_STATE: return "SMASH_ERROR_STATE";
     case SMASH_ERROR_MACHINE: return "SMASH_ERROR_MACHINE";
     case SMASH_ERROR_INTERNAL: return "SMASH_ERROR_INTERNAL";
+    case SMASH_ERROR_BUSY: return "SMASH_ERROR_BUSY";
   }
   return "SMASH_ERROR_?";
 }
@@ -420,11 +439,18 @@ SMASH_API smash_status smash_context_destroy(smash_context* ctx) {
 SMASH_API const char* smash_last_error(const smash_context* ctx) {
   try {
     if (!ctx) return t_last_error.c_str();
-    Registry& r = registry();
-    std::lock_guard<std::mutex> lock(r.mutex);
-    auto it = r.live.find(reinterpret_cast<uintptr_t>(ctx));
-    if (it == r.live.end() || it->second.kind != Kind::Context) return t_last_error.c_str();
-    return it->second.context->error.c_str();
+    std::shared_ptr<ContextObject> obj;
+    {
+      Registry& r = registry();
+      std::lock_guard<std::mutex> lock(r.mutex);
+      auto it = r.live.find(reinterpret_cast<uintptr_t>(ctx));
+      if (it == r.live.end() || it->second.kind != Kind::Context) return t_last_error.c_str();
+      obj = it->second.context;
+    }
+    // A copy, taken under the message's lock, that only this thread changes.
+    std::lock_guard<std::mutex> lock(obj->error_mutex);
+    t_last_error_copy = obj->error;
+    return t_last_error_copy.c_str();
   } catch (...) {
     return "smash_last_error: cannot read the message";
   }
@@ -464,10 +490,10 @@ SMASH_API smash_status smash_load(smash_context* ctx, const char* smb_path, cons
       if (std::filesystem::is_regular_file(beside, ec)) json = beside.string();
     }
     if (!json.empty()) {
-      std::vector<uint8_t> text = formats::read_file_bytes(json, 16u << 20);
+      std::vector<uint8_t> text = formats::read_file_bytes(json, formats::kMaxManifestBytes);
       nlohmann::json manifest =
           formats::parse_manifest(std::string_view(reinterpret_cast<const char*>(text.data()), text.size()), json);
-      formats::check_pair(manifest, bytes, json, smb);
+      formats::check_manifest_matches(manifest, m, bytes, json, smb);
     }
     c.bind_program(m, smb);
   });

@@ -1,14 +1,13 @@
 #include "smash/framebuffer.h"
 
 #include <OpenImageIO/imageio.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 
 #include "smash/context.h"
+#include "texture/image_file.h"
 
 namespace smash {
 
@@ -42,35 +41,22 @@ void Framebuffer::write_image(const std::string& path, int channels) const {
   std::string ext = std::filesystem::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
   bool is_float = ext == ".exr" || ext == ".hdr";
-  // The temporary keeps the extension, which OpenImageIO uses to pick the format.
-  std::string tmp = path + ".tmp" + std::to_string(::getpid()) + ext;
   auto out = OIIO::ImageOutput::create(path);
   if (!out) throw ApiError(path + ": cannot write an image with this extension (" + OIIO::geterror() + ")");
   OIIO::ImageSpec spec(int(width_), int(height_), channels, is_float ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
-  bool ok = out->open(tmp, spec);
-  if (ok) {
-    if (is_float) {
-      std::vector<float> pixels(size_t(width_) * height_ * channels);
-      for (size_t p = 0, n = size_t(width_) * height_; p < n; ++p)
-        for (int c = 0; c < channels; ++c) pixels[p * channels + c] = color_[p * 4 + c];
-      ok = out->write_image(OIIO::TypeDesc::FLOAT, pixels.data());
-    } else {
-      std::vector<uint8_t> rgba = rgba8(), pixels(size_t(width_) * height_ * channels);
-      for (size_t p = 0, n = size_t(width_) * height_; p < n; ++p)
-        for (int c = 0; c < channels; ++c) pixels[p * channels + c] = rgba[p * 4 + c];
-      ok = out->write_image(OIIO::TypeDesc::UINT8, pixels.data());
-    }
-    ok = out->close() && ok;
+  std::string err;
+  if (is_float) {
+    std::vector<float> pixels(size_t(width_) * height_ * channels);
+    for (size_t p = 0, n = size_t(width_) * height_; p < n; ++p)
+      for (int c = 0; c < channels; ++c) pixels[p * channels + c] = color_[p * 4 + c];
+    err = write_image_file(path, *out, spec, OIIO::TypeDesc::FLOAT, pixels.data());
+  } else {
+    std::vector<uint8_t> rgba = rgba8(), pixels(size_t(width_) * height_ * channels);
+    for (size_t p = 0, n = size_t(width_) * height_; p < n; ++p)
+      for (int c = 0; c < channels; ++c) pixels[p * channels + c] = rgba[p * 4 + c];
+    err = write_image_file(path, *out, spec, OIIO::TypeDesc::UINT8, pixels.data());
   }
-  if (!ok) {
-    std::string err = out->geterror();
-    std::remove(tmp.c_str());
-    throw ApiError(path + ": writing the image failed: " + err + "; the previous file, if any, is unchanged");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw ApiError(path + ": cannot rename the written image into place");
-  }
+  if (!err.empty()) throw ApiError(path + ": writing the image failed: " + err + "; the previous file, if any, is unchanged");
 }
 
 }  // namespace smash

@@ -5,16 +5,19 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <numbers>
+#include <set>
 #include <sstream>
 #include <tuple>
 
 #include <glm/glm.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "formats/error.h"
+#include "formats/file_io.h"
 #include "formats/manifest.h"
+#include "formats/printable.h"
 #include "formats/smb.h"
 
 // OBJ files through Debian's tinyobjloader (the library is linked; its
@@ -38,8 +41,11 @@ namespace smash {
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
+// The message is escaped (formats/printable.h): a scene's keys and values
+// may hold control characters (an ESC, a NUL) that must not reach a terminal
+// or cut the message.
 SceneError::SceneError(std::string file, std::string json_path, std::string detail)
-    : std::runtime_error(file + ": " + (json_path.empty() ? "" : json_path + ": ") + detail),
+    : std::runtime_error(formats::printable(file + ": " + (json_path.empty() ? "" : json_path + ": ") + detail)),
       file_(std::move(file)),
       path_(std::move(json_path)),
       detail_(std::move(detail)) {}
@@ -275,6 +281,17 @@ class Parser {
   }
 
   const std::string& file() const { return file_; }
+
+  // The bytes of a file the scene names (through formats::open_input_file:
+  // a regular file of at most max_bytes), or a SceneError at `path`.
+  std::string read_file(const std::string& name, uint64_t max_bytes, const std::string& path, const char* what) const {
+    try {
+      std::vector<uint8_t> b = formats::open_input_file(name, max_bytes).read_all();
+      return std::string(b.begin(), b.end());
+    } catch (const formats::FormatError& e) {
+      fail(path, std::string("the ") + what + " '" + name + "': " + e.detail() + " [" + e.rule() + "]");
+    }
+  }
 
  private:
   std::string file_;
@@ -641,13 +658,15 @@ SceneTexture parse_texture(const Parser& p, const formats::Module& module, const
 
 Mesh load_obj(const Parser& p, const std::string& file, const std::string& path) {
   if (!path_exists(file)) p.fail(path, "the OBJ file '" + file + "' does not exist (paths are relative to the scene file)");
+  std::string text = p.read_file(file, formats::kMaxMeshFileBytes, path, "OBJ file");
   tinyobj::attrib_t attrib;
   std::vector<tinyobj::shape_t> shapes;
   std::vector<tinyobj::material_t> materials;
   std::string warn, err;
-  std::string base = fs::path(file).parent_path().string();
-  if (!base.empty()) base += "/";
-  bool ok = tinyobj::LoadObj(&attrib, &shapes, &materials, &warn, &err, file.c_str(), base.c_str(), true);
+  // From memory, with no material reader: an OBJ's mtllib names files that
+  // are never opened (materials are not used).
+  std::istringstream in(text);
+  bool ok = tinyobj::LoadObj(&attrib, &shapes, &materials, &warn, &err, &in, nullptr, true);
   if (!ok) p.fail(path, "cannot read the OBJ file '" + file + "': " + (err.empty() ? warn : err));
   Mesh m;
   bool normals = true, uvs = true;
@@ -780,18 +799,94 @@ std::vector<MeshArray> parse_inputs(const Parser& p, const formats::Module& modu
   return out;
 }
 
+// What json::parse accepts silently and a scene refuses, found in a first
+// pass over the text: a key given twice in one object (the last would win
+// without a word) and a key holding a NUL or another control character.
+// Throws SceneError at the JSON pointer of the key; a syntax error is left to
+// json::parse, which describes it.
+class KeyChecker : public nlohmann::json_sax<json> {
+ public:
+  explicit KeyChecker(const std::string& file) : file_(file) {}
+
+  bool null() override { return value(); }
+  bool boolean(bool) override { return value(); }
+  bool number_integer(number_integer_t) override { return value(); }
+  bool number_unsigned(number_unsigned_t) override { return value(); }
+  bool number_float(number_float_t, const string_t&) override { return value(); }
+  bool string(string_t&) override { return value(); }
+  bool binary(binary_t&) override { return value(); }
+  bool start_object(std::size_t) override { return open(false); }
+  bool start_array(std::size_t) override { return open(true); }
+  bool end_object() override { return close(); }
+  bool end_array() override { return close(); }
+  bool key(string_t& k) override {
+    Frame& f = stack_.back();
+    const std::string at = path() + "/" + pointer_token(k);
+    if (k.find('\0') != std::string::npos)
+      throw SceneError(file_, at, "the key holds a NUL byte; keys are the names of the scene format, without NUL");
+    if (auto problem = formats::text_problem(k))
+      throw SceneError(file_, at, "the key is not printable text (" + *problem + "); write it without control characters");
+    if (!f.keys.insert(k).second)
+      throw SceneError(file_, at, "the key '" + k + "' is given twice in this object; the first would be ignored "
+                                  "without a word: keep one");
+    f.last_key = k;
+    return true;
+  }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override { return false; }
+
+ private:
+  struct Frame {
+    bool array = false;
+    size_t index = 0;
+    std::string token;  // this container's token in its parent
+    std::set<std::string> keys;
+    std::string last_key;
+  };
+  std::string path() const {
+    std::string p;
+    for (size_t i = 1; i < stack_.size(); ++i) p += "/" + stack_[i].token;
+    return p;
+  }
+  bool open(bool array) {
+    Frame f;
+    f.array = array;
+    if (!stack_.empty())
+      f.token = stack_.back().array ? std::to_string(stack_.back().index) : pointer_token(stack_.back().last_key);
+    stack_.push_back(std::move(f));
+    return true;
+  }
+  bool close() {
+    stack_.pop_back();
+    return value();
+  }
+  bool value() {
+    if (!stack_.empty() && stack_.back().array) ++stack_.back().index;
+    return true;
+  }
+  std::string file_;
+  std::vector<Frame> stack_;
+};
+
 std::string read_text(const std::string& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw SceneError(file, "", "cannot read the scene file (does it exist?)");
-  std::ostringstream s;
-  s << in.rdbuf();
-  if (in.bad()) throw SceneError(file, "", "cannot read the scene file");
-  return s.str();
+  try {
+    std::vector<uint8_t> b = formats::open_input_file(file, formats::kMaxSceneBytes).read_all();
+    return std::string(b.begin(), b.end());
+  } catch (const formats::FormatError& e) {
+    throw SceneError(file, "", "cannot read the scene file: " + e.detail() + " [" + e.rule() + "]");
+  }
 }
 
 }  // namespace
 
 Scene parse_scene(std::string_view text, const std::string& path, const formats::Limits& limits) {
+  {
+    KeyChecker keys(path);
+    try {
+      json::sax_parse(text.begin(), text.end(), &keys);
+    } catch (const json::exception&) {
+      // json::parse below reports it
+    }
+  }
   json j;
   try {
     j = json::parse(text.begin(), text.end());
@@ -835,9 +930,9 @@ Scene parse_scene(std::string_view text, const std::string& path, const formats:
   if (path_exists(manifest) && !fs::equivalent(manifest, fs::path(path), ec)) {
     s.manifest = manifest.string();
     try {
-      std::vector<uint8_t> m = formats::read_file_bytes(s.manifest, 64u << 20);
+      std::vector<uint8_t> m = formats::read_file_bytes(s.manifest, formats::kMaxManifestBytes);
       json mj = formats::parse_manifest(std::string_view(reinterpret_cast<const char*>(m.data()), m.size()), s.manifest);
-      formats::check_pair(mj, bytes, s.manifest, s.artifact);
+      formats::check_manifest_matches(mj, s.module, bytes, s.manifest, s.artifact);
     } catch (const std::exception& e) {
       p.fail("/artifact", e.what());
     }
@@ -925,6 +1020,27 @@ Scene parse_scene(std::string_view text, const std::string& path, const formats:
 
 Scene load_scene(const std::string& path, const formats::Limits& limits) {
   return parse_scene(read_text(path), path, limits);
+}
+
+void check_output_inside_scene_folder(const Scene& s) {
+  if (s.output.empty()) return;
+  std::error_code ec;
+  const fs::path folder = fs::weakly_canonical(fs::absolute(fs::path(s.file)).parent_path(), ec);
+  if (ec) throw SceneError(s.file, "/output", "cannot resolve the scene's folder: " + ec.message());
+  const fs::path out = fs::weakly_canonical(fs::absolute(fs::path(s.output)), ec);
+  if (ec) throw SceneError(s.file, "/output", "cannot resolve '" + s.output + "': " + ec.message());
+  // Inside: the folder's components are a prefix of the output's, and the
+  // output is not the folder itself.
+  auto f = folder.begin(), o = out.begin();
+  for (; f != folder.end() && o != out.end() && *f == *o; ++f, ++o) {
+  }
+  const bool inside = (f == folder.end() || (std::next(f) == folder.end() && f->empty())) && o != out.end();
+  if (!inside)
+    throw SceneError(s.file, "/output",
+                     "'" + s.output + "' is outside the scene's folder '" + folder.string() +
+                         "' (after resolving '..' and symbolic links); a scene writes only inside its own folder: "
+                         "name the image on the command line (shc render -o OUT), or pass --allow-output-outside "
+                         "if you trust this scene");
 }
 
 void render_scene(const Scene& s, Context& ctx) {

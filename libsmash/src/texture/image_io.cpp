@@ -17,14 +17,32 @@
 // (OpenImageIO 2.4's TIFF and OpenEXR writers do not: save throws). The
 // image goes to a temporary file in the target's folder, renamed over the
 // target once complete, so a failed save never leaves a partial file.
+//
+// Reading goes through formats::open_input_file (only regular files, of at
+// most formats::kMaxTextureFileBytes), and OpenImageIO is asked only for the formats
+// the project supports, chosen by the file's first bytes (its magic number),
+// never its fallback readers: PNG, JPEG, TIFF, OpenEXR, Radiance HDR and the
+// portable float map (PFM, which shc build writes for generated textures). It
+// reads from the descriptor already checked, through an IOProxy.
+//
+// Writing (write_image_file, shared with Framebuffer::write_image): the
+// image is encoded into memory, then written with formats::write_file_atomic
+// (a temporary of unpredictable name, O_EXCL | O_NOFOLLOW, renamed).
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
-#include <random>
 #include <string>
 #include <system_error>
 
+#include "formats/error.h"
+#include "formats/file_io.h"
+#include "formats/smb.h"
+#include "texture/image_file.h"
 #include "texture/texture_data.h"
 
 namespace smash {
@@ -64,6 +82,109 @@ std::string oiio_error(OIIO::ImageInput* in) {
   return e;
 }
 
+// The formats OpenImageIO is asked to read, by the first bytes of the file.
+struct ImageMagic {
+  const char* format;  // OpenImageIO's name of the reader
+  std::string_view bytes;
+};
+constexpr ImageMagic kMagics[] = {
+    {"png", std::string_view("\x89PNG\r\n\x1a\n", 8)},
+    {"jpeg", std::string_view("\xff\xd8\xff", 3)},
+    {"tiff", std::string_view("II*\0", 4)},
+    {"tiff", std::string_view("MM\0*", 4)},
+    {"tiff", std::string_view("II+\0", 4)},  // BigTIFF
+    {"tiff", std::string_view("MM\0+", 4)},
+    {"openexr", std::string_view("\x76\x2f\x31\x01", 4)},
+    {"hdr", std::string_view("#?", 2)},  // Radiance: "#?RADIANCE", "#?RGBE"
+    {"pnm", std::string_view("PF\n", 3)},  // Portable float map (colour): shc build's generated textures
+    {"pnm", std::string_view("Pf\n", 3)},  // (grey)
+};
+
+const char* reader_for(const std::vector<uint8_t>& head) {
+  for (const ImageMagic& m : kMagics)
+    if (head.size() >= m.bytes.size() && std::memcmp(head.data(), m.bytes.data(), m.bytes.size()) == 0)
+      return m.format;
+  return nullptr;
+}
+
+// The texture file, open and checked (regular, size), and the OpenImageIO
+// reader of its format reading from it.
+struct OpenImage {
+  formats::InputFile file;
+  FILE* stream = nullptr;
+  std::unique_ptr<OIIO::Filesystem::IOFile> proxy;
+  std::unique_ptr<OIIO::ImageInput> in;  // destroyed first (declared last)
+
+  const char* format = nullptr;  // OpenImageIO's name of the reader
+
+  explicit OpenImage(formats::InputFile f) : file(std::move(f)) {}
+  OpenImage(const OpenImage&) = delete;
+  OpenImage& operator=(const OpenImage&) = delete;
+  ~OpenImage() {
+    in.reset();
+    proxy.reset();
+    if (stream) std::fclose(stream);
+  }
+};
+
+std::unique_ptr<OpenImage> open_image(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec))
+    fail_load(path, "no such file", "check the path (relative paths start at the current directory)");
+  std::unique_ptr<OpenImage> img;
+  try {
+    img = std::make_unique<OpenImage>(formats::open_input_file(path, formats::kMaxTextureFileBytes));
+  } catch (const formats::FormatError& e) {
+    fail_load(path, e.detail() + " [" + e.rule() + "]",
+              e.rule() == "limit-exceeded" ? "use a smaller image (docs/limits.md)" : "name an image file");
+  }
+  const char* format = img->format = reader_for(img->file.read_prefix(8));
+  if (!format) {
+    fail_load(path, "not an image of a supported format (its first bytes are not those of a PNG, JPEG, TIFF, "
+                    "OpenEXR, Radiance HDR or PFM file) [image-format]",
+              "check that the file is not corrupt, or convert it to PNG, TIFF or OpenEXR");
+  }
+  int fd = ::dup(img->file.fd());
+  if (fd >= 0) img->stream = ::fdopen(fd, "rb");
+  if (!img->stream) {
+    if (fd >= 0) ::close(fd);
+    fail_load(path, std::string("cannot read it: ") + std::strerror(errno), "check the file");
+  }
+  img->proxy = std::make_unique<OIIO::Filesystem::IOFile>(img->stream, OIIO::Filesystem::IOProxy::Read);
+  // Texels are data: keep colour channels as stored, never multiplied by
+  // alpha (PNG and TIFF may hold unassociated alpha, which OpenImageIO
+  // would otherwise premultiply on read).
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  void* proxy = img->proxy.get();
+  config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
+  img->in = OIIO::ImageInput::create(format, false, &config, img->proxy.get());
+  OIIO::ImageSpec spec;
+  if (!img->in || !img->in->open(path, spec, config)) {
+    fail_load(path, "cannot open it as an image: " + oiio_error(img->in.get()),
+              "check that the file is complete and not corrupt");
+  }
+  return img;
+}
+
+// A header that claims more image data than the file can hold: deflate
+// expands at most 1032 times, so a PNG of S bytes decodes to at most about
+// 1032 S bytes. Refused before any texel is allocated.
+void check_plausible(const std::string& path, const OpenImage& img, const OIIO::ImageSpec& spec) {
+  if (std::string_view(img.format) != "png") return;
+  const uint64_t row = (uint64_t(spec.width) * uint64_t(spec.nchannels) * spec.format.size()) + 1;  // + filter byte
+  const uint64_t raw = row * uint64_t(spec.height);
+  const uint64_t can_hold = img.file.size() * 1032 + 65536;
+  if (raw > can_hold) {
+    fail_load(path,
+              "the header claims " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + " texels of " +
+                  std::to_string(spec.nchannels) + " channels (" + std::to_string(raw) +
+                  " bytes of image data), more than a PNG file of " + std::to_string(img.file.size()) +
+                  " bytes can hold [image-truncated]",
+              "the file is truncated or its header lies: write the image again");
+  }
+}
+
 void check_size(const std::string& path, int w, int h, int d) {
   if (w <= 0 || h <= 0 || d <= 0) {
     fail_load(path,
@@ -94,23 +215,11 @@ void read_into(const std::string& path, OIIO::ImageInput& in, int subimage, int 
 }  // namespace
 
 Texture Texture::load(const std::string& path, TextureTarget target) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) {
-    fail_load(path, "no such file", "check the path (relative paths start at the current directory)");
-  }
-  if (std::filesystem::is_directory(path, ec)) fail_load(path, "this is a folder, not an image", "name an image file");
-  // Texels are data: keep colour channels as stored, never multiplied by
-  // alpha (PNG and TIFF may hold unassociated alpha, which OpenImageIO
-  // would otherwise premultiply on read).
-  OIIO::ImageSpec config;
-  config.attribute("oiio:UnassociatedAlpha", 1);
-  auto in = OIIO::ImageInput::open(path, &config);
-  if (!in) {
-    fail_load(path, "cannot open it as an image: " + oiio_error(nullptr),
-              "check that it is an image format OpenImageIO reads (PNG, TIFF, EXR, HDR, JPEG, ...) and not corrupt");
-  }
+  std::unique_ptr<OpenImage> image = open_image(path);
+  OIIO::ImageInput* in = image->in.get();
   const OIIO::ImageSpec spec = in->spec();  // copy: seek_subimage replaces it
   check_size(path, spec.width, spec.height, spec.depth);
+  check_plausible(path, *image, spec);
   if (spec.nchannels < 1) fail_load(path, "the image has no channels", "write it with 1 to 4 channels");
   const int channels = std::min(spec.nchannels, 4);
   const TexelFormat fmt = texel_format_of(spec.format);
@@ -220,32 +329,29 @@ void Texture::save(const std::string& path) const {
   // so formats with unassociated alpha (PNG, TIFF) store colours unchanged.
   spec.attribute("oiio:UnassociatedAlpha", 1);
 
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  std::random_device rd;
-  const std::string tag = std::to_string(rd()) + std::to_string(rd());
-  const fs::path tmp =
-      target.parent_path() / ("." + target.stem().string() + ".tmp" + tag + target.extension().string());
-  std::error_code ec;
-  if (!out->open(tmp.string(), spec)) {
-    std::string e = out->geterror();
-    fs::remove(tmp, ec);
-    fail("cannot create the file: " + e, "check that the folder exists and is writable");
+  std::string e = write_image_file(path, *out, spec, type_of(data->format), b.bytes.data());
+  if (!e.empty()) fail(e, "check that the folder exists and is writable, and its free space");
+}
+
+std::string write_image_file(const std::string& path, OIIO::ImageOutput& out, const OIIO::ImageSpec& spec,
+                             OIIO::TypeDesc type, const void* pixels) {
+  if (!out.supports("ioproxy")) return std::string("the ") + out.format_name() + " writer cannot write to memory";
+  std::vector<unsigned char> encoded;
+  OIIO::Filesystem::IOVecOutput vec(encoded);
+  OIIO::ImageSpec s = spec;
+  void* proxy = &vec;
+  s.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
+  if (!out.set_ioproxy(&vec) || !out.open(path, s)) return "cannot encode the image: " + out.geterror();
+  const bool ok = out.write_image(type, pixels);
+  std::string e = ok ? std::string() : out.geterror();
+  const bool closed = out.close();
+  if (!ok || !closed) return "encoding the image failed: " + (e.empty() ? out.geterror() : e);
+  try {
+    formats::write_file_atomic(path, std::span<const uint8_t>(encoded.data(), encoded.size()));
+  } catch (const formats::FormatError& fe) {
+    return fe.detail() + " [" + fe.rule() + "]";
   }
-  const bool ok = out->write_image(type_of(data->format), b.bytes.data());
-  std::string e = ok ? std::string() : out->geterror();
-  const bool closed = out->close();
-  if (!ok || !closed) {
-    if (e.empty()) e = out->geterror();
-    fs::remove(tmp, ec);
-    fail("writing failed: " + e, "check the free space and permissions of the folder");
-  }
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    const std::string why = ec.message();
-    fs::remove(tmp, ec);
-    fail("cannot move the finished file into place: " + why, "check the permissions of the folder");
-  }
+  return {};
 }
 
 }  // namespace smash

@@ -147,6 +147,20 @@ void Texture::Data::ensure_mips() {
   mips_built.store(true, std::memory_order_release);
 }
 
+uint64_t texture_bytes_with_mips(TextureTarget target, TexelFormat format, uint32_t channels, uint32_t width,
+                                 uint32_t height, uint32_t depth) {
+  const uint64_t texel = uint64_t(channels) * texel::bytes_per_channel(format);
+  uint64_t w = width, h = height, d = depth, total = 0;
+  for (;;) {
+    total += w * h * d * texel;
+    const bool last = w == 1 && (target == TextureTarget::Tex1D || h == 1) && (target != TextureTarget::Tex3D || d == 1);
+    if (last) return total;
+    w = std::max<uint64_t>(1, w / 2);
+    if (target != TextureTarget::Tex1D) h = std::max<uint64_t>(1, h / 2);
+    if (target == TextureTarget::Tex3D) d = std::max<uint64_t>(1, d / 2);
+  }
+}
+
 Texture Texture::create(TextureTarget target, TexelFormat format, uint32_t channels, uint32_t width, uint32_t height,
                         uint32_t depth) {
   const std::string what = "texture: cannot create a " + std::string(formats::texture_target_name(target)) +
@@ -173,11 +187,14 @@ Texture Texture::create(TextureTarget target, TexelFormat format, uint32_t chann
       break;
   }
   const size_t bytes = static_cast<size_t>(width) * height * depth * channels * texel::bytes_per_channel(format);
-  // A bound on the whole image (docs/limits.md), so a 16384^3 request is
-  // refused rather than allocated.
-  if (bytes > (size_t{1} << 30)) {
-    throw TextureError(what + "the image would need " + std::to_string(bytes) +
-                       " bytes (more than 1 GiB); use a smaller image");
+  // A bound on the whole image with the MIP chain a sampler may build
+  // (docs/limits.md), so a 16384^3 request, or a file header that claims
+  // 16384^2 RGBA texels, is refused rather than allocated.
+  const uint64_t with_mips = texture_bytes_with_mips(target, format, channels, width, height, depth);
+  if (with_mips > kMaxTextureBytes) {
+    throw TextureError(what + "the image and its MIP chain would need " + std::to_string(with_mips) +
+                       " bytes, more than the limit of " + std::to_string(kMaxTextureBytes) +
+                       " (1 GiB, docs/limits.md); use a smaller image");
   }
   Texture t;
   t.data = std::make_shared<Data>();

@@ -171,6 +171,17 @@ struct Texture::Data {
 // the target's axes).
 uint32_t full_level_count(const Texture::Data& d);
 
+// The most bytes one texture may hold, its whole MIP chain included
+// (docs/limits.md): checked by Texture::create, and so before a file's
+// texels are read, from the sizes of its header.
+inline constexpr uint64_t kMaxTextureBytes = uint64_t(1) << 30;
+
+// The bytes of a texture of these sizes with its full MIP chain (every level
+// halves width, and height unless 1D, and depth if 3D; cube maps keep their
+// six faces).
+uint64_t texture_bytes_with_mips(formats::TextureTarget target, TexelFormat format, uint32_t channels, uint32_t width,
+                                 uint32_t height, uint32_t depth);
+
 // The two paths of Texture::sample (sample.cpp), apart so that tests can
 // check they give the same bits. sample_per_lane takes any lookup;
 // sample_staged takes linear (mag and min) 1D and 2D lookups of u8

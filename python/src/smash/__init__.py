@@ -23,6 +23,7 @@ from ._lib import LibraryNotFound, library_path
 __all__ = [
     "Context", "Texture", "Error", "InvalidHandleError", "InvalidArgumentError", "SmashIOError",
     "FormatError", "MismatchError", "UnknownNameError", "StateError", "MachineError", "InternalError",
+    "BusyError",
     "LibraryNotFound", "Status", "Precision", "Engine", "Primitive", "DepthTest", "Cull", "TextureTarget", "TexelFormat",
     "Filter", "MipFilter", "Wrap", "version", "library_path", "limit_names",
 ]
@@ -43,6 +44,7 @@ class Status(enum.IntEnum):
     STATE = 7
     MACHINE = 8
     INTERNAL = 9
+    BUSY = 10
 
 
 class Precision(enum.IntEnum):
@@ -182,6 +184,12 @@ class MachineError(Error):
     pass
 
 
+class BusyError(Error):
+    """Another thread is inside a call on the same Context (SMASH_ERROR_BUSY): calls on one
+    Context must not overlap. Nothing was changed; wait for that call, or give each thread
+    its own Context."""
+
+
 class InternalError(Error):
     pass
 
@@ -190,7 +198,7 @@ _ERRORS = {
     Status.INVALID_HANDLE: InvalidHandleError, Status.INVALID_ARGUMENT: InvalidArgumentError,
     Status.IO: SmashIOError, Status.FORMAT: FormatError, Status.MISMATCH: MismatchError,
     Status.UNKNOWN_NAME: UnknownNameError, Status.STATE: StateError, Status.MACHINE: MachineError,
-    Status.INTERNAL: InternalError,
+    Status.INTERNAL: InternalError, Status.BUSY: BusyError,
 }
 
 
@@ -198,7 +206,9 @@ def _raise(status: int, handle=None) -> None:
     if status == Status.OK:
         return
     lib = _lib.lib()
-    msg = lib.smash_last_error(handle) if handle is not None else lib.smash_last_global_error()
+    # The calling thread's own last failure: the call that just failed, even
+    # when another thread fails on the same context meanwhile.
+    msg = lib.smash_last_global_error()
     text = msg.decode("utf-8", "replace") if msg else "(no message)"
     raise _ERRORS.get(status, Error)(status, text)
 
@@ -375,6 +385,14 @@ class Context:
     Context(precision="accurate", threads=1, instruction_budget=None,
     debug=False, stats=False, engine="auto"); threads=0 uses every core (the image does not
     depend on the thread count). Use it as a context manager, or call close().
+
+    Threads: a Context is used by one thread at a time. Contexts are independent, so each
+    thread may render with its own at once, and a Context may be handed from one thread to
+    another between calls; but calls on one Context must not overlap: a call made while
+    another thread is inside a call on the same Context raises BusyError at once (nothing
+    is changed) instead of waiting or racing. Each error carries the message of its own
+    call, whatever other threads do meanwhile. A Texture shared between contexts must not
+    be written while another thread draws with it.
     """
 
     def __init__(self, precision: Any = "accurate", threads: int = 1, instruction_budget: Optional[int] = None,
