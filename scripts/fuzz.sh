@@ -19,13 +19,15 @@ corpus_of() {  # the seed files for one target
     fuzz_asm) files=(tests/golden/*.sasm examples/asm/*.sasm tests/error/*.sasm tests/regression/*.sasm) ;;
     fuzz_manifest) files=(tests/golden/*.json tests/regression/*.json) ;;
     fuzz_scene) files=(tests/fuzz/scene_seeds/*.json) ;;
+    fuzz_obj) files=(tests/fuzz/obj_seeds/*.obj) ;;
+    fuzz_image) files=(tests/golden/figure1/*.png) ;;
   esac
   printf '%s\n' "${files[@]}"
 }
 
 status=0
 mkdir -p build-fuzz/findings
-for target in fuzz_smb fuzz_asm fuzz_manifest fuzz_execute fuzz_scene; do
+for target in fuzz_smb fuzz_asm fuzz_manifest fuzz_execute fuzz_scene fuzz_obj fuzz_image; do
   corpus=build-fuzz/corpus/$target
   mkdir -p "$corpus"
   corpus_of "$target" | xargs -r cp -t "$corpus"

@@ -25,6 +25,7 @@
 #include "formats/packet.h"
 #include "formats/smb.h"
 #include "smash/context.h"
+#include "smash/image_file.h"
 #include "smash/scene.h"
 
 namespace shc {
@@ -178,14 +179,16 @@ void plot(const std::string& path, const std::vector<Result>& rs, const std::str
                                     OIIO::cspan<float>(c, 3));
     legend += 22;
   }
-  std::string tmp = path + ".tmp.png";
-  if (!img.write(tmp)) throw std::runtime_error(path + ": cannot write the plot: " + img.geterror());
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp);
-    throw std::runtime_error(path + ": cannot write the plot: " + ec.message());
-  }
+  // Through smash::write_image_file: encoded in memory, then an atomic write
+  // (an unpredictable temporary, O_EXCL | O_NOFOLLOW).
+  auto out = OIIO::ImageOutput::create(path);
+  if (!out) throw std::runtime_error(path + ": cannot write the plot: no image format for this file name");
+  std::vector<float> pixels(size_t(W) * size_t(H) * size_t(img.nchannels()));
+  if (!img.get_pixels(img.roi(), OIIO::TypeDesc::FLOAT, pixels.data()))
+    throw std::runtime_error(path + ": cannot write the plot: " + img.geterror());
+  OIIO::ImageSpec spec(W, H, img.nchannels(), OIIO::TypeDesc::UINT8);
+  std::string e = smash::write_image_file(path, *out, spec, OIIO::TypeDesc::FLOAT, pixels.data());
+  if (!e.empty()) throw std::runtime_error(path + ": cannot write the plot: " + e);
 }
 
 }  // namespace

@@ -224,15 +224,19 @@ void check_out_dir(const std::string& dir) {
     fail("the output directory '" + dir + "' is not writable: " + std::strerror(errno), 2);
 }
 
+// Through formats::write_file_atomic (an unpredictable temporary, O_EXCL |
+// O_NOFOLLOW, renamed), as every write of the toolchain.
 void copy_atomic(const fs::path& from, const fs::path& to) {
-  std::string tmp = to.string() + ".tmp." + std::to_string(::getpid());
-  std::error_code ec;
-  fs::copy_file(from, tmp, fs::copy_options::overwrite_existing, ec);
-  if (!ec) fs::rename(tmp, to, ec);
-  if (ec) {
-    fs::remove(tmp);
-    fail("cannot write " + to.string() + ": " + ec.message());
+  try {
+    std::vector<uint8_t> bytes = formats::read_file_bytes(from.string(), uint64_t(1) << 30);
+    formats::write_file_atomic(to.string(), bytes);
+  } catch (const formats::FormatError& e) {
+    fail("cannot write " + to.string() + ": " + e.what());
   }
+  // The copy keeps the permissions of the original (a generator stays executable).
+  std::error_code ec;
+  fs::permissions(to, fs::status(from, ec).permissions(), ec);
+  if (ec) fail("cannot set the permissions of " + to.string() + ": " + ec.message());
 }
 
 // Removes the half-built entries of shc builds that were killed

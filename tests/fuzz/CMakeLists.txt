@@ -11,7 +11,11 @@ add_executable(fuzz_execute fuzz_execute.cpp)
 target_link_libraries(fuzz_execute PRIVATE smash formats)
 target_link_options(fuzz_execute PRIVATE -fsanitize=fuzzer)
 
-add_executable(fuzz_scene fuzz_scene.cpp)
-target_link_libraries(fuzz_scene PRIVATE smash formats)
-target_compile_definitions(fuzz_scene PRIVATE SH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_options(fuzz_scene PRIVATE -fsanitize=fuzzer)
+# The scene reader, OBJ meshes through it, and image files through the
+# texture loader (issue 23).
+foreach(name fuzz_scene fuzz_obj fuzz_image)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE smash formats)
+  target_compile_definitions(${name} PRIVATE SH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+endforeach()

@@ -58,15 +58,17 @@ SmbHeaderInfo read_smb_header(std::span<const uint8_t> bytes, const ReadOptions&
 
 uint32_t crc32(std::span<const uint8_t> bytes);
 
-// Whole-file helpers: read a file (refusing one over the size limit) and
-// write one through a temporary name and a rename, so a crash never leaves a
-// truncated artifact where a good one was.
+// Whole-file helpers: read a file (formats::open_input_file: a regular file,
+// refused over the size limit) and write one through a temporary (see
+// create_temporary_beside) and a rename, so a crash never leaves a truncated
+// artifact where a good one was.
 std::vector<uint8_t> read_file_bytes(const std::string& path, uint64_t max_bytes);
 void write_file_atomic(const std::string& path, std::span<const uint8_t> bytes);
 
 // Writes files that belong together (an artifact and its manifest, with the
-// textures of a module) as one step: every file is first written to
-// PATH.tmp.PID beside its destination and flushed; only when all of them are
+// textures of a module) as one step: every file is first written to a
+// temporary beside its destination (create_temporary_beside, formats/file_io.h:
+// an unpredictable name, O_CREAT | O_EXCL | O_NOFOLLOW) and flushed; only when all of them are
 // complete are they renamed into place, in the order given. A failure before
 // the renames (no space, a destination that is a directory, the same path
 // twice) removes the temporaries and leaves every previous file as it was.

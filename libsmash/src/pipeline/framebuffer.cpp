@@ -7,7 +7,7 @@
 #include <filesystem>
 
 #include "smash/context.h"
-#include "texture/image_file.h"
+#include "smash/image_file.h"
 
 namespace smash {
 

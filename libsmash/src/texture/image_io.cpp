@@ -42,7 +42,7 @@
 #include "formats/error.h"
 #include "formats/file_io.h"
 #include "formats/smb.h"
-#include "texture/image_file.h"
+#include "smash/image_file.h"
 #include "texture/texture_data.h"
 
 namespace smash {

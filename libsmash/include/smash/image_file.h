@@ -1,5 +1,6 @@
-// Image files of libsmash: the limits of the texture reader, and the one
-// image writer (Texture::save, Framebuffer::write_image).
+// The one image writer of the toolchain (Texture::save,
+// Framebuffer::write_image, shc bench's plot): never a partial file, never a
+// predictable temporary.
 #pragma once
 
 #include <OpenImageIO/imageio.h>
