@@ -176,6 +176,10 @@ const std::vector<SceneTrigger>& scene_triggers() {
       {"scene-inputs-count", R"({"inputs": ["uv", "position"]})"},
       {"scene-inputs-array-name", R"({"inputs": ["uv", "normal", "vertex"]})"},
       {"scene-resolution", R"({"resolution": 512})"},
+      {"scene-resolution-budget", R"({"resolution": [16384, 16384]})"},
+      {"scene-texture-budget",
+       R"({"textures": {"phong_kd": {"constant": null, "format": "f32", "checkerboard": {"size": [16384, 16384], )"
+       R"("colors": [[1, 1, 1, 1], [0, 0, 0, 1]]}}}})"},
       {"scene-clear-value-count", R"({"clear": [0, 0]})"},
       {"scene-precision", R"({"precision": "double"})"},
       {"scene-threads", R"({"threads": 100})"},

@@ -669,6 +669,28 @@ TEST_F(SceneTest, ProceduralMeshesAreBoundedInTotal) {
   EXPECT_NO_THROW(load(j));
 }
 
+// The scene budgets (issue 23, docs/limits.md): a resolution or textures
+// over them are refused, naming the limit and by how much, before anything
+// is allocated.
+TEST_F(SceneTest, SceneBudgetsAreCheckedBeforeAllocation) {
+  json j = phong();
+  j["resolution"] = {16384, 16384};
+  expect_error(j, "/resolution", "268435456, 201326592 over the limit of 67108864 pixels");
+  j["resolution"] = {8192, 8192};  // exactly the budget: accepted (and not allocated by loading)
+  EXPECT_NO_THROW(load(j));
+  // 16384^2 RGBA f32 is 4 GiB (over the 1 GiB of one texture, too): the
+  // scene budget refuses it first, without allocating it.
+  j = phong();
+  j["textures"]["phong_kd"] = {{"checkerboard", {{"size", {16384, 16384}}, {"colors", {{1, 1, 1, 1}, {0, 0, 0, 1}}}}},
+                               {"format", "f32"}};
+  expect_error(j, "/textures/phong_kd", "over the limit of 2147483648 bytes in all with their MIP chains");
+  // render_scene checks the resolution again (shc render --size changes it).
+  smash::Scene s = load(phong());
+  s.width = s.height = 16384;
+  smash::Context ctx;
+  EXPECT_THROW(smash::render_scene(s, ctx), smash::SceneError);
+}
+
 // Every scene case in tests/regression/ is answered with a SceneError, never
 // another exception.
 TEST(SceneRegression, EveryCaseIsASceneError) {

@@ -130,6 +130,8 @@ fails_with "no folder is created" "sub/in.png: the folder .*sub' does not exist;
 check "the folder was not created" test ! -e "$work/scenes/sub"
 check "inside its folder is fine" bash -c "mkdir -p '$work/scenes/sub' && '$shc' render '$work/scenes/in.json' --size 8x8 --quiet && test -s '$work/scenes/sub/in.png'"
 fails_with "-o into a missing folder" "the folder .*nowhere' does not exist" "$shc" render "$work/scene.json" -o "$work/nowhere/bad.png" --size 8x8
+fails_with "--size over the scene budget" "/resolution: 16384x16384 is 268435456, 201326592 over the limit of 67108864 pixels" \
+  "$shc" render "$work/scene.json" -o "$work/bad.png" --size 16384x16384
 check "no temporaries left anywhere" bash -c "[ -z \"\$(find '$work' -name '*.tmp-*')\" ]"
 
 summary "shc render"

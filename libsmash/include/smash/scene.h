@@ -129,6 +129,10 @@ Scene parse_scene(std::string_view text, const std::string& path, const formats:
 // --allow-output-outside is given). An empty output passes.
 void check_output_inside_scene_folder(const Scene& scene);
 
+// Throws SceneError at /resolution when width x height is over the scene
+// budget (docs/limits.md, "Scene budgets"); load_scene and render_scene call it.
+void check_resolution(const Scene& scene);
+
 // Binds the scene's program to `ctx` (with the scene's precision and
 // threads, when given), sets the framebuffer, render state, attributes and
 // textures, clears, and draws every object in order.

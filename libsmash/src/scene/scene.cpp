@@ -18,6 +18,7 @@
 #include "formats/file_io.h"
 #include "formats/manifest.h"
 #include "formats/printable.h"
+#include "texture/texture_data.h"
 #include "formats/smb.h"
 
 // OBJ files through Debian's tinyobjloader (the library is linked; its
@@ -182,9 +183,37 @@ std::string quoted_list(const std::vector<std::string>& names) {
   return q.empty() ? "(none)" : join(q);
 }
 
+// What one scene may make the runtime allocate, in all (docs/limits.md,
+// "Scene budgets"), checked before each allocation: the vertices of all its
+// shapes, the bytes of all its textures with their MIP chains, and the
+// pixels of its framebuffer (after shc render's --size).
+constexpr uint64_t kMaxSceneVertices = uint64_t(1) << 23;
+constexpr uint64_t kMaxSceneTextureBytes = uint64_t(2) << 30;
+constexpr uint64_t kMaxScenePixels = uint64_t(1) << 26;
+
+// "N, M over the limit of L": by how much a budget is exceeded.
+std::string over_budget(uint64_t n, uint64_t limit) {
+  return std::to_string(n) + ", " + std::to_string(n - limit) + " over the limit of " + std::to_string(limit);
+}
+
 class Parser {
  public:
   Parser(std::string file, fs::path dir) : file_(std::move(file)), dir_(std::move(dir)) {}
+
+  // Counts against the scene budgets; fails at `path` when one is exceeded.
+  void charge_vertices(const std::string& path, uint64_t n) const {
+    vertices_ += n;
+    if (vertices_ > kMaxSceneVertices)
+      fail(path, "the scene's shapes would have " + over_budget(vertices_, kMaxSceneVertices) +
+                     " vertices in all (the scene budget, docs/limits.md); use fewer or coarser shapes");
+  }
+  void charge_texture(const std::string& path, uint64_t bytes) const {
+    texture_bytes_ += bytes;
+    if (texture_bytes_ > kMaxSceneTextureBytes)
+      fail(path, "the scene's textures would need " + over_budget(texture_bytes_, kMaxSceneTextureBytes) +
+                     " bytes in all with their MIP chains (the scene budget, docs/limits.md); use smaller or fewer "
+                     "textures");
+  }
 
   [[noreturn]] void fail(const std::string& path, const std::string& detail) const {
     throw SceneError(file_, path, detail);
@@ -296,6 +325,7 @@ class Parser {
  private:
   std::string file_;
   fs::path dir_;
+  mutable uint64_t vertices_ = 0, texture_bytes_ = 0;
 };
 
 // -------------------------------------------------------------- attributes
@@ -531,6 +561,8 @@ Sampler parse_sampler(const Parser& p, const json& j, const std::string& path) {
 
 Texture create_texture(const Parser& p, const std::string& path, formats::TextureTarget target, TexelFormat format,
                        uint32_t channels, const std::array<uint32_t, 3>& size) {
+  const bool cube = target == formats::TextureTarget::Cube;
+  p.charge_texture(path, texture_bytes_with_mips(target, format, channels, size[0], size[1], cube ? 6 : size[2]));
   try {
     return Texture::create(target, format, channels, size[0], size[1],
                            target == formats::TextureTarget::Cube ? 6 : size[2]);
@@ -592,10 +624,12 @@ SceneTexture parse_texture(const Parser& p, const formats::Module& module, const
     std::string file = p.resolve(p.string(v["file"], at));
     if (!path_exists(file)) p.fail(at, "the image '" + file + "' does not exist (paths are relative to the scene file)");
     try {
-      out.texture = Texture::load(file, target);
+      out.texture = Texture::load(file, target);  // itself bounded (kMaxTextureBytes)
     } catch (const std::exception& e) {
       p.fail(at, e.what());
     }
+    const Texture& t = out.texture;
+    p.charge_texture(at, texture_bytes_with_mips(t.target(), t.format(), t.channels(), t.width(), t.height(), t.depth()));
   } else if (v.contains("checkerboard")) {
     std::string at = path + "/checkerboard";
     const json& c = v["checkerboard"];
@@ -710,6 +744,7 @@ void check_vertex_count(const Parser& p, const std::string& at, uint32_t a, uint
   if (uint64_t(a + 1) * (b + 1) > kMaxProceduralVertices)
     p.fail(at, std::to_string(a) + " x " + std::to_string(b) + " segments make more than " +
                    std::to_string(kMaxProceduralVertices) + " vertices; use fewer segments or an OBJ file");
+  p.charge_vertices(at, uint64_t(a + 1) * (b + 1));  // before the mesh is made
 }
 
 SceneObject parse_object(const Parser& p, const json& j, const std::string& path) {
@@ -719,7 +754,8 @@ SceneObject parse_object(const Parser& p, const json& j, const std::string& path
   SceneObject o;
   o.kind = kind;
   if (kind == "obj") {
-    o.mesh = load_obj(p, p.resolve(p.string(v, at)), at);
+    o.mesh = load_obj(p, p.resolve(p.string(v, at)), at);  // itself bounded by the file's size limit
+    p.charge_vertices(at, o.mesh.vertex_count());
     return o;
   }
   p.expect_object(v, at, "the shape's parameters");
@@ -738,6 +774,7 @@ SceneObject parse_object(const Parser& p, const json& j, const std::string& path
     p.check_keys(v, at, {"uv"});
     std::vector<float> uv = {0, 0, 1, 1};
     if (v.contains("uv")) uv = p.floats(v["uv"], at + "/uv", 4, 4);
+    p.charge_vertices(at, 4);
     o.mesh = make_plane(1);
     for (size_t i = 0; i < o.mesh.uvs.size(); i += 2) {
       float u = o.mesh.uvs[i], t = o.mesh.uvs[i + 1];
@@ -746,6 +783,7 @@ SceneObject parse_object(const Parser& p, const json& j, const std::string& path
     }
   } else if (kind == "cube") {
     p.check_keys(v, at, {});
+    p.charge_vertices(at, 24);
     o.mesh = make_cube();
   } else {
     p.check_keys(v, at, {"major", "minor", "slices", "stacks"});
@@ -981,6 +1019,7 @@ Scene parse_scene(std::string_view text, const std::string& path, const formats:
     if (!r.is_array() || r.size() != 2) p.fail("/resolution", "expected [width, height]");
     s.width = p.integer(r[0], "/resolution/0", 1, 16384);
     s.height = p.integer(r[1], "/resolution/1", 1, 16384);
+    check_resolution(s);
   }
   if (j.contains("clear")) {
     std::vector<float> c = p.floats(j["clear"], "/clear", 3, 4);
@@ -1043,7 +1082,17 @@ void check_output_inside_scene_folder(const Scene& s) {
                          "if you trust this scene");
 }
 
+void check_resolution(const Scene& s) {
+  const uint64_t pixels = uint64_t(s.width) * s.height;
+  if (pixels > kMaxScenePixels)
+    throw SceneError(s.file, "/resolution",
+                     std::to_string(s.width) + "x" + std::to_string(s.height) + " is " +
+                         over_budget(pixels, kMaxScenePixels) +
+                         " pixels (8192 x 8192, the scene budget, docs/limits.md); render a smaller image");
+}
+
 void render_scene(const Scene& s, Context& ctx) {
+  check_resolution(s);  // again: shc render's --size may have changed it
   if (s.precision) ctx.options().precision = *s.precision;
   if (s.threads) ctx.options().threads = *s.threads;
   ctx.bind_program(s.module, s.artifact);
