@@ -3,6 +3,7 @@
 // names, missing state, bad files), the context staying usable after each
 // error, and two threads rendering on two contexts at once.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <atomic>
 #include <cmath>
@@ -938,6 +939,23 @@ TEST(CApi, TwoContextsOnTwoThreads) {
   t2.join();
   EXPECT_EQ(r1, reference);
   EXPECT_EQ(r2, reference);
+}
+
+// Files that are not regular files (issue 23): an artifact, or the manifest
+// beside it, that is a FIFO is refused at once with SMASH_ERROR_IO.
+TEST(CApi, FifosAreRefusedNotRead) {
+  std::filesystem::path dir = temp_dir() / "fifos";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  Ctx ctx;
+  ASSERT_EQ(::mkfifo((dir / "fifo.smb").c_str(), 0600), 0);
+  EXPECT_EQ(smash_load(ctx, (dir / "fifo.smb").c_str(), nullptr), SMASH_ERROR_IO);
+  EXPECT_TRUE(contains(ctx.error(), "[file-not-regular]")) << ctx.error();
+  std::filesystem::copy_file(kPhong, dir / "phong.smb");
+  ASSERT_EQ(::mkfifo((dir / "phong.json").c_str(), 0600), 0);
+  EXPECT_EQ(smash_load(ctx, (dir / "phong.smb").c_str(), nullptr), SMASH_ERROR_IO);
+  EXPECT_TRUE(contains(ctx.error(), "phong.json: is a FIFO")) << ctx.error();
+  std::filesystem::remove_all(dir);
 }
 
 // smash_last_error(ctx) while another thread fails on ctx (issue 23): every

@@ -487,7 +487,7 @@ SMASH_API smash_status smash_load(smash_context* ctx, const char* smb_path, cons
     } else {
       std::filesystem::path beside = std::filesystem::path(smb).replace_extension(".json");
       std::error_code ec;
-      if (std::filesystem::is_regular_file(beside, ec)) json = beside.string();
+      if (std::filesystem::exists(beside, ec)) json = beside.string();  // then refused if not a regular file
     }
     if (!json.empty()) {
       std::vector<uint8_t> text = formats::read_file_bytes(json, formats::kMaxManifestBytes);
