@@ -11,11 +11,6 @@ add_executable(fuzz_execute fuzz_execute.cpp)
 target_link_libraries(fuzz_execute PRIVATE smash formats)
 target_link_options(fuzz_execute PRIVATE -fsanitize=fuzzer)
 
-add_executable(fuzz_scene fuzz_scene.cpp)
-target_link_libraries(fuzz_scene PRIVATE smash formats)
-target_compile_definitions(fuzz_scene PRIVATE SH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_options(fuzz_scene PRIVATE -fsanitize=fuzzer)
-
 # Random valid programs through both engines (compiles native code per input).
 add_executable(fuzz_native fuzz_native.cpp)
 target_link_libraries(fuzz_native PRIVATE smash formats)
@@ -23,3 +18,12 @@ target_include_directories(fuzz_native PRIVATE ${PROJECT_SOURCE_DIR}/tests/nativ
                                                ${CMAKE_BINARY_DIR}/libsmash/generated)
 target_compile_definitions(fuzz_native PRIVATE SH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_options(fuzz_native PRIVATE -fsanitize=fuzzer)
+
+# The scene reader, OBJ meshes through it, and image files through the
+# texture loader (issue 23).
+foreach(name fuzz_scene fuzz_obj fuzz_image)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE smash formats)
+  target_compile_definitions(${name} PRIVATE SH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+endforeach()
