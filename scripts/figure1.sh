@@ -6,12 +6,14 @@
 #   out/figure1.png                                   side by side, labelled
 #   out/julia/julia_{reference,accurate,fast,half}.png  the Julia set in every precision mode
 #   out/noise/                                        marble with 8 octaves, and without a NOISE opcode
-#   out/figure1-report.txt                            the differences measured (idiff)
-# Run by ./run.sh after the build; SHC and FACTOR_BRDF override the tools.
+#   out/brdf/analytic.png                             the satin panel's ground truth (the analytic BRDF per fragment)
+#   out/figure1-report.txt                            the differences measured (idiff, image_psnr)
+# Run by ./run.sh after the build; SHC, FACTOR_BRDF and IMAGE_PSNR override the tools.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 shc=${SHC:-build/shc/shc}
 factor=${FACTOR_BRDF:-build/examples/tools/factor_brdf}
+psnr=${IMAGE_PSNR:-build/examples/tools/image_psnr}
 sources=(examples/shaders/phong.cpp examples/shaders/modular_phong.cpp examples/shaders/brdf.cpp
          examples/shaders/noise.cpp examples/shaders/julia.cpp)
 mkdir -p out/shaders out/shaders-noise8 out/shaders-nonoise out/figure1 out/julia out/noise out/brdf out/scenes
@@ -25,11 +27,15 @@ report=out/figure1-report.txt
 
 # 2. The satin BRDF factored into p(v) q(h) p(l): material 0 anisotropic
 #    along the tangent (parabolic maps), material 1 along the bitangent
-#    (cube maps).
+#    (cube maps). The fit weights each pair by the radiance it reflects and
+#    refines on the shader's model (docs/brdf-factorization.md, "The satin
+#    of Figure 1"); the same BRDFs, evaluated per fragment, are the ground
+#    truth out/brdf/analytic.png.
+satin_fit=(--size 32 --samples 20000 --weighting radiance --refine 3)
 echo "== factor_brdf: material 0 (satin along the tangent), material 1 (along the bitangent)" >> "$report.tmp"
-"$factor" --brdf ashikhmin-shirley --nu 8 --nv 120 --rs 0.9 0.55 0.65 --rd 0.15 0.05 0.08 --size 32 --samples 20000 \
+"$factor" --brdf ashikhmin-shirley --nu 8 --nv 80 --rs 0.5 0.3 0.35 --rd 0.8 0.25 0.3 "${satin_fit[@]}" \
   -o out/brdf/satin_u >> "$report.tmp"
-"$factor" --brdf ashikhmin-shirley --nu 120 --nv 8 --rs 0.6 0.7 0.9 --rd 0.05 0.08 0.15 --size 32 --samples 20000 \
+"$factor" --brdf ashikhmin-shirley --nu 80 --nv 8 --rs 0.35 0.4 0.5 --rd 0.2 0.35 0.7 "${satin_fit[@]}" \
   -o out/brdf/satin_v >> "$report.tmp"
 python3 scripts/brdf-scenes.py out/brdf/satin_u out/brdf/satin_v out/scenes
 
@@ -39,6 +45,13 @@ for scene in examples/scenes/figure1/{phong,marble,wood,julia}.json out/scenes/b
 done
 "$shc" render out/scenes/brdf_unrolled.json -o out/brdf/unrolled.png --stats > out/brdf/unrolled_stats.txt
 "$shc" render out/scenes/brdf_conditional.json -o out/brdf/conditional.png --stats > out/brdf/conditional_stats.txt
+# The ground truth: the analytic BRDF per fragment (out/brdf/analytic.png),
+# and each material alone, analytic and factored.
+"$shc" render out/scenes/brdf_analytic.json --stats > out/brdf/analytic_stats.txt
+for m in 0 1; do
+  "$shc" render out/scenes/brdf_analytic_mat$m.json --quiet
+  "$shc" render out/scenes/brdf_conditional_mat$m.json --quiet
+done
 
 oiiotool out/figure1/phong.png out/figure1/brdf.png out/figure1/marble.png out/figure1/wood.png out/figure1/julia.png \
   --mosaic:pad=8 5x1 -o out/figure1.tmp.png
@@ -80,6 +93,14 @@ compare "brdf: SH_IF (5.2.3) against unrolled (5.2.2)" out/brdf/conditional.png 
   echo "== brdf texture lookups (shc render --stats)"
   echo "unrolled (5.2.2):    $(grep 'texture lookups' out/brdf/unrolled_stats.txt)"
   echo "conditional (5.2.3): $(grep 'texture lookups' out/brdf/conditional_stats.txt)"
+  echo "analytic:            $(grep 'texture lookups' out/brdf/analytic_stats.txt)"
+  # Over the sphere's pixels (not the background); one material alone over
+  # its own pixels (those black in both images, the other material's and the
+  # unlit ones, left out). Issue 19 asks for at least 30 dB.
+  echo "== brdf: factored (out/figure1/brdf.png) against the analytic BRDF (out/brdf/analytic.png), 512x512"
+  "$psnr" out/brdf/analytic.png out/figure1/brdf.png --label "both materials"
+  "$psnr" out/brdf/analytic_mat0.png out/brdf/factored_mat0.png --skip-black --label "material 0 (parabolic maps)"
+  "$psnr" out/brdf/analytic_mat1.png out/brdf/factored_mat1.png --skip-black --label "material 1 (cube maps)"
 } >> "$report.tmp"
 mv "$report.tmp" "$report"
 echo "out/figure1.png (and out/figure1/, out/julia/, out/noise/, out/brdf/; measurements in $report)"

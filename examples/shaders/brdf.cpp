@@ -5,6 +5,7 @@
 #include <sh/stub.h>
 
 #include "globals.h"
+#include "satin_analytic.h"
 
 namespace {
 listings::Brdf& brdf() {
@@ -19,4 +20,17 @@ SH_MODULE(brdf_unrolled) {
 
 SH_MODULE(brdf_conditional) {
   return {listings::brdf_vertex(globals()), listings::brdf_fragment_conditional(brdf())};
+}
+
+// The ground truth of the factored shaders (issue 19): the analytic satin
+// BRDF evaluated per fragment, no BRDF textures (satin_analytic.h).
+namespace {
+listings::SatinAnalytic& satin() {
+  static listings::SatinAnalytic s;
+  return s;
+}
+}  // namespace
+
+SH_MODULE(brdf_analytic) {
+  return {listings::brdf_vertex(globals()), listings::satin_analytic_fragment(satin())};
 }

@@ -12,3 +12,10 @@ sh_warnings(brdf_factorization)
 add_executable(factor_brdf factor_brdf.cpp)
 target_link_libraries(factor_brdf PRIVATE brdf_factorization smash formats CLI11::CLI11 nlohmann_json::nlohmann_json)
 sh_warnings(factor_brdf)
+
+# image_psnr: the PSNR of one render against another over the pixels the
+# object covers (scripts/figure1.sh: the factored satin panel against the
+# analytic one, issue 19). OpenImageIO only.
+add_executable(image_psnr image_psnr.cpp)
+target_link_libraries(image_psnr PRIVATE OpenImageIO::OpenImageIO)
+sh_warnings(image_psnr)

@@ -92,8 +92,13 @@ int main(int argc, char** argv) {
   app.add_option("--test-samples", test_samples, "fresh (v, l) pairs for the error measurement")
       ->check(CLI::Range(100, 2000000))
       ->capture_default_str();
-  app.add_option("--weighting", weighting, "row weight: cosine (cos theta_v cos theta_l) or uniform")
-      ->check(CLI::IsMember({"cosine", "uniform"}))
+  app.add_option("--weighting", weighting,
+                 "row weight: cosine (cos theta_v cos theta_l), uniform, or radiance (cosine times "
+                 "(f cos theta_l / mean)^--radiance-power)")
+      ->check(CLI::IsMember({"cosine", "uniform", "radiance"}))
+      ->capture_default_str();
+  app.add_option("--radiance-power", opt.radiance_power, "the exponent of --weighting radiance")
+      ->check(CLI::Range(0.0, 4.0))
       ->capture_default_str();
   app.add_option("--smoothness", opt.smoothness, "weight lambda of the Laplacian term")
       ->check(CLI::Range(0.0, 1e6))
@@ -113,7 +118,9 @@ int main(int argc, char** argv) {
 
   bp.rs = channels_of(rs, "--rs");
   bp.rd = channels_of(rd, "--rd");
-  opt.weighting = weighting == "uniform" ? Weighting::Uniform : Weighting::Cosine;
+  opt.weighting = weighting == "uniform"    ? Weighting::Uniform
+                  : weighting == "radiance" ? Weighting::Radiance
+                                            : Weighting::Cosine;
   if (cube_size == 0) cube_size = std::max(4, size / 2);
 
   Brdf brdf;
@@ -164,6 +171,7 @@ int main(int argc, char** argv) {
                        {"test_samples", test_samples},
                        {"seed", opt.seed},
                        {"weighting", weighting},
+                       {"radiance_power", opt.radiance_power},
                        {"smoothness", opt.smoothness},
                        {"ridge", opt.ridge},
                        {"floor", opt.floor},

@@ -310,6 +310,27 @@ Factor factor(const Brdf& brdf, const MapLayout& layout, const std::vector<Direc
     if (!(fmax[c] > 0.0)) throw std::runtime_error("the BRDF is zero at every sample in channel " + std::to_string(c));
     fmean[c] /= cw;
   }
+  if (options.weighting == Weighting::Radiance) {
+    // cos(theta_v) cos(theta_l) (y cos(theta_l) / mean)^power, y the mean of
+    // the channels: the log-space residual of a pair weighted by the radiance
+    // it reflects (an absolute error in an image is about y cos(theta_l)
+    // times the relative one), so the highlight counts more than the tails.
+    double ymean = 0.0;
+    for (int k = 0; k < K; ++k) {
+      const auto& pr = pairs[static_cast<size_t>(k)];
+      const Rgb& f = values[static_cast<size_t>(k)];
+      ymean += pr.v[2] * pr.l[2] * (f[0] + f[1] + f[2]) / 3.0 * pr.l[2];
+    }
+    ymean /= cw;
+    wsum = 0.0;
+    for (int k = 0; k < K; ++k) {
+      const auto& pr = pairs[static_cast<size_t>(k)];
+      const Rgb& f = values[static_cast<size_t>(k)];
+      const double y = (f[0] + f[1] + f[2]) / 3.0 * pr.l[2] / ymean;
+      weight[static_cast<size_t>(k)] = pr.v[2] * pr.l[2] * std::pow(y, options.radiance_power);
+      wsum += weight[static_cast<size_t>(k)];
+    }
+  }
 
   // The taps of every sample: p(v), q(h), p(l), indices into x.
   std::vector<Tap> taps(static_cast<size_t>(K) * 12);

@@ -106,12 +106,16 @@ struct DirectionPair {
 // independent, z > 0 (deterministic for a seed).
 std::vector<DirectionPair> sample_pairs(int count, uint64_t seed);
 
-enum class Weighting { Cosine, Uniform };
+// Cosine: cos(theta_v) cos(theta_l); Uniform: 1; Radiance: cos(theta_v)
+// cos(theta_l) (y cos(theta_l) / mean)^radiance_power, y the mean of f's
+// channels (the reflected radiance's share: the highlight counts most).
+enum class Weighting { Cosine, Uniform, Radiance };
 
 struct FactorOptions {
   int samples = 20000;
   uint64_t seed = 1;
-  Weighting weighting = Weighting::Cosine;  // row weight cos(theta_v) cos(theta_l), or 1
+  Weighting weighting = Weighting::Cosine;  // row weight cos(theta_v) cos(theta_l), 1, or radiance-weighted
+  double radiance_power = 1.0;              // the exponent of Weighting::Radiance
   double smoothness = 1e-3;                 // lambda of the Laplacian term (relative, see factorization.cpp)
   double ridge = 1e-7;                      // epsilon of sum x^2: fixes the log-space gauge
   double floor = 1e-4;                      // f is clamped to >= floor * mean f before the log (cosine-weighted mean)

@@ -9,7 +9,8 @@
 #           factors the satin BRDF small and fast (same BRDF parameters as
 #           scripts/figure1.sh), writes the scenes into WORK_DIR with every
 #           path pointing at WORK_DIR, and renders the five panels at 128x128
-#           into WORK_DIR/{phong,brdf,marble,wood,julia}.png.
+#           into WORK_DIR/{phong,brdf,marble,wood,julia}.png, and the satin
+#           panel's ground truth (the analytic BRDF) into WORK_DIR/brdf_analytic.png.
 #   golden  compares each panel with tests/golden/figure1/NAME.png (idiff with
 #           the thresholds below, and a PSNR floor).
 #   optimizer  builds the same artifacts with `shc build -O0` and with the
@@ -36,12 +37,14 @@ find_python() {
 
 # factor_brdfs FACTOR_BRDF WORK: the satin BRDF factors (scripts/figure1.sh's
 # BRDFs, smaller maps, fewer samples) in WORK/brdf and their scenes
-# (brdf_conditional.json, brdf_unrolled.json) in WORK/scenes. Run in SOURCE_DIR.
+# (brdf_conditional.json, brdf_unrolled.json, brdf_analytic.json) in
+# WORK/scenes. Run in SOURCE_DIR.
 factor_brdfs() {
   local factor=$1 work=$2
-  "$factor" --brdf ashikhmin-shirley --nu 8 --nv 120 --rs 0.9 0.55 0.65 --rd 0.15 0.05 0.08 --size 16 --samples 4000 \
+  local fit=(--size 16 --samples 4000 --weighting radiance --refine 3)
+  "$factor" --brdf ashikhmin-shirley --nu 8 --nv 80 --rs 0.5 0.3 0.35 --rd 0.8 0.25 0.3 "${fit[@]}" \
     -o "$work/brdf/satin_u" >"$work/factor.log"
-  "$factor" --brdf ashikhmin-shirley --nu 120 --nv 8 --rs 0.6 0.7 0.9 --rd 0.05 0.08 0.15 --size 16 --samples 4000 \
+  "$factor" --brdf ashikhmin-shirley --nu 80 --nv 8 --rs 0.35 0.4 0.5 --rd 0.2 0.35 0.7 "${fit[@]}" \
     -o "$work/brdf/satin_v" >>"$work/factor.log"
   mkdir -p "$work/scenes"
   "$python" scripts/brdf-scenes.py "$work/brdf/satin_u" "$work/brdf/satin_v" "$work/scenes"
@@ -105,9 +108,11 @@ render)
   # 3. The scenes with their artifacts in WORK_DIR.
   fig=$src/examples/scenes/figure1
   retarget_scenes "$work" "$work/scenes" phong="$fig/phong.json" marble="$fig/marble.json" \
-    wood="$fig/wood.json" julia="$fig/julia.json" brdf="$work/scenes/brdf_conditional.json"
-  # 4. The panels.
-  for name in "${panels[@]}"; do
+    wood="$fig/wood.json" julia="$fig/julia.json" brdf="$work/scenes/brdf_conditional.json" \
+    brdf_analytic="$work/scenes/brdf_analytic.json"
+  # 4. The panels, and the satin panel's ground truth (the analytic BRDF per
+  #    fragment) for figure1_independent.
+  for name in "${panels[@]}" brdf_analytic; do
     "$shc" render "$work/scenes/$name.json" --size "$size" -o "$work/$name.png" --quiet
   done
   echo "rendered ${panels[*]} ($size) into $work in $((SECONDS - start)) s"
@@ -164,12 +169,12 @@ optimizer)
   modes=(reference accurate fast half)
   # Every module of the five sources, and the scenes of run.sh's figure
   # (scripts/figure1.sh) that render them.
-  modules=(phong phong_class phong_class_dull brdf_unrolled brdf_conditional noise julia)
+  modules=(phong phong_class phong_class_dull brdf_unrolled brdf_conditional brdf_analytic noise julia)
   fig=$src/examples/scenes/figure1
   factor_brdfs "$factor" "$work"
   scenes=(phong="$fig/phong.json" marble="$fig/marble.json" wood="$fig/wood.json" julia="$fig/julia.json"
           marble_nonoise="$fig/marble_nonoise.json" brdf="$work/scenes/brdf_conditional.json"
-          brdf_unrolled="$work/scenes/brdf_unrolled.json")
+          brdf_unrolled="$work/scenes/brdf_unrolled.json" brdf_analytic="$work/scenes/brdf_analytic.json")
   failed=0
   for level in 0 1; do
     # One cached generator serves both levels (the level is an argument of its run).

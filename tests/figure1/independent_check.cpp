@@ -1,7 +1,8 @@
 // figure1_independent_check SOURCE_DIR WORK_DIR
 //
-// An independent check of two Figure 1 panels (docs/figure1-tests.md): the
-// Phong sphere (section 5.1) and the Julia set (section 5.4) evaluated per
+// An independent check of two Figure 1 panels (docs/figure1-tests.md), the
+// Phong sphere (section 5.1) and the Julia set (section 5.4), and of the
+// satin panel's ground truth (the analytic BRDF, issue 19), evaluated per
 // pixel straight from the paper's equations with GLM, from the parameters of
 // examples/scenes/figure1/{phong,julia}.json, and compared with the images
 // that shc rendered into WORK_DIR/{phong,julia}.png (figure1_test.sh render).
@@ -37,6 +38,12 @@ constexpr double kPhongP99Max = 0.04;    // 99th percentile of the absolute erro
 // are chaotic near the set's boundary, so a few pixels may differ by much.
 constexpr double kJuliaPixelTol = 2.0 / 255.0;
 constexpr double kJuliaShareMin = 0.99;  // share of the pixels that agree
+// Satin (the analytic ground truth of the factored panel, issue 19), on the
+// pixels of the disc shrunk by 2 px whose 5x5 neighbourhood lies in one
+// material square: the renderer interpolates the surface-frame view and light
+// vectors and the irradiance per vertex and writes 8 bits.
+constexpr double kSatinMeanMax = 0.003;
+constexpr double kSatinP99Max = 0.012;
 
 json read_json(const std::string& path) {
   std::ifstream f(path);
@@ -314,6 +321,149 @@ bool check_julia(const std::string& scene_path, const std::string& image_path, c
   return ok;
 }
 
+
+// ---- The satin ground truth: Ashikhmin-Shirley with Schlick's Fresnel and
+// the model's diffuse term, per material, weighted by the material maps ------
+// (docs/brdf-factorization.md; examples/shaders/satin_analytic.h evaluates
+// the same formula in the shader language.)
+glm::dvec3 ashikhmin_shirley(double nu, double nv, glm::dvec3 rs, glm::dvec3 rd, glm::dvec3 v, glm::dvec3 l) {
+  const double pi = std::numbers::pi;
+  glm::dvec3 h = glm::normalize(v + l);
+  double hk = std::max(glm::dot(h, v), 1e-6), hz = std::max(h.z, 1e-6);
+  double s2 = h.x * h.x + h.y * h.y;
+  double e = s2 > 0 ? (nu * h.x * h.x + nv * h.y * h.y) / s2 : 0.5 * (nu + nv);
+  double vz = std::max(v.z, 0.0), lz = std::max(l.z, 0.0);
+  double spec = std::sqrt((nu + 1) * (nv + 1)) / (8 * pi) * std::pow(hz, e) / (hk * std::max(std::max(vz, lz), 1e-6));
+  double schlick = std::pow(1 - hk, 5);
+  double diffuse = 28.0 / (23.0 * pi) * (1 - std::pow(1 - vz / 2, 5)) * (1 - std::pow(1 - lz / 2, 5));
+  glm::dvec3 f;
+  for (int c = 0; c < 3; ++c) f[c] = spec * (rs[c] + (1 - rs[c]) * schlick) + diffuse * rd[c] * (1 - rs[c]);
+  return f;
+}
+
+bool check_satin(const std::string& scene_path, const std::string& image_path, const std::string& expected_path) {
+  json scene = read_json(scene_path);
+  Image im = read_image(image_path);
+  const json& a = scene["attributes"];
+  float aspect = float(im.width) / float(im.height);
+  glm::mat4 modelview = matrix_of(a["modelview"], aspect);
+  glm::mat4 perspective = matrix_of(a["perspective"], aspect);
+  glm::mat4 inv_modelview = glm::inverse(modelview), inv_perspective = glm::inverse(perspective);
+  glm::dmat3 mv3 = glm::dmat3(glm::mat3(modelview));
+  glm::dvec3 light_position = glm::dvec3(vec3_of(a["light_position"]));
+  glm::dvec3 light_color = glm::dvec3(vec3_of(a["light_color"]));
+  struct Material {
+    double nu, nv;
+    glm::dvec3 rs, rd;
+    int size, squares;
+    float colors[2];
+  } mats[2];
+  for (int m = 0; m < 2; ++m) {
+    const std::string k = std::to_string(m);
+    mats[m].nu = a["as_n" + k][0].get<double>();
+    mats[m].nv = a["as_n" + k][1].get<double>();
+    mats[m].rs = glm::dvec3(vec3_of(a["as_rs" + k]));
+    mats[m].rd = glm::dvec3(vec3_of(a["as_rd" + k]));
+    const json& t = scene["textures"]["hf_mat" + k];
+    if (!t.contains("checkerboard") || t["sampler"]["filter"] != "nearest")
+      throw std::runtime_error(scene_path + ": expected nearest-filtered checkerboard material maps");
+    const json& cb = t["checkerboard"];
+    mats[m].size = cb["size"].get<int>();
+    mats[m].squares = cb["squares"].get<int>();
+    for (int i = 0; i < 2; ++i) mats[m].colors[i] = u8(cb["colors"][size_t(i)][0].get<float>());
+  }
+  // As the renderer fills a checkerboard: texel x is in square x * squares / size.
+  const double pi = std::numbers::pi;
+  auto uv_of = [&](glm::dvec3 p) {
+    double u = std::atan2(p.x, p.z) / (2 * pi);
+    if (u < 0) u += 1;
+    return glm::dvec2(u, std::acos(std::clamp(p.y, -1.0, 1.0)) / pi);
+  };
+  auto weight = [&](const Material& mt, glm::dvec2 uv) {
+    int tx = std::clamp(int(std::floor(uv.x * mt.size)), 0, mt.size - 1);
+    int ty = std::clamp(int(std::floor(uv.y * mt.size)), 0, mt.size - 1);
+    return mt.colors[(tx * mt.squares / mt.size + ty * mt.squares / mt.size) % 2];
+  };
+  auto trace = [&](double x, double y, glm::dvec3& p) {
+    glm::vec2 d = ndc(x, y, im.width, im.height);
+    glm::vec4 nr = inv_perspective * glm::vec4(d, -1.0f, 1.0f);
+    glm::dvec3 dir_view = glm::dvec3(glm::vec3(nr) / nr.w);
+    glm::dvec3 o = glm::dvec3(glm::vec3(inv_modelview * glm::vec4(0, 0, 0, 1)));
+    glm::dvec3 dir = glm::normalize(glm::dvec3(glm::vec3(inv_modelview * glm::vec4(glm::vec3(dir_view), 0.0f))));
+    double b = glm::dot(o, dir), c = glm::dot(o, o) - 1.0, disc = b * b - c;
+    if (disc < 0) return false;
+    double s = -b - std::sqrt(disc);
+    if (s <= 0) return false;
+    p = o + s * dir;
+    return true;
+  };
+  const int w = im.width, h = im.height, margin = 2;
+  // Per pixel centre: covered, and which square (-1 outside).
+  std::vector<int> square(size_t(w) * size_t(h), -1);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      glm::dvec3 p;
+      if (!trace(x + 0.5, y + 0.5, p)) continue;
+      glm::dvec2 uv = uv_of(p);
+      const Material& mt = mats[0];
+      int tx = std::clamp(int(std::floor(uv.x * mt.size)), 0, mt.size - 1);
+      int ty = std::clamp(int(std::floor(uv.y * mt.size)), 0, mt.size - 1);
+      square[size_t(y) * size_t(w) + size_t(x)] = (ty * mt.squares / mt.size) * 65536 + tx * mt.squares / mt.size;
+    }
+  auto inside = [&](int x, int y) {
+    int s0 = square[size_t(y) * size_t(w) + size_t(x)];
+    if (s0 < 0) return false;
+    for (int dy = -margin; dy <= margin; ++dy)
+      for (int dx = -margin; dx <= margin; ++dx) {
+        int xx = x + dx, yy = y + dy;
+        if (xx < 0 || yy < 0 || xx >= w || yy >= h || square[size_t(yy) * size_t(w) + size_t(xx)] != s0) return false;
+      }
+    return true;
+  };
+  Stats stats;
+  int pixels = 0;
+  std::vector<float> expected(size_t(w) * size_t(h) * 3, 0.0f);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      if (!inside(x, y)) continue;
+      glm::dvec3 p;
+      trace(x + 0.5, y + 0.5, p);
+      // The sphere's tangent along increasing u, (cos phi, 0, -sin phi), the
+      // bitangent normal x tangent (docs/scene.md), to view space as the
+      // vertex shader of 5.2.1 does; its normal is t1 x t2.
+      double phi = std::atan2(p.x, p.z);
+      glm::dvec3 n = glm::normalize(p), t1m(std::cos(phi), 0.0, -std::sin(phi));
+      glm::dvec3 t2m = glm::cross(n, t1m);
+      glm::dvec3 t1 = glm::normalize(mv3 * t1m), t2 = glm::normalize(mv3 * t2m);
+      glm::dvec3 nv = glm::normalize(glm::cross(t1, t2));
+      glm::dvec3 pv = glm::dvec3(modelview * glm::vec4(glm::vec3(p), 1.0f));
+      glm::dvec3 lvv = light_position - pv;
+      double rsq = 1.0 / glm::dot(lvv, lvv);
+      lvv *= std::sqrt(rsq);
+      glm::dvec3 ec = light_color * rsq * std::max(0.0, glm::dot(nv, lvv));
+      glm::dvec3 vvv = -glm::normalize(pv);
+      glm::dvec3 vs(glm::dot(vvv, t1), glm::dot(vvv, t2), glm::dot(vvv, nv));
+      glm::dvec3 ls(glm::dot(lvv, t1), glm::dot(lvv, t2), glm::dot(lvv, nv));
+      glm::dvec2 uv = uv_of(p);
+      glm::dvec3 L(0.0);
+      for (const Material& mt : mats) L += double(weight(mt, uv)) * ashikhmin_shirley(mt.nu, mt.nv, mt.rs, mt.rd, vs, ls);
+      L *= ec;
+      for (int c = 0; c < 3; ++c) {
+        float e = float(std::clamp(L[c], 0.0, 1.0));
+        expected[(size_t(y) * size_t(w) + size_t(x)) * 3 + size_t(c)] = e;
+        stats.errors.push_back(std::abs(double(e) - double(im.at(x, y, c))));
+      }
+      ++pixels;
+    }
+  write_image(expected_path, w, h, expected);
+  double mean = stats.mean(), p99 = stats.percentile(0.99), mx = stats.max();
+  bool ok = pixels > 0 && mean <= kSatinMeanMax && p99 <= kSatinP99Max;
+  std::printf("%s: satin (analytic): %d pixels inside the silhouette and a material square (shrunk by %d px); "
+              "|error| mean %.5f (<= %.4f), 99th percentile %.5f (<= %.4f), max %.5f\n",
+              ok ? "ok" : "FAILED", pixels, margin, mean, kSatinMeanMax, p99, kSatinP99Max, mx);
+  return ok;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -325,6 +475,8 @@ int main(int argc, char** argv) {
   try {
     bool ok = check_phong(src + "/examples/scenes/figure1/phong.json", work + "/phong.png", work + "/phong_expected.png");
     ok = check_julia(src + "/examples/scenes/figure1/julia.json", work + "/julia.png", work + "/julia_expected.png") && ok;
+    ok = check_satin(work + "/scenes/brdf_analytic.json", work + "/brdf_analytic.png", work + "/brdf_analytic_expected.png") &&
+         ok;
     return ok ? 0 : 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "figure1_independent_check: %s\n", e.what());
