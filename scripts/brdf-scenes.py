@@ -78,6 +78,21 @@ def main():
         ("analytic", "out/brdf/analytic.png", "The ground truth of the factored satin: the analytic BRDF that "
          "factor_brdf factored, evaluated per fragment (examples/shaders/satin_analytic.h)"),
     )
+    # For shc bench (scripts/bench-satin.sh): both materials in parabolic
+    # maps, or both in cube maps (examples/shaders/brdf_maps.cpp).
+    c0, p1 = j0["cube"], j1["parabolic"]
+    maps = {
+        "parabolic": ({"hf_p1": {"file": rel(os.path.join(f1, p1["p"])), "sampler": clamp},
+                       "hf_q1": {"file": rel(os.path.join(f1, p1["q"])), "sampler": clamp}}, m0["alpha"], p1["alpha"]),
+        "cube": ({"hf_p0": {"file": rel(os.path.join(f0, c0["p"])), "target": "cube"},
+                  "hf_q0": {"file": rel(os.path.join(f0, c0["q"])), "target": "cube"}}, c0["alpha"], m1["alpha"]),
+    }
+    variants += (
+        ("parabolic", "out/brdf/parabolic.png", "The factored satin with parabolic maps for both materials "
+         "(examples/shaders/brdf_maps.cpp, for shc bench)"),
+        ("cube", "out/brdf/cube.png", "The factored satin with cube maps for both materials "
+         "(examples/shaders/brdf_maps.cpp, for shc bench)"),
+    )
     for variant, output, what in variants:
         attributes = dict(common)
         textures = dict(mat)
@@ -87,11 +102,14 @@ def main():
             attributes["hf_alpha0"] = m0["alpha"]
             attributes["hf_alpha1"] = m1["alpha"]
             textures.update(factored)
+        if variant in maps:
+            textures.update(maps[variant][0])
+            attributes["hf_alpha0"], attributes["hf_alpha1"] = maps[variant][1], maps[variant][2]
         scene = {
             "description": what + ": a satin anisotropic along the tangent (material 0, parabolic maps) and one "
                            "along the bitangent (material 1, cube maps), in alternating squares. Written by "
                            "scripts/brdf-scenes.py.",
-            "artifact": rel(os.path.join(root, "out/shaders/brdf_%s.smb" % variant)),
+            "artifact": rel(os.path.join(root, "out/shaders%s/brdf_%s.smb" % ("-maps" if variant in maps else "", variant))),
             "attributes": attributes,
             "textures": textures,
             "geometry": [{"sphere": {"slices": 96, "stacks": 48}}],

@@ -6,6 +6,13 @@
 // the position, and the matching level-1 inputs) packed as u8, u16 or f32,
 // the paper's bandwidth trade (section 3). Every variant is compared with
 // the `reference` render (fp64 shading, the scene as written).
+//
+// --compare NAME=SCENE adds other shaders of the same picture (the analytic
+// satin against its factored textures, issue 19): each is rendered in the
+// default mode and with its textures stored as u8, f16 and f32, and compared
+// with the first scene's reference render. Every row also gives the texture
+// lookups and the level-1 instructions per fragment shaded, counted in one
+// more render with statistics on (not timed).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -45,6 +52,7 @@ struct Result {
   uint32_t vertex_bytes = 0, fragment_bytes = 0;
   double max_abs = 0, rmse = 0, psnr = 0, bad_share = 0;
   std::string engines[2];  // what ran levels 0 and 1 (Auto resolved)
+  double lookups_per_fragment = 0, instructions_per_fragment = 0;
 };
 
 smash::Texture convert(const smash::Texture& t, smash::TexelFormat f) {
@@ -98,6 +106,15 @@ Image render(const smash::Scene& s, smash::Precision p, smash::EngineKind engine
   for (uint32_t level : {0u, 1u}) {
     std::optional<smash::EngineKind> e = ctx.last_engine(level);
     r.engines[level] = e ? std::string(smash::engine_kind_name(*e)) : "none";
+  }
+  {  // The counts, from one render with statistics on (outside the timing).
+    o.stats = true;
+    smash::Context counted(o);
+    smash::render_scene(s, counted);
+    const smash::RenderStats& st = counted.stats();
+    const double frags = double(st.fragments_shaded);
+    r.lookups_per_fragment = frags > 0 ? double(st.texture_lookups) / frags : 0.0;
+    r.instructions_per_fragment = frags > 0 && st.levels.size() > 1 ? double(st.levels[1].instructions) / frags : 0.0;
   }
   return {ctx.framebuffer().width(), ctx.framebuffer().height(), ctx.framebuffer().color()};
 }
@@ -194,6 +211,7 @@ void add_bench_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("bench", "Measure speed against accuracy for a scene: every precision mode and storage variant");
   struct Args {
     std::string scene, modes = "reference,accurate,fast,half", csv, json, plot, size, engine = "auto";
+    std::vector<std::string> compare;
     int runs = 3, threads = 1;
     bool no_storage = false;
   };
@@ -211,24 +229,31 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--json", a->json, "Write the table as JSON");
   cmd->add_option("--plot", a->plot, "Write a plot of error against time (PNG)");
   cmd->add_flag("--no-storage", a->no_storage, "Measure only the precision modes");
+  cmd->add_option("--compare", a->compare,
+                  "Another shader of the same picture, NAME=SCENE or SCENE (repeatable): rendered in accurate mode "
+                  "and with its textures as u8, f16 and f32, compared with this scene's reference render");
   add_limit_option(cmd);
   cmd->callback([a] {
     std::optional<smash::EngineKind> engine = smash::engine_kind_from_name(a->engine);
     if (!engine)
       throw std::runtime_error("--engine '" + a->engine + "' is not an engine; use auto, interpreter or native");
-    smash::Scene base = smash::load_scene(a->scene, reader_limits());
-    if (!a->size.empty()) {
-      size_t x = a->size.find('x');
-      try {
-        if (x == std::string::npos) throw std::invalid_argument("x");
-        base.width = uint32_t(std::stoul(a->size.substr(0, x)));
-        base.height = uint32_t(std::stoul(a->size.substr(x + 1)));
-      } catch (const std::exception&) {
-        throw std::runtime_error("--size '" + a->size + "': expected WIDTHxHEIGHT, e.g. 256x256");
+    auto load = [&](const std::string& path) {
+      smash::Scene sc = smash::load_scene(path, reader_limits());
+      if (!a->size.empty()) {
+        size_t x = a->size.find('x');
+        try {
+          if (x == std::string::npos) throw std::invalid_argument("x");
+          sc.width = uint32_t(std::stoul(a->size.substr(0, x)));
+          sc.height = uint32_t(std::stoul(a->size.substr(x + 1)));
+        } catch (const std::exception&) {
+          throw std::runtime_error("--size '" + a->size + "': expected WIDTHxHEIGHT, e.g. 256x256");
+        }
+        if (sc.width < 1 || sc.height < 1 || sc.width > 16384 || sc.height > 16384)
+          throw std::runtime_error("--size '" + a->size + "': each size must be 1 to 16384");
       }
-      if (base.width < 1 || base.height < 1 || base.width > 16384 || base.height > 16384)
-        throw std::runtime_error("--size '" + a->size + "': each size must be 1 to 16384");
-    }
+      return sc;
+    };
+    smash::Scene base = load(a->scene);
     std::vector<Variant> variants{{"reference", smash::Precision::Reference, {}, {}}};
     std::stringstream ms(a->modes);
     for (std::string m; std::getline(ms, m, ',');) {
@@ -246,6 +271,18 @@ void add_bench_command(CLI::App& app) {
                                std::pair{"f32", formats::Storage::F32}})
           variants.push_back({std::string("accurate, parameters ") + name, smash::Precision::Accurate, {}, s});
     }
+    // The scenes to compare, loaded (and refused) before anything renders.
+    std::vector<std::pair<std::string, smash::Scene>> compared;
+    for (const std::string& c : a->compare) {
+      size_t eq = c.find('=');
+      std::string name = eq == std::string::npos ? fs::path(c).stem().string() : c.substr(0, eq);
+      smash::Scene other = load(eq == std::string::npos ? c : c.substr(eq + 1));
+      if (other.width != base.width || other.height != base.height)
+        throw std::runtime_error("--compare '" + c + "': " + std::to_string(other.width) + "x" +
+                                 std::to_string(other.height) + ", not the " + std::to_string(base.width) + "x" +
+                                 std::to_string(base.height) + " of " + a->scene);
+      compared.emplace_back(name, std::move(other));
+    }
     std::vector<Result> results;
     Image reference;
     for (const Variant& v : variants) {
@@ -259,6 +296,23 @@ void add_bench_command(CLI::App& app) {
       r.fragment_bytes = s.module.levels.size() > 1 ? packet_bytes(s.module.levels[1].inputs) : 0;
       results.push_back(r);
     }
+    for (auto& [name, other] : compared) {
+      std::vector<Variant> vs{{name, smash::Precision::Accurate, {}, {}}};
+      if (!a->no_storage && !other.textures.empty())
+        for (auto [tn, f] : {std::pair{"u8", smash::TexelFormat::U8}, std::pair{"f16", smash::TexelFormat::F16},
+                             std::pair{"f32", smash::TexelFormat::F32}})
+          vs.push_back({name + ", textures " + tn, smash::Precision::Accurate, f, {}});
+      for (const Variant& v : vs) {
+        smash::Scene s = apply(other, v);
+        Result r;
+        r.variant = v;
+        Image img = render(s, v.precision, *engine, uint32_t(a->threads), a->runs, r);
+        compare(reference, img, r);
+        r.vertex_bytes = packet_bytes(s.module.levels[0].outputs);
+        r.fragment_bytes = s.module.levels.size() > 1 ? packet_bytes(s.module.levels[1].inputs) : 0;
+        results.push_back(r);
+      }
+    }
     const double base_ms = results.front().median_ms;
     const double mpix = double(base.width) * base.height / 1e6;
     std::cout << a->scene << ": " << base.width << "x" << base.height << ", " << a->runs << " runs per variant, "
@@ -267,10 +321,10 @@ void add_bench_command(CLI::App& app) {
     std::cout << std::left << std::setw(30) << "variant" << std::right << std::setw(10) << "ms" << std::setw(10)
               << "Mpix/s" << std::setw(9) << "speedup" << std::setw(8) << "B/vtx" << std::setw(8) << "B/frag"
               << std::setw(10) << "max abs" << std::setw(11) << "RMSE" << std::setw(9) << "PSNR" << std::setw(9)
-              << ">1/255" << "\n";
+              << ">1/255" << std::setw(10) << "look/frag" << std::setw(11) << "instr/frag" << "\n";
     std::ostringstream csv;
     csv << "variant,median_ms,mpixels_per_s,speedup,bytes_per_vertex_packet,bytes_per_fragment_packet,max_abs,rmse,psnr_db,"
-           "share_over_1_255\n";
+           "share_over_1_255,lookups_per_fragment,instructions_per_fragment\n";
     nlohmann::json js = nlohmann::json::array();
     for (const Result& r : results) {
       double speedup = base_ms / r.median_ms;
@@ -278,14 +332,17 @@ void add_bench_command(CLI::App& app) {
                 << std::setw(10) << fixed(mpix / (r.median_ms / 1e3), 2) << std::setw(8) << fixed(speedup, 2) << "x"
                 << std::setw(8) << r.vertex_bytes << std::setw(8) << r.fragment_bytes << std::setw(10)
                 << fixed(r.max_abs, 4) << std::setw(11) << fixed(r.rmse, 6) << std::setw(9) << fixed(r.psnr, 1)
-                << std::setw(8) << fixed(100 * r.bad_share, 2) << "%\n";
+                << std::setw(8) << fixed(100 * r.bad_share, 2) << "%" << std::setw(10) << fixed(r.lookups_per_fragment, 2)
+                << std::setw(11) << fixed(r.instructions_per_fragment, 1) << "\n";
       csv << '"' << r.variant.name << "\"," << r.median_ms << "," << mpix / (r.median_ms / 1e3) << "," << speedup << ","
           << r.vertex_bytes << "," << r.fragment_bytes << "," << r.max_abs << "," << r.rmse << ","
-          << (std::isinf(r.psnr) ? std::string("inf") : std::to_string(r.psnr)) << "," << r.bad_share << "\n";
+          << (std::isinf(r.psnr) ? std::string("inf") : std::to_string(r.psnr)) << "," << r.bad_share << ","
+          << r.lookups_per_fragment << "," << r.instructions_per_fragment << "\n";
       js.push_back({{"variant", r.variant.name}, {"median_ms", r.median_ms}, {"speedup", speedup},
                     {"bytes_per_vertex_packet", r.vertex_bytes}, {"bytes_per_fragment_packet", r.fragment_bytes},
                     {"max_abs", r.max_abs}, {"rmse", r.rmse}, {"psnr_db", std::isinf(r.psnr) ? nlohmann::json(nullptr) : nlohmann::json(r.psnr)},
-                    {"share_over_1_255", r.bad_share}, {"engines", nlohmann::json::array({r.engines[0], r.engines[1]})}});
+                    {"share_over_1_255", r.bad_share}, {"lookups_per_fragment", r.lookups_per_fragment},
+                    {"instructions_per_fragment", r.instructions_per_fragment}, {"engines", nlohmann::json::array({r.engines[0], r.engines[1]})}});
     }
     if (!a->csv.empty()) write_text(a->csv, csv.str());
     if (!a->json.empty()) write_text(a->json, js.dump(2) + "\n");

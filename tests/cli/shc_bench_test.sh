@@ -44,4 +44,27 @@ if [ $? -ne 0 ] && grep -q -- "--engine 'jit' is not an engine; use auto, interp
 if [ $? -ne 0 ] && grep -q "no trusted native code for program .* level 0" "$work/err.txt"; then
   passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAILED: --engine native says it is unavailable"; cat "$work/err.txt"; fi
 check "--engine interpreter runs" bash -c "'$shc' bench '$work/julia.json' --engine interpreter --size 16x16 --runs 1 --no-storage --modes accurate | grep -q 'engine interpreter (ran: level 0 interpreter'"
+# --compare: another shader of the same picture, against this scene's reference
+# (here the same scene under another name: its row equals the accurate row).
+check "--compare runs" "$shc" bench "$work/julia.json" --size 16x16 --runs 1 --modes accurate --no-storage \
+  --compare "again=$work/julia.json" --json "$work/c.json"
+check "--compare: a row per compared scene, the same error as accurate, counts per fragment" "$python" -c "
+import json
+rows = {r['variant']: r for r in json.load(open('$work/c.json'))}
+assert set(rows) == {'reference', 'accurate', 'again'}, rows
+assert rows['again']['rmse'] == rows['accurate']['rmse'], rows
+assert rows['again']['lookups_per_fragment'] == rows['accurate']['lookups_per_fragment'] > 0, rows
+assert rows['again']['instructions_per_fragment'] > 0, rows
+"
+"$shc" bench "$work/julia.json" --size 16x16 --runs 1 --no-storage --modes accurate --compare "$work/julia.json" \
+  >"$work/compare.txt" 2>&1
+check "--compare SCENE names the row after the file" grep -q "^julia " "$work/compare.txt"
+mkdir -p "$work/small"
+"$shc" asm "$src/examples/asm/julia.sasm" -o "$work/small/j.smb" >/dev/null
+sed -e 's|"artifact": "julia.smb"|"artifact": "j.smb"|' -e 's|"resolution": \[[0-9]*, *[0-9]*\]|"resolution": [8, 8]|' \
+  "$work/julia.json" > "$work/small/small.json"
+"$shc" bench "$work/julia.json" --runs 1 --no-storage --modes accurate --compare "$work/small/small.json" \
+  >"$work/out.txt" 2>"$work/err.txt"
+if [ $? -ne 0 ] && grep -q -- "--compare '.*small.json': 8x8, not the" "$work/err.txt"; then passed=$((passed + 1)); else
+  failed=$((failed + 1)); echo "FAILED: --compare refuses another size"; cat "$work/err.txt"; fi
 summary "shc bench"
