@@ -55,6 +55,22 @@ check "factor a broad lobe" "$tool" --nu 10 --nv 10 --rs 1 --size 16 --samples 4
 check "broad lobe: parabolic error < 0.25" json_check "$out" "d['parabolic']['relative_rms_error'] < 0.25"
 check "broad lobe: cube error < 0.25" json_check "$out" "d['cube']['relative_rms_error'] < 0.25"
 
+# --weighting radiance: recorded in the JSON; with --radiance-power 0 its
+# weights are the cosine weights, so the fit is the same.
+out=$work/radiance
+check "factor with radiance weighting" "$tool" --nu 8 --nv 80 --rs 0.5 --rd 0.5 --size 16 --samples 2000 --test-samples 2000 \
+  --weighting radiance -o "$out"
+check "radiance weighting in the JSON" json_check "$out" "d['parameters']['weighting'] == 'radiance' and d['parameters']['radiance_power'] == 1 and d['parabolic']['relative_rms_error'] < 0.9"
+check "radiance power 0" "$tool" --nu 8 --nv 80 --rs 0.5 --rd 0.5 --size 16 --samples 2000 --test-samples 2000 \
+  --weighting radiance --radiance-power 0 -o "$work/radiance0"
+check "cosine weighting" "$tool" --nu 8 --nv 80 --rs 0.5 --rd 0.5 --size 16 --samples 2000 --test-samples 2000 \
+  -o "$work/cosine"
+check "radiance power 0 is the cosine fit" "$python" -c "
+import json
+a = json.load(open('$work/radiance0/factorization.json')); b = json.load(open('$work/cosine/factorization.json'))
+assert a['parabolic']['alpha'] == b['parabolic']['alpha'] and a['cube']['alpha'] == b['cube']['alpha'], (a, b)
+"
+
 # An exactly separable BRDF is recovered. Measured: parabolic 0.0074, cube 0.0122.
 out=$work/sep
 check "factor the separable BRDF" "$tool" --brdf separable --size 16 --samples 4000 --test-samples 4000 -o "$out"
