@@ -48,10 +48,10 @@ done
 "$shc" render out/scenes/brdf_conditional.json -o out/brdf/conditional.png --stats > out/brdf/conditional_stats.txt
 # The ground truth: the analytic BRDF per fragment (out/brdf/analytic.png),
 # and each material alone, analytic and factored.
-"$shc" render out/scenes/brdf_analytic.json --stats > out/brdf/analytic_stats.txt
+"$shc" render out/scenes/brdf_analytic.json --stats --allow-output-outside > out/brdf/analytic_stats.txt
 for m in 0 1; do
-  "$shc" render out/scenes/brdf_analytic_mat$m.json --quiet
-  "$shc" render out/scenes/brdf_conditional_mat$m.json --quiet
+  "$shc" render out/scenes/brdf_analytic_mat$m.json --quiet --allow-output-outside
+  "$shc" render out/scenes/brdf_conditional_mat$m.json --quiet --allow-output-outside
 done
 
 oiiotool out/figure1/phong.png out/figure1/brdf.png out/figure1/marble.png out/figure1/wood.png out/figure1/julia.png \
