@@ -21,7 +21,7 @@ corpus_of() {  # the seed files for one target
     fuzz_scene) files=(tests/fuzz/scene_seeds/*.json) ;;
     fuzz_native) files=(tests/fuzz/scene_seeds/*.json) ;;  # any bytes: they seed the program generator
     fuzz_obj) files=(tests/fuzz/obj_seeds/*.obj) ;;
-    fuzz_image) files=(tests/golden/figure1/*.png) ;;
+    fuzz_image) files=(tests/golden/figure1/*.png tests/fuzz/image_seeds/*) ;;
   esac
   printf '%s\n' "${files[@]}"
 }
@@ -35,7 +35,15 @@ for target in fuzz_smb fuzz_asm fuzz_manifest fuzz_execute fuzz_scene fuzz_obj f
   log=build-fuzz/$target.log
   timeout=10
   [ "$target" = fuzz_native ] && timeout=120  # each input runs the C++ compiler
-  if build-fuzz/tests/fuzz/$target -max_total_time="$seconds" -print_final_stats=1 -timeout="$timeout" -rss_limit_mb=2048 \
+  # Leaks inside libraries we do not build are suppressed by name
+  # (tests/fuzz/lsan.supp); matching a name inside OpenImageIO needs the
+  # full stack of the allocation, so the targets that read images unwind
+  # it slowly.
+  unwind=1
+  case $target in fuzz_image | fuzz_scene) unwind=0 ;; esac
+  if ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}fast_unwind_on_malloc=$unwind \
+     LSAN_OPTIONS=suppressions=$PWD/tests/fuzz/lsan.supp \
+     build-fuzz/tests/fuzz/$target -max_total_time="$seconds" -print_final_stats=1 -timeout="$timeout" -rss_limit_mb=2048 \
        -artifact_prefix=build-fuzz/findings/$target- "$corpus" >"$log" 2>&1; then
     execs=$(grep -o 'stat::number_of_executed_units: [0-9]*' "$log" | awk '{print $2}')
     cov=$(grep -Eo 'cov: [0-9]+' "$log" | tail -1 | awk '{print $2}')
