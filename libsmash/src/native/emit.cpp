@@ -1,6 +1,11 @@
 // The native engine's code generator (emit.h). Each instruction becomes a
 // block of loops over the gang's N lanes that computes through
-// formats/semantics and writes under the execution mask; IF, LOOP and BRK
+// formats/semantics and writes under the execution mask; a run of
+// instructions that each touch only their own lane (fusable below) becomes
+// one loop over the lanes, so the compiler keeps the run's values in
+// vector registers instead of storing and reloading every row between
+// instructions (per lane the same operations in the same order, so the
+// same bits); IF, LOOP and BRK
 // become the interpreter's handlers (unit/control_handlers.h) for one gang,
 // with gotos to the same targets the interpreter's decoder links
 // (unit/decode.cpp), so both engines take the same path lane for lane.
@@ -101,7 +106,16 @@ class LevelEmitter {
         << "; ++r)\n"
            "      for (uint32_t i = 0; i < N; ++i) R[r][i] = T(0);\n"
            "    g.begin(n, run->live ? run->live + base : nullptr);\n";
-    for (size_t pc = 0; pc < code.size(); ++pc) emit_instruction(out, pc);
+    for (size_t pc = 0; pc < code.size();) {
+      size_t end = pc;
+      while (end < code.size() && fusable(end) && (end == pc || !targets_.count(end))) ++end;
+      if (end - pc >= 2) {
+        emit_fused(out, pc, end);
+        pc = end;
+      } else {
+        emit_instruction(out, pc++);
+      }
+    }
     if (targets_.count(code.size())) out << "  I" << code.size() << ":\n";
     out << "    if (executed > run->budget) {\n      run->fault_pc = " << (code.empty() ? 0 : code.size() - 1)
         << ";\n      return SMASH_NATIVE_BUDGET_EXCEEDED;\n    }\n"
@@ -194,6 +208,91 @@ class LevelEmitter {
       out << "      if (formats::native::lanes_remain<N>(fs[" << lf << "], fc[" << lf << "])) goto "
           << label(d.if_exit) << ";\n";
     out << "      goto " << label(d.loop_end) << ";\n";
+  }
+
+  // Whether instruction pc computes each lane from that lane's registers
+  // alone, inline: no control flow, no quad neighbours, no batch call (the
+  // transcendentals' and noise's batch forms are vector code of their own).
+  bool fusable(size_t pc) const {
+    switch (level_.program.code[pc].info().cls) {
+      case OpClass::PerComponent:
+      case OpClass::Dot:
+      case OpClass::Vec3:
+      case OpClass::Effect: return true;
+      default: return false;
+    }
+  }
+
+  // Instructions [first, end), all fusable, as one loop over the lanes:
+  // each instruction reads its sources into locals, then writes, as in
+  // emit_instruction. The counters advance once for the run: no
+  // instruction in it changes the mask.
+  void emit_fused(std::ostream& out, size_t first, size_t end) {
+    if (targets_.count(first)) out << "  " << label(first) << ":\n";
+    out << "    // #" << first << "-#" << end - 1 << ", one loop over the lanes\n"
+        << "    executed += " << end - first << ";\n    lane_instructions += uint64_t(" << end - first
+        << ") * g.active;\n    for (uint32_t i = 0; i < N; ++i) {\n";
+    for (size_t pc = first; pc < end; ++pc) {
+      pc_ = pc;
+      const Instruction& in = level_.program.code[pc];
+      const formats::OpInfo& info = in.info();
+      const uint8_t mask = in.dst.mask;
+      const uint32_t dst = info.has_dst() ? row_of(in.dst.file, in.dst.index) : 0;
+      const std::vector<int> ks = register_sources(in);
+      out << "      {  // #" << pc << " " << comment_text(formats::format_instruction(in)) << "\n";
+      // v<c>: component c of the result, before the write.
+      std::vector<std::string> value(4);
+      switch (info.cls) {
+        case OpClass::PerComponent:
+          for (int c = 0; c < 4; ++c) {
+            if (!(mask >> c & 1)) continue;
+            out << "        const T v" << c << " = formats::ops::" << opcode_name(in.op) << "{}(";
+            for (size_t j = 0; j < ks.size(); ++j) out << (j ? ", " : "") << src(in, ks[j], c);
+            out << ");\n";
+            value[size_t(c)] = "v" + std::to_string(c);
+          }
+          break;
+        case OpClass::Dot: {
+          const int n0 = std::popcount(unsigned(info.source_reads(0, formats::kFullMask, in.control)));
+          const int n1 = std::popcount(unsigned(info.source_reads(1, formats::kFullMask, in.control)));
+          out << "        " << vec(in, ks[0], "a") << "\n        " << vec(in, ks[1], "b")
+              << "\n        const T v = formats::ops::dot<" << info.dot_length() << ", " << (n1 > n0 ? "true" : "false")
+              << ">([&](int c) { return a[c]; }, [&](int c) { return b[c]; });\n";
+          for (int c = 0; c < 4; ++c) value[size_t(c)] = "v";
+          break;
+        }
+        case OpClass::Vec3: {
+          const bool cross = in.op == Opcode::Xpd;
+          out << "        " << vec(in, ks[0], "a") << "\n";
+          if (cross) out << "        " << vec(in, ks[1], "b") << "\n";
+          out << "        auto A = [&](int c) { return a[c]; };\n";
+          if (cross) out << "        auto B = [&](int c) { return b[c]; };\n";
+          for (int c = 0; c < 4; ++c) {
+            if (!(mask >> c & 1)) continue;
+            out << "        const T v" << c << " = "
+                << (cross ? "formats::ops::cross(A, B, " : "formats::ops::normalize3<M>(A, ") << c << ");\n";
+            value[size_t(c)] = "v" + std::to_string(c);
+          }
+          break;
+        }
+        case OpClass::Effect:
+          out << "        g.killed[i] |= g.mask[i] & g.live[i] & (formats::ops::kills(" << src(in, ks[0], 0) << ", "
+              << src(in, ks[0], 1) << ", " << src(in, ks[0], 2) << ", " << src(in, ks[0], 3) << ") ? 1u : 0u);\n";
+          break;
+        default: throw std::logic_error("native emitter: fused an instruction that is not fusable");
+      }
+      if (info.has_dst())
+        for (int c = 0; c < 4; ++c) {
+          if (!(mask >> c & 1)) continue;
+          const std::string d = "R[" + std::to_string(dst + uint32_t(c)) + "][i]";
+          out << "        " << d << " = "
+              << (decoded_.code[pc].unmasked ? "M::store(" + value[size_t(c)] + ")"
+                                             : "g.put(i, " + value[size_t(c)] + ", " + d + ")")
+              << ";\n";
+        }
+      out << "      }\n";
+    }
+    out << "    }\n";
   }
 
   void emit_instruction(std::ostream& out, size_t pc) {

@@ -58,12 +58,15 @@ template <class M, uint32_t N> struct Gang {
     }
     update();
   }
+  // Lane i's register after a masked write of r over old: M::store(r)
+  // where the lane is active, old where not (a bitwise select).
+  T put(uint32_t i, T r, T old) const {
+    const B v = std::bit_cast<B>(M::store(r)), o = std::bit_cast<B>(old);
+    return std::bit_cast<T>((v & sel[i]) | (o & ~sel[i]));
+  }
   // d = M::store(r) where the lane is active, d where not.
   void write(T* d, const T* r) const {
-    for (uint32_t i = 0; i < N; ++i) {
-      const B v = std::bit_cast<B>(M::store(r[i])), old = std::bit_cast<B>(d[i]);
-      d[i] = std::bit_cast<T>((v & sel[i]) | (old & ~sel[i]));
-    }
+    for (uint32_t i = 0; i < N; ++i) d[i] = put(i, r[i], d[i]);
   }
   // d = M::store(r) in every lane: a write no lane outside the mask can
   // tell from a masked one (the interpreter's unmasked_writes analysis).
