@@ -26,6 +26,7 @@ add_library(smash STATIC
   src/pipeline/binning.cpp
   src/pipeline/fragment_stage.cpp
   src/pipeline/compositor.cpp
+  src/pipeline/budget.cpp
   src/pipeline/context.cpp
   src/pipeline/sm_api.cpp
   src/pipeline/geometry.cpp

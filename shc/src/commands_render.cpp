@@ -2,15 +2,14 @@
 // and writes the image.
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
-#include <condition_variable>
+#include <csignal>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
-#include <mutex>
 #include <optional>
 #include <sstream>
-#include <thread>
 
 #include "commands.h"
 #include "formats/packet.h"
@@ -22,42 +21,74 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Prints "rendering ..." on a terminal when a render outlives one second,
-// and the elapsed time when it ends; silent otherwise.
+// Ctrl-C during a render: the first SIGINT sets the flag, which the draw's
+// progress callback turns into a cancel (and the render into exit status
+// 130 without an image); a second one ends the process at once.
+std::atomic<bool> g_interrupted{false};
+static_assert(std::atomic<bool>::is_always_lock_free);
+extern "C" void on_interrupt(int) {
+  g_interrupted.store(true);
+  std::signal(SIGINT, SIG_DFL);
+}
+
+// Installs on_interrupt for the lifetime of the object.
+class InterruptHandler {
+ public:
+  InterruptHandler() : previous_(std::signal(SIGINT, on_interrupt)) { g_interrupted.store(false); }
+  ~InterruptHandler() { std::signal(SIGINT, previous_ == SIG_ERR ? SIG_DFL : previous_); }
+  InterruptHandler(const InterruptHandler&) = delete;
+  InterruptHandler& operator=(const InterruptHandler&) = delete;
+
+ private:
+  void (*previous_)(int);
+};
+
+// The draws' progress callback: cancels on Ctrl-C, and on a terminal shows
+// how far the current draw is once a render outlives one second, and the
+// elapsed time when it ends; silent otherwise.
 class Progress {
  public:
-  Progress(bool enabled, std::string what) {
-    if (!enabled) return;
-    thread_ = std::thread([this, what = std::move(what)] {
-      std::unique_lock lock(mutex_);
-      if (cv_.wait_for(lock, std::chrono::seconds(1), [this] { return done_; })) return;
-      std::cerr << "rendering " << what << "..." << std::flush;
-      shown_ = true;
-    });
+  Progress(bool show, std::string what) : show_(show), what_(std::move(what)) {}
+  bool operator()(uint64_t done, uint64_t total) {
+    if (g_interrupted.load()) return false;
+    if (!show_ || std::chrono::steady_clock::now() - start_ < std::chrono::seconds(1)) return true;
+    const int percent = total ? int(done * 100 / total) : 100;
+    if (percent != shown_percent_) {
+      std::cerr << "\rrendering " << what_ << ": " << percent << "%" << std::flush;
+      shown_percent_ = percent;
+    }
+    return true;
   }
-  ~Progress() { finish(); }
-  // Stops the indicator; prints the elapsed time if it was shown.
-  void finish() {
-    if (!thread_.joinable()) return;
-    {
-      std::lock_guard lock(mutex_);
-      done_ = true;
-    }
-    cv_.notify_all();
-    thread_.join();
-    if (shown_) {
-      double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-      std::cerr << " " << std::fixed << std::setprecision(1) << s << " s\n";
-    }
+  // Ends the indicator line, with the elapsed time, if it was shown.
+  void finish(bool completed) {
+    if (shown_percent_ < 0) return;
+    double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    std::cerr << "\rrendering " << what_ << ": " << (completed ? "done" : "stopped") << ", " << std::fixed
+              << std::setprecision(1) << s << " s\n";
+    shown_percent_ = -1;
   }
 
  private:
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-  std::thread thread_;
-  std::mutex mutex_;
-  std::condition_variable cv_;
-  bool done_ = false, shown_ = false;
+  bool show_;
+  std::string what_;
+  int shown_percent_ = -1;
 };
+
+// --budget NAME=VALUE into the context's and the scene's budgets (smash/budget.h).
+void set_budget_option(const std::string& text, smash::ContextOptions& options, smash::SceneBudgets& scene) {
+  const size_t eq = text.find('=');
+  const std::string name = text.substr(0, eq), value = eq == std::string::npos ? "" : text.substr(eq + 1);
+  if (eq == std::string::npos || value.empty() || value.size() > 19 ||
+      value.find_first_not_of("0123456789") != std::string::npos)
+    throw std::runtime_error("--budget '" + text + "': expected NAME=VALUE with a whole number, e.g. --budget "
+                             "memory_bytes=8589934592 (docs/limits.md)");
+  try {
+    smash::set_budget(&options, &scene, name, std::stoull(value));
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error("--budget '" + text + "': " + e.what());
+  }
+}
 
 void parse_size(const std::string& text, uint32_t& w, uint32_t& h) {
   auto bad = [&] {
@@ -132,6 +163,7 @@ void add_render_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("render", "Render a scene file (docs/scene.md) and write the image");
   struct Args {
     std::string scene, output, precision, size, engine = "auto", native_object;
+    std::vector<std::string> budgets, sets;
     int threads = -1;
     bool stats = false, quiet = false, allow_outside = false;
   };
@@ -153,12 +185,23 @@ void add_render_command(CLI::App& app) {
   cmd->add_flag("--quiet", a->quiet, "Print nothing but errors");
   cmd->add_flag("--allow-output-outside", a->allow_outside,
                 "Let the scene's \"output\" lie outside the scene's folder (docs/scene.md)");
+  cmd->add_option("--budget", a->budgets,
+                  "Raise or lower a budget, NAME=VALUE (repeatable): memory_bytes, draw_instructions, "
+                  "scene_vertices, scene_texture_bytes, scene_pixels (docs/limits.md)");
+  cmd->add_option("--set", a->sets,
+                  "Set an attribute, NAME=VALUE (repeatable), VALUE as the scene's \"attributes\" would hold it "
+                  "(0.5, [1,0,0], 1,0,0 or matrix helpers), checked like the scene's (docs/scene.md)");
   add_limit_option(cmd);
   cmd->callback([a] {
     std::optional<smash::EngineKind> engine = smash::engine_kind_from_name(a->engine);
     if (!engine)
       throw std::runtime_error("--engine '" + a->engine + "' is not an engine; use auto, interpreter or native");
-    smash::Scene scene = smash::load_scene(a->scene, reader_limits());
+    smash::ContextOptions options;
+    smash::SceneBudgets scene_budgets;
+    for (const std::string& b : a->budgets) set_budget_option(b, options, scene_budgets);
+    InterruptHandler interrupt;
+    smash::Scene scene = smash::load_scene(a->scene, reader_limits(), scene_budgets);
+    for (const std::string& assignment : a->sets) smash::set_scene_attribute(scene, assignment);
     if (!a->precision.empty()) {
       scene.precision = smash::precision_from_name(a->precision);
       if (!scene.precision)
@@ -179,17 +222,27 @@ void add_render_command(CLI::App& app) {
       throw std::runtime_error(out + ": the folder '" + parent.string() +
                                "' does not exist; create it first (shc render does not create folders)");
 
-    smash::ContextOptions options;
     options.precision = scene.precision.value_or(smash::Precision::Accurate);
     options.threads = scene.threads.value_or(0);
     options.stats = a->stats;
     options.engine = *engine;
     options.native_object = a->native_object;
+    Progress progress(!a->quiet && isatty(STDERR_FILENO), a->scene);
+    options.progress = [&progress](uint64_t done, uint64_t total) { return progress(done, total); };
     smash::Context ctx(options);
     auto start = std::chrono::steady_clock::now();
-    {
-      Progress progress(!a->quiet && isatty(STDERR_FILENO), a->scene);
+    try {
       smash::render_scene(scene, ctx);
+    } catch (const smash::DrawCancelled&) {
+      if (!g_interrupted.load()) throw;  // only Ctrl-C cancels: reported below
+    } catch (...) {
+      progress.finish(false);
+      throw;
+    }
+    progress.finish(!g_interrupted.load());
+    if (g_interrupted.load()) {
+      std::cerr << "shc render: interrupted (Ctrl-C); no image written\n";
+      throw Exit{130};
     }
     double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     ctx.framebuffer().write_image(out);

@@ -7,7 +7,9 @@
 
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <numbers>
+#include <thread>
 
 #include "formats/smb.h"
 #include "formats/text.h"
@@ -488,4 +490,181 @@ TEST(Api, NarrowFormsConvertToTheSameFloats) {
   };
   EXPECT_EQ(draw(true), draw(false));
   EXPECT_NE(draw(true).find("ui=(1, 0.5000076)"), std::string::npos) << draw(true);
+}
+
+// ---- budgets, progress and cancelling (docs/limits.md, "Budgets") ----------------
+
+namespace {
+
+// The Phong sphere's state with `o`, drawn with vertex arrays (one draw).
+struct PhongDraw {
+  smash::Context ctx;
+  smash::Mesh sphere = smash::make_sphere(48, 24);
+  explicit PhongDraw(smash::ContextOptions o, uint32_t size = 128) : ctx(o) {
+    ctx.bind_program(phong_module(), "phong.smb");
+    phong_scene::setup(ctx, size);
+  }
+  void draw() {
+    smash::Context::VertexArrays a;
+    a.params = {sphere.uvs, sphere.normals, sphere.positions};
+    a.components = {2, 3, 3};
+    ctx.draw_elements(formats::PrimitiveMode::Triangles, a, sphere.indices);
+  }
+};
+
+std::string budget_error(const std::function<void()>& f, const std::string& budget) {
+  try {
+    f();
+  } catch (const smash::BudgetExceeded& e) {
+    EXPECT_EQ(e.budget(), budget);
+    return e.what();
+  }
+  ADD_FAILURE() << "no BudgetExceeded";
+  return "";
+}
+
+}  // namespace
+
+// Issue 23's 16384 x 16384 render (7.2 GB before budgets) is refused by the
+// default budget before anything is allocated, with the budget and by how much.
+TEST(Budget, HugeFramebufferIsRefusedByTheDefaultMemoryBudget) {
+  smash::Context ctx;
+  ctx.set_depth_test(smash::DepthTest::Less);
+  const std::string e = budget_error([&] { ctx.set_framebuffer(16384, 16384); }, "memory_bytes");
+  EXPECT_NE(e.find("5.0 GiB (5368709120 bytes)"), std::string::npos) << e;
+  EXPECT_NE(e.find("1.0 GiB (1073741824 bytes) over the memory budget of 4.0 GiB"), std::string::npos) << e;
+  EXPECT_NE(e.find("smash_set_budget"), std::string::npos) << e;
+  EXPECT_EQ(ctx.framebuffer().width(), 0u);  // nothing was made
+  ctx.set_framebuffer(64, 64);               // the context stays usable
+  EXPECT_EQ(ctx.framebuffer().width(), 64u);
+}
+
+// Framebuffer, depth and textures count together; a texture bound to two
+// units counts once; the exact budget passes, a byte less does not.
+TEST(Budget, MemoryBudgetCountsFramebufferDepthAndTextures) {
+  const uint64_t fb = 128 * 128 * 16;  // no depth yet: setup makes it before it turns the depth test on
+  const uint64_t kd = 3 * (65536 + 16384 + 4096 + 1024 + 256 + 64 + 16 + 4 + 1);  // 256x256 u8 RGB and its MIPs
+  smash::ContextOptions o;
+  o.memory_budget = fb + kd + 3;  // + the 1x1 RGB u8 phong_ks
+  PhongDraw d(o);                 // fits exactly
+  std::string e = budget_error([&] { d.ctx.set_framebuffer(128, 128); }, "memory_bytes");  // with depth now
+  EXPECT_NE(e.find("set_framebuffer: 128x128 (16 bytes a pixel, 4 more for depth) needs 327680 bytes"),
+            std::string::npos) << e;
+  d.ctx.options().memory_budget = fb + kd + 2;
+  e = budget_error([&] { d.ctx.bind_texture("phong_kd", phong_scene::checkerboard(256, 16)); }, "memory_bytes");
+  EXPECT_NE(e.find(", 1 bytes over the memory budget of " + std::to_string(fb + kd + 2) + " bytes"),
+            std::string::npos) << e;
+
+  smash::ContextOptions once;
+  once.memory_budget = fb + kd;
+  smash::Context ctx(once);
+  ctx.bind_program(phong_module(), "phong.smb");
+  ctx.set_framebuffer(128, 128);
+  const smash::Texture shared = phong_scene::checkerboard(256, 16);
+  ctx.bind_texture("phong_kd", shared);
+  ctx.bind_texture("phong_ks", shared);  // the same image: no more bytes
+  e = budget_error([&] { ctx.bind_texture("phong_ks", phong_scene::checkerboard(256, 16)); }, "memory_bytes");
+  EXPECT_NE(e.find(std::to_string(kd) + " bytes over"), std::string::npos) << e;
+}
+
+// Issue 23's spheres of 4095 x 1023 segments: the host stream of a draw,
+// and then its shaded vertices and triangles, are checked before they are
+// made (a lowered budget stands for the GiBs).
+TEST(Budget, DrawVerticesCountAgainstTheMemoryBudget) {
+  const uint64_t state = 128 * 128 * 16 + 262143 + 3;  // the depth buffer comes with the draw
+  smash::ContextOptions o;
+  o.memory_budget = state + 50000;  // under the host stream's 70524 bytes
+  PhongDraw d(o);
+  std::string e = budget_error([&] { d.draw(); }, "memory_bytes");
+  EXPECT_NE(e.find("draw_elements: the host stream of 1223 vertices needs"), std::string::npos) << e;
+  d.ctx.options().memory_budget = state + 200000;  // the host stream and depth fit, not the 248024 bytes after
+  e = budget_error([&] { d.draw(); }, "memory_bytes");
+  EXPECT_NE(e.find("draw: its vertices and triangles needs"), std::string::npos) << e;
+  d.sphere = smash::make_sphere(8, 4);
+  d.draw();  // a smaller one fits
+}
+
+// The work budget of a draw counts lane-instructions of both levels: the
+// exact count of a draw passes and one less stops it, for every thread
+// count (the count does not depend on the threads), and the context stays
+// usable.
+TEST(BudgetThread, DrawInstructionBudgetIsExactForEveryThreadCount) {
+  smash::ContextOptions counting;
+  counting.stats = true;
+  PhongDraw measured(counting);
+  measured.draw();
+  const uint64_t work = measured.ctx.stats().levels[0].instructions + measured.ctx.stats().levels[1].instructions;
+  const std::vector<uint8_t> image = measured.ctx.framebuffer().rgba8();
+  for (uint32_t threads : {1u, 3u}) {
+    smash::ContextOptions o;
+    o.threads = threads;
+    o.draw_instruction_budget = work;
+    PhongDraw exact(o);
+    exact.draw();
+    EXPECT_EQ(exact.ctx.framebuffer().rgba8(), image) << threads;
+    o.draw_instruction_budget = work - 1;
+    PhongDraw over(o);
+    const std::string e = budget_error([&] { over.draw(); }, "draw_instructions");
+    EXPECT_NE(e.find("budget of " + std::to_string(work - 1)), std::string::npos) << e;
+    over.ctx.options().draw_instruction_budget = work;
+    over.ctx.clear({0.1f, 0.1f, 0.15f, 1.0f});
+    over.draw();
+    EXPECT_EQ(over.ctx.framebuffer().rgba8(), image) << threads;
+  }
+}
+
+// The progress callback runs on the drawing thread with done <= total, and
+// last with done == total; returning false cancels the draw, which throws
+// DrawCancelled and leaves the context usable.
+TEST(BudgetThread, ProgressRunsOnTheDrawingThreadAndCancels) {
+  for (uint32_t threads : {1u, 4u}) {
+    smash::ContextOptions o;
+    o.threads = threads;
+    std::vector<std::pair<uint64_t, uint64_t>> calls;
+    bool other_thread = false;
+    const std::thread::id drawing = std::this_thread::get_id();
+    o.progress = [&](uint64_t done, uint64_t total) {
+      other_thread = other_thread || std::this_thread::get_id() != drawing;
+      calls.push_back({done, total});
+      return true;
+    };
+    PhongDraw d(o);
+    d.draw();
+    EXPECT_FALSE(other_thread);
+    ASSERT_GE(calls.size(), 2u);  // the start and the end
+    EXPECT_EQ(calls.front().first, 0u);
+    for (auto [done, total] : calls) EXPECT_LE(done, total);
+    EXPECT_EQ(calls.back().first, calls.back().second);
+    EXPECT_GT(calls.back().second, 0u);
+
+    d.ctx.options().progress = [](uint64_t done, uint64_t) { return done > 0; };  // the first call is done = 0
+    EXPECT_THROW(d.draw(), smash::DrawCancelled);
+    d.ctx.options().progress = [](uint64_t, uint64_t) -> bool { throw std::runtime_error("host says stop"); };
+    EXPECT_THROW(d.draw(), std::runtime_error);
+    d.ctx.options().progress = nullptr;
+    d.ctx.clear({0.1f, 0.1f, 0.15f, 1.0f});
+    d.draw();
+    PhongDraw fresh({});
+    fresh.draw();
+    EXPECT_EQ(d.ctx.framebuffer().rgba8(), fresh.ctx.framebuffer().rgba8()) << threads;
+  }
+}
+
+// The names front ends use, with their ranges.
+TEST(Budget, BudgetsAreSetByName) {
+  smash::ContextOptions o;
+  smash::SceneBudgets s;
+  smash::set_budget(&o, &s, "memory_bytes", 1 << 20);
+  smash::set_budget(&o, &s, "scene_pixels", 4096);
+  EXPECT_EQ(o.memory_budget, 1u << 20);
+  EXPECT_EQ(s.pixels, 4096u);
+  EXPECT_EQ(smash::get_budget(&o, nullptr, "draw_instructions"), smash::kDefaultDrawInstructionBudget);
+  EXPECT_THROW(smash::set_budget(&o, &s, "memory_bytes", 0), std::invalid_argument);
+  EXPECT_THROW(smash::set_budget(&o, nullptr, "scene_pixels", 5), std::invalid_argument);  // not a context budget
+  try {
+    smash::set_budget(&o, &s, "memory", 5);
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("memory_bytes, draw_instructions, scene_vertices"), std::string::npos);
+  }
 }

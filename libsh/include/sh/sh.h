@@ -8,6 +8,7 @@
 #include "sh/library.h"
 #include "sh/matrix.h"
 #include "sh/shader.h"
+#include "sh/shading.h"
 #include "sh/target.h"
 #include "sh/texture.h"
 #include "sh/types.h"

@@ -28,6 +28,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -35,6 +36,7 @@
 #include <vector>
 
 #include "formats/module.h"
+#include "smash/budget.h"
 #include "smash/engine_kind.h"
 #include "smash/framebuffer.h"
 #include "smash/precision.h"
@@ -106,6 +108,27 @@ struct ContextOptions {
   enum class TraceStream : uint8_t { None, HostToVertex, VertexToRaster } trace = TraceStream::None;
   uint32_t trace_limit = 10000;
   uint64_t instruction_budget = uint64_t(1) << 20;
+  // Budgets (smash/budget.h, docs/limits.md): the bytes the context may hold
+  // (framebuffer, depth, bound textures with their MIP chains, a draw's
+  // vertices), checked before each allocation; and the lane-instructions one
+  // draw may run, both levels together (a deterministic count: whether a
+  // draw exceeds it is the same for every thread count and engine). Over
+  // either, the call throws BudgetExceeded naming it.
+  uint64_t memory_budget = kDefaultMemoryBudget;
+  uint64_t draw_instruction_budget = kDefaultDrawInstructionBudget;
+  // Progress of each draw (docs/pipeline.md, "Progress and cancelling"):
+  // called on the thread that called the draw, with the work items done and
+  // in all (tiles, or triangles with one rasterizer): first with done = 0
+  // before any fragment is shaded, then between fragment batches (and while
+  // the thread waits for the others) at most about 20 times a second, and
+  // last with done == total when the draw's work is done (that return value
+  // is ignored).
+  // Returning false (or throwing) cancels the draw: the workers stop at their
+  // next batch and the draw throws DrawCancelled (or the exception); the
+  // framebuffer then holds a partial image (each pixel as before the draw,
+  // or as some of the draw's fragments left it). It must not call into this
+  // context.
+  std::function<bool(uint64_t done, uint64_t total)> progress;
 };
 
 class Context {

@@ -23,6 +23,7 @@
 
 #include "formats/limits.h"
 #include "formats/module.h"
+#include "smash/budget.h"
 #include "smash/context.h"
 #include "smash/geometry.h"
 #include "smash/precision.h"
@@ -113,14 +114,25 @@ struct Scene {
   std::optional<uint32_t> threads;     // empty: the context's own; 0 = the cores available
   std::string output;                  // resolved against the scene's folder; empty if not given
   std::optional<SceneTolerance> tolerance;
+  SceneBudgets budgets;                // what it was read under; check_resolution uses them again
 };
 
 // Reads and checks a scene file. Throws SceneError.
 // `limits` bound the artifact it reads (docs/limits.md).
-Scene load_scene(const std::string& path, const formats::Limits& limits = {});
+// `budgets` bound what it makes in all (docs/limits.md, "Budgets").
+Scene load_scene(const std::string& path, const formats::Limits& limits = {}, const SceneBudgets& budgets = {});
 // The same from text already read; `path` names the file in messages and
 // relative paths resolve against its folder.
-Scene parse_scene(std::string_view text, const std::string& path, const formats::Limits& limits = {});
+Scene parse_scene(std::string_view text, const std::string& path, const formats::Limits& limits = {},
+                  const SceneBudgets& budgets = {});
+
+// Sets (or replaces) an attribute's value from "NAME=VALUE", as
+// `shc render --set` gives it: VALUE is what the scene's "attributes" object
+// would hold for NAME (JSON: a number, an array, rows, matrix helpers), or
+// bare numbers separated by commas ("1,0.5,0" for [1, 0.5, 0]). Checked
+// against the artifact by the scene reader's own rules; a mistake throws
+// SceneError whose JSON path reads "--set NAME".
+void set_scene_attribute(Scene& scene, std::string_view assignment);
 
 // The rule of a scene's "output" (docs/scene.md, "Where a scene writes"): a
 // scene writes only inside its own folder. Throws SceneError at /output when
@@ -129,8 +141,8 @@ Scene parse_scene(std::string_view text, const std::string& path, const formats:
 // --allow-output-outside is given). An empty output passes.
 void check_output_inside_scene_folder(const Scene& scene);
 
-// Throws SceneError at /resolution when width x height is over the scene
-// budget (docs/limits.md, "Scene budgets"); load_scene and render_scene call it.
+// Throws SceneError at /resolution when width x height is over the scene's
+// budgets.pixels (docs/limits.md, "Budgets"); load_scene and render_scene call it.
 void check_resolution(const Scene& scene);
 
 // Binds the scene's program to `ctx` (with the scene's precision and

@@ -83,6 +83,8 @@ typedef enum smash_status {
   SMASH_ERROR_MACHINE = 8,          /* the program failed at run time (instruction budget...) */
   SMASH_ERROR_INTERNAL = 9,         /* a bug in libsmash (or out of memory): please report it */
   SMASH_ERROR_BUSY = 10,            /* another thread is inside a call on the same context */
+  SMASH_ERROR_BUDGET = 11,          /* a budget of the context exceeded (smash_set_budget) */
+  SMASH_ERROR_CANCELLED = 12,       /* a draw cancelled by its progress callback */
   SMASH_STATUS_MAX_ENUM = 0x7FFFFFFF
 } smash_status;
 
@@ -385,6 +387,38 @@ SMASH_API smash_status smash_get_level_stats(smash_context* ctx, smash_level_sta
  * every vertex of smash_draw_arrays. Over smash_stats.vertices (vertices
  * shaded) it is the draws' vertex reuse. */
 SMASH_API smash_status smash_get_indices_referenced(smash_context* ctx, uint64_t* out);
+
+/* ---- budgets, progress and cancelling (docs/limits.md, "Budgets") -------- */
+
+/* The context's budgets, by name: "memory_bytes" (the bytes it may hold:
+ * framebuffer, depth, bound textures with their MIP chains, a draw's
+ * vertices; default 4 GiB, checked before each allocation) and
+ * "draw_instructions" (the lane-instructions one draw may run, vertex and
+ * fragment levels together; default 2^36; the same count for every thread
+ * count and engine). A call that would go over one fails with
+ * SMASH_ERROR_BUDGET, its message naming the budget and by how much; a draw
+ * over draw_instructions stops part way (the framebuffer then holds a
+ * partial image). An unknown name gives SMASH_ERROR_UNKNOWN_NAME, a value
+ * outside the range SMASH_ERROR_INVALID_ARGUMENT (the message has both). */
+SMASH_API smash_status smash_set_budget(smash_context* ctx, const char* name, uint64_t value);
+SMASH_API smash_status smash_get_budget(smash_context* ctx, const char* name, uint64_t* value);
+/* The name of budget `index` (0, 1, ...), NULL past the last. */
+SMASH_API const char* smash_budget_name(uint32_t index);
+
+/* A progress callback: called during each draw on the thread that called the
+ * draw, with the work items done and in all (framebuffer tiles, or triangles
+ * when one rasterizer runs): first with done = 0 before any fragment is
+ * shaded, then between fragment batches (and while that thread waits for the
+ * others) at most about 20 times a second, and last with done == total when
+ * the draw's work is done (its answer then is ignored). Return 0 to go on, anything else to
+ * cancel: the draw stops at the next batch of every thread and returns
+ * SMASH_ERROR_CANCELLED; the framebuffer then holds a partial image (each
+ * pixel as it was before the draw, or as some of the draw's fragments left
+ * it), and the context stays usable. The callback must not call functions on
+ * the same context (they would return SMASH_ERROR_BUSY). */
+typedef int (*smash_progress_fn)(void* user, uint64_t done, uint64_t total);
+/* Sets the context's callback (NULL: none); `user` is passed back as is. */
+SMASH_API smash_status smash_set_progress_callback(smash_context* ctx, smash_progress_fn callback, void* user);
 
 #ifdef __cplusplus
 } /* extern "C" */

@@ -166,6 +166,10 @@ smash_status guard(const char* fn, ContextObject* obj, Body&& body, bool draw = 
     return record(obj, SMASH_ERROR_MACHINE, fn, e.what());
   } catch (const smash::TextureError& e) {
     return record(obj, draw ? SMASH_ERROR_STATE : SMASH_ERROR_INVALID_ARGUMENT, fn, e.what());
+  } catch (const smash::BudgetExceeded& e) {
+    return record(obj, SMASH_ERROR_BUDGET, fn, e.what());
+  } catch (const smash::DrawCancelled& e) {
+    return record(obj, SMASH_ERROR_CANCELLED, fn, e.what());
   } catch (const smash::ApiError& e) {
     return record(obj, SMASH_ERROR_INVALID_ARGUMENT, fn, e.what());
   } catch (const std::bad_alloc&) {
@@ -383,6 +387,8 @@ SMASH_API const char* smash_status_name(smash_status status) {
     case SMASH_ERROR_MACHINE: return "SMASH_ERROR_MACHINE";
     case SMASH_ERROR_INTERNAL: return "SMASH_ERROR_INTERNAL";
     case SMASH_ERROR_BUSY: return "SMASH_ERROR_BUSY";
+    case SMASH_ERROR_BUDGET: return "SMASH_ERROR_BUDGET";
+    case SMASH_ERROR_CANCELLED: return "SMASH_ERROR_CANCELLED";
   }
   return "SMASH_ERROR_?";
 }
@@ -921,6 +927,49 @@ SMASH_API smash_status smash_get_indices_referenced(smash_context* ctx, uint64_t
   return with_context("smash_get_indices_referenced", ctx, [&](smash::Context& c) {
     need(out, "out");
     *out = c.stats().indices_referenced;
+  });
+}
+
+// ---- budgets, progress and cancelling ------------------------------------------------
+
+SMASH_API smash_status smash_set_budget(smash_context* ctx, const char* name, uint64_t value) {
+  return with_context("smash_set_budget", ctx, [&](smash::Context& c) {
+    std::string n = need_string(name, "name");
+    try {
+      smash::get_budget(&c.options(), nullptr, n);
+    } catch (const std::invalid_argument& e) {
+      fail(SMASH_ERROR_UNKNOWN_NAME, e.what());
+    }
+    smash::set_budget(&c.options(), nullptr, n, value);  // out of range: std::invalid_argument
+  });
+}
+
+SMASH_API smash_status smash_get_budget(smash_context* ctx, const char* name, uint64_t* value) {
+  return with_context("smash_get_budget", ctx, [&](smash::Context& c) {
+    std::string n = need_string(name, "name");
+    need(value, "value");
+    try {
+      *value = smash::get_budget(&c.options(), nullptr, n);
+    } catch (const std::invalid_argument& e) {
+      fail(SMASH_ERROR_UNKNOWN_NAME, e.what());
+    }
+  });
+}
+
+SMASH_API const char* smash_budget_name(uint32_t index) {
+  uint32_t i = 0;
+  for (const smash::BudgetInfo& b : smash::budget_table())
+    if (b.context && i++ == index) return b.name.data();  // the table's names are literals
+  return nullptr;
+}
+
+SMASH_API smash_status smash_set_progress_callback(smash_context* ctx, smash_progress_fn callback, void* user) {
+  return with_context("smash_set_progress_callback", ctx, [&](smash::Context& c) {
+    if (!callback) {
+      c.options().progress = nullptr;
+      return;
+    }
+    c.options().progress = [callback, user](uint64_t done, uint64_t total) { return callback(user, done, total) == 0; };
   });
 }
 

@@ -9,6 +9,9 @@
 //   compositor         depth test and framebuffer write, in primitive order (compositor.h)
 #include <algorithm>
 #include <array>
+#include <atomic>
+#include <chrono>
+#include <exception>
 #include <map>
 #include <numeric>
 #include <optional>
@@ -29,6 +32,7 @@
 #include "smash/context.h"
 #include "smash/host_program.h"
 #include "smash/shader_unit.h"
+#include "texture/texture_data.h"
 #include "unit/engine.h"
 
 namespace smash {
@@ -51,6 +55,114 @@ constexpr uint32_t kFragmentLanes = 256;  // lanes per fragment batch
 constexpr uint32_t kWindowBatches = 64;   // fragment batches shaded in parallel, then composited
 constexpr uint32_t kTileSize = 64;        // pixels on a side of a tile (as llvmpipe's)
 
+// Bytes of a framebuffer: RGBA float, and a float depth.
+uint64_t framebuffer_bytes(uint32_t width, uint32_t height, bool depth) {
+  return uint64_t(width) * height * (16 + (depth ? 4 : 0));
+}
+
+// Thrown by a worker that finds its draw stopped; the draw then rethrows
+// the reason DrawControl recorded.
+struct Stopped {};
+
+// What may stop a draw part way: its work budget (draw_instruction_budget)
+// and its progress callback. The first reason to stop is recorded; every
+// worker then stops at its next batch (check), and once all have, the draw
+// throws that reason (rethrow_if_stopped). Whether the budget stops a draw
+// does not depend on the threads: the lane-instructions of a whole draw are
+// the same for every thread count and engine, and the running sum exceeds
+// the budget at some point exactly when the whole would.
+class DrawControl {
+ public:
+  DrawControl(const ContextOptions& o, const std::string& program)
+      : budget_(o.draw_instruction_budget), progress_(o.progress), program_(program) {}
+
+  void check() const {
+    if (stopped_.load(std::memory_order_acquire)) throw Stopped{};
+  }
+  void stop(std::exception_ptr reason) {
+    {
+      std::lock_guard lock(mutex_);
+      if (!reason_) reason_ = std::move(reason);
+    }
+    stopped_.store(true, std::memory_order_release);
+  }
+  // Counts a batch's lane-instructions; over the budget, stops the draw.
+  void charge(uint64_t lane_instructions) {
+    const uint64_t total = work_.fetch_add(lane_instructions, std::memory_order_relaxed) + lane_instructions;
+    if (total <= budget_) return;
+    stop(std::make_exception_ptr(BudgetExceeded(
+        "draw_instructions",
+        "draw: the program '" + program_ + "' ran more lane-instructions than the draw's budget of " +
+            std::to_string(budget_) +
+            " (draw_instructions, docs/limits.md: vertex and fragment lanes of one draw together); the draw was "
+            "stopped and the framebuffer holds a partial image: raise the budget "
+            "(ContextOptions::draw_instruction_budget, smash_set_budget(ctx, \"draw_instructions\", N), "
+            "shc render --budget draw_instructions=N), or render fewer pixels or a cheaper program")));
+    throw Stopped{};
+  }
+  void set_total(uint64_t total) { total_ = total; }
+  void item_done() { done_.fetch_add(1, std::memory_order_relaxed); }
+  // On the thread that called the draw (pool worker 0) only: calls the
+  // progress callback, at most every 50 ms; cancels the draw when it says so.
+  void report(uint32_t worker) {
+    if (worker != 0 || !progress_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (reported_ && now - last_report_ < std::chrono::milliseconds(50)) return;
+    reported_ = true;
+    last_report_ = now;
+    bool go_on = false;
+    try {
+      go_on = progress_(done_.load(std::memory_order_relaxed), total_);
+    } catch (...) {
+      stop(std::current_exception());
+      throw Stopped{};
+    }
+    if (!go_on) {
+      stop(std::make_exception_ptr(DrawCancelled(
+          "draw: cancelled by the progress callback; the framebuffer holds a partial image (clear it or draw "
+          "again)")));
+      throw Stopped{};
+    }
+  }
+  // For ThreadPool::parallel_for: report() while the calling thread waits,
+  // its Stopped left to the workers, which find the draw stopped.
+  const std::function<void()>& poll() {
+    if (!poll_ && progress_) poll_ = [this] {
+      try {
+        report(0);
+      } catch (const Stopped&) {
+      }
+    };
+    return poll_;
+  }
+  // The last call, once the draw's work is done; its answer is ignored.
+  void report_done() {
+    if (!progress_) return;
+    try {
+      (void)progress_(total_, total_);
+    } catch (...) {
+    }
+  }
+  [[noreturn]] void rethrow() {
+    std::lock_guard lock(mutex_);
+    std::rethrow_exception(reason_);
+  }
+  bool stopped() const { return stopped_.load(std::memory_order_acquire); }
+
+ private:
+  const uint64_t budget_;
+  const std::function<bool(uint64_t, uint64_t)>& progress_;
+  const std::string& program_;
+  std::atomic<uint64_t> work_{0}, done_{0};
+  uint64_t total_ = 0;
+  bool reported_ = false;  // the first report is at the first batch
+  std::chrono::steady_clock::time_point last_report_;
+  std::function<void()> poll_;
+  std::atomic<bool> stopped_{false};
+  std::mutex mutex_;
+  std::exception_ptr reason_;
+};
+
 }  // namespace
 
 class Context::Impl {
@@ -70,6 +182,10 @@ class Context::Impl {
   CullMode cull = CullMode::None;
   RenderStats stats;
   detail::PacketTrace trace;
+  // The image and its bytes (texture_bytes_with_mips) of each bound texture
+  // unit, for the memory budget: a texture bound to several units counts once.
+  std::map<uint32_t, std::pair<const Texture::Data*, uint64_t>> bound_texture_bytes;
+  uint64_t primitive_held = 0;  // held_bytes() at begin(), for send_vertex's check
 
   // The stages of the bound program (made at bind; the fragment stage and
   // compositor only for a program with a fragment level).
@@ -107,6 +223,35 @@ class Context::Impl {
   uint32_t thread_count() const {
     uint32_t t = options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency());
     return std::min(t, 64u);
+  }
+
+  // ---------------------------------------------------------- memory budget
+
+  // Bytes of the bound textures, each image once, leaving out unit `except`.
+  uint64_t texture_bytes(std::optional<uint32_t> except = {}) const {
+    std::map<const Texture::Data*, uint64_t> images;
+    for (const auto& [unit, image] : bound_texture_bytes)
+      if (unit != except) images[image.first] = image.second;
+    uint64_t sum = 0;
+    for (const auto& [data, bytes] : images) sum += bytes;
+    return sum;
+  }
+  // What the context holds from call to call: framebuffer, depth, textures.
+  uint64_t framebuffer_bytes_held() const { return framebuffer_bytes(fb.width(), fb.height(), fb.has_depth()); }
+  uint64_t held_bytes() const { return framebuffer_bytes_held() + texture_bytes(); }
+
+  // Throws BudgetExceeded (memory_bytes) when `what`, needing `bytes` more
+  // than the `held` bytes, would take the context over its memory budget.
+  void require_memory(const std::string& what, uint64_t bytes, uint64_t held) const {
+    const uint64_t total = held + bytes, budget = options.memory_budget;
+    if (total <= budget) return;
+    throw BudgetExceeded("memory_bytes",
+                         what + " needs " + format_bytes(bytes) + "; with the " + format_bytes(held) +
+                             " the context holds (framebuffer, depth, bound textures) that is " + format_bytes(total) +
+                             ", " + format_bytes(total - budget) + " over the memory budget of " + format_bytes(budget) +
+                             " (memory_bytes, docs/limits.md): raise it (ContextOptions::memory_budget, "
+                             "smash_set_budget(ctx, \"memory_bytes\", N), shc render --budget memory_bytes=N) or "
+                             "use less");
   }
 
   void require_program(const char* what) const {
@@ -193,6 +338,9 @@ class Context::Impl {
       }
     }
     current.resize(in.params.size(), Vec4{0, 0, 0, 1});  // trusted mode: missing values read as (0,0,0,1)
+    if (primitive_held + (host.words() + 1 + vertex_in_plan.words) * 4 > options.memory_budget)
+      require_memory("vertex " + std::to_string(vertices_in_primitive) + ": the host stream of this primitive",
+                     (host.words() + 1 + vertex_in_plan.words) * 4, primitive_held);
     vertex_words.resize(vertex_in_plan.words);
     formats::pack_packet(in, vertex_in_plan, current, vertex_words);
     host.push({PacketType::Vertex, uint8_t(vertex_words.size()), false, 0}, vertex_words);
@@ -203,10 +351,14 @@ class Context::Impl {
 
   // ----------------------------------------------------------- fragments
 
-  // Shades one batch on pool worker `worker`.
-  void shade(detail::ShadedFragments& s, uint32_t worker) {
+  // Shades one batch on pool worker `worker`, unless the draw is stopped;
+  // counts its work against the draw's budget and reports progress.
+  void shade(detail::ShadedFragments& s, uint32_t worker, DrawControl& control) {
+    control.check();
     fragment_stage->shade(s, *fragment_units.workers[worker], {constants, &textures}, fb.width(), fb.height(),
                           options.stats);
+    control.charge(s.lane_instructions);
+    control.report(worker);
   }
 
   // Composites one shaded batch and adds its counters to `counted`.
@@ -217,8 +369,10 @@ class Context::Impl {
 
   // Shades the buffered fragment batches in parallel, then composites them
   // in the order the rasterizer produced them.
-  void drain(std::vector<detail::ShadedFragments>& window, uint32_t& used, detail::FragmentCounters& counted) {
-    pool->parallel_for(used, [&](uint32_t i, uint32_t worker) { shade(window[i], worker); });
+  void drain(std::vector<detail::ShadedFragments>& window, uint32_t& used, detail::FragmentCounters& counted,
+             DrawControl& control) {
+    pool->parallel_for(used, [&](uint32_t i, uint32_t worker) { shade(window[i], worker, control); },
+                       control.poll());
     for (uint32_t i = 0; i < used; ++i) composite(window[i], counted);
     used = 0;
   }
@@ -228,7 +382,10 @@ class Context::Impl {
     require_program("draw");
     if (module.levels.size() < 2) throw ApiError("draw: the program '" + name + "' has no fragment level");
     if (fb.width() == 0) throw ApiError("draw: no framebuffer; call set_framebuffer (smFramebuffer) first");
-    if (depth_test != DepthTest::Off) fb.ensure_depth();
+    if (depth_test != DepthTest::Off && !fb.has_depth()) {
+      require_memory("draw: the depth buffer", uint64_t(fb.width()) * fb.height() * 4, held_bytes());
+      fb.ensure_depth();
+    }
     if (!vertex_units.engine || units_precision != options.precision || pool_threads != thread_count() ||
         units_budget != options.instruction_budget || units_engine != options.engine ||
         units_native_object != options.native_object)
@@ -246,11 +403,32 @@ class Context::Impl {
     }
     const std::vector<detail::Primitive> prims = detail::read_primitives(host, std::move(host_elements));
     host_elements.clear();
-    detail::VertexCounters vertex_counted;
-    vertex_stage->run(host, vertex_units, *pool, {constants, &textures}, shaded_vertices,
-                      options.stats ? &vertex_counted : nullptr,
+    // The draw's own arrays: the host stream, the shaded vertices, and per
+    // vertex reference an element and at most a triangle (12 bytes).
+    uint64_t references = 0;
+    for (const detail::Primitive& p : prims) references += p.references();
+    require_memory("draw: its vertices and triangles",
+                   host.words() * 4 + host.packets() * uint64_t(level(0).outputs.params.size()) * 16 + references * 16,
+                   held_bytes());
+    DrawControl control(options, name);
+    detail::VertexCounters vertex_counted;  // always: the work budget counts level 0's instructions
+    vertex_stage->run(host, vertex_units, *pool, {constants, &textures}, shaded_vertices, &vertex_counted,
                       options.trace == ContextOptions::TraceStream::VertexToRaster ? &trace : nullptr);
     host.clear();
+    try {
+      control.charge(vertex_counted.level.instructions);
+      draw_fragments(prims, vertex_counted, control);
+      control.check();  // cancelled while the calling thread waited for the last items
+    } catch (const Stopped&) {
+      control.rethrow();
+    }
+    control.report_done();
+    last_engine = {vertex_units.engine->kind(), fragment_units.engine->kind()};
+  }
+
+  // The stages after the vertex stage: rasterizer, fragment stage, compositor.
+  void draw_fragments(const std::vector<detail::Primitive>& prims, const detail::VertexCounters& vertex_counted,
+                      DrawControl& control) {
     if (options.stats) {
       stats.vertices += vertex_counted.level.invocations;
       for (const detail::Primitive& p : prims) stats.indices_referenced += p.references();
@@ -292,7 +470,10 @@ class Context::Impl {
       raster_stats.resize(tiles + 1);
       std::vector<detail::FragmentCounters> item_counted(tiles + 1);
       std::vector<detail::ShadedFragments> shading(pool->size());  // per worker
+      control.set_total(tiles + 1);
+      control.report(0);  // the first call, before any fragment
       pool->parallel_for(tiles + 1, [&](uint32_t item, uint32_t worker) {
+        control.check();
         RasterConfig trc = rc;
         std::span<const uint32_t> binned = every;
         if (item == 0) {
@@ -305,17 +486,21 @@ class Context::Impl {
           trc.scissor_x1 = r.x1;
           trc.scissor_y1 = r.y1;
         }
-        if (binned.empty()) return;
-        detail::ShadedFragments& s = shading[worker];
-        Rasterizer raster(trc, nout - 1, kFragmentLanes, [&](FragmentBatch& f) {
-          std::swap(s.frags, f);
-          shade(s, worker);
-          composite(s, item_counted[item]);
-        });
-        for (uint32_t t : binned) raster.triangle(vertex(triangles[t][0]), vertex(triangles[t][1]), vertex(triangles[t][2]));
-        raster.flush();
-        raster_stats[item] = raster.stats();
-      });
+        if (!binned.empty()) {
+          detail::ShadedFragments& s = shading[worker];
+          Rasterizer raster(trc, nout - 1, kFragmentLanes, [&](FragmentBatch& f) {
+            std::swap(s.frags, f);
+            shade(s, worker, control);
+            composite(s, item_counted[item]);
+          });
+          for (uint32_t t : binned)
+            raster.triangle(vertex(triangles[t][0]), vertex(triangles[t][1]), vertex(triangles[t][2]));
+          raster.flush();
+          raster_stats[item] = raster.stats();
+        }
+        control.item_done();
+        control.report(worker);
+      }, control.poll());
       for (const detail::FragmentCounters& c : item_counted) fragment_counted += c;
     } else {
       // One rasterizer; its batches are shaded in parallel a window at a
@@ -324,13 +509,18 @@ class Context::Impl {
       uint32_t used = 0;
       Rasterizer raster(rc, nout - 1, kFragmentLanes, [&](FragmentBatch& f) {
         std::swap(window[used++].frags, f);
-        if (used == kWindowBatches) drain(window, used, fragment_counted);
+        if (used == kWindowBatches) drain(window, used, fragment_counted, control);
       });
+      uint64_t triangle_count = 0;
+      detail::assemble(prims, [&](uint32_t, uint32_t, uint32_t) { ++triangle_count; });
+      control.set_total(triangle_count);
+      control.report(0);  // the first call, before any fragment
       detail::assemble(prims, [&](uint32_t a, uint32_t b, uint32_t c) {
         raster.triangle(vertex(a), vertex(b), vertex(c));
+        control.item_done();
       });
       raster.flush();
-      drain(window, used, fragment_counted);
+      drain(window, used, fragment_counted, control);
       raster_stats.push_back(raster.stats());
     }
     if (options.stats) {
@@ -348,7 +538,6 @@ class Context::Impl {
         stats.raster.fragments_live += b.fragments_live;
       }
     }
-    last_engine = {vertex_units.engine->kind(), fragment_units.engine->kind()};
   }
 
   Precision hidden_precision = Precision::Accurate;  // the mode the hidden attributes were computed in
@@ -394,6 +583,7 @@ void Context::bind_program(const formats::Module& module, std::string name) {
   s.texture_units.clear();
   for (const auto& t : module.textures) s.texture_units[t.name] = t.unit;
   s.textures = TextureBindings();
+  s.bound_texture_bytes.clear();
   s.bound = true;
   s.recompute_hidden();
 }
@@ -456,14 +646,32 @@ void Context::bind_texture(const std::string& name, Texture texture, Sampler sam
       throw ApiError("bind_texture: '" + name + "' is a " + std::string(formats::texture_target_name(t.target)) +
                      " texture, but a " + std::string(formats::texture_target_name(texture.target())) +
                      " texture was given");
-  s.textures.bind(it->second, std::move(texture), sampler);
+  const uint32_t unit = it->second;
+  // The image counts against the memory budget unless another unit holds it.
+  const uint64_t held = s.framebuffer_bytes_held() + s.texture_bytes(unit);
+  bool elsewhere = false;
+  for (const auto& [u, image] : s.bound_texture_bytes) elsewhere = elsewhere || (u != unit && image.first == texture.data.get());
+  const uint64_t bytes = texture_bytes_with_mips(texture.target(), texture.format(), texture.channels(), texture.width(),
+                                                 texture.height(), texture.depth());
+  s.require_memory("bind_texture: the texture for '" + name + "' (" + std::to_string(texture.width()) + "x" +
+                       std::to_string(texture.height()) + "x" + std::to_string(texture.depth()) +
+                       ", its MIP chain included)",
+                   elsewhere ? 0 : bytes, held);
+  s.bound_texture_bytes[unit] = {texture.data.get(), bytes};
+  s.textures.bind(unit, std::move(texture), sampler);
 }
 
 void Context::set_framebuffer(uint32_t width, uint32_t height) {
   if (width == 0 || height == 0 || width > 16384 || height > 16384)
     throw ApiError("set_framebuffer: " + std::to_string(width) + "x" + std::to_string(height) +
                    " is outside 1..16384 on an axis");
-  impl_->fb = Framebuffer(width, height, impl_->depth_test != DepthTest::Off);
+  Impl& s = *impl_;
+  const bool depth = s.depth_test != DepthTest::Off;
+  s.require_memory("set_framebuffer: " + std::to_string(width) + "x" + std::to_string(height) +
+                       " (16 bytes a pixel" + (depth ? ", 4 more for depth)" : ")"),
+                   framebuffer_bytes(width, height, depth), s.texture_bytes());
+  s.fb = Framebuffer();  // the old one goes first: the two are never held together
+  s.fb = Framebuffer(width, height, depth);
 }
 
 void Context::clear(const std::array<float, 4>& color, float depth) { impl_->fb.clear(color, depth); }
@@ -476,6 +684,7 @@ void Context::begin(formats::PrimitiveMode mode) {
   s.require_program("begin");
   if (s.in_primitive) throw ApiError("begin: already inside begin/end; call end first");
   s.in_primitive = true;
+  s.primitive_held = s.held_bytes();
   s.mode = mode;
   s.vertices_in_primitive = 0;
   uint32_t word = uint32_t(mode);
@@ -547,6 +756,9 @@ void Context::draw_elements(formats::PrimitiveMode mode, const VertexArrays& arr
   // Without a repeated index the elements are 0, 1, 2, ...: the primitive's
   // vertices in order, which an empty element list says.
   if (sent.size() == indices.size()) elements.clear();
+  s.require_memory("draw_elements: the host stream of " + std::to_string(sent.size()) + " vertices",
+                   uint64_t(sent.size()) * (1 + s.vertex_in_plan.words) * 4 + uint64_t(elements.size()) * 4,
+                   s.held_bytes());
   begin(mode);
   try {
     for (uint32_t i : sent) {

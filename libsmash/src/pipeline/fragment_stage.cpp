@@ -92,7 +92,8 @@ void FragmentStage::shade(ShadedFragments& s, LevelWorker& worker, const Program
     }
   }
   Stats unit_stats;
-  worker.run(b, in.constants, in.textures, count ? &unit_stats : nullptr);
+  worker.run(b, in.constants, in.textures, &unit_stats);
+  s.lane_instructions = unit_stats.lane_instructions;
   s.counters = FragmentCounters{};
   if (!count) return;
   FragmentCounters& c = s.counters;

@@ -32,6 +32,7 @@ struct ShadedFragments {
   FragmentBatch frags;  // from the rasterizer
   Batch batch;          // level 1's lanes: inputs made from frags, then its outputs
   FragmentCounters counters;
+  uint64_t lane_instructions = 0;  // of the last shade, counted always (the draw's work budget)
 };
 
 class FragmentStage {
@@ -41,7 +42,7 @@ class FragmentStage {
   // Makes level 1's inputs from s.frags (varyings, then depth and pixel
   // position, each through its storage) and runs `worker` over them. The
   // framebuffer size places normalized pixel positions. Sets s.counters when
-  // `count` (written is left to the compositor).
+  // `count` (written is left to the compositor); s.lane_instructions always.
   void shade(ShadedFragments& s, LevelWorker& worker, const ProgramInputs& in, uint32_t width, uint32_t height,
              bool count) const;
 

@@ -1,5 +1,6 @@
 #include "pipeline/thread_pool.h"
 
+#include <chrono>
 #include <utility>
 
 namespace smash::detail {
@@ -53,7 +54,8 @@ void ThreadPool::work(uint32_t worker) {
   }
 }
 
-void ThreadPool::parallel_for(uint32_t items, const std::function<void(uint32_t, uint32_t)>& f) {
+void ThreadPool::parallel_for(uint32_t items, const std::function<void(uint32_t, uint32_t)>& f,
+                              const std::function<void()>& poll) {
   if (workers_.empty() || items <= 1) {
     for (uint32_t i = 0; i < items; ++i) f(i, 0);
     return;
@@ -69,7 +71,15 @@ void ThreadPool::parallel_for(uint32_t items, const std::function<void(uint32_t,
   wake_.notify_all();
   run_items(0);
   std::unique_lock lock(mutex_);
-  done_.wait(lock, [&] { return busy_ == 0 && (next_ >= items_ || error_); });
+  const auto finished = [&] { return busy_ == 0 && (next_ >= items_ || error_); };
+  if (poll) {
+    while (!done_.wait_for(lock, std::chrono::milliseconds(20), finished)) {
+      lock.unlock();
+      poll();
+      lock.lock();
+    }
+  }
+  done_.wait(lock, finished);
   // A worker that has not woken yet for this generation finds no items left.
   job_ = nullptr;
   if (error_) std::rethrow_exception(std::exchange(error_, nullptr));

@@ -19,7 +19,11 @@ class ThreadPool {
   uint32_t size() const { return uint32_t(workers_.size()) + 1; }
   // Runs f(item, worker) for item in [0, items); worker in [0, size()).
   // Rethrows the first exception a work item threw, after all have stopped.
-  void parallel_for(uint32_t items, const std::function<void(uint32_t, uint32_t)>& f);
+  // The calling thread is worker 0; when it has no item left to run but
+  // others still run, it calls `poll` (when given) about every 20 ms while
+  // it waits for them. `poll` must not throw.
+  void parallel_for(uint32_t items, const std::function<void(uint32_t, uint32_t)>& f,
+                    const std::function<void()>& poll = {});
 
  private:
   void work(uint32_t worker);

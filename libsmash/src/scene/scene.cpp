@@ -183,13 +183,10 @@ std::string quoted_list(const std::vector<std::string>& names) {
   return q.empty() ? "(none)" : join(q);
 }
 
-// What one scene may make the runtime allocate, in all (docs/limits.md,
-// "Scene budgets"), checked before each allocation: the vertices of all its
-// shapes, the bytes of all its textures with their MIP chains, and the
-// pixels of its framebuffer (after shc render's --size).
-constexpr uint64_t kMaxSceneVertices = uint64_t(1) << 23;
-constexpr uint64_t kMaxSceneTextureBytes = uint64_t(2) << 30;
-constexpr uint64_t kMaxScenePixels = uint64_t(1) << 26;
+// What one scene may make the runtime allocate, in all (SceneBudgets,
+// docs/limits.md, "Budgets"), is checked before each allocation: the
+// vertices of all its shapes, the bytes of all its textures with their MIP
+// chains, and the pixels of its framebuffer (after shc render's --size).
 
 // "N, M over the limit of L": by how much a budget is exceeded.
 std::string over_budget(uint64_t n, uint64_t limit) {
@@ -198,21 +195,23 @@ std::string over_budget(uint64_t n, uint64_t limit) {
 
 class Parser {
  public:
-  Parser(std::string file, fs::path dir) : file_(std::move(file)), dir_(std::move(dir)) {}
+  Parser(std::string file, fs::path dir, SceneBudgets budgets = {})
+      : file_(std::move(file)), dir_(std::move(dir)), budgets_(budgets) {}
 
   // Counts against the scene budgets; fails at `path` when one is exceeded.
   void charge_vertices(const std::string& path, uint64_t n) const {
     vertices_ += n;
-    if (vertices_ > kMaxSceneVertices)
-      fail(path, "the scene's shapes would have " + over_budget(vertices_, kMaxSceneVertices) +
-                     " vertices in all (the scene budget, docs/limits.md); use fewer or coarser shapes");
+    if (vertices_ > budgets_.vertices)
+      fail(path, "the scene's shapes would have " + over_budget(vertices_, budgets_.vertices) +
+                     " vertices in all (the scene budget scene_vertices, docs/limits.md); use fewer or coarser "
+                     "shapes, or raise it (shc render --budget scene_vertices=N)");
   }
   void charge_texture(const std::string& path, uint64_t bytes) const {
     texture_bytes_ += bytes;
-    if (texture_bytes_ > kMaxSceneTextureBytes)
-      fail(path, "the scene's textures would need " + over_budget(texture_bytes_, kMaxSceneTextureBytes) +
-                     " bytes in all with their MIP chains (the scene budget, docs/limits.md); use smaller or fewer "
-                     "textures");
+    if (texture_bytes_ > budgets_.texture_bytes)
+      fail(path, "the scene's textures would need " + over_budget(texture_bytes_, budgets_.texture_bytes) +
+                     " bytes in all with their MIP chains (the scene budget scene_texture_bytes, docs/limits.md); "
+                     "use smaller or fewer textures, or raise it (shc render --budget scene_texture_bytes=N)");
   }
 
   [[noreturn]] void fail(const std::string& path, const std::string& detail) const {
@@ -325,6 +324,7 @@ class Parser {
  private:
   std::string file_;
   fs::path dir_;
+  SceneBudgets budgets_;
   mutable uint64_t vertices_ = 0, texture_bytes_ = 0;
 };
 
@@ -916,7 +916,8 @@ std::string read_text(const std::string& file) {
 
 }  // namespace
 
-Scene parse_scene(std::string_view text, const std::string& path, const formats::Limits& limits) {
+Scene parse_scene(std::string_view text, const std::string& path, const formats::Limits& limits,
+                  const SceneBudgets& budgets) {
   {
     KeyChecker keys(path);
     try {
@@ -938,12 +939,13 @@ Scene parse_scene(std::string_view text, const std::string& path, const formats:
     throw SceneError(path, "", std::string("unreadable JSON: ") + e.what());
   }
   fs::path dir = fs::path(path).parent_path();
-  Parser p(path, dir);
+  Parser p(path, dir, budgets);
   p.expect_object(j, "", "a scene");
   p.check_keys(j, "", {"description", "artifact", "attributes", "textures", "geometry", "inputs", "resolution", "clear",
                        "depth_test", "cull", "precision", "threads", "output", "tolerance"});
   Scene s;
   s.file = path;
+  s.budgets = budgets;
   if (j.contains("description")) p.string(j["description"], "/description");
 
   // The artifact, and its manifest when one lies beside it.
@@ -1057,8 +1059,35 @@ Scene parse_scene(std::string_view text, const std::string& path, const formats:
   return s;
 }
 
-Scene load_scene(const std::string& path, const formats::Limits& limits) {
-  return parse_scene(read_text(path), path, limits);
+Scene load_scene(const std::string& path, const formats::Limits& limits, const SceneBudgets& budgets) {
+  return parse_scene(read_text(path), path, limits, budgets);
+}
+
+void set_scene_attribute(Scene& s, std::string_view assignment) {
+  const size_t eq = assignment.find('=');
+  const std::string name(assignment.substr(0, eq == std::string_view::npos ? assignment.size() : eq));
+  const std::string where = "--set " + name;
+  if (eq == std::string_view::npos || eq == 0)
+    throw SceneError(s.file, where, "expected NAME=VALUE, e.g. --set kd=[1,0.5,0] or --set kd=1,0.5,0");
+  const std::string_view text = assignment.substr(eq + 1);
+  json v = json::parse(text.begin(), text.end(), nullptr, false);
+  if (v.is_discarded()) {
+    // Bare numbers: "1,0.5,0" is [1, 0.5, 0].
+    const std::string wrapped = "[" + std::string(text) + "]";
+    v = json::parse(wrapped, nullptr, false);
+    if (v.is_discarded())
+      throw SceneError(s.file, where,
+                       "'" + std::string(text) + "' is neither JSON nor numbers separated by commas; give what the "
+                       "scene's \"attributes\" would hold, e.g. 0.5, [1,0,0] or {\"rotate\": ...}");
+  }
+  Parser p(s.file, fs::path(s.file).parent_path(), s.budgets);
+  SceneAttribute a = parse_attribute(p, s.module, name, v, where);
+  for (SceneAttribute& old : s.attributes)
+    if (old.name == name) {
+      old = std::move(a);
+      return;
+    }
+  s.attributes.push_back(std::move(a));
 }
 
 void check_output_inside_scene_folder(const Scene& s) {
@@ -1084,11 +1113,12 @@ void check_output_inside_scene_folder(const Scene& s) {
 
 void check_resolution(const Scene& s) {
   const uint64_t pixels = uint64_t(s.width) * s.height;
-  if (pixels > kMaxScenePixels)
+  if (pixels > s.budgets.pixels)
     throw SceneError(s.file, "/resolution",
                      std::to_string(s.width) + "x" + std::to_string(s.height) + " is " +
-                         over_budget(pixels, kMaxScenePixels) +
-                         " pixels (8192 x 8192, the scene budget, docs/limits.md); render a smaller image");
+                         over_budget(pixels, s.budgets.pixels) +
+                         " pixels (the scene budget scene_pixels, docs/limits.md; by default 8192 x 8192); render a "
+                         "smaller image, or raise it (shc render --budget scene_pixels=N)");
 }
 
 void render_scene(const Scene& s, Context& ctx) {

@@ -7,3 +7,10 @@ sh_lang_test(sh_control_test control_test.cpp)
 add_executable(sh_error_catalogue error_catalogue.cpp)
 target_link_libraries(sh_error_catalogue PRIVATE sh)
 sh_warnings(sh_error_catalogue)
+
+# The shading functions (sh/shading.h) on the machine against numpy.
+add_executable(sh_shading_eval shading_eval.cpp)
+target_link_libraries(sh_shading_eval PRIVATE sh smash)
+sh_warnings(sh_shading_eval)
+add_test(NAME sh_shading_numpy
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/shading_numpy_test.py $<TARGET_FILE:sh_shading_eval>)
