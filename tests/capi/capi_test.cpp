@@ -185,6 +185,9 @@ std::vector<std::pair<const char*, std::function<smash_status(smash_context*)>>>
   return {
       {"load", [](smash_context* c) { return smash_load(c, kPhong.c_str(), nullptr); }},
       {"set_limit", [](smash_context* c) { return smash_set_limit(c, "max_temps", 100); }},
+      {"set_budget", [](smash_context* c) { return smash_set_budget(c, "memory_bytes", 1 << 30); }},
+      {"get_budget", [](smash_context* c) { uint64_t v; return smash_get_budget(c, "memory_bytes", &v); }},
+      {"set_progress_callback", [](smash_context* c) { return smash_set_progress_callback(c, nullptr, nullptr); }},
       {"get_limit", [](smash_context* c) { uint64_t v; return smash_get_limit(c, "max_temps", &v); }},
       {"attribute_count", [](smash_context* c) { uint32_t n; return smash_attribute_count(c, &n); }},
       {"attribute_info",
@@ -1104,3 +1107,85 @@ TEST(CApi, ContextDestroyedWhileAnotherThreadCreatesAndDestroys) {
 }
 
 }  // namespace
+
+// ---- budgets, progress and cancelling (docs/limits.md) ------------------------------
+
+TEST(CApi, BudgetsByNameAndTheirErrors) {
+  Ctx ctx;
+  EXPECT_STREQ(smash_budget_name(0), "memory_bytes");
+  EXPECT_STREQ(smash_budget_name(1), "draw_instructions");
+  EXPECT_EQ(smash_budget_name(2), nullptr);
+  EXPECT_STREQ(smash_status_name(SMASH_ERROR_BUDGET), "SMASH_ERROR_BUDGET");
+  EXPECT_STREQ(smash_status_name(SMASH_ERROR_CANCELLED), "SMASH_ERROR_CANCELLED");
+  uint64_t v = 0;
+  ASSERT_EQ(smash_get_budget(ctx, "memory_bytes", &v), SMASH_OK);
+  EXPECT_EQ(v, uint64_t(4) << 30);
+  EXPECT_EQ(smash_set_budget(ctx, "memory", 1), SMASH_ERROR_UNKNOWN_NAME);
+  EXPECT_TRUE(contains(ctx.error(), "the budgets are memory_bytes, draw_instructions")) << ctx.error();
+  EXPECT_EQ(smash_set_budget(ctx, "scene_pixels", 1), SMASH_ERROR_UNKNOWN_NAME);  // a scene's, not a context's
+  EXPECT_EQ(smash_set_budget(ctx, "draw_instructions", 0), SMASH_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(smash_set_budget(ctx, nullptr, 1), SMASH_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(smash_get_budget(ctx, "memory_bytes", nullptr), SMASH_ERROR_INVALID_ARGUMENT);
+  ASSERT_EQ(smash_get_budget(ctx, "memory_bytes", &v), SMASH_OK);
+  EXPECT_EQ(v, uint64_t(4) << 30);  // unchanged by the failures
+
+  // Issue 23's 16384 x 16384: refused at once by the default budget.
+  ASSERT_EQ(smash_set_depth_test(ctx, SMASH_DEPTH_LESS), SMASH_OK);
+  EXPECT_EQ(smash_set_framebuffer(ctx, 16384, 16384), SMASH_ERROR_BUDGET);
+  EXPECT_TRUE(contains(ctx.error(), "smash_set_framebuffer: set_framebuffer: 16384x16384")) << ctx.error();
+  EXPECT_TRUE(contains(ctx.error(), "1.0 GiB (1073741824 bytes) over the memory budget of 4.0 GiB")) << ctx.error();
+  // Raised, it would be accepted; lowered, a small one is refused.
+  ASSERT_EQ(smash_set_budget(ctx, "memory_bytes", 64 * 64 * 20 - 1), SMASH_OK);
+  EXPECT_EQ(smash_set_framebuffer(ctx, 64, 64), SMASH_ERROR_BUDGET);
+  EXPECT_TRUE(contains(ctx.error(), "1 bytes over the memory budget of 81919 bytes")) << ctx.error();
+  ASSERT_EQ(smash_set_budget(ctx, "memory_bytes", 64 * 64 * 20), SMASH_OK);
+  EXPECT_EQ(smash_set_framebuffer(ctx, 64, 64), SMASH_OK) << ctx.error();
+}
+
+TEST(CApi, DrawInstructionBudget) {
+  Ctx ctx;
+  ASSERT_EQ(smash_load(ctx, kPhong.c_str(), nullptr), SMASH_OK);
+  setup_scene(ctx, 32);
+  ASSERT_EQ(smash_set_budget(ctx, "draw_instructions", 1000), SMASH_OK);
+  EXPECT_EQ(draw_sphere(ctx, sphere(16, 8)), SMASH_ERROR_BUDGET);
+  EXPECT_TRUE(contains(ctx.error(), "budget of 1000 (draw_instructions")) << ctx.error();
+  ASSERT_EQ(smash_set_budget(ctx, "draw_instructions", uint64_t(1) << 36), SMASH_OK);
+  EXPECT_EQ(draw_sphere(ctx, sphere(16, 8)), SMASH_OK) << ctx.error();
+}
+
+// The callback runs on the drawing thread; a nonzero answer cancels with
+// SMASH_ERROR_CANCELLED, and the context then draws the image it draws
+// without a callback.
+TEST(CApi, ProgressCallbackCancelsOnTheDrawingThread) {
+  for (uint32_t threads : {1u, 4u}) {
+    struct Seen {
+      std::thread::id drawing = std::this_thread::get_id();
+      bool other_thread = false;
+      uint64_t calls = 0, last_done = 0, last_total = 0;
+      int answer = 0;
+    } seen;
+    auto callback = [](void* user, uint64_t done, uint64_t total) -> int {
+      Seen& s = *static_cast<Seen*>(user);
+      s.other_thread = s.other_thread || std::this_thread::get_id() != s.drawing;
+      ++s.calls;
+      s.last_done = done;
+      s.last_total = total;
+      return s.answer;
+    };
+    Ctx ctx(threads);
+    ASSERT_EQ(smash_load(ctx, kPhong.c_str(), nullptr), SMASH_OK);
+    setup_scene(ctx, 64);
+    ASSERT_EQ(smash_set_progress_callback(ctx, callback, &seen), SMASH_OK);
+    ASSERT_EQ(draw_sphere(ctx, sphere(32, 16)), SMASH_OK) << ctx.error();
+    EXPECT_FALSE(seen.other_thread);
+    EXPECT_GE(seen.calls, 2u);
+    EXPECT_EQ(seen.last_done, seen.last_total);
+    seen.answer = 1;
+    EXPECT_EQ(draw_sphere(ctx, sphere(32, 16)), SMASH_ERROR_CANCELLED);
+    EXPECT_TRUE(contains(ctx.error(), "cancelled by the progress callback")) << ctx.error();
+    ASSERT_EQ(smash_set_progress_callback(ctx, nullptr, nullptr), SMASH_OK);
+    setup_scene(ctx, 64);
+    ASSERT_EQ(draw_sphere(ctx, sphere(32, 16)), SMASH_OK) << ctx.error();
+    EXPECT_EQ(read_rgba8(ctx), render_phong(64, 1)) << threads;
+  }
+}

@@ -691,6 +691,70 @@ TEST_F(SceneTest, SceneBudgetsAreCheckedBeforeAllocation) {
   EXPECT_THROW(smash::render_scene(s, ctx), smash::SceneError);
 }
 
+// Issue 23's sixteen spheres, with the scene budgets lowered (SceneBudgets,
+// shc render --budget) so that the case stays small: the vertices of all
+// shapes count together and the shape that goes over is named; raising the
+// budget lets the same scene load.
+TEST_F(SceneTest, LoweredSceneBudgetsAreCheckedBeforeAllocation) {
+  json j = phong();
+  j["geometry"] = json::array();
+  for (int i = 0; i < 16; ++i) j["geometry"].push_back({{"sphere", {{"slices", 15}, {"stacks", 7}}}});  // 128 vertices
+  const std::string file = write(j);
+  smash::SceneBudgets b;
+  b.vertices = 128 * 15 + 100;
+  try {
+    smash::load_scene(file, {}, b);
+    ADD_FAILURE() << "no error";
+  } catch (const smash::SceneError& e) {
+    EXPECT_EQ(e.json_path(), "/geometry/15/sphere") << e.what();
+    EXPECT_NE(std::string(e.what()).find("2048, 28 over the limit of 2020 vertices in all (the scene budget "
+                                         "scene_vertices"), std::string::npos) << e.what();
+  }
+  b.vertices = 2048;
+  EXPECT_EQ(smash::load_scene(file, {}, b).geometry.size(), 16u);
+  b.pixels = 512 * 512 - 1;
+  try {
+    smash::load_scene(file, {}, b);
+    ADD_FAILURE() << "no error";
+  } catch (const smash::SceneError& e) {
+    EXPECT_EQ(e.json_path(), "/resolution") << e.what();
+    EXPECT_NE(std::string(e.what()).find("262144, 1 over the limit of 262143 pixels"), std::string::npos) << e.what();
+  }
+}
+
+// shc render --set: the scene reader's own checks, the JSON path "--set NAME".
+TEST_F(SceneTest, SetSceneAttributeChecksLikeTheScene) {
+  smash::Scene s = load(phong());
+  smash::set_scene_attribute(s, "light_color=1,2,3");
+  smash::set_scene_attribute(s, "phong_exp=[8]");
+  smash::set_scene_attribute(s, R"(modelview={"translate": [0, 0, -4]})");
+  auto value = [&](const std::string& name) {
+    for (const auto& a : s.attributes)
+      if (a.name == name) return smash::attribute_values(a, s.width, s.height);
+    return std::vector<float>{};
+  };
+  EXPECT_EQ(value("light_color"), (std::vector<float>{1, 2, 3}));
+  EXPECT_EQ(value("phong_exp"), (std::vector<float>{8}));
+  EXPECT_EQ(value("modelview")[11], -4.0f);
+  const size_t count = s.attributes.size();
+  auto fails = [&](const std::string& assignment, const std::string& path, const std::string& detail) {
+    try {
+      smash::set_scene_attribute(s, assignment);
+      ADD_FAILURE() << assignment;
+    } catch (const smash::SceneError& e) {
+      EXPECT_EQ(e.json_path(), path) << e.what();
+      EXPECT_NE(std::string(e.what()).find(detail), std::string::npos) << e.what();
+    }
+  };
+  fails("light_color=1,2", "--set light_color", "'light_color' has 3 components, 2 values given");
+  fails("phong_exp={\"rotate\": {}}", "--set phong_exp", "matrix helpers (lookat, rotate, ...) are for matrix");
+  fails("nosuch=1", "--set nosuch", "no attribute named 'nosuch'");
+  fails("=1", "--set ", "expected NAME=VALUE");
+  fails("phong_exp=x", "--set phong_exp", "neither JSON nor numbers separated by commas");
+  EXPECT_EQ(s.attributes.size(), count);  // replaced, not added; failures change nothing
+  EXPECT_EQ(value("light_color"), (std::vector<float>{1, 2, 3}));
+}
+
 // Every scene case in tests/regression/ is answered with a SceneError, never
 // another exception.
 TEST(SceneRegression, EveryCaseIsASceneError) {

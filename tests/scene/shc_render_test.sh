@@ -139,6 +139,46 @@ check "inside its folder is fine" bash -c "mkdir -p '$work/scenes/sub' && '$shc'
 fails_with "-o into a missing folder" "the folder .*nowhere' does not exist" "$shc" render "$work/scene.json" -o "$work/nowhere/bad.png" --size 8x8
 fails_with "--size over the scene budget" "/resolution: 16384x16384 is 268435456, 201326592 over the limit of 67108864 pixels" \
   "$shc" render "$work/scene.json" -o "$work/bad.png" --size 16384x16384
+# --set: typed and checked like the scene's own values (issue 22, item 5).
+check "--set changes an attribute" bash -c "'$shc' render '$work/scene.json' -o '$work/set0.png' --size 32x32 --quiet &&
+  '$shc' render '$work/scene.json' -o '$work/set1.png' --size 32x32 --quiet --set phong_exp=4 --set light_color=9,9,9 &&
+  '$shc' render '$work/scene.json' -o '$work/set2.png' --size 32x32 --quiet --set 'light_color=[18,18,18]' &&
+  ! cmp -s '$work/set0.png' '$work/set1.png' && cmp '$work/set0.png' '$work/set2.png'"
+fails_with "--set with a wrong count" "--set light_color: 'light_color' has 3 components, 2 values given" \
+  "$shc" render "$work/scene.json" -o "$work/bad.png" --size 8x8 --set 'light_color=[1,2]'
+fails_with "--set of an unknown attribute" "--set nosuch: the program has no attribute named 'nosuch'" \
+  "$shc" render "$work/scene.json" -o "$work/bad.png" --size 8x8 --set nosuch=1
+fails_with "--set without a value" "--set phong_exp: expected NAME=VALUE" \
+  "$shc" render "$work/scene.json" -o "$work/bad.png" --size 8x8 --set phong_exp
+fails_with "--set of text" "'abc' is neither JSON nor numbers" \
+  "$shc" render "$work/scene.json" -o "$work/bad.png" --size 8x8 --set phong_exp=abc
+# --budget (issue 23, item 3; docs/limits.md "Budgets"): each names its limit.
+fails_with "--budget memory_bytes" "set_framebuffer: 64x64 .* over the memory budget of 1000 bytes \(memory_bytes" \
+  "$shc" render "$work/scene.json" -o "$work/bad.png" --size 64x64 --budget memory_bytes=1000
+fails_with "--budget of an unknown name" "'nosuch' is not a budget; the budgets are memory_bytes, draw_instructions, scene_vertices" \
+  "$shc" render "$work/scene.json" -o "$work/bad.png" --size 8x8 --budget nosuch=1
+fails_with "--budget scene_pixels" "/resolution: 1024x1024 is 1048576, 748576 over the limit of 300000 pixels \(the scene budget scene_pixels" \
+  "$shc" render "$work/scene.json" -o "$work/bad.png" --size 1024x1024 --budget scene_pixels=300000
+fails_with "16384x16384 past the scene budget meets the memory budget" \
+  "set_framebuffer: 16384x16384 .* needs 5.0 GiB .* over the memory budget of 4.0 GiB" \
+  "$shc" render "$work/scene.json" -o "$work/bad.png" --size 16384x16384 --budget scene_pixels=268435456
+# Issue 23's Julia scene near the instruction budget (c = -1 has an interior,
+# whose pixels run every iteration): the draw's work budget stops it with a
+# clear error, and Ctrl-C ends it with status 130 and no image.
+fails_with "--budget draw_instructions" "ran more lane-instructions than the draw's budget of 100000000 \(draw_instructions" \
+  "$shc" render "$work/julia_scene.json" -o "$work/bad.png" --size 256x256 --set julia_c=-1,0 --set julia_max_iter=60000 \
+  --budget draw_instructions=100000000
+rm -f "$work/bad.png"
+timeout --preserve-status -s INT 1 "$shc" render "$work/julia_scene.json" -o "$work/bad.png" --size 2048x2048 \
+  --set julia_c=-1,0 --set julia_max_iter=60000 >"$work/out.txt" 2>"$work/err.txt"
+rc=$?
+if [ $rc -eq 130 ] && grep -q "interrupted (Ctrl-C); no image written" "$work/err.txt" && [ ! -e "$work/bad.png" ]; then
+  passed=$((passed + 1))
+else
+  failed=$((failed + 1))
+  echo "FAILED: Ctrl-C (exit $rc, wanted 130, the message and no image)"
+  sed 's/^/  | /' "$work/err.txt"
+fi
 check "no temporaries left anywhere" bash -c "[ -z \"\$(find '$work' -name '*.tmp-*')\" ]"
 
 summary "shc render"

@@ -116,7 +116,7 @@ struct ContextOptions {
   // either, the call throws BudgetExceeded naming it.
   uint64_t memory_budget = kDefaultMemoryBudget;
   uint64_t draw_instruction_budget = kDefaultDrawInstructionBudget;
-  // Progress of each draw (docs/pipeline.md, "Progress and cancelling"):
+  // Progress of each draw (docs/limits.md, "Progress and cancelling"):
   // called on the thread that called the draw, with the work items done and
   // in all (tiles, or triangles with one rasterizer): first with done = 0
   // before any fragment is shaded, then between fragment batches (and while

@@ -23,7 +23,7 @@ from ._lib import LibraryNotFound, library_path
 __all__ = [
     "Context", "Texture", "Error", "InvalidHandleError", "InvalidArgumentError", "SmashIOError",
     "FormatError", "MismatchError", "UnknownNameError", "StateError", "MachineError", "InternalError",
-    "BusyError",
+    "BusyError", "BudgetError", "CancelledError", "budget_names",
     "LibraryNotFound", "Status", "Precision", "Engine", "Primitive", "DepthTest", "Cull", "TextureTarget", "TexelFormat",
     "Filter", "MipFilter", "Wrap", "version", "library_path", "limit_names",
 ]
@@ -45,6 +45,8 @@ class Status(enum.IntEnum):
     MACHINE = 8
     INTERNAL = 9
     BUSY = 10
+    BUDGET = 11
+    CANCELLED = 12
 
 
 class Precision(enum.IntEnum):
@@ -194,11 +196,22 @@ class InternalError(Error):
     pass
 
 
+class BudgetError(Error, MemoryError):
+    """A budget of the Context exceeded (SMASH_ERROR_BUDGET): the message names it ("memory_bytes",
+    "draw_instructions") and by how much; raise it with Context.set_budget (docs/limits.md)."""
+
+
+class CancelledError(Error):
+    """A draw cancelled by its progress callback (SMASH_ERROR_CANCELLED); the framebuffer holds a
+    partial image."""
+
+
 _ERRORS = {
     Status.INVALID_HANDLE: InvalidHandleError, Status.INVALID_ARGUMENT: InvalidArgumentError,
     Status.IO: SmashIOError, Status.FORMAT: FormatError, Status.MISMATCH: MismatchError,
     Status.UNKNOWN_NAME: UnknownNameError, Status.STATE: StateError, Status.MACHINE: MachineError,
     Status.INTERNAL: InternalError, Status.BUSY: BusyError,
+    Status.BUDGET: BudgetError, Status.CANCELLED: CancelledError,
 }
 
 
@@ -243,6 +256,16 @@ def limit_names() -> Tuple[str, ...]:
     lib, out = _lib.lib(), []
     while True:
         name = lib.smash_limit_name(len(out))
+        if name is None:
+            return tuple(out)
+        out.append(name.decode())
+
+
+def budget_names() -> Tuple[str, ...]:
+    """The names of the budgets Context.set_budget takes (docs/limits.md), in the library's order."""
+    lib, out = _lib.lib(), []
+    while True:
+        name = lib.smash_budget_name(len(out))
         if name is None:
             return tuple(out)
         out.append(name.decode())
@@ -610,6 +633,79 @@ class Context:
     def set_instruction_budget(self, budget: int) -> None:
         self._call("smash_set_instruction_budget", int(budget))
 
+    # -- budgets and progress (docs/limits.md, "Budgets" and "Progress and cancelling")
+    def set_budget(self, name: str, value: int) -> None:
+        """Sets a budget of this Context by name: "memory_bytes" (bytes it may hold: framebuffer,
+        depth, bound textures with their MIP chains, a draw's vertices; default 4 GiB) or
+        "draw_instructions" (lane-instructions one draw may run; default 2**36). Going over one
+        raises BudgetError; an unknown name UnknownNameError, a value out of range
+        InvalidArgumentError."""
+        try:
+            v = operator.index(value)
+        except TypeError:
+            raise InvalidArgumentError(Status.INVALID_ARGUMENT,
+                                       f"set_budget('{name}'): {value!r} is not a whole number") from None
+        if not 0 <= v < 1 << 64:  # ctypes would wrap it silently
+            raise InvalidArgumentError(Status.INVALID_ARGUMENT,
+                                       f"set_budget('{name}'): {v} is out of range; budgets are from 1 up")
+        self._call("smash_set_budget", name.encode(), v)
+
+    def budget(self, name: str) -> int:
+        """The current value of a budget (see set_budget)."""
+        v = ctypes.c_uint64()
+        self._call("smash_get_budget", name.encode(), ctypes.byref(v))
+        return v.value
+
+    @property
+    def budgets(self) -> Dict[str, int]:
+        """name -> value of every budget of this Context."""
+        return {n: self.budget(n) for n in budget_names()}
+
+    def set_progress(self, progress: Optional[Any]) -> None:
+        """Calls progress(done, total) during each later draw, on the thread that called the draw:
+        first with done == 0, then between batches at most about 20 times a second, last with
+        done == total (work items: framebuffer tiles, or triangles). Returning False cancels the
+        draw, which raises CancelledError; an exception in it cancels the draw too and is raised
+        from the draw call. None removes it. It must not call methods of this Context."""
+        if progress is None:
+            self._call("smash_set_progress_callback", _lib.PROGRESS_FN(), None)
+            self._progress = None
+            return
+
+        def trampoline(_user, done, total):
+            try:
+                return 1 if progress(int(done), int(total)) is False else 0
+            except BaseException as e:  # KeyboardInterrupt too: it cancels the draw, then is raised
+                if getattr(self, "_progress_error", None) is None:
+                    self._progress_error = e
+                return 1
+
+        fn = _lib.PROGRESS_FN(trampoline)
+        self._call("smash_set_progress_callback", fn, None)
+        self._progress = fn  # kept alive while the library holds it
+
+    def _draw(self, name: str, progress: Optional[Any], *args) -> None:
+        # A draw, with `progress` for this draw only when given; an exception its callback raised
+        # is raised here, after the library has stopped the draw.
+        previous = getattr(self, "_progress", None)
+        if progress is not None:
+            self.set_progress(progress)
+        self._progress_error = None
+        try:
+            h = self._h()
+            status = getattr(_lib.lib(), name)(h, *args)
+        finally:
+            if progress is not None:
+                if previous is None:
+                    self.set_progress(None)
+                else:
+                    self._call("smash_set_progress_callback", previous, None)
+                    self._progress = previous
+        error, self._progress_error = self._progress_error, None
+        if error is not None:
+            raise error
+        _raise(status, h)
+
     # -- drawing
     @staticmethod
     def _arrays(arrays: Iterable[Any]):
@@ -633,20 +729,24 @@ class Context:
         comps = (ctypes.c_uint32 * len(prepared))(*[a.shape[1] for a in prepared])
         return prepared, ptrs, comps, n
 
-    def draw_elements(self, primitive: Any, arrays: Sequence[Any], indices: Any) -> None:
+    def draw_elements(self, primitive: Any, arrays: Sequence[Any], indices: Any, *,
+                      progress: Optional[Any] = None) -> None:
         """Draws vertices arrays[k][indices[i]]: one (vertices, components) array per input of the vertex
-        program, in declaration order (the position last)."""
+        program, in declaration order (the position last). progress: a callable for this draw only
+        (see set_progress)."""
         prim = _enum(Primitive, primitive, "primitive")
         keep, ptrs, comps, n = self._arrays(arrays)
         idx = np.ascontiguousarray(np.asarray(indices).reshape(-1))
         if idx.size and (idx.min() < 0 or not np.issubdtype(idx.dtype, np.integer)):
             raise InvalidArgumentError(Status.INVALID_ARGUMENT, "indices must be non-negative integers")
         idx = idx.astype(np.uint32)
-        self._call("smash_draw_elements", int(prim), len(keep), ptrs, comps, n,
+        self._draw("smash_draw_elements", progress, int(prim), len(keep), ptrs, comps, n,
                    idx.ctypes.data_as(_lib.c_uint32_p), idx.size)
 
-    def draw_arrays(self, primitive: Any, arrays: Sequence[Any], first: int = 0, count: Optional[int] = None) -> None:
-        """Draws vertices first .. first + count - 1 of the arrays (count: to the end)."""
+    def draw_arrays(self, primitive: Any, arrays: Sequence[Any], first: int = 0, count: Optional[int] = None, *,
+                    progress: Optional[Any] = None) -> None:
+        """Draws vertices first .. first + count - 1 of the arrays (count: to the end). progress: a
+        callable for this draw only (see set_progress)."""
         prim = _enum(Primitive, primitive, "primitive")
         keep, ptrs, comps, n = self._arrays(arrays)
         if count is None:
@@ -655,7 +755,7 @@ class Context:
             raise InvalidArgumentError(Status.INVALID_ARGUMENT,
                                        f"draw_arrays: vertices {first}..{first + count - 1} are outside the "
                                        f"{n} vertices of the arrays")
-        self._call("smash_draw_arrays", int(prim), len(keep), ptrs, comps, int(first), int(count))
+        self._draw("smash_draw_arrays", progress, int(prim), len(keep), ptrs, comps, int(first), int(count))
 
     # -- results
     def framebuffer(self) -> np.ndarray:

@@ -15,6 +15,8 @@ c_uint32_p = ctypes.POINTER(ctypes.c_uint32)
 c_size_t_p = ctypes.POINTER(ctypes.c_size_t)
 c_int = ctypes.c_int  # C enums
 ABI_VERSION = 1
+# smash_progress_fn: int (*)(void* user, uint64_t done, uint64_t total)
+PROGRESS_FN = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_void_p, ctypes.c_uint64, ctypes.c_uint64)
 
 
 class Options(ctypes.Structure):
@@ -101,6 +103,10 @@ _PROTOTYPES = {
     "smash_last_engine": (S, [ctx_p, ctypes.c_uint32, ctypes.POINTER(c_int)]),
     "smash_set_threads": (S, [ctx_p, ctypes.c_uint32]),
     "smash_set_instruction_budget": (S, [ctx_p, ctypes.c_uint64]),
+    "smash_set_budget": (S, [ctx_p, ctypes.c_char_p, ctypes.c_uint64]),
+    "smash_get_budget": (S, [ctx_p, ctypes.c_char_p, ctypes.POINTER(ctypes.c_uint64)]),
+    "smash_budget_name": (ctypes.c_char_p, [ctypes.c_uint32]),
+    "smash_set_progress_callback": (S, [ctx_p, PROGRESS_FN, ctypes.c_void_p]),
     "smash_draw_elements": (S, [ctx_p, c_int, ctypes.c_uint32, ctypes.POINTER(c_float_p), c_uint32_p,
                                 ctypes.c_uint32, c_uint32_p, ctypes.c_size_t]),
     "smash_draw_arrays": (S, [ctx_p, c_int, ctypes.c_uint32, ctypes.POINTER(c_float_p), c_uint32_p,
