@@ -328,9 +328,17 @@ RUNTIME_ERRORS = {
     "scene-resolution": ("scene", "`\"resolution\": 512`",
         "Give `[width, height]`."),
     "scene-resolution-budget": ("scene", "`\"resolution\": [16384, 16384]` (or `shc render --size 16384x16384`)",
-        "Render at most 8192 x 8192 pixels (docs/limits.md, \"Scene budgets\")."),
+        "Render at most 8192 x 8192 pixels, or raise the budget (`shc render --budget scene_pixels=N`; "
+        "docs/limits.md, \"Budgets\")."),
     "scene-texture-budget": ("scene", "a 16384 x 16384 RGBA `f32` checkerboard (4 GiB)",
-        "Use smaller or fewer textures (2 GiB in all with their MIP chains; docs/limits.md, \"Scene budgets\")."),
+        "Use smaller or fewer textures (2 GiB in all with their MIP chains), or raise the budget "
+        "(`shc render --budget scene_texture_bytes=N`; docs/limits.md, \"Budgets\")."),
+    "scene-set-value-count": ("scene", "`shc render --set light_color=[1,2]` (`smash::set_scene_attribute`)",
+        "Give the value the scene's `\"attributes\"` would hold: here 3 numbers."),
+    "scene-set-syntax": ("scene", "`shc render --set phong_exp` (no `=`)",
+        "Write `--set NAME=VALUE`."),
+    "scene-set-value-text": ("scene", "`shc render --set phong_exp=bright`",
+        "Give numbers (`0.5`, `1,0,0`) or JSON (`[1,0,0]`, matrix helpers)."),
     "scene-clear-value-count": ("scene", "`\"clear\": [0, 0]`",
         "Give an RGB or RGBA color."),
     "scene-precision": ("scene", "`\"precision\": \"double\"`",
@@ -368,6 +376,16 @@ RUNTIME_ERRORS = {
         "Bind a texture of the target the program samples."),
     "api-framebuffer-size": ("api", "`ctx.set_framebuffer(0, 480)` (no program needed)",
         "Give a width and a height from 1 to 16384."),
+    "api-memory-budget": ("api", "`ctx.set_framebuffer(16384, 16384)` with the depth test on (no program needed): "
+        "a `smash::BudgetExceeded`",
+        "Render a smaller image, or raise `ContextOptions::memory_budget` (docs/limits.md, \"Budgets\"); nothing "
+        "was allocated."),
+    "api-draw-instruction-budget": ("api", "a draw with `ContextOptions::draw_instruction_budget = 10`: a "
+        "`smash::BudgetExceeded`",
+        "Raise `ContextOptions::draw_instruction_budget`, or draw fewer pixels or a cheaper program; the "
+        "framebuffer holds a partial image."),
+    "api-draw-cancelled": ("api", "a draw whose `ContextOptions::progress` returns false: a `smash::DrawCancelled`",
+        "The host asked for it; clear or redraw (the framebuffer holds a partial image)."),
     "api-no-framebuffer": ("api", "`smBegin(SM_TRIANGLES); smEnd();` with no framebuffer set",
         "Call `set_framebuffer` before drawing."),
     "api-no-fragment-level": ("api", "`smBegin(SM_TRIANGLES); smEnd();` with `vertex_only.smb` (a vertex level "
@@ -464,6 +482,21 @@ RUNTIME_ERRORS = {
     "capi-instruction-budget": ("capi", "`load`, `smash_set_instruction_budget(ctx, 4)`, then a draw",
         "Raise the budget (`smash_set_instruction_budget`) if the program is meant to run longer; otherwise fix "
         "the loop that never ends."),
+    "capi-memory-budget": ("capi", "`smash_set_depth_test(ctx, SMASH_DEPTH_LESS)`, then "
+        "`smash_set_framebuffer(ctx, 16384, 16384)`",
+        "Render a smaller image, or raise the budget (`smash_set_budget(ctx, \"memory_bytes\", N)`; "
+        "docs/limits.md, \"Budgets\"). Nothing was allocated."),
+    "capi-draw-instruction-budget": ("capi", "`load`, `smash_set_budget(ctx, \"draw_instructions\", 10)`, then a "
+        "draw",
+        "Raise the budget (`smash_set_budget(ctx, \"draw_instructions\", N)`), or draw fewer pixels or a cheaper "
+        "program; the framebuffer holds a partial image."),
+    "capi-draw-cancelled": ("capi", "`load`, a progress callback (`smash_set_progress_callback`) that returns 1, "
+        "then a draw",
+        "The callback asked for it; clear or redraw (the framebuffer holds a partial image)."),
+    "capi-unknown-budget": ("capi", "`smash_set_budget(ctx, \"memory\", 1 << 30)`",
+        "Use a name the message lists (`smash_budget_name` enumerates them)."),
+    "capi-budget-range": ("capi", "`smash_set_budget(ctx, \"memory_bytes\", 0)`",
+        "Give a value in the range the message names."),
     "capi-engine-unavailable": ("capi", "`load`, `smash_set_engine(ctx, SMASH_ENGINE_NATIVE)`, then a draw",
         "Build the program's native code (`shc native ARTIFACT.smb`, or `shc build`) into the per-user cache, or "
         "choose `SMASH_ENGINE_AUTO` (native code where it exists, else the interpreter) or "

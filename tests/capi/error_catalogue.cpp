@@ -233,6 +233,18 @@ void scenes() {
       m.replace(at, real.size(), g_work);
     print("scene-output-outside", m);
   }
+  // shc render --set NAME=VALUE (smash::set_scene_attribute).
+  for (const auto& [id, assignment] : std::vector<std::pair<const char*, const char*>>{
+           {"scene-set-value-count", "light_color=[1,2]"}, {"scene-set-syntax", "phong_exp"},
+           {"scene-set-value-text", "phong_exp=bright"}}) {
+    try {
+      smash::Scene scene = smash::parse_scene(base_scene().dump(), path("scene.json"));
+      smash::set_scene_attribute(scene, assignment);
+      no_error(id);
+    } catch (const smash::SceneError& e) {
+      print(id, e.what());
+    }
+  }
 }
 
 // --------------------------------------------------------- the C++ API
@@ -310,6 +322,36 @@ const std::vector<ApiTrigger>& api_triggers() {
                                                                 3, 2, 2, 2));
        }},
       {"api-framebuffer-size", [] { smash::Context().set_framebuffer(0, 480); }},
+      {"api-memory-budget",
+       [] {
+         smash::Context ctx;
+         ctx.set_depth_test(smash::DepthTest::Less);
+         ctx.set_framebuffer(16384, 16384);
+       }},
+      {"api-draw-instruction-budget",
+       [] {
+         smash::ContextOptions o;
+         o.draw_instruction_budget = 10;
+         Bound b(o);
+         b.ctx.set_framebuffer(64, 64);
+         std::vector<float> uv(6), n(9), p(9);
+         smash::Context::VertexArrays a;
+         a.params = {uv, n, p};
+         a.components = {2, 3, 3};
+         b.ctx.draw_arrays(formats::PrimitiveMode::Triangles, a, 0, 3);
+       }},
+      {"api-draw-cancelled",
+       [] {
+         smash::ContextOptions o;
+         o.progress = [](uint64_t, uint64_t) { return false; };
+         Bound b(o);
+         b.ctx.set_framebuffer(64, 64);
+         std::vector<float> uv(6), n(9), p(9);
+         smash::Context::VertexArrays a;
+         a.params = {uv, n, p};
+         a.components = {2, 3, 3};
+         b.ctx.draw_arrays(formats::PrimitiveMode::Triangles, a, 0, 3);
+       }},
       {"api-no-framebuffer",
        [] {
          Bound b;
@@ -396,6 +438,10 @@ void api() {
       t.run();
       no_error(t.id);
     } catch (const smash::ApiError& e) {
+      print(t.id, e.what());
+    } catch (const smash::BudgetExceeded& e) {
+      print(t.id, e.what());
+    } catch (const smash::DrawCancelled& e) {
       print(t.id, e.what());
     }
     smMakeCurrent(nullptr);
@@ -626,6 +672,29 @@ const std::vector<CapiTrigger>& capi_triggers() {
          Arrays a;
          return smash_draw_arrays(ctx, SMASH_TRIANGLES, 3, a.params, a.components, 0, 3);
        }},
+      {"capi-memory-budget",
+       [](smash_context*& ctx) {
+         smash_set_depth_test(ctx, SMASH_DEPTH_LESS);
+         return smash_set_framebuffer(ctx, 16384, 16384);
+       }},
+      {"capi-draw-instruction-budget",
+       [](smash_context*& ctx) {
+         load_phong(ctx);
+         smash_set_framebuffer(ctx, 64, 64);
+         smash_set_budget(ctx, "draw_instructions", 10);
+         Arrays a;
+         return smash_draw_arrays(ctx, SMASH_TRIANGLES, 3, a.params, a.components, 0, 3);
+       }},
+      {"capi-draw-cancelled",
+       [](smash_context*& ctx) {
+         load_phong(ctx);
+         smash_set_framebuffer(ctx, 64, 64);
+         smash_set_progress_callback(ctx, [](void*, uint64_t, uint64_t) { return 1; }, nullptr);
+         Arrays a;
+         return smash_draw_arrays(ctx, SMASH_TRIANGLES, 3, a.params, a.components, 0, 3);
+       }},
+      {"capi-unknown-budget", [](smash_context*& ctx) { return smash_set_budget(ctx, "memory", 1 << 30); }},
+      {"capi-budget-range", [](smash_context*& ctx) { return smash_set_budget(ctx, "memory_bytes", 0); }},
       {"capi-engine-unavailable",
        [](smash_context*& ctx) {
          load_phong(ctx);
