@@ -196,7 +196,7 @@ class InternalError(Error):
     pass
 
 
-class BudgetError(Error, MemoryError):
+class BudgetError(Error):
     """A budget of the Context exceeded (SMASH_ERROR_BUDGET): the message names it ("memory_bytes",
     "draw_instructions") and by how much; raise it with Context.set_budget (docs/limits.md)."""
 
