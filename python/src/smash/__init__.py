@@ -13,7 +13,7 @@ import ctypes
 import enum
 import operator
 import os
-from typing import Any, Dict, Iterable, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, Iterable, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -29,6 +29,8 @@ __all__ = [
 ]
 
 PathLike = Union[str, "os.PathLike[str]"]
+# progress(done, total) during a draw; False cancels it (Context.set_progress).
+ProgressCallback = Callable[[int, int], Optional[bool]]
 
 
 # ---- enums (the fixed values of smash.h) ---------------------------------------
@@ -661,7 +663,7 @@ class Context:
         """name -> value of every budget of this Context."""
         return {n: self.budget(n) for n in budget_names()}
 
-    def set_progress(self, progress: Optional[Any]) -> None:
+    def set_progress(self, progress: Optional[ProgressCallback]) -> None:
         """Calls progress(done, total) during each later draw, on the thread that called the draw:
         first with done == 0, then between batches at most about 20 times a second, last with
         done == total (work items: framebuffer tiles, or triangles). Returning False cancels the
@@ -684,7 +686,7 @@ class Context:
         self._call("smash_set_progress_callback", fn, None)
         self._progress = fn  # kept alive while the library holds it
 
-    def _draw(self, name: str, progress: Optional[Any], *args) -> None:
+    def _draw(self, name: str, progress: Optional[ProgressCallback], *args) -> None:
         # A draw, with `progress` for this draw only when given; an exception its callback raised
         # is raised here, after the library has stopped the draw.
         previous = getattr(self, "_progress", None)
@@ -730,7 +732,7 @@ class Context:
         return prepared, ptrs, comps, n
 
     def draw_elements(self, primitive: Any, arrays: Sequence[Any], indices: Any, *,
-                      progress: Optional[Any] = None) -> None:
+                      progress: Optional[ProgressCallback] = None) -> None:
         """Draws vertices arrays[k][indices[i]]: one (vertices, components) array per input of the vertex
         program, in declaration order (the position last). progress: a callable for this draw only
         (see set_progress)."""
@@ -744,7 +746,7 @@ class Context:
                    idx.ctypes.data_as(_lib.c_uint32_p), idx.size)
 
     def draw_arrays(self, primitive: Any, arrays: Sequence[Any], first: int = 0, count: Optional[int] = None, *,
-                    progress: Optional[Any] = None) -> None:
+                    progress: Optional[ProgressCallback] = None) -> None:
         """Draws vertices first .. first + count - 1 of the arrays (count: to the end). progress: a
         callable for this draw only (see set_progress)."""
         prim = _enum(Primitive, primitive, "primitive")
