@@ -120,6 +120,11 @@ template <class P> struct ChunkState {
   uint32_t in_loop = 0;   // lanes still in the compacting loop being run
   GroupMask groups = 0;   // bit g: group g has an active lane
   GroupMask full = 0;     // bit g: every lane of group g is active
+  // Active lanes, kept by update_mask: the statistics and the per-draw work
+  // budget add it at every instruction, so it must not cost a count of W
+  // lanes each time.
+  uint32_t active = 0;
+  std::array<uint32_t, W / G> group_active{};
   std::array<Bits, W> select{};  // mask as all-ones / all-zeros words of T's width
   TextureUnits* textures = nullptr;
   Stats* stats = nullptr;  // when the run gathers statistics
@@ -131,12 +136,15 @@ template <class P> struct ChunkState {
   void update_mask(GroupMask changed = kAllGroups) {
     for (GroupMask g = changed; g; g &= g - 1) {
       const uint32_t k = uint32_t(std::countr_zero(g)), l0 = k * G;
-      uint32_t any = 0, all = 1;
+      uint32_t any = 0, all = 1, count = 0;
       for (uint32_t i = 0; i < G; ++i) {
         any |= mask[l0 + i];
         all &= mask[l0 + i];
+        count += mask[l0 + i];
         select[l0 + i] = Bits(0) - Bits(mask[l0 + i]);
       }
+      active = active - group_active[k] + count;
+      group_active[k] = count;
       groups = (groups & ~(GroupMask(1) << k)) | (GroupMask(any) << k);
       full = (full & ~(GroupMask(1) << k)) | (GroupMask(all) << k);
     }

@@ -138,7 +138,7 @@ template <class P> class Executor final : public LevelWorker {
       if (++executed > budget) budget_exceeded(pc);
       if constexpr (kStats) {
         ++m_.stats->instructions;
-        m_.stats->lane_instructions += count_lanes(m_.mask);
+        m_.stats->lane_instructions += m_.active;
       }
       pc = I.handler(m_, I, pc);
     }

@@ -51,7 +51,7 @@ template <class P, bool kProjective, int kSources>
 size_t lookup(ChunkState<P>& m, const BoundInstruction<P>& I, size_t pc) {
   using T = typename P::T;
   constexpr bool kExplicit = kSources == 3, kBias = kSources == 2;
-  if (m.stats) m.stats->texture_lookups += count_lanes(m.mask);
+  if (m.stats) m.stats->texture_lookups += m.active;
   const auto target = formats::TextureTarget(I.control);
   const LookupRows rows(m.lookup.data());
   lookup_coordinates<P, kProjective>(I.s[0], uint32_t(formats::texture_target_dims(target)), rows);
