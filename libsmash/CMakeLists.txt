@@ -27,6 +27,7 @@ add_library(smash STATIC
   src/pipeline/fragment_stage.cpp
   src/pipeline/compositor.cpp
   src/pipeline/context.cpp
+  src/pipeline/shader_trace.cpp
   src/pipeline/sm_api.cpp
   src/pipeline/geometry.cpp
   src/scene/scene.cpp

@@ -17,6 +17,10 @@ void add_render_command(CLI::App& app);
 void add_build_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
 void add_native_command(CLI::App& app);
+void add_trace_command(CLI::App& app);
+
+// --size WIDTHxHEIGHT (shc render, shc trace); throws naming the option.
+void parse_size(const std::string& text, uint32_t& w, uint32_t& h);
 
 // The .smb reader's limits (docs/limits.md), as --limit NAME=VALUE sets them.
 formats::Limits& reader_limits();

@@ -59,22 +59,6 @@ class Progress {
   bool done_ = false, shown_ = false;
 };
 
-void parse_size(const std::string& text, uint32_t& w, uint32_t& h) {
-  auto bad = [&] {
-    return std::runtime_error("--size '" + text + "': expected WIDTHxHEIGHT, e.g. 512x512, each 1 to 16384");
-  };
-  size_t x = text.find('x');
-  if (x == std::string::npos || x == 0 || x + 1 == text.size()) throw bad();
-  auto number = [&](const std::string& s) {
-    if (s.size() > 5 || s.find_first_not_of("0123456789") != std::string::npos) throw bad();
-    unsigned long v = std::stoul(s);
-    if (v < 1 || v > 16384) throw bad();
-    return uint32_t(v);
-  };
-  w = number(text.substr(0, x));
-  h = number(text.substr(x + 1));
-}
-
 uint32_t packet_bytes(const formats::PacketLayout& layout) { return 4 * (1 + formats::plan_layout(layout).words); }
 
 void print_stats(const smash::Context& ctx, const smash::Scene& scene, std::ostream& out) {
@@ -127,6 +111,22 @@ void print_stats(const smash::Context& ctx, const smash::Scene& scene, std::ostr
 }
 
 }  // namespace
+
+void parse_size(const std::string& text, uint32_t& w, uint32_t& h) {
+  auto bad = [&] {
+    return std::runtime_error("--size '" + text + "': expected WIDTHxHEIGHT, e.g. 512x512, each 1 to 16384");
+  };
+  size_t x = text.find('x');
+  if (x == std::string::npos || x == 0 || x + 1 == text.size()) throw bad();
+  auto number = [&](const std::string& s) {
+    if (s.size() > 5 || s.find_first_not_of("0123456789") != std::string::npos) throw bad();
+    unsigned long v = std::stoul(s);
+    if (v < 1 || v > 16384) throw bad();
+    return uint32_t(v);
+  };
+  w = number(text.substr(0, x));
+  h = number(text.substr(x + 1));
+}
 
 void add_render_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("render", "Render a scene file (docs/scene.md) and write the image");

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   shc::add_bench_command(app);
   shc::add_build_command(app);
   shc::add_native_command(app);
+  shc::add_trace_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

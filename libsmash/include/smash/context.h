@@ -39,6 +39,7 @@
 #include "smash/framebuffer.h"
 #include "smash/precision.h"
 #include "smash/raster.h"
+#include "smash/shader_trace.h"
 #include "smash/stream.h"
 #include "smash/texture.h"
 
@@ -177,6 +178,14 @@ class Context {
 
   // The packet trace recorded so far (ContextOptions::trace), one packet a line.
   const std::string& trace() const;
+
+  // Shader traces (smash/shader_trace.h, docs/debugging.md): from now on the
+  // draws record every fragment rasterized at request.pixel, and the vertex
+  // request.vertex of the first draw that references it, until take_trace()
+  // returns what they recorded and stops. The images are the same bits as
+  // untraced draws'. A new request drops what an earlier one recorded.
+  void set_trace(const TraceRequest& request);
+  ShaderTrace take_trace();
 
   const RenderStats& stats() const;
   void reset_stats();

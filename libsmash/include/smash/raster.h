@@ -87,6 +87,14 @@ struct FragmentBatch {
   std::vector<float> depth;   // per lane
   std::vector<uint16_t> x, y; // pixel coordinates per lane
   std::vector<uint8_t> live;  // 1 = covered pixel inside the framebuffer
+  // Which triangle each lane came from: lanes [starts[k].lane, starts[k+1].lane)
+  // from triangle starts[k].triangle, counted in the order the rasterizer
+  // was given them (Rasterizer::triangle calls, from 0). One entry per
+  // triangle and batch, so it costs nothing per lane (shader traces read it).
+  struct TriangleStart {
+    uint32_t lane = 0, triangle = 0;
+  };
+  std::vector<TriangleStart> starts;
   // Sizes the arrays for `capacity_` lanes (rounded up to a multiple of 4) of
   // `varyings_` varyings; count = 0.
   void reset(uint32_t varyings_, uint32_t capacity_);

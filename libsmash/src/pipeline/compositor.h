@@ -5,11 +5,15 @@
 // (Internal to libsmash.)
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <functional>
+#include <optional>
 
 #include "formats/packet.h"
 #include "smash/context.h"
 #include "smash/framebuffer.h"
+#include "smash/shader_trace.h"
 #include "smash/shader_unit.h"
 
 namespace smash::detail {
@@ -25,7 +29,20 @@ class Compositor {
   // and alpha 1. Returns the fragments written (those that passed `test`).
   uint64_t composite(const Batch& b, Framebuffer& fb, DepthTest test) const;
 
+  // What became of one live lane (traces: smash/shader_trace.h).
+  struct LaneOutcome {
+    FragmentFate fate = FragmentFate::Written;
+    float depth = 0;
+    std::optional<float> depth_before;  // with a depth test
+    std::array<float, 4> color{};       // Written: the colour stored
+  };
+  // composite(), telling `observe` the outcome of every live lane: the
+  // traced draws' form (the untraced composite() has no call per lane).
+  uint64_t composite(const Batch& b, Framebuffer& fb, DepthTest test,
+                     const std::function<void(uint32_t lane, const LaneOutcome&)>& observe) const;
+
  private:
+  template <class Observe> uint64_t composite_lanes(const Batch& b, Framebuffer& fb, DepthTest test, Observe&& observe) const;
   formats::ParamDecl color_, depth_, position_;
 };
 

@@ -9,7 +9,9 @@
 //   compositor         depth test and framebuffer write, in primitive order (compositor.h)
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <map>
+#include <mutex>
 #include <numeric>
 #include <optional>
 #include <string>
@@ -30,6 +32,7 @@
 #include "smash/host_program.h"
 #include "smash/shader_unit.h"
 #include "unit/engine.h"
+#include "unit/lane_trace.h"
 
 namespace smash {
 
@@ -70,6 +73,21 @@ class Context::Impl {
   CullMode cull = CullMode::None;
   RenderStats stats;
   detail::PacketTrace trace;
+
+  // A shader trace under way (set_trace .. take_trace).
+  struct ShaderTracing {
+    ShaderTrace result;
+    std::mutex mutex;  // the tile workers of a draw may record at once
+    // The interpreter's tracers of the program drawn (made per draw: the
+    // precision and budget are the draw's).
+    std::unique_ptr<interpreter::LaneTracer> vertex, fragment;
+    bool whole_quads = true;  // the draw's RasterConfig::whole_quads
+    // draw_elements / draw_arrays: the number the traced vertex was sent as
+    // in the draw under way (kNotSent: it is not in this draw).
+    std::optional<uint32_t> vertex_sent;
+  };
+  static constexpr uint32_t kNotSent = ~0u;
+  std::unique_ptr<ShaderTracing> tracing;
 
   // The stages of the bound program (made at bind; the fragment stage and
   // compositor only for a program with a fragment level).
@@ -210,9 +228,107 @@ class Context::Impl {
   }
 
   // Composites one shaded batch and adds its counters to `counted`.
-  void composite(detail::ShadedFragments& s, detail::FragmentCounters& counted) {
-    s.counters.written = compositor->composite(s.batch, fb, depth_test);
+  // `triangle_ids`: the draw's triangle number of each triangle the batch's
+  // rasterizer was given (empty: they are the draw's own numbers).
+  void composite(detail::ShadedFragments& s, detail::FragmentCounters& counted,
+                 std::span<const uint32_t> triangle_ids = {}) {
+    if (tracing && tracing->result.request.pixel)
+      composite_traced(s, triangle_ids);
+    else
+      s.counters.written = compositor->composite(s.batch, fb, depth_test);
     counted += s.counters;
+  }
+
+  // composite() for a traced draw: the lanes rasterized at the traced pixel
+  // are composited as any other, with their outcome recorded, and each is
+  // then traced through the interpreter with its quad.
+  void composite_traced(detail::ShadedFragments& s, std::span<const uint32_t> triangle_ids) {
+    const auto [px, py] = *tracing->result.request.pixel;
+    const FragmentBatch& f = s.frags;
+    std::vector<uint32_t> lanes;
+    for (uint32_t l = 0; l < f.count; ++l)
+      if (f.live[l] && f.x[l] == px && f.y[l] == py) lanes.push_back(l);
+    if (lanes.empty()) {
+      s.counters.written = compositor->composite(s.batch, fb, depth_test);
+      return;
+    }
+    std::map<uint32_t, detail::Compositor::LaneOutcome> outcomes;
+    s.counters.written = compositor->composite(s.batch, fb, depth_test,
+                                               [&](uint32_t lane, const detail::Compositor::LaneOutcome& o) {
+                                                 if (std::binary_search(lanes.begin(), lanes.end(), lane))
+                                                   outcomes[lane] = o;
+                                               });
+    std::lock_guard lock(tracing->mutex);
+    for (uint32_t lane : lanes) tracing->result.fragments.push_back(trace_fragment(s, lane, outcomes[lane], triangle_ids));
+  }
+
+  FragmentTrace trace_fragment(const detail::ShadedFragments& s, uint32_t lane,
+                               const detail::Compositor::LaneOutcome& outcome, std::span<const uint32_t> triangle_ids) {
+    const FragmentBatch& f = s.frags;
+    const Batch& b = s.batch;
+    FragmentTrace t;
+    t.draw = tracing->result.draws;
+    auto start = std::upper_bound(f.starts.begin(), f.starts.end(), lane,
+                                  [](uint32_t l, const FragmentBatch::TriangleStart& st) { return l < st.lane; });
+    const uint32_t triangle = start == f.starts.begin() ? 0 : std::prev(start)->triangle;
+    t.primitive = triangle < triangle_ids.size() ? triangle_ids[triangle] : triangle;
+    t.quads = tracing->whole_quads;
+    // The quad's lanes (or the lane alone, for a program that needs no quad),
+    // as the fragment stage gave them to the program.
+    const uint32_t first = t.quads ? lane & ~3u : lane, n = t.quads ? 4u : 1u;
+    t.quad_lane = lane - first;
+    Batch q(n, b.input_regs, b.output_regs);
+    q.live.resize(n);
+    for (uint32_t k = 0; k < n; ++k) {
+      q.live[k] = b.live.empty() ? 1 : b.live[first + k];
+      for (uint32_t r = 0; r < b.input_regs; ++r)
+        for (uint32_t c = 0; c < 4; ++c) q.in(r, c, k) = b.inputs[(size_t(r) * 4 + c) * b.count + first + k];
+    }
+    t.program = tracing->fragment->trace(q, constants, &textures, t.quad_lane);
+    t.fate = outcome.fate;
+    t.depth = outcome.depth;
+    t.depth_before = outcome.depth_before;
+    t.color = outcome.color;
+    // The trace is the render's own computation: the same kill and the same
+    // output bits.
+    t.outputs_match = t.program.killed == (b.killed[lane] != 0);
+    if (!t.program.killed)
+      for (uint32_t r = 0; r < b.output_regs; ++r)
+        for (uint32_t c = 0; c < 4; ++c)
+          t.outputs_match = t.outputs_match && std::bit_cast<uint32_t>(float(t.program.outputs[r].value[c])) ==
+                                                   std::bit_cast<uint32_t>(b.out(r, c, lane));
+    return t;
+  }
+
+  // Before a traced draw: the tracers of the program drawn.
+  void prepare_trace() {
+    UnitOptions uo;
+    uo.instruction_budget = options.instruction_budget;
+    tracing->result.program = name;
+    tracing->vertex = interpreter::make_lane_tracer(*vertex_module, 0, name, options.precision, uo);
+    tracing->fragment = interpreter::make_lane_tracer(*fragment_module, 1, name, options.precision, uo);
+  }
+
+  // After the vertex stage of a traced draw: the traced vertex, once, from
+  // its packet in the host stream.
+  void trace_vertex() {
+    ShaderTracing& t = *tracing;
+    const std::optional<uint32_t> sent = std::exchange(t.vertex_sent, std::nullopt);
+    if (!t.result.request.vertex || t.result.vertex) return;
+    const uint32_t number = sent.value_or(*t.result.request.vertex);
+    std::optional<std::span<const uint32_t>> packet;
+    uint32_t seen = 0;
+    host.for_each([&](const formats::PacketHeader& h, std::span<const uint32_t> p) {
+      if (h.type == PacketType::Vertex && seen++ == number) packet = p;
+    });
+    if (!packet) return;  // not in this draw
+    const PacketLayout& in = level(0).inputs;
+    std::vector<Vec4> values(in.params.size());
+    formats::unpack_packet(in, vertex_in_plan, *packet, values);
+    Batch b(1, uint32_t(in.params.size()), uint32_t(level(0).outputs.params.size()));
+    for (uint32_t r = 0; r < b.input_regs; ++r)
+      for (uint32_t c = 0; c < 4; ++c) b.in(r, c, 0) = values[r][c];
+    t.result.vertex = VertexTrace{t.result.draws, *t.result.request.vertex, t.vertex->trace(b, constants, &textures, 0)};
   }
 
   // Shades the buffered fragment batches in parallel, then composites them
@@ -234,6 +350,7 @@ class Context::Impl {
         units_native_object != options.native_object)
       make_units();  // first draw since the bind, or options changed
     if (hidden_precision != options.precision) recompute_hidden();  // the host program computes in the mode
+    if (tracing) prepare_trace();
     if (options.stats) {
       stats.host_to_vertex += StreamStats{host.packets(), host.words()};
     }
@@ -250,6 +367,7 @@ class Context::Impl {
     vertex_stage->run(host, vertex_units, *pool, {constants, &textures}, shaded_vertices,
                       options.stats ? &vertex_counted : nullptr,
                       options.trace == ContextOptions::TraceStream::VertexToRaster ? &trace : nullptr);
+    if (tracing) trace_vertex();
     host.clear();
     if (options.stats) {
       stats.vertices += vertex_counted.level.invocations;
@@ -266,6 +384,7 @@ class Context::Impl {
     // A program that needs no quads has no use for helper lanes; without
     // them the lanes shaded (and the statistics) do not depend on batching.
     rc.whole_quads = detail::needs_quads(level(1), textures);
+    if (tracing) tracing->whole_quads = rc.whole_quads;
     const auto vertex = [&](uint32_t v) { return shaded_vertices.vertex(v); };
     std::vector<RasterStats> raster_stats;
     detail::FragmentCounters fragment_counted;
@@ -310,7 +429,7 @@ class Context::Impl {
         Rasterizer raster(trc, nout - 1, kFragmentLanes, [&](FragmentBatch& f) {
           std::swap(s.frags, f);
           shade(s, worker);
-          composite(s, item_counted[item]);
+          composite(s, item_counted[item], binned);
         });
         for (uint32_t t : binned) raster.triangle(vertex(triangles[t][0]), vertex(triangles[t][1]), vertex(triangles[t][2]));
         raster.flush();
@@ -349,6 +468,7 @@ class Context::Impl {
       }
     }
     last_engine = {vertex_units.engine->kind(), fragment_units.engine->kind()};
+    if (tracing) ++tracing->result.draws;
   }
 
   Precision hidden_precision = Precision::Accurate;  // the mode the hidden attributes were computed in
@@ -547,6 +667,10 @@ void Context::draw_elements(formats::PrimitiveMode mode, const VertexArrays& arr
   // Without a repeated index the elements are 0, 1, 2, ...: the primitive's
   // vertices in order, which an empty element list says.
   if (sent.size() == indices.size()) elements.clear();
+  if (s.tracing && s.tracing->result.request.vertex) {
+    const uint32_t v = *s.tracing->result.request.vertex;
+    s.tracing->vertex_sent = v < sent_as.size() && sent_as[v] != kUnsent ? sent_as[v] : Impl::kNotSent;
+  }
   begin(mode);
   try {
     for (uint32_t i : sent) {
@@ -575,6 +699,18 @@ void Context::draw_arrays(formats::PrimitiveMode mode, const VertexArrays& array
 }
 
 const std::string& Context::trace() const { return impl_->trace.text(); }
+
+void Context::set_trace(const TraceRequest& request) {
+  impl_->tracing = std::make_unique<Impl::ShaderTracing>();
+  impl_->tracing->result.request = request;
+}
+
+ShaderTrace Context::take_trace() {
+  if (!impl_->tracing) throw ApiError("take_trace: no trace was started; call set_trace first");
+  ShaderTrace t = std::move(impl_->tracing->result);
+  impl_->tracing.reset();
+  return t;
+}
 const RenderStats& Context::stats() const { return impl_->stats; }
 void Context::reset_stats() { impl_->stats = RenderStats{}; }
 

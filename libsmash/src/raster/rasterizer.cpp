@@ -77,6 +77,7 @@ void FragmentBatch::reset(uint32_t varyings_, uint32_t capacity_) {
   x.assign(capacity, 0);
   y.assign(capacity, 0);
   live.assign(capacity, 0);
+  starts.clear();
 }
 
 Rasterizer::Rasterizer(const RasterConfig& config, uint32_t varyings, uint32_t batch_lanes, FragmentSink sink)
@@ -314,6 +315,9 @@ void Rasterizer::raster_triangle(uint32_t i0, uint32_t i1, uint32_t i2) {
       if (!whole && batch_.count + 4 > batch_.capacity) deliver();
       const uint32_t cap = batch_.capacity;
       const uint32_t base = batch_.count;
+      const uint32_t triangle_number = uint32_t(stats_.triangles_in - 1);
+      if (batch_.starts.empty() || batch_.starts.back().triangle != triangle_number)
+        batch_.starts.push_back({base, triangle_number});
       float* out = batch_.values.data() + base;
       if (whole) {
         for (uint32_t l = 0; l < 4; ++l) {
@@ -357,6 +361,7 @@ void Rasterizer::deliver() {
   // capacity and varyings it records, so those two describe its shape).
   if (batch_.capacity != capacity || batch_.varyings != varyings_) batch_.reset(varyings_, capacity);
   batch_.count = 0;
+  batch_.starts.clear();
 }
 
 void Rasterizer::flush() {

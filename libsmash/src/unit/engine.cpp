@@ -45,6 +45,7 @@ LevelShape LevelShape::of(const formats::Module& m, uint32_t level, std::string 
   s.inputs = uint32_t(l.inputs.params.size());
   s.outputs = uint32_t(l.outputs.params.size());
   s.constants = m.constants.size();
+  s.source = source_lines(m, level);
   for (const formats::Instruction& in : l.program.code) {
     s.uses_textures = s.uses_textures || in.info().has(formats::kTexture);
     s.reads_quads = s.reads_quads || (level >= 1 && in.info().has(formats::kQuadRead));
@@ -85,8 +86,9 @@ LevelEngine::~LevelEngine() = default;
 void throw_budget_exceeded(const LevelShape& shape, const formats::Instruction& in, size_t pc) {
   throw MachineError("program '" + shape.name + "' level " + std::to_string(shape.level) +
                      ": instruction budget exceeded at instruction #" + std::to_string(pc) + " (" +
-                     std::string(in.info().mnemonic) + ": " + formats::format_instruction(in) +
-                     "): a lane ran more than " + std::to_string(shape.options.instruction_budget) +
+                     std::string(in.info().mnemonic) + ": " + formats::format_instruction(in) + ")" +
+                     from_source(pc < shape.source.size() ? shape.source[pc] : std::nullopt) +
+                     ": a lane ran more than " + std::to_string(shape.options.instruction_budget) +
                      " instructions; a LOOP probably never ends (raise "
                      "UnitOptions::instruction_budget if it is meant to run longer)");
 }

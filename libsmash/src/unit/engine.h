@@ -59,6 +59,7 @@
 #include "formats/module.h"
 #include "smash/engine_kind.h"
 #include "smash/precision.h"
+#include "smash/shader_trace.h"
 #include "smash/shader_unit.h"
 #include "smash/texture_units.h"
 
@@ -75,6 +76,9 @@ struct LevelShape {
   size_t constants = 0;   // constant registers of the module
   bool uses_textures = false;
   bool reads_quads = false;  // some instruction reads its 2x2 quad (kQuadRead at a fragment level)
+  // Each instruction's C++ line from the artifact's debug section (or
+  // nullopt), so that a fault names the user's line (machine errors).
+  std::vector<std::optional<SourceLine>> source;
 
   // The shape of level `level` of a validated module; throws
   // std::invalid_argument if the module has no such level.
@@ -131,7 +135,8 @@ class LevelEngine {
 };
 
 // The MachineError of a run that exceeded UnitOptions::instruction_budget
-// at instruction `pc` (the same words from every engine).
+// at instruction `pc` (the same words from every engine), naming the
+// instruction and, where the debug section has it, its C++ file and line.
 [[noreturn]] void throw_budget_exceeded(const LevelShape& shape, const formats::Instruction& in, size_t pc);
 
 // The engine of kind `kind` for level `level` of a validated module: Auto

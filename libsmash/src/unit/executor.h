@@ -14,6 +14,7 @@
 #include "unit/decoded_program.h"
 #include "unit/engine.h"
 #include "unit/handler_table.h"
+#include "unit/lane_trace.h"
 
 namespace smash::interpreter {
 
@@ -41,7 +42,9 @@ template <class P> class Executor final : public LevelWorker {
     for (uint32_t base = 0; base < b.count; base += W) {
       const uint32_t n = std::min(W, b.count - base);
       load_chunk(b, base, n);
-      if (stats)
+      if (observer_)
+        run_program<false, true>();
+      else if (stats)
         run_program<true>();
       else
         run_program<false>();
@@ -127,7 +130,9 @@ template <class P> class Executor final : public LevelWorker {
     m_.update_mask();
   }
 
-  template <bool kStats> void run_program() {
+  // kTrace: the tracing instantiation (trace_lane); the others never
+  // look at an observer.
+  template <bool kStats, bool kTrace = false> void run_program() {
     const Ins* code = code_.data();
     const size_t size = code_.size();
     const uint64_t budget = shape().options.instruction_budget;
@@ -140,8 +145,50 @@ template <class P> class Executor final : public LevelWorker {
         ++m_.stats->instructions;
         m_.stats->lane_instructions += count_lanes(m_.mask);
       }
-      pc = I.handler(m_, I, pc);
+      if constexpr (kTrace) {
+        const uint32_t at = lane_position(observer_->lane);
+        const bool active = m_.mask[at] != 0;
+        const size_t next = I.handler(m_, I, pc);
+        const uint32_t after = lane_position(observer_->lane);
+        std::array<double, 4> written{};
+        if (active && I.dst[0])
+          for (uint32_t c = 0; c < 4; ++c)
+            if (I.mask >> c & 1) written[c] = double(I.dst[c][at]);
+        observer_->step(program_->source[pc], pc, next, active, m_.mask[after] != 0, m_.killed[after] != 0, written);
+        pc = next;
+      } else {
+        pc = I.handler(m_, I, pc);
+      }
     }
+  }
+
+ public:
+  // Runs `b` (at most one chunk) through the tracing instantiation, recording
+  // what lane `observer.lane` did, and then the lane's outputs (register
+  // values, written to the batch only for a live, surviving lane).
+  void trace_lane(Batch& b, std::span<const formats::Vec4> constants, TextureUnits* textures, LaneObserver& observer) {
+    observer_ = &observer;
+    try {
+      run(b, constants, textures, nullptr);
+    } catch (...) {
+      observer_ = nullptr;
+      throw;
+    }
+    observer_ = nullptr;
+    const DecodedProgram& p = *program_;
+    observer.outputs.assign(p.layout.outputs, {});
+    for (uint32_t r = 0; r < p.layout.outputs; ++r)
+      for (uint32_t c = 0; c < 4; ++c) observer.outputs[r][c] = double(m_.row(p.layout.output_row() + 4 * r + c)[observer.lane]);
+    observer.killed = m_.killed[observer.lane] != 0;
+  }
+
+ private:
+  // Where lane `lane`'s state is while a compacting loop has moved lanes.
+  uint32_t lane_position(uint32_t lane) const {
+    if (!m_.permuted) return lane;
+    for (uint32_t p = 0; p < W; ++p)
+      if (m_.perm[p] == lane) return p;
+    return lane;
   }
 
   // Outputs of live, surviving lanes go back to the batch: a blend that
@@ -183,6 +230,7 @@ template <class P> class Executor final : public LevelWorker {
   [[noreturn]] void budget_exceeded(size_t pc) const { throw_budget_exceeded(shape(), program_->source[pc], pc); }
 
   std::shared_ptr<const DecodedProgram> program_;
+  LaneObserver* observer_ = nullptr;  // set only inside trace_lane
   ChunkState<P> m_;
   std::vector<Ins> code_;
 };
