@@ -21,7 +21,7 @@ add_custom_target(capi_artifacts ALL DEPENDS ${capi_artifacts})
 
 # (a) Every entry point, misuse included. Links only the shared library.
 add_executable(capi_test capi_test.cpp)
-target_link_libraries(capi_test PRIVATE smash_c smash GTest::gtest_main Threads::Threads)
+target_link_libraries(capi_test PRIVATE smash_c smash GTest::gtest_main Threads::Threads nlohmann_json::nlohmann_json)
 target_compile_definitions(capi_test PRIVATE CAPI_ARTIFACTS="${CAPI_ARTIFACTS}")
 add_dependencies(capi_test capi_artifacts)
 sh_warnings(capi_test)

@@ -19,6 +19,8 @@
 #include "smash/geometry.h"
 #include "smash/smash.h"
 
+#include <nlohmann/json.hpp>
+
 namespace {
 
 const std::string kDir = CAPI_ARTIFACTS;
@@ -883,6 +885,41 @@ TEST(CApi, Stats) {
 
   EXPECT_EQ(smash_set_stats(ctx, 0), SMASH_OK);
   EXPECT_EQ(smash_context_destroy(ctx), SMASH_OK);
+}
+
+// Shader traces (smash_trace_pixel, smash_trace_result): the traced draw's
+// image is the untraced one's bytes; the JSON's colour is the pixel's; the
+// hand-assembled phong.smb has no debug section, so no step names a line.
+TEST(CApi, TracePixel) {
+  const std::vector<uint8_t> untraced = render_phong(32, 1);
+  Ctx ctx;
+  ASSERT_EQ(smash_load(ctx, kPhong.c_str(), kPhongJson.c_str()), SMASH_OK) << ctx.error();
+  const char* text = nullptr;
+  EXPECT_EQ(smash_trace_result(ctx, SMASH_TRACE_JSON, &text), SMASH_ERROR_STATE);
+  EXPECT_TRUE(contains(ctx.error(), "call smash_trace_pixel before the draws")) << ctx.error();
+  EXPECT_EQ(smash_trace_pixel(ctx, SMASH_TRACE_NONE, SMASH_TRACE_NONE, SMASH_TRACE_NONE), SMASH_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(smash_trace_pixel(ctx, 16, SMASH_TRACE_NONE, SMASH_TRACE_NONE), SMASH_ERROR_INVALID_ARGUMENT);
+  ASSERT_EQ(smash_trace_pixel(ctx, 16, 16, 20), SMASH_OK) << ctx.error();
+  setup_scene(ctx, 32);
+  ASSERT_EQ(draw_sphere(ctx, sphere(32, 16)), SMASH_OK) << ctx.error();
+  EXPECT_EQ(read_rgba8(ctx), untraced);
+  EXPECT_EQ(smash_trace_result(ctx, static_cast<smash_trace_format>(7), &text), SMASH_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(smash_trace_result(ctx, SMASH_TRACE_JSON, nullptr), SMASH_ERROR_INVALID_ARGUMENT);
+  ASSERT_EQ(smash_trace_result(ctx, SMASH_TRACE_JSON, &text), SMASH_OK) << ctx.error();
+  const nlohmann::json t = nlohmann::json::parse(text);
+  ASSERT_EQ(t["fragments"].size(), 1u);  // the sphere covers the centre once (back faces culled)
+  const nlohmann::json& f = t["fragments"][0];
+  EXPECT_EQ(f["fate"], "written");
+  EXPECT_TRUE(f["outputs_match"].get<bool>());
+  EXPECT_FALSE(f["program"]["steps"].empty());
+  for (const nlohmann::json& st : f["program"]["steps"]) EXPECT_FALSE(st.contains("line"));
+  std::vector<float> rgba(32 * 32 * 4);
+  ASSERT_EQ(smash_read_framebuffer_float(ctx, rgba.data(), rgba.size()), SMASH_OK);
+  for (int c = 0; c < 4; ++c) EXPECT_EQ(f["color"][size_t(c)].get<float>(), rgba[(16 * 32 + 16) * 4 + size_t(c)]);
+  ASSERT_TRUE(t.contains("vertex"));
+  EXPECT_EQ(t.at("vertex").at("index"), 20);
+  // The trace ended with the result.
+  EXPECT_EQ(smash_trace_result(ctx, SMASH_TRACE_TEXT, &text), SMASH_ERROR_STATE);
 }
 
 TEST(CApi, EngineChoice) {

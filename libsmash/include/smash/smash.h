@@ -386,6 +386,35 @@ SMASH_API smash_status smash_get_level_stats(smash_context* ctx, smash_level_sta
  * shaded) it is the draws' vertex reuse. */
 SMASH_API smash_status smash_get_indices_referenced(smash_context* ctx, uint64_t* out);
 
+/* ---- shader traces (docs/debugging.md) ---------------------------------- */
+
+/* "none" for an argument of smash_trace_pixel. */
+#define SMASH_TRACE_NONE 0xFFFFFFFFu
+
+typedef enum smash_trace_format {
+  SMASH_TRACE_JSON = 0,   /* data: the keys docs/debugging.md describes */
+  SMASH_TRACE_TEXT = 1,   /* readable: every instruction with its C++ line and values */
+  SMASH_TRACE_SOURCE = 2, /* grouped by C++ line, with the source text when the file can be read */
+  SMASH_TRACE_FORMAT_MAX_ENUM = 0x7FFFFFFF
+} smash_trace_format;
+
+/* Starts a shader trace: the later draws record every fragment rasterized
+ * at pixel (x, y) (rows from the top) and vertex `vertex` (the arrays'
+ * index) of the first draw that references it; SMASH_TRACE_NONE for the
+ * pixel's x and y, or for the vertex, traces none. The draws render the
+ * same bits as untraced ones; each traced fragment's quad is run once more
+ * by the interpreter (whose bits every engine equals), so a traced draw is
+ * slower only where it meets the pixel. A new call drops an earlier trace. */
+SMASH_API smash_status smash_trace_pixel(smash_context* ctx, uint32_t x, uint32_t y, uint32_t vertex);
+/* Ends the trace and gives what the draws recorded since smash_trace_pixel
+ * in `format`: per fragment (draw, triangle) the inputs by name, every
+ * instruction run with its C++ file:line, the values it wrote and whether
+ * the lane was active, the loops' iteration counts, the outputs and the
+ * fragment's fate (written, killed, depth test failed). *text stays valid
+ * until the next smash_trace_result on ctx or smash_context_destroy.
+ * Without a trace started: SMASH_ERROR_STATE. */
+SMASH_API smash_status smash_trace_result(smash_context* ctx, smash_trace_format format, const char** text);
+
 #ifdef __cplusplus
 } /* extern "C" */
 #endif

@@ -67,6 +67,7 @@ struct ContextObject {
   // for long, so smash_last_error can read it while a call runs.
   std::mutex error_mutex;
   std::string error;
+  std::string trace_text;  // smash_trace_result's text, valid until the next one
 };
 
 struct TextureObject {
@@ -921,6 +922,42 @@ SMASH_API smash_status smash_get_indices_referenced(smash_context* ctx, uint64_t
   return with_context("smash_get_indices_referenced", ctx, [&](smash::Context& c) {
     need(out, "out");
     *out = c.stats().indices_referenced;
+  });
+}
+
+// ---- shader traces ---------------------------------------------------------------
+
+SMASH_API smash_status smash_trace_pixel(smash_context* ctx, uint32_t x, uint32_t y, uint32_t vertex) {
+  return with_context("smash_trace_pixel", ctx, [&](smash::Context& c) {
+    smash::TraceRequest r;
+    if (x != SMASH_TRACE_NONE || y != SMASH_TRACE_NONE) {
+      if (x == SMASH_TRACE_NONE || y == SMASH_TRACE_NONE)
+        fail(SMASH_ERROR_INVALID_ARGUMENT, "give both x and y of the pixel, or SMASH_TRACE_NONE for both");
+      r.pixel = std::array<uint32_t, 2>{x, y};
+    }
+    if (vertex != SMASH_TRACE_NONE) r.vertex = vertex;
+    if (!r.pixel && !r.vertex)
+      fail(SMASH_ERROR_INVALID_ARGUMENT, "nothing to trace: give a pixel, a vertex or both (not SMASH_TRACE_NONE for all)");
+    c.set_trace(r);
+  });
+}
+
+SMASH_API smash_status smash_trace_result(smash_context* ctx, smash_trace_format format, const char** text) {
+  return with_context_object("smash_trace_result", ctx, [&](ContextObject& o) {
+    need(text, "text");
+    auto f = checked_enum<smash_trace_format>(format, 3, "format");
+    require_program(o.ctx);
+    smash::Context& c = o.ctx;
+    smash::ShaderTrace t;
+    try {
+      t = c.take_trace();
+    } catch (const smash::ApiError&) {
+      fail(SMASH_ERROR_STATE, "no trace was started on this context; call smash_trace_pixel before the draws");
+    }
+    o.trace_text = f == SMASH_TRACE_JSON   ? smash::format_trace_json(t, c.module())
+                   : f == SMASH_TRACE_TEXT ? smash::format_trace_text(t, c.module())
+                                           : smash::format_trace_source(t, c.module());
+    *text = o.trace_text.c_str();
   });
 }
 

@@ -196,6 +196,8 @@ std::string heading(const ShaderTrace& t) {
                   (t.fragments.size() == 1 ? "" : "s") + " in " + std::to_string(t.draws) + " draw" +
                   (t.draws == 1 ? "" : "s") + "\n";
   s += "(run by the interpreter; the native engine computes the same bits)\n";
+  if (t.request.vertex && !t.vertex)
+    s += "vertex " + std::to_string(*t.request.vertex) + ": no draw referenced it, so it was not shaded\n";
   return s;
 }
 

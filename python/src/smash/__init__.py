@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import ctypes
 import enum
+import json
 import operator
 import os
 from typing import Any, Dict, Iterable, Optional, Sequence, Tuple, Union
@@ -700,3 +701,27 @@ class Context:
                 "fragments_killed": s.fragments_killed, "fragments_written": s.fragments_written,
                 "helper_lanes": s.helper_lanes, "texture_lookups": s.texture_lookups,
                 "vertex_engine": self.last_engine(0), "fragment_engine": self.last_engine(1)}
+
+    # -- shader traces (docs/debugging.md)
+    _TRACE_NONE = 0xFFFFFFFF
+    _TRACE_FORMATS = {"json": 0, "text": 1, "source": 2}
+
+    def trace_pixel(self, x: Optional[int], y: Optional[int], vertex: Optional[int] = None) -> None:
+        """Starts a shader trace: the later draws record every fragment rasterized at pixel (x, y) (rows
+        from the top; None, None for no pixel) and the vertex of array index `vertex` of the first draw
+        that references it. The images are the same bits as untraced draws'. trace_result() ends it."""
+        none = Context._TRACE_NONE
+        self._call("smash_trace_pixel", none if x is None else x, none if y is None else y,
+                   none if vertex is None else vertex)
+
+    def trace_result(self, form: str = "json") -> Union[Dict[str, Any], str]:
+        """Ends the trace and returns what the draws recorded: form "json" gives it as data (a dict with
+        the keys docs/debugging.md describes), "text" and "source" as the text of `shc trace` and
+        `shc trace --source`."""
+        if form not in Context._TRACE_FORMATS:
+            raise InvalidArgumentError(Status.INVALID_ARGUMENT,
+                                       f"trace_result: form {form!r} is not one of json, text, source")
+        text = ctypes.c_char_p()
+        self._call("smash_trace_result", Context._TRACE_FORMATS[form], ctypes.byref(text))
+        out = text.value.decode("utf-8", "replace") if text.value else ""
+        return json.loads(out) if form == "json" else out

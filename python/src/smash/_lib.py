@@ -113,6 +113,8 @@ _PROTOTYPES = {
     "smash_get_stats": (S, [ctx_p, ctypes.POINTER(Stats)]),
     "smash_get_level_stats": (S, [ctx_p, ctypes.POINTER(LevelStats), ctypes.c_uint32, c_uint32_p]),
     "smash_get_indices_referenced": (S, [ctx_p, ctypes.POINTER(ctypes.c_uint64)]),
+    "smash_trace_pixel": (S, [ctx_p, ctypes.c_uint32, ctypes.c_uint32, ctypes.c_uint32]),
+    "smash_trace_result": (S, [ctx_p, c_int, ctypes.POINTER(ctypes.c_char_p)]),
 }
 
 
