@@ -28,6 +28,13 @@ if(NOT SH_SANITIZE)
   add_test(NAME figure1_independent
     COMMAND figure1_independent_check ${PROJECT_SOURCE_DIR} ${_work})
   set_tests_properties(figure1_independent PROPERTIES TIMEOUT 120 FIXTURES_REQUIRED figure1_panels)
+  # 3b. Shader traces of the panels (shc trace, smash/shader_trace.h) against
+  #     what the shaders are known to do, and machine errors at the C++ line.
+  add_executable(figure1_trace_test ${CMAKE_CURRENT_LIST_DIR}/trace_test.cpp)
+  target_link_libraries(figure1_trace_test PRIVATE smash formats nlohmann_json::nlohmann_json GTest::gtest_main)
+  target_compile_definitions(figure1_trace_test PRIVATE SH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FIGURE1_WORK_DIR="${_work}")
+  sh_warnings(figure1_trace_test)
+  gtest_discover_tests(figure1_trace_test DISCOVERY_TIMEOUT 60 PROPERTIES FIXTURES_REQUIRED figure1_panels)
   # 4. The optimizer changes no image: every scene of the figure (and marble
   #    without a NOISE opcode, the modular Phong) rendered in all four
   #    precision modes from `shc build -O0` and from -O1 artifacts, compared
