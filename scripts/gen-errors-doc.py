@@ -603,12 +603,35 @@ def generate(shc, sh_errors, runtime_errors):
             shown = " ".join("ROOT/" + os.path.relpath(a, ROOT) if a.startswith(ROOT) else a for a in args)
             out.append(f"| {rule} | `shc {shown}` | `{md(msg)}` | {todo} |")
 
+        out.extend(trace_section(shc, work))
         out.extend(sh_sections(sh_errors))
         out.extend(build_section(shc, work))
         out.extend(runtime_sections(runtime_errors))
     finally:
         shutil.rmtree(work)
     return "\n".join(out) + "\n"
+
+
+def trace_section(shc, work):
+    """shc trace's own errors (docs/debugging.md), on the Julia scene of examples/scenes with its artifact."""
+    subprocess.run([shc, "asm", os.path.join(ROOT, "examples/asm/julia.sasm"), "-o", "julia.smb"], cwd=work,
+                   check=True, capture_output=True)
+    with open(os.path.join(ROOT, "examples/scenes/julia.json")) as f:
+        scene = json.load(f)
+    scene["artifact"] = "julia.smb"
+    scene["resolution"] = [64, 64]
+    del scene["output"]
+    with open(os.path.join(work, "julia-scene.json"), "w") as f:
+        json.dump(scene, f)
+    out = ["\n## shc trace\n",
+           "Trigger: `shc trace julia-scene.json ...` (the Julia scene of `examples/scenes/julia.json` at 64x64) "
+           "with the arguments shown. What to do: give what the message asks for (docs/debugging.md).\n",
+           "| arguments | message |", "| --- | --- |"]
+    for args in (["julia-scene.json"], ["julia-scene.json", "--pixel", "5", "--json"],
+                 ["julia-scene.json", "--pixel", "64,3"], ["julia-scene.json", "--vertex", "4"],
+                 ["julia-scene.json", "--pixel", "3,3", "--json", "--source"]):
+        out.append(f"| `{md(' '.join(args[1:]))}` | `{md(run(shc, ['trace'] + args, work))}` |")
+    return out
 
 
 def code_lines(msg):

@@ -36,6 +36,7 @@ void add_trace_command(CLI::App& app) {
     std::string scene, pixel, output, image, precision, size, engine = "auto";
     std::vector<std::string> source_dirs;
     int vertex = -1, threads = -1;
+    uint64_t budget = uint64_t(1) << 20;
     bool json = false, source = false;
   };
   auto a = std::make_shared<Args>();
@@ -58,6 +59,9 @@ void add_trace_command(CLI::App& app) {
   cmd->add_option("--threads", a->threads, "Threads to shade with, 0 = the cores available (overrides the scene)")
       ->check(CLI::Range(0, 64));
   cmd->add_option("--size", a->size, "Resolution WIDTHxHEIGHT (overrides the scene)");
+  cmd->add_option("--instruction-budget", a->budget, "Instructions one lane may run per program (a fault names its C++ line)")
+      ->check(CLI::Range(uint64_t(1), uint64_t(1) << 40))
+      ->capture_default_str();
   add_limit_option(cmd);
   cmd->callback([a] {
     if (a->pixel.empty() && a->vertex < 0)
@@ -96,6 +100,7 @@ void add_trace_command(CLI::App& app) {
     options.precision = scene.precision.value_or(smash::Precision::Accurate);
     options.threads = scene.threads.value_or(0);
     options.engine = *engine;
+    options.instruction_budget = a->budget;
     smash::Context ctx(options);
     ctx.set_trace(request);
     smash::render_scene(scene, ctx);
