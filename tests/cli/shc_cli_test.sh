@@ -20,11 +20,12 @@ fails_with() {  # fails_with NAME PATTERN COMMAND...: non-zero exit and stderr m
 }
 
 check "help lists the subcommands" bash -c "'$shc' --help | grep -q asm && '$shc' --help | grep -q validate"
-for sub in asm dis validate info; do
+for sub in asm dis validate info trace; do
   check "$sub --help" "$shc" "$sub" --help
 done
 check "version" bash -c "'$shc' --version | grep -q '^shc [0-9]'"
 fails_with "no subcommand" "subcommand" "$shc"
+fails_with "trace without a pixel or vertex" "give --pixel X,Y or --vertex N" "$shc" trace scene.json
 
 for name in phong julia; do
   check "asm $name" "$shc" asm "$src/examples/asm/$name.sasm" -o "$work/$name.smb"

@@ -8,6 +8,7 @@ add_executable(smash_unit_test
   extremes_test.cpp
   loop_mask_test.cpp
   engine_test.cpp
+  lane_trace_test.cpp
 )
 target_link_libraries(smash_unit_test PRIVATE smash formats GTest::gtest_main)
 # The loop-mask analysis and the engine interface are internal to libsmash.
