@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "formats/isa.h"
+#include "formats/semantics/math.h"
 #include "formats/text.h"
 #include "smash/host_program.h"
 #include "smash/raster.h"
@@ -933,6 +934,398 @@ TEST(Extremes, DenormalsFlushOnlyInFast) {
     else
       EXPECT_NEAR(o[4][0][0], 1e-5f, 1e-11f);
     EXPECT_NE(o[4][0][0], 0.0f);
+  }
+}
+
+
+// --------------------------------------------------------------- issue 21: more extremes
+
+// Runs a fragment-level program (fragment_text layout) over quads of lanes
+// in `mode` twice with fresh units; checks both runs give the same outputs
+// and the same killed flags bit for bit. Returns the outputs; `killed`
+// receives the flags.
+std::vector<Regs> run_fragment_twice(const std::string& text, Precision mode, const std::vector<Regs>& lanes,
+                                     smash::TextureUnits* tex = nullptr, std::vector<uint8_t>* killed = nullptr) {
+  formats::Module m = load(text);
+  std::vector<uint8_t> k1, k2;
+  smash::ShaderUnit u1(m, 1, "extremes", mode);
+  std::vector<Regs> r1 = run(u1, m, lanes, tex, nullptr, {}, &k1);
+  smash::ShaderUnit u2(m, 1, "extremes", mode);
+  std::vector<Regs> r2 = run(u2, m, lanes, tex, nullptr, {}, &k2);
+  EXPECT_TRUE(same_bits(r1, r2)) << mode_str(mode) << ": two runs differ";
+  EXPECT_EQ(k1, k2) << mode_str(mode) << ": two runs kill different lanes";
+  if (killed) *killed = k1;
+  return r1;
+}
+
+// KIL discards a lane where any of x, y, z, w is < 0 (SPEC 7.5): NaN and
+// -0 are not < 0, so KIL of NaN, of -0, of -NaN (a negated NaN operand) and
+// of -|0| keeps the lane, in every mode. A tiny negative is < 0 where the
+// mode keeps it: -1e-40 (a float subnormal) kills in reference and
+// accurate, but loads as -0 in fast (flushed) and half (rounded) and so
+// keeps the lane; -1e-30 is a normal float (kills in fast) but below half's
+// smallest subnormal (keeps the lane in half).
+TEST(Extremes, KilOfNaNAndNegativeZero) {
+  const std::string text = fragment_text("", "  KIL i0\n  KIL -i1\n  KIL -|i1.y|\n  MOV o0, i0");
+  const float nz = -0.0f;
+  const std::vector<Regs> lanes = {
+      lane(splat(kNaN), splat(kNaN)),             lane(splat(nz), splat(0.0f)),
+      lane({nz, kNaN, 0, 1}, {kNaN, 0, 0, 0}),    lane(splat(kInf), splat(nz)),
+      lane({1, 1, 1, -kDen}, splat(0.0f)),        lane({1, 1, 1, -1e-30f}, splat(0.0f)),
+      lane({1, 1, 1, -kInf}, splat(0.0f)),        lane(splat(1.0f), {0, 0, 0, 1e-30f})};
+  for (Precision p : kAllModes) {
+    SCOPED_TRACE(mode_str(p));
+    std::vector<uint8_t> killed;
+    auto o = run_fragment_twice(text, p, lanes, nullptr, &killed);
+    ASSERT_EQ(killed.size(), lanes.size());
+    for (size_t l = 0; l < 4; ++l) EXPECT_EQ(killed[l], 0) << "lane " << l << " (NaN / -0) was killed";
+    const bool keeps_subnormal = p == Precision::Reference || p == Precision::Accurate;
+    EXPECT_EQ(killed[4] != 0, keeps_subnormal) << "KIL of -1e-40";
+    EXPECT_EQ(killed[5] != 0, p != Precision::Half) << "KIL of -1e-30";
+    EXPECT_NE(killed[6], 0) << "KIL of -inf";
+    // KIL -i1 with i1.w = 1e-30: -1e-30 < 0 except in half (loads as +0, negated -0).
+    EXPECT_EQ(killed[7] != 0, p != Precision::Half) << "KIL -i1 of 1e-30";
+    EXPECT_TRUE(std::isnan(o[0][0][0]));  // the program goes on after KIL
+  }
+}
+
+// An 8x8 RGBA texture of a pattern that is not linear in x and y (so its
+// box-filtered MIP levels differ from a bilinear read of level 0 and the
+// level of detail is visible): ((5x + 3y) mod 8 / 8, (x xor y) / 8, x y / 49, 1).
+smash::Texture lod_test_texture() {
+  smash::Texture t = smash::Texture::create(formats::TextureTarget::Tex2D, smash::TexelFormat::F32, 4, 8, 8);
+  for (uint32_t y = 0; y < 8; ++y)
+    for (uint32_t x = 0; x < 8; ++x)
+      t.set_texel(x, y, 0, {float((5 * x + 3 * y) % 8) / 8.0f, float(x ^ y) / 8.0f, float(x * y) / 49.0f, 1.0f});
+  return t;
+}
+
+smash::Sampler trilinear_sampler() {
+  smash::Sampler s;
+  s.mag = s.min = smash::Filter::Linear;
+  s.mip = smash::MipFilter::Linear;
+  return s;
+}
+
+// TXB with a NaN or infinite bias and TXD with NaN or infinite derivatives,
+// at the vertex level (lambda = bias; TXD: lambda = log2 rho), trilinear
+// filtering of an 8x8 texture with its MIP chain: a NaN lambda reads as 0
+// (SPEC 7.6), so a NaN bias reads like bias 0 and a NaN derivative like zero
+// derivatives (lambda -inf: magnification); +inf reads like a huge finite
+// value (the last level), -inf like a huge negative one (level 0). Every
+// result is finite and equal bit for bit to that lookup, in every mode.
+TEST(Extremes, TxbTxdWithNonFiniteBiasAndDerivatives) {
+  const std::string text = vertex_text("", "  TXB.2D o0, i0, i1.x, t0\n  TXD.2D o1, i0, i1.yzww, i2, t0", 4,
+                                       ".texture \"t\" 2D 4 t0\n");
+  smash::TextureBindings tb;
+  tb.bind(0, lod_test_texture(), trilinear_sampler());
+  // i1.x = bias; i1.yz = d(coord)/dx; i2.xy = d(coord)/dy.
+  struct Case {
+    float bias, like_bias;
+    Vec4 dx, dy, like_dx, like_dy;
+  };
+  const Vec4 z = {0, 0, 0, 0}, big = {1000, 0, 0, 0};
+  const Case cases[] = {
+      {kNaN, 0, {0, kNaN, 0, 0}, z, z, z},
+      {kInf, 1000, {0, kInf, 0, 0}, z, {0, 1000, 0, 0}, z},
+      {-kInf, -1000, z, {kNaN, kNaN, 0, 0}, z, z},
+      {kNaN, 0, z, {kInf, 0, 0, 0}, z, big},
+      {2.5f, 2.5f, {0, kInf, -kInf, 0}, z, {0, 1000, 1000, 0}, z},
+      {-kInf, -1000, {0, kNaN, kInf, 0}, z, z, z},
+  };
+  std::vector<Regs> lanes, like;
+  for (const Case& c : cases) {
+    lanes.push_back(lane({0.3f, 0.6f, 0, 0}, {c.bias, c.dx[1], c.dx[2], 0}, c.dy));
+    like.push_back(lane({0.3f, 0.6f, 0, 0}, {c.like_bias, c.like_dx[1], c.like_dx[2], 0}, c.like_dy));
+  }
+  for (Precision p : kAllModes) {
+    SCOPED_TRACE(mode_str(p));
+    auto o = run_mode(text, p, lanes, &tb);
+    auto e = run_mode(text, p, like, &tb);
+    for (size_t l = 0; l < lanes.size(); ++l)
+      for (size_t r = 0; r < 2; ++r)
+        for (size_t c = 0; c < 4; ++c) {
+          EXPECT_TRUE(std::isfinite(o[l][r][c])) << "lane " << l << " reg " << r;
+          EXPECT_EQ(bits(o[l][r][c]), bits(e[l][r][c])) << "lane " << l << " reg " << r << " c " << c;
+        }
+    // The bias does select levels: +inf (the last level, a constant colour)
+    // differs from bias 0 (level 0, bilinear).
+    EXPECT_NE(bits(o[1][0][0]), bits(o[0][0][0]));
+  }
+}
+
+// A fragment-level TEX.2D whose quad has a NaN coordinate in lane 0 (the
+// top-left pixel): lane 0 reads coordinate 0; every lane whose implicit
+// derivatives (SPEC 7.4) read lane 0 has a NaN derivative, so its level of
+// detail is NaN and reads as lambda 0 (magnification, level 0), whichever
+// of d/dx and d/dy is the NaN one; lane 3 reads neither and minifies by its
+// finite derivatives. Each lane equals, bit for bit, a vertex-level TXD
+// with the derivatives stated (zero for a NaN LOD), in every mode.
+TEST(Extremes, FragmentLookupWithNaNCoordinate) {
+  const std::string tex = ".texture \"t\" 2D 4 t0\n";
+  const std::string frag = fragment_text("", "  TEX.2D o0, i0, t0", 4, tex);
+  const std::string vert = vertex_text("", "  TXD.2D o0, i0, i1, i2, t0", 4, tex);
+  smash::TextureBindings tb;
+  tb.bind(0, lod_test_texture(), trilinear_sampler());
+  const float d = 0.5f;  // 4 texels of level 0: lambda 2
+  const float b = 0.3f;
+  const std::vector<Regs> quad = {lane({kNaN, b, 0, 0}), lane({b + d, b, 0, 0}), lane({b, b + d, 0, 0}),
+                                  lane({b + d, b + d, 0, 0})};
+  const Vec4 z = {0, 0, 0, 0};
+  // The lanes' own coordinates (NaN read as 0) with the derivatives that
+  // give their LOD: lanes 0..2 lambda 0 (no minification), lane 3 ddx =
+  // lane3 - lane2 = (d, 0), ddy = lane3 - lane1 = (0, d).
+  const std::vector<Regs> like = {lane({0, b, 0, 0}, z, z), lane(quad[1][0], z, z), lane(quad[2][0], z, z),
+                                  lane(quad[3][0], {d, 0, 0, 0}, {0, d, 0, 0})};
+  for (Precision p : kAllModes) {
+    SCOPED_TRACE(mode_str(p));
+    auto o = run_fragment_twice(frag, p, quad, &tb);
+    auto e = run_mode(vert, p, like, &tb);
+    // The level of detail is visible at these coordinates: lanes 1 and 2
+    // minified by their one finite derivative, lane 3 not minified, read
+    // otherwise.
+    std::vector<Regs> other = like;
+    other[1][2] = {0, d, 0, 0};
+    other[2][1] = {d, 0, 0, 0};
+    other[3][1] = other[3][2] = z;
+    auto x = run_mode(vert, p, other, &tb);
+    for (size_t l = 1; l < 4; ++l) EXPECT_NE(bits(x[l][0][0]), bits(e[l][0][0])) << "lane " << l;
+    for (size_t l = 0; l < 4; ++l)
+      for (size_t c = 0; c < 4; ++c) {
+        EXPECT_TRUE(std::isfinite(o[l][0][c])) << "lane " << l;
+        EXPECT_EQ(bits(o[l][0][c]), bits(e[l][0][c])) << "lane " << l << " c " << c;
+      }
+  }
+}
+
+// Repeat and mirror wraps at the end of float's fractions: 8388607.5 (the
+// largest float with a fraction, 2^23 - 0.5) and 2^23 + 1 (an odd integer),
+// and their negatives, read like the coordinate reduced exactly: repeat
+// (period 1) 0.5 and 0, mirror (period 2, [1, 2) read mirrored) 1.5 or 0.5
+// and 1 (the far edge), 2^23 like 0 and 4194303.75 like 0.75 (repeat) or 1.75;
+// nearest and linear, in the fp32 modes and reference. In half these
+// coordinates are beyond 65504 and load as +-inf, which read like 0 (docs/
+// extremes.md, texture coordinates).
+TEST(Extremes, RepeatAndMirrorWrapsAtTwoToThe23) {
+  using smash::Wrap;
+  smash::Texture t = smash::Texture::create(formats::TextureTarget::Tex2D, smash::TexelFormat::F32, 4, 4, 4);
+  for (uint32_t y = 0; y < 4; ++y)
+    for (uint32_t x = 0; x < 4; ++x) t.set_texel(x, y, 0, {float(x) / 4.0f, float(y) / 4.0f, float(x + 4 * y) / 16.0f, 1});
+  const std::string text = vertex_text("", "  TEX.2D o0, i0, t0", 4, ".texture \"t\" 2D 4 t0\n");
+  struct Case {
+    float s, like_repeat, like_mirror;
+  };
+  const Case cases[] = {{8388607.5f, 0.5f, 1.5f},   {-8388607.5f, 0.5f, 0.5f}, {8388609.0f, 0.0f, 1.0f},
+                        {-8388609.0f, 0.0f, 1.0f},  {8388608.0f, 0.0f, 0.0f},  {4194303.75f, 0.75f, 1.75f}};
+  for (Wrap w : {Wrap::Repeat, Wrap::Mirror})
+    for (smash::Filter f : {smash::Filter::Nearest, smash::Filter::Linear}) {
+      smash::TextureBindings tb;
+      smash::Sampler smp;
+      smp.mag = smp.min = f;
+      smp.wrap = {w, w, w};
+      tb.bind(0, t, smp);
+      for (Precision p : kAllModes) {
+        SCOPED_TRACE(mode_str(p) + (w == Wrap::Repeat ? " repeat" : " mirror") + " filter " + std::to_string(int(f)));
+        std::vector<Regs> lanes, like;
+        for (const Case& c : cases) {
+          const float l = p == Precision::Half ? 0.0f : (w == Wrap::Repeat ? c.like_repeat : c.like_mirror);
+          lanes.push_back(lane({c.s, 0.3f, 0, 0}));
+          like.push_back(lane({l, 0.3f, 0, 0}));
+          lanes.push_back(lane({0.3f, c.s, 0, 0}));
+          like.push_back(lane({0.3f, l, 0, 0}));
+        }
+        auto o = run_mode(text, p, lanes, &tb);
+        auto e = run_mode(text, p, like, &tb);
+        for (size_t l = 0; l < lanes.size(); ++l)
+          for (size_t c = 0; c < 4; ++c)
+            EXPECT_EQ(bits(o[l][0][c]), bits(e[l][0][c])) << "lane " << l << " (" << lanes[l][0][0] << ", "
+                                                          << lanes[l][0][1] << ") c " << c;
+      }
+    }
+}
+
+// NRM3 of a vector whose squared length overflows binary32 (components
+// above about 1.8e19): the formula of SPEC 7.2 in fp32 gives x / inf = 0
+// (the machine does not rescale, as GPU normalize does not); an infinite
+// component gives inf / inf = NaN. Reference computes in fp64 and returns
+// the unit vector. In half the components load as inf (above 65504).
+TEST(Extremes, Nrm3OfOverflowingSquaredLength) {
+  const std::vector<Regs> lanes = {lane({2e19f, 0, 0, 0}), lane({-1.5e19f, 1.5e19f, 1.5e19f, 7}),
+                                   lane({1e19f, 1e19f, 1e19f, 0}), lane({kInf, 1, 0, 0})};
+  for (Precision p : kAllModes) {
+    SCOPED_TRACE(mode_str(p));
+    auto o = op_mode("  NRM3 o0, i0", p, lanes);
+    for (size_t l = 0; l < lanes.size(); ++l) EXPECT_TRUE(same(o[l][0][3], 0.0f)) << "w of lane " << l;
+    if (p == Precision::Reference) {
+      EXPECT_TRUE(same(o[0][0][0], 1.0f));
+      EXPECT_NEAR(o[1][0][0], -0.57735f, 1e-6f);
+      EXPECT_NEAR(o[1][0][2], 0.57735f, 1e-6f);
+    } else if (p == Precision::Half) {
+      EXPECT_TRUE(std::isnan(o[0][0][0]));  // inf / inf
+      EXPECT_TRUE(same(o[0][0][1], 0.0f));  // 0 / inf
+      EXPECT_TRUE(std::isnan(o[1][0][0]));
+    } else {
+      // (2e19)^2 = 4e38 > FLT_MAX: +inf, so x / inf = 0, keeping the sign.
+      EXPECT_TRUE(same(o[0][0][0], 0.0f));
+      EXPECT_TRUE(same(o[0][0][1], 0.0f));
+      EXPECT_TRUE(same(o[1][0][0], -0.0f));  // each square 2.25e38 fits, their sum does not
+      EXPECT_TRUE(same(o[1][0][1], 0.0f));
+    }
+    // 3e38 still fits binary32: normalized in every fp32 mode.
+    if (p != Precision::Half) {
+      EXPECT_NEAR(o[2][0][0], 0.57735f, 1e-6f);
+    }
+    EXPECT_TRUE(std::isnan(o[3][0][0]));  // inf / inf
+    EXPECT_TRUE(same(o[3][0][1], 0.0f));  // 1 / inf
+  }
+}
+
+// inf * 0 is NaN inside MAD and the dot products (SPEC 7.2: no fused or
+// reordered arithmetic hides it): MAD(inf, 0, 1), MAD(-0, inf, -inf), DP2,
+// DP3, DP4 with one inf * 0 term, DPH whose a.w (never read) is inf while
+// b.w is finite (finite result) and DPH with b.w = inf (inf), in every mode.
+TEST(Extremes, InfTimesZeroInsideDotAndMad) {
+  const std::string code =
+      "  MAD o0.x, i0.x, i1.x, i2.x\n  MAD o0.y, i1.x, i0.x, -i2.y\n  DP2 o0.z, i0, i1\n  DP3 o0.w, i1, i0\n"
+      "  DP4 o1.x, i0, i1\n  DPH o1.y, i2.zwww, i1\n  DPH o1.z, i1, i2.yyyy\n  MUL o1.w, i0.x, -i1.x";
+  // i0 = (inf, 1, 2, 3); i1 = (0, 1, 1, 1) (or -0); i2 = (1, inf, 1, inf)
+  const std::vector<Regs> lanes = {lane({kInf, 1, 2, 3}, {0, 1, 1, 1}, {1, kInf, 1, kInf}),
+                                   lane({-kInf, 1, 2, 3}, {-0.0f, 1, 1, 1}, {1, kInf, 1, kInf})};
+  for (Precision p : kAllModes) {
+    SCOPED_TRACE(mode_str(p));
+    auto o = op_mode(code, p, lanes);
+    for (size_t l = 0; l < lanes.size(); ++l) {
+      SCOPED_TRACE("lane " + std::to_string(l));
+      for (int c = 0; c < 4; ++c) EXPECT_TRUE(std::isnan(o[l][0][size_t(c)])) << "o0." << "xyzw"[c];
+      EXPECT_TRUE(std::isnan(o[l][1][0])) << "DP4";
+      // DPH (1, inf, inf).(0, 1, 1) + 1: a = i2.zww = (1, inf, inf): 1*0 + inf + inf + 1 = inf.
+      EXPECT_TRUE(same(o[l][1][1], kInf)) << "DPH with infinite terms";
+      // DPH i1.(inf, inf, inf, inf) = 0*inf + ... = NaN.
+      EXPECT_TRUE(std::isnan(o[l][1][2])) << "DPH with b.w = inf";
+      EXPECT_TRUE(std::isnan(o[l][1][3])) << "MUL inf * -0";
+    }
+  }
+}
+
+// FRC (SPEC 7.2: x - floor(x), rounded) at its extremes, every mode: a tiny
+// negative rounds to 1.0 (-1e-10: 1 - 1e-10 is nearer 1 than any float
+// below it; -1e-40 likewise where the subnormal is kept; fast loads -1e-40
+// as -0, half loads both as -0); FRC(-0) = -0 - (-0) = +0; FRC(+-0) is +0; every float
+// >= 2^23 in magnitude is an integer, so FRC is +0 there (8388608, 1e30,
+// -1e30); 8388607.5 gives 0.5. In half, 1 - 1e-4 rounds to 1.0 (half's
+// spacing below 1 is 2^-11) and values beyond 65504 load as inf (NaN).
+TEST(Extremes, FrcOfTinyNegativesZeroAndLarge) {
+  const float in[] = {-1e-10f, -kDen, -0.0f, 0.0f, 8388608.0f, 1e30f, -1e30f, 8388607.5f, -1e-4f, 100.75f};
+  std::vector<Regs> lanes;
+  for (float x : in) lanes.push_back(lane(splat(x)));
+  for (Precision p : kAllModes) {
+    SCOPED_TRACE(mode_str(p));
+    auto o = op_mode("  FRC o0, i0", p, lanes);
+    const bool half = p == Precision::Half, keeps_subnormal = p == Precision::Reference || p == Precision::Accurate;
+    for (size_t l = 0; l < lanes.size(); ++l)
+      for (int c = 1; c < 4; ++c) EXPECT_EQ(bits(o[l][0][size_t(c)]), bits(o[l][0][0])) << "per component";
+    EXPECT_TRUE(same(o[0][0][0], half ? 0.0f : 1.0f)) << "FRC(-1e-10)";  // half loads it as -0
+    EXPECT_TRUE(same(o[1][0][0], keeps_subnormal ? 1.0f : 0.0f)) << "FRC(-1e-40)";
+    EXPECT_TRUE(same(o[2][0][0], 0.0f)) << "FRC(-0) is +0";
+    EXPECT_TRUE(same(o[3][0][0], 0.0f)) << "FRC(+0)";
+    if (half) {
+      for (size_t l : {size_t(4), size_t(5), size_t(6), size_t(7)})
+        EXPECT_TRUE(std::isnan(o[l][0][0])) << "lane " << l << ": loaded as inf";
+    } else {
+      EXPECT_TRUE(same(o[4][0][0], 0.0f));
+      EXPECT_TRUE(same(o[5][0][0], 0.0f));
+      EXPECT_TRUE(same(o[6][0][0], 0.0f));
+      EXPECT_TRUE(same(o[7][0][0], 0.5f));
+    }
+    EXPECT_TRUE(same(o[8][0][0], half ? 1.0f : 1.0f - 1e-4f)) << "FRC(-1e-4)";
+    EXPECT_TRUE(same(o[9][0][0], 0.75f));
+  }
+}
+
+// SIN and COS of huge arguments through the opcode, every mode. Reference
+// is the host's fp64 libm; accurate reduces exactly (Payne-Hanek) and is
+// within an ULP of sin(double(x)) rounded; fast is within its absolute bound
+// 2^-22 (docs/precision.md) of it; half loads arguments beyond 65504 as inf
+// (NaN) and is within 2^-11 of sin of the half-rounded argument below. Every
+// finite result lies in [-1, 1].
+TEST(Extremes, SinCosOfHugeArguments) {
+  const float in[] = {1e30f, -1e30f, FLT_MAX, -FLT_MAX, 8388607.5f, 16777217.0f, 1e10f, 65504.0f, -40000.5f, 3.0e4f};
+  std::vector<Regs> lanes;
+  for (float x : in) lanes.push_back(lane(splat(x)));
+  for (Precision p : kAllModes) {
+    SCOPED_TRACE(mode_str(p));
+    auto o = op_mode("  SIN o0, i0\n  COS o1, i0", p, lanes);
+    for (size_t l = 0; l < lanes.size(); ++l) {
+      const float x = p == Precision::Half ? formats::math::round_to_half(in[l]) : in[l];
+      for (size_t r = 0; r < 2; ++r) {
+        const float got = o[l][r][0];
+        if (std::isinf(x)) {
+          EXPECT_TRUE(std::isnan(got)) << "lane " << l;
+          continue;
+        }
+        const double want = r == 0 ? std::sin(double(x)) : std::cos(double(x));
+        ASSERT_TRUE(std::isfinite(got)) << "lane " << l << " " << in[l];
+        EXPECT_LE(std::fabs(got), 1.0f);
+        const double tol = p == Precision::Half   ? 0x1p-11
+                           : p == Precision::Fast ? 0x1p-22
+                                                  : std::ldexp(1.0, std::ilogb(want) - 23);  // 1 ULP
+        EXPECT_LE(std::fabs(double(got) - want), tol) << (r ? "COS(" : "SIN(") << x << ") = " << got << ", want " << want;
+      }
+    }
+  }
+}
+
+// Results in binary16's subnormal range [2^-24, 2^-14): half rounds each to
+// the nearest multiple of 2^-24, ties to even, keeping the sign of a zero:
+// 2^-10 * 2^-10 = 2^-20 (exact), 2^-12 * 2^-13 = 2^-25 (a tie: +0),
+// -2^-12 * 2^-13 (-0), 3*2^-13 * 2^-13 = 0.75*2^-24 (2^-24), 1.5*2^-24 (a
+// tie: 2^-23), 2^-14 * (1 - 2^-11) = 2^-14 - 2^-25 (a tie: 2^-14); an input
+// 3e-6 loads as 50 * 2^-24, 2^-24 + 2^-24 = 2^-23. The fp32 modes keep
+// every one exactly (all are normal floats).
+TEST(Extremes, ResultsInHalfSubnormalRange) {
+  const float t24 = 0x1p-24f;
+  struct Case {
+    float a, b, half;
+  };
+  const Case cases[] = {{0x1p-10f, 0x1p-10f, 0x1p-20f}, {0x1p-12f, 0x1p-13f, 0.0f},     {-0x1p-12f, 0x1p-13f, -0.0f},
+                        {3 * 0x1p-13f, 0x1p-13f, t24},  {1.5f, t24, 2 * t24},         {0x1p-14f, 1 - 0x1p-11f, 0x1p-14f}};
+  std::vector<Regs> lanes;
+  for (const Case& c : cases) lanes.push_back(lane(splat(c.a), splat(c.b), splat(3e-6f)));
+  const std::string code = "  MUL o0, i0, i1\n  MOV o1, i2\n  ADD o1.y, c0.x, c0.x";
+  const std::string consts = ".const c0 5.9604644775390625e-08 0 0 0\n";  // 2^-24
+  for (Precision p : kAllModes) {
+    SCOPED_TRACE(mode_str(p));
+    auto o = op_mode(code, p, lanes, consts);
+    for (size_t l = 0; l < lanes.size(); ++l) {
+      const float want = p == Precision::Half ? cases[l].half : cases[l].a * cases[l].b;
+      for (size_t c = 0; c < 4; ++c) EXPECT_TRUE(same(o[l][0][c], want)) << "lane " << l << " c " << c;
+      EXPECT_TRUE(same(o[l][1][0], p == Precision::Half ? 50 * t24 : 3e-6f));
+      EXPECT_TRUE(same(o[l][1][1], 2 * t24));
+    }
+  }
+}
+
+// POW with infinite operands through the opcode, every mode: the C17
+// Annex F.10.4.4 values that SPEC 7.3 names, here taken from the host's
+// double pow (which implements Annex F): pow(+-inf, y), pow(x, +-inf) for
+// |x| < 1, = 1 and > 1, pow(-1, +-inf) = 1, pow(+-0, -inf) = +inf, and NaN
+// with an infinite partner.
+TEST(Extremes, PowWithInfiniteOperands) {
+  const std::pair<float, float> cases[] = {
+      {kInf, 2},      {kInf, -2},     {-kInf, 3},    {-kInf, 2},    {-kInf, -3},   {-kInf, -2},   {-kInf, 0.5f},
+      {2, kInf},      {0.5f, kInf},   {2, -kInf},    {0.5f, -kInf}, {-2, kInf},    {-0.5f, kInf}, {-1, kInf},
+      {-1, -kInf},    {1, kInf},      {0, -kInf},    {-0.0f, -kInf}, {0, kInf},    {kInf, 0},     {-kInf, -0.0f},
+      {kInf, kInf},   {kInf, -kInf},  {-kInf, kInf}, {kNaN, kInf},  {kInf, kNaN},  {-kInf, -0.5f}, {1, -kInf}};
+  std::vector<Regs> lanes;
+  for (auto& c : cases) lanes.push_back(lane(splat(c.first), splat(c.second)));
+  for (Precision p : kAllModes) {
+    SCOPED_TRACE(mode_str(p));
+    auto o = op_mode("  POW o0, i0, i1", p, lanes);
+    for (size_t i = 0; i < std::size(cases); ++i) {
+      const float want = float(std::pow(double(cases[i].first), double(cases[i].second)));
+      for (size_t c = 0; c < 4; ++c)
+        EXPECT_TRUE(same(o[i][0][c], want)) << "POW(" << cases[i].first << ", " << cases[i].second << ")";
+    }
   }
 }
 

@@ -46,7 +46,7 @@
 //   comes from <cmath>: it only chooses levels and blend weights, and every
 //   host's log2 is exact at the powers of two that tests and typical renders
 //   hit. Without derivatives (vertex level): lambda = bias (0 without TXB).
-//   NaN lambda reads as 0.
+//   NaN lambda reads as 0; a NaN in either derivative makes lambda NaN.
 //   lambda <= 0: magnification, the mag filter on level 0.
 //   lambda > 0: minification, the min filter; mip None: level 0; mip Nearest:
 //   level d = 0 for lambda <= 1/2, else ceil(lambda + 1/2) - 1 (GL), clamped
@@ -238,7 +238,11 @@ template <int MaxDims = 3>
         len2[k] += v * v;
       }
     }
-    const double rho = std::sqrt(std::max(len2[0], len2[1]));
+    // A NaN in either derivative vector makes lambda NaN (read as 0, SPEC
+    // 7.6), whichever of the two it is in: std::max drops a NaN second
+    // argument, so it would take d/dx alone when only d/dy is NaN.
+    const double longer = std::isnan(len2[1]) ? len2[1] : std::max(len2[0], len2[1]);
+    const double rho = std::sqrt(longer);
     lambda += std::log2(rho);  // LOD selection only (see the header comment)
   }
   if (std::isnan(lambda)) lambda = 0.0;
