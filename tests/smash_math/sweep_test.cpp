@@ -223,8 +223,8 @@ std::vector<float> domain_samples(float lo, float hi, std::size_t n_stride, std:
   const double dlo = std::max<double>(lo, -FLT_MAX), dhi = std::min<double>(hi, FLT_MAX);
   std::uniform_real_distribution<double> val(dlo, dhi);
   for (std::size_t i = 0; i < n_random / 2; ++i) v.push_back(static_cast<float>(val(rng)));
-  for (float x : extremes())
-    if (x >= lo && x <= hi) v.push_back(x);
+  for (float x : extremes())  // NaN is in every domain (the comparisons would drop it)
+    if (std::isnan(x) || (x >= lo && x <= hi)) v.push_back(x);
   return v;
 }
 
