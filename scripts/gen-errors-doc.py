@@ -234,6 +234,9 @@ RUNTIME_ERRORS = {
         "Name the `.smb` to render, relative to the scene file."),
     "scene-wrong-type": ("scene", "`\"artifact\": 42`",
         "Give the value the type the message names."),
+    "scene-tolerance-negative": ("scene", "`\"tolerance\": {\"psnr\": -3}`",
+        "Give each tolerance as the error (or the least PSNR, in dB) the render may have: a number >= 0 "
+        "(`docs/scene.md`; `shc bench --pick` picks against it)."),
     "scene-artifact-not-found": ("scene", "`\"artifact\": \"sphere.smb\"`, which does not exist",
         "Fix the path (relative to the scene file's folder), or build the artifact first."),
     "scene-artifact-invalid": ("scene", "`\"artifact\": \"notes.smb\"`, a text file",

@@ -1,6 +1,6 @@
 # shc: the command-line toolchain (asm, dis, validate, info, render, build; later bench).
 add_executable(shc src/main.cpp src/commands_formats.cpp src/commands_render.cpp src/commands_build.cpp src/commands_bench.cpp
-            src/commands_native.cpp)
+            src/commands_native.cpp src/variant.cpp)
 target_include_directories(shc PRIVATE src ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(shc PRIVATE formats smash CLI11::CLI11 OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)
 target_compile_definitions(shc PRIVATE SH_SMASH_VERSION="${PROJECT_VERSION}")

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <filesystem>
 
 #include "formats/limits.h"
 
@@ -22,6 +23,10 @@ void add_native_command(CLI::App& app);
 formats::Limits& reader_limits();
 void set_limit(const std::string& name_eq_value);
 void add_limit_option(CLI::App* cmd);
+
+// shc's per-user cache: $SHC_CACHE_DIR, else $XDG_CACHE_HOME/shc, else
+// ~/.cache/shc (generators of shc build, picks of shc bench --pick).
+std::filesystem::path shc_cache_root();
 
 // Thrown by a command that has already told the user what went wrong: main()
 // exits with `code` and prints nothing more.

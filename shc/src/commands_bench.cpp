@@ -13,6 +13,11 @@
 // with the first scene's reference render. Every row also gives the texture
 // lookups and the level-1 instructions per fragment shaded, counted in one
 // more render with statistics on (not timed).
+//
+// --pick (the scene declares a "tolerance"): the storage variants are
+// measured in every mode, a variant that ran native code also with the
+// interpreter, and the fastest variant whose error meets the tolerance is
+// reported and cached for `shc render --precision auto` (variant.h).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -29,6 +34,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "variant.h"
 #include "formats/packet.h"
 #include "formats/smb.h"
 #include "smash/context.h"
@@ -40,49 +46,18 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Variant {
-  std::string name;
-  smash::Precision precision = smash::Precision::Accurate;
-  std::optional<smash::TexelFormat> textures;  // empty: as the scene has them
-  std::optional<formats::Storage> packets;     // empty: as the artifact has them
-};
-
 struct Result {
   Variant variant;
   double median_ms = 0;
   uint32_t vertex_bytes = 0, fragment_bytes = 0;
-  double max_abs = 0, rmse = 0, psnr = 0, bad_share = 0;
+  ImageError error;
+  double bad_share = 0;
+  smash::EngineKind engine = smash::EngineKind::Auto;  // as asked
   std::string engines[2];  // what ran levels 0 and 1 (Auto resolved)
   double lookups_per_fragment = 0, instructions_per_fragment = 0;
 };
 
-smash::Texture convert(const smash::Texture& t, smash::TexelFormat f) {
-  smash::Texture out = smash::Texture::create(t.target(), f, t.channels(), t.width(), t.height(), t.depth());
-  for (uint32_t z = 0; z < t.depth(); ++z)
-    for (uint32_t y = 0; y < t.height(); ++y)
-      for (uint32_t x = 0; x < t.width(); ++x) out.set_texel(x, y, z, t.texel(x, y, z));
-  return out;
-}
-
 uint32_t packet_bytes(const formats::PacketLayout& l) { return 4 * (1 + formats::plan_layout(l).words); }
-
-// The scene with the variant's storage. The module is re-encoded and read
-// back, so a variant the format refuses is an error, not a wrong render.
-smash::Scene apply(const smash::Scene& base, const Variant& v) {
-  smash::Scene s = base;
-  if (v.textures)
-    for (auto& t : s.textures) t.texture = convert(t.texture, *v.textures);
-  if (v.packets && s.module.levels.size() == 2) {
-    auto& out0 = s.module.levels[0].outputs.params;
-    auto& in1 = s.module.levels[1].inputs.params;
-    for (size_t k = 0; k + 1 < out0.size() && k < in1.size(); ++k) {
-      out0[k].storage = in1[k].storage = *v.packets;
-      out0[k].normalized = in1[k].normalized = true;
-    }
-    s.module = formats::read_smb(formats::write_smb(s.module, base.artifact));
-  }
-  return s;
-}
 
 struct Image {
   uint32_t width = 0, height = 0;
@@ -135,9 +110,10 @@ void compare(const Image& ref, const Image& img, Result& r) {
     }
     bad += differs;
   }
-  r.max_abs = max_abs;
-  r.rmse = std::sqrt(sum / double(pixels * 3));
-  r.psnr = r.rmse > 0 ? 20.0 * std::log10(1.0 / r.rmse) : std::numeric_limits<double>::infinity();
+  r.error.max_abs = max_abs;
+  r.error.rmse = std::sqrt(sum / double(pixels * 3));
+  r.error.psnr = r.error.rmse > 0 ? 20.0 * std::log10(1.0 / r.error.rmse) : std::numeric_limits<double>::infinity();
+  r.error.bad_pixels = bad;
   r.bad_share = double(bad) / double(pixels);
 }
 
@@ -163,7 +139,7 @@ void plot(const std::string& path, const std::vector<Result>& rs, const std::str
   const double kCap = 100;  // identical images: plotted at the cap
   for (const auto& r : rs) {
     tmax = std::max(tmax, r.median_ms);
-    double p = std::min(r.psnr, kCap);
+    double p = std::min(r.error.psnr, kCap);
     pmin = std::min(pmin, p);
     pmax = std::max(pmax, p);
   }
@@ -189,7 +165,7 @@ void plot(const std::string& path, const std::vector<Result>& rs, const std::str
   int legend = T + 10;
   for (size_t i = 0; i < rs.size(); ++i) {
     const float* c = colors[i % 4];
-    int x = X(rs[i].median_ms), y = Y(rs[i].psnr);
+    int x = X(rs[i].median_ms), y = Y(rs[i].error.psnr);
     OIIO::ImageBufAlgo::render_box(img, x - 5, y - 5, x + 5, y + 5, OIIO::cspan<float>(c, 3), true);
     OIIO::ImageBufAlgo::render_text(img, x + 8, y - 6, std::to_string(i + 1), 14, "DejaVuSans", OIIO::cspan<float>(c, 3));
     OIIO::ImageBufAlgo::render_text(img, W - R + 20, legend, std::to_string(i + 1) + " " + rs[i].variant.name, 15, "DejaVuSans",
@@ -216,7 +192,7 @@ void add_bench_command(CLI::App& app) {
     std::string scene, modes = "reference,accurate,fast,half", csv, json, plot, size, engine = "auto";
     std::vector<std::string> compare;
     int runs = 3, threads = 1;
-    bool no_storage = false;
+    bool no_storage = false, pick = false;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("scene", a->scene, "Scene file (JSON)")->required();
@@ -235,6 +211,9 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--compare", a->compare,
                   "Another shader of the same picture, NAME=SCENE or SCENE (repeatable): rendered in accurate mode "
                   "and with its textures as u8, f16 and f32, compared with this scene's reference render");
+  cmd->add_flag("--pick", a->pick,
+                "Report the fastest variant (mode, texture and parameter storage, engine) whose error meets the "
+                "scene's \"tolerance\", and cache it for shc render --precision auto (docs/precision.md)");
   add_limit_option(cmd);
   cmd->callback([a] {
     std::optional<smash::EngineKind> engine = smash::engine_kind_from_name(a->engine);
@@ -257,6 +236,10 @@ void add_bench_command(CLI::App& app) {
       return sc;
     };
     smash::Scene base = load(a->scene);
+    if (a->pick && !base.tolerance)
+      throw std::runtime_error(a->scene + ": --pick needs the scene's \"tolerance\", the error it accepts against the "
+                               "reference render (e.g. \"tolerance\": {\"psnr\": 45}; docs/scene.md)");
+    if (a->pick && !a->compare.empty()) throw std::runtime_error("--pick and --compare: use one at a time");
     std::vector<Variant> variants{{"reference", smash::Precision::Reference, {}, {}}};
     std::stringstream ms(a->modes);
     for (std::string m; std::getline(ms, m, ',');) {
@@ -265,14 +248,23 @@ void add_bench_command(CLI::App& app) {
       if (*p != smash::Precision::Reference) variants.push_back({m, *p, {}, {}});
     }
     if (!a->no_storage) {
-      if (!base.textures.empty())
-        for (auto [name, f] : {std::pair{"u8", smash::TexelFormat::U8}, std::pair{"f16", smash::TexelFormat::F16},
-                               std::pair{"f32", smash::TexelFormat::F32}})
-          variants.push_back({std::string("accurate, textures ") + name, smash::Precision::Accurate, f, {}});
-      if (base.module.levels.size() == 2 && base.module.levels[0].outputs.params.size() > 1)
-        for (auto [name, s] : {std::pair{"u8", formats::Storage::U8}, std::pair{"u16", formats::Storage::U16},
-                               std::pair{"f32", formats::Storage::F32}})
-          variants.push_back({std::string("accurate, parameters ") + name, smash::Precision::Accurate, {}, s});
+      // The storage variants in accurate mode; with --pick in every mode measured.
+      std::vector<Variant> modes;
+      for (const Variant& v : variants)
+        if (v.precision == smash::Precision::Accurate || (a->pick && v.precision != smash::Precision::Reference))
+          modes.push_back(v);
+      if (modes.empty() && !a->pick) modes.push_back({"accurate", smash::Precision::Accurate, {}, {}});
+      for (const Variant& m : modes) {
+        const std::string mode(smash::precision_name(m.precision));
+        if (!base.textures.empty())
+          for (auto [name, f] : {std::pair{"u8", smash::TexelFormat::U8}, std::pair{"f16", smash::TexelFormat::F16},
+                                 std::pair{"f32", smash::TexelFormat::F32}})
+            variants.push_back({mode + ", textures " + name, m.precision, f, {}});
+        if (base.module.levels.size() == 2 && base.module.levels[0].outputs.params.size() > 1)
+          for (auto [name, s] : {std::pair{"u8", formats::Storage::U8}, std::pair{"u16", formats::Storage::U16},
+                                 std::pair{"f32", formats::Storage::F32}})
+            variants.push_back({mode + ", parameters " + name, m.precision, {}, s});
+      }
     }
     // The scenes to compare, loaded (and refused) before anything renders.
     std::vector<std::pair<std::string, smash::Scene>> compared;
@@ -288,16 +280,27 @@ void add_bench_command(CLI::App& app) {
     }
     std::vector<Result> results;
     Image reference;
-    for (const Variant& v : variants) {
-      smash::Scene s = apply(base, v);
+    auto measure = [&](const Variant& v, smash::EngineKind e) {
+      smash::Scene s = apply_variant(base, v);
       Result r;
       r.variant = v;
-      Image img = render(s, v.precision, *engine, uint32_t(a->threads), a->runs, r);
+      r.engine = e;
+      Image img = render(s, v.precision, e, uint32_t(a->threads), a->runs, r);
       if (results.empty()) reference = img;
       compare(reference, img, r);
       r.vertex_bytes = packet_bytes(s.module.levels[0].outputs);
       r.fragment_bytes = s.module.levels.size() > 1 ? packet_bytes(s.module.levels[1].inputs) : 0;
       results.push_back(r);
+      return r;
+    };
+    for (const Variant& v : variants) {
+      const Result r = measure(v, *engine);
+      // --pick: the engine is part of the choice; both give the same bits.
+      if (a->pick && *engine == smash::EngineKind::Auto && (r.engines[0] == "native" || r.engines[1] == "native")) {
+        Variant twin = v;
+        twin.name += ", interpreter";
+        measure(twin, smash::EngineKind::Interpreter);
+      }
     }
     for (auto& [name, other] : compared) {
       std::vector<Variant> vs{{name, smash::Precision::Accurate, {}, {}}};
@@ -306,7 +309,7 @@ void add_bench_command(CLI::App& app) {
                              std::pair{"f32", smash::TexelFormat::F32}})
           vs.push_back({name + ", textures " + tn, smash::Precision::Accurate, f, {}});
       for (const Variant& v : vs) {
-        smash::Scene s = apply(other, v);
+        smash::Scene s = apply_variant(other, v);
         Result r;
         r.variant = v;
         Image img = render(s, v.precision, *engine, uint32_t(a->threads), a->runs, r);
@@ -334,18 +337,38 @@ void add_bench_command(CLI::App& app) {
       std::cout << std::left << std::setw(30) << r.variant.name << std::right << std::setw(10) << fixed(r.median_ms, 1)
                 << std::setw(10) << fixed(mpix / (r.median_ms / 1e3), 2) << std::setw(8) << fixed(speedup, 2) << "x"
                 << std::setw(8) << r.vertex_bytes << std::setw(8) << r.fragment_bytes << std::setw(10)
-                << fixed(r.max_abs, 4) << std::setw(11) << fixed(r.rmse, 6) << std::setw(9) << fixed(r.psnr, 1)
+                << fixed(r.error.max_abs, 4) << std::setw(11) << fixed(r.error.rmse, 6) << std::setw(9) << fixed(r.error.psnr, 1)
                 << std::setw(8) << fixed(100 * r.bad_share, 2) << "%" << std::setw(10) << fixed(r.lookups_per_fragment, 2)
                 << std::setw(11) << fixed(r.instructions_per_fragment, 1) << "\n";
       csv << '"' << r.variant.name << "\"," << r.median_ms << "," << mpix / (r.median_ms / 1e3) << "," << speedup << ","
-          << r.vertex_bytes << "," << r.fragment_bytes << "," << r.max_abs << "," << r.rmse << ","
-          << (std::isinf(r.psnr) ? std::string("inf") : std::to_string(r.psnr)) << "," << r.bad_share << ","
+          << r.vertex_bytes << "," << r.fragment_bytes << "," << r.error.max_abs << "," << r.error.rmse << ","
+          << (std::isinf(r.error.psnr) ? std::string("inf") : std::to_string(r.error.psnr)) << "," << r.bad_share << ","
           << r.lookups_per_fragment << "," << r.instructions_per_fragment << "\n";
       js.push_back({{"variant", r.variant.name}, {"median_ms", r.median_ms}, {"speedup", speedup},
                     {"bytes_per_vertex_packet", r.vertex_bytes}, {"bytes_per_fragment_packet", r.fragment_bytes},
-                    {"max_abs", r.max_abs}, {"rmse", r.rmse}, {"psnr_db", std::isinf(r.psnr) ? nlohmann::json(nullptr) : nlohmann::json(r.psnr)},
+                    {"max_abs", r.error.max_abs}, {"rmse", r.error.rmse}, {"psnr_db", std::isinf(r.error.psnr) ? nlohmann::json(nullptr) : nlohmann::json(r.error.psnr)},
                     {"share_over_1_255", r.bad_share}, {"lookups_per_fragment", r.lookups_per_fragment},
                     {"instructions_per_fragment", r.instructions_per_fragment}, {"engines", nlohmann::json::array({r.engines[0], r.engines[1]})}});
+    }
+    if (a->pick) {  // the fastest within the tolerance (the reference render always is)
+      const Result* best = nullptr;
+      for (const Result& r : results)
+        if (meets(*base.tolerance, r.error) && (!best || r.median_ms < best->median_ms)) best = &r;
+      Pick p{best->variant, best->engines[0] == "native" || best->engines[1] == "native"
+                                ? smash::EngineKind::Auto
+                                : smash::EngineKind::Interpreter};
+      const fs::path where = store_pick(a->scene, base, p, best->error, best->median_ms);
+      std::cout << "pick: " << best->variant.name << " (engine " << smash::engine_kind_name(p.engine) << "), "
+                << fixed(best->median_ms, 1) << " ms, max abs " << fixed(best->error.max_abs, 4) << ", RMSE "
+                << fixed(best->error.rmse, 6) << ", PSNR " << fixed(best->error.psnr, 1) << " dB, "
+                << best->error.bad_pixels << " pixels over 1/255: the fastest within the tolerance "
+                << describe(*base.tolerance) << "; cached in " << where.string()
+                << " for shc render --precision auto\n";
+      js = nlohmann::json{{"variants", js},
+                          {"pick", {{"variant", best->variant.name},
+                                    {"precision", std::string(smash::precision_name(best->variant.precision))},
+                                    {"engine", std::string(smash::engine_kind_name(p.engine))},
+                                    {"cache", where.string()}}}};
     }
     if (!a->csv.empty()) write_text(a->csv, csv.str());
     if (!a->json.empty()) write_text(a->json, js.dump(2) + "\n");

@@ -438,4 +438,6 @@ void add_build_command(CLI::App& app) {
   cmd->callback([o] { run_build(*o); });
 }
 
+std::filesystem::path shc_cache_root() { return cache_root(); }
+
 }  // namespace shc

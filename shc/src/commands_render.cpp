@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "commands.h"
+#include "variant.h"
 #include "formats/packet.h"
 #include "smash/context.h"
 #include "smash/scene.h"
@@ -138,7 +139,9 @@ void add_render_command(CLI::App& app) {
   auto a = std::make_shared<Args>();
   cmd->add_option("scene", a->scene, "Scene file (JSON) to render")->required();
   cmd->add_option("-o,--output", a->output, "Image to write (default: the scene's \"output\", else the scene with .png)");
-  cmd->add_option("--precision", a->precision, "Precision mode: reference, accurate, fast or half (overrides the scene)");
+  cmd->add_option("--precision", a->precision,
+                  "Precision mode: reference, accurate, fast or half (overrides the scene), or auto: the variant "
+                  "shc bench --pick chose for the scene's tolerance");
   cmd->add_option("--engine", a->engine,
                   "Engine to run the programs with: auto (native code where the program has trusted native code, "
                   "else the interpreter), interpreter, or native (fails where there is no trusted native code)")
@@ -159,14 +162,23 @@ void add_render_command(CLI::App& app) {
     if (!engine)
       throw std::runtime_error("--engine '" + a->engine + "' is not an engine; use auto, interpreter or native");
     smash::Scene scene = smash::load_scene(a->scene, reader_limits());
-    if (!a->precision.empty()) {
+    if (!a->precision.empty() && a->precision != "auto") {
       scene.precision = smash::precision_from_name(a->precision);
       if (!scene.precision)
         throw std::runtime_error("--precision '" + a->precision +
-                                 "' is not a precision mode; use reference, accurate, fast or half");
+                                 "' is not a precision mode; use reference, accurate, fast, half or auto");
     }
     if (a->threads >= 0) scene.threads = uint32_t(a->threads);
     if (!a->size.empty()) parse_size(a->size, scene.width, scene.height);
+    // --precision auto: the variant shc bench --pick cached for this scene,
+    // artifact and resolution (variant.h), its storage applied here.
+    std::optional<Pick> pick;
+    if (a->precision == "auto") {
+      pick = load_pick(a->scene, scene);
+      scene = apply_variant(scene, pick->variant);
+      scene.precision = pick->variant.precision;
+      if (*engine == smash::EngineKind::Auto) engine = pick->engine;
+    }
     std::string out = !a->output.empty()   ? a->output
                       : !scene.output.empty() ? scene.output
                                               : fs::path(a->scene).replace_extension(".png").string();
@@ -195,7 +207,8 @@ void add_render_command(CLI::App& app) {
     ctx.framebuffer().write_image(out);
     if (!a->quiet) {
       std::cout << "wrote " << out << " (" << scene.width << "x" << scene.height << ", "
-                << smash::precision_name(ctx.options().precision) << ", " << std::fixed << std::setprecision(2)
+                << (pick ? "picked: " + pick->variant.name : std::string(smash::precision_name(ctx.options().precision)))
+                << ", " << std::fixed << std::setprecision(2)
                 << seconds << " s)\n";
     }
     if (a->stats) print_stats(ctx, scene, std::cout);

@@ -127,6 +127,7 @@ const std::vector<SceneTrigger>& scene_triggers() {
       {"scene-unknown-key", R"({"colour": [1, 0, 0]})"},
       {"scene-missing-artifact", R"({"artifact": null})"},
       {"scene-wrong-type", R"({"artifact": 42})"},
+      {"scene-tolerance-negative", R"({"tolerance": {"psnr": -3}})"},
       {"scene-artifact-not-found", R"({"artifact": "sphere.smb"})"},
       {"scene-artifact-invalid", R"({"artifact": "notes.smb"})"},
       {"scene-artifact-vertex-only", R"({"artifact": "vertex_only.smb"})"},

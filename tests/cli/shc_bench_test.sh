@@ -67,4 +67,41 @@ sed -e 's|"artifact": "julia.smb"|"artifact": "j.smb"|' -e 's|"resolution": \[[0
   >"$work/out.txt" 2>"$work/err.txt"
 if [ $? -ne 0 ] && grep -q -- "--compare '.*small.json': 8x8, not the" "$work/err.txt"; then passed=$((passed + 1)); else
   failed=$((failed + 1)); echo "FAILED: --compare refuses another size"; cat "$work/err.txt"; fi
+# --pick: the fastest variant within the scene's tolerance, cached for
+# shc render --precision auto (docs/precision.md, "Picking a variant").
+export SHC_CACHE_DIR="$work/cache"
+fails_with "--pick needs a tolerance" 'julia.json: --pick needs the scene.s "tolerance"' \
+  "$shc" bench "$work/julia.json" --pick --size 16x16 --runs 1
+fails_with "--precision auto needs a tolerance" 'needs the scene.s "tolerance"' \
+  "$shc" render "$work/julia.json" --precision auto --size 16x16 -o "$work/auto.png"
+"$shc" asm "$src/examples/asm/julia.sasm" -o "$work/jp.smb" >/dev/null  # no manifest beside it
+"$python" -c "
+import json; p = '$work/julia.json'; j = json.load(open(p)); j['tolerance'] = {'psnr': 45, 'max_abs': 0.1}
+j['artifact'] = 'jp.smb'
+j.pop('output', None); json.dump(j, open('$work/tol.json', 'w'))
+j['tolerance'] = {'psnr': -3}; json.dump(j, open('$work/badtol.json', 'w'))"
+fails_with "a negative tolerance is refused" 'badtol.json: /tolerance/psnr: expected a number >= 0' \
+  "$shc" bench "$work/badtol.json" --pick --size 16x16 --runs 1
+fails_with "--precision auto before any pick" 'no pick for --precision auto: the cache folder .* does not exist; run .shc bench --pick' \
+  "$shc" render "$work/tol.json" --precision auto --size 16x16 -o "$work/auto.png"
+check "--pick runs" "$shc" bench "$work/tol.json" --pick --size 16x16 --runs 1 --json "$work/pick.json"
+cp "$work/out.txt" "$work/pick.txt"
+check "--pick says what it picked and where it cached it" grep -q "^pick: .* the fastest within the tolerance .*cached in $work/cache/picks/" "$work/pick.txt"
+check "--pick measures the storage variants in every mode" bash -c "grep -q '^half, textures u8 ' '$work/pick.txt' && grep -q '^fast, parameters u16 ' '$work/pick.txt'"
+check "the pick meets the tolerance and is the fastest that does" "$python" "$src/tests/lib/pick_check.py" "$work/pick.json" "$work/tol.json"
+check "the pick cache folder is 0700" bash -c "[ \$(stat -c %a '$work/cache/picks') = 700 ]"
+check "--precision auto renders with the pick" "$shc" render "$work/tol.json" --precision auto --size 16x16 -o "$work/auto.png"
+cp "$work/out.txt" "$work/auto.txt"
+check "--precision auto names the pick" grep -q "(16x16, picked: " "$work/auto.txt"
+picked=$("$python" -c "import json; p = json.load(open('$work/pick.json'))['pick']; print(p['variant'] if p['variant'] in ('reference', 'accurate', 'fast', 'half') else '')")
+if [ -n "$picked" ]; then
+  check "the auto render is the picked mode's render" bash -c "'$shc' render '$work/tol.json' --precision $picked --size 16x16 -o '$work/mode.png' >/dev/null && cmp '$work/auto.png' '$work/mode.png'"
+fi
+fails_with "a pick is per resolution" 'no pick for --precision auto at 8x8' \
+  "$shc" render "$work/tol.json" --precision auto --size 8x8 -o "$work/auto.png"
+chmod 0777 "$work/cache/picks"
+fails_with "an untrusted pick folder is refused" 'the cache folder .*picks is not trusted: others may write it' \
+  "$shc" render "$work/tol.json" --precision auto --size 16x16 -o "$work/auto.png"
+chmod 0700 "$work/cache/picks"
+unset SHC_CACHE_DIR
 summary "shc bench"

@@ -28,6 +28,12 @@ if(NOT SH_SANITIZE)
   add_test(NAME figure1_independent
     COMMAND figure1_independent_check ${PROJECT_SOURCE_DIR} ${_work})
   set_tests_properties(figure1_independent PROPERTIES TIMEOUT 120 FIXTURES_REQUIRED figure1_panels)
+  # 3b. shc bench --pick and shc render --precision auto on the panels'
+  #     scenes with their declared tolerances (issue 21).
+  add_test(NAME figure1_pick
+    COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/pick_test.sh $<TARGET_FILE:shc> ${PROJECT_SOURCE_DIR} ${_work}
+            ${CMAKE_CURRENT_BINARY_DIR}/pick_work ${Python3_EXECUTABLE})
+  set_tests_properties(figure1_pick PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED figure1_panels)
   # 4. The optimizer changes no image: every scene of the figure (and marble
   #    without a NOISE opcode, the modular Phong) rendered in all four
   #    precision modes from `shc build -O0` and from -O1 artifacts, compared

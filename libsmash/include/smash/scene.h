@@ -90,9 +90,13 @@ struct SceneObject {
   Mesh mesh;
 };
 
-// The numbers of the optional "tolerance" object (parsed, not used yet).
+// The optional "tolerance" object: the error against the reference render
+// (fp64) the scene accepts, in colour values clamped to [0, 1]: the largest
+// absolute difference of a channel, the RMS difference, the least PSNR (dB)
+// and the most pixels differing by more than 1/255. shc bench --pick picks
+// the fastest variant that meets every one given (docs/precision.md).
 struct SceneTolerance {
-  std::optional<double> max_abs, max_rms;
+  std::optional<double> max_abs, max_rms, min_psnr;
   std::optional<uint64_t> max_bad_pixels;
 };
 

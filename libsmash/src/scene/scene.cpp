@@ -1047,10 +1047,17 @@ Scene parse_scene(std::string_view text, const std::string& path, const formats:
   if (j.contains("tolerance")) {
     const json& t = j["tolerance"];
     p.expect_object(t, "/tolerance", "tolerances");
-    p.check_keys(t, "/tolerance", {"max_abs", "max_rms", "max_bad_pixels"});
+    p.check_keys(t, "/tolerance", {"max_abs", "max_rms", "max_bad_pixels", "psnr"});
     SceneTolerance tol;
-    if (t.contains("max_abs")) tol.max_abs = p.number(t["max_abs"], "/tolerance/max_abs");
-    if (t.contains("max_rms")) tol.max_rms = p.number(t["max_rms"], "/tolerance/max_rms");
+    auto non_negative = [&](const char* key) {
+      const std::string where = std::string("/tolerance/") + key;
+      const double v = p.number(t[key], where);
+      if (v < 0) p.fail(where, "expected a number >= 0 (an error the render may have), found " + t[key].dump());
+      return v;
+    };
+    if (t.contains("max_abs")) tol.max_abs = non_negative("max_abs");
+    if (t.contains("max_rms")) tol.max_rms = non_negative("max_rms");
+    if (t.contains("psnr")) tol.min_psnr = non_negative("psnr");
     if (t.contains("max_bad_pixels")) tol.max_bad_pixels = p.integer(t["max_bad_pixels"], "/tolerance/max_bad_pixels", 0, 0xFFFFFFFFu);
     s.tolerance = tol;
   }
