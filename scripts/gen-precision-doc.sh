@@ -17,46 +17,57 @@ optable=$(mktemp)
 log=$(mktemp)
 trap 'rm -f "$table" "$optable" "$log"' EXIT
 
-# The bounds the graphics and compute APIs allow for the same operation:
-# opcode <TAB> Vulkan fp32 <TAB> Vulkan fp16 / RelaxedPrecision <TAB> OpenCL.
-#  Vulkan: Vulkan 1.3 specification, appendix "Vulkan Environment for SPIR-V",
-#    section "Precision and Operation of SPIR-V Instructions" (the table of
-#    core instructions and the table of GLSL.std.450 instructions, full and
-#    half precision columns). "inherited" = the bound of the expression named.
-#  OpenCL: OpenCL 1.2 specification (full profile), section 7.4 "Relative
-#    Error as ULPs", table 7.1 (single precision built-ins); the geometric
-#    (6.12.5) and common (6.12.4) functions have no ULP bound there.
+# The bounds the graphics and compute APIs allow for the same operation, as
+# the specifications word them (read in these files, not from memory):
+# opcode <TAB> Vulkan fp32 <TAB> Vulkan fp16 <TAB> OpenCL fp32 <TAB> OpenCL fp16.
+#  Vulkan: KhronosGroup/Vulkan-Docs appendices/spirvenv.adoc (Vulkan 1.3),
+#    section "Precision and Operation of SPIR-V Instructions", subsection
+#    "Precision of Individual Operations": table "Precision of core SPIR-V
+#    Instructions" and table "Precision of GLSL.std.450 Instructions", the
+#    "Single precision, unless decorated with RelaxedPrecision" and "Half
+#    precision" columns. "inherited from F" = at least as accurate as F
+#    evaluated with each operation's own precision.
+#  OpenCL fp32: KhronosGroup/OpenCL-Docs OpenCL_C.txt (The OpenCL C 3.0
+#    Specification), chapter "OpenCL Numerical Compliance", section
+#    "Relative Error as ULPs", table "ULP values for single precision
+#    built-in math functions" (full profile).
+#  OpenCL fp16: KhronosGroup/OpenCL-Docs ext/cl_khr_fp16.asciidoc, section
+#    "Relative Error as ULPs", table "ULP Values for Half Precision
+#    Floating-Point Arithmetic Operations", column "Min Accuracy - Full
+#    Profile".
+#  "no entry": the table has no row for that operation (a copy, a select, a
+#    comparison: exact by definition).
 reference_bounds() {
   cat <<'REF'
-ADD	correctly rounded	correctly rounded	correctly rounded
-MUL	correctly rounded	correctly rounded	correctly rounded
-MAD	inherited: OpFMul + OpFAdd (each correctly rounded)	inherited: OpFMul + OpFAdd	mad: any value allowed (infinite ULP)
-DP2	dot: inherited from OpFMul and OpFAdd	inherited from OpFMul and OpFAdd	dot: no bound (6.12.5)
-DP3	dot: inherited from OpFMul and OpFAdd	inherited from OpFMul and OpFAdd	dot: no bound (6.12.5)
-DP4	dot: inherited from OpFMul and OpFAdd	inherited from OpFMul and OpFAdd	dot: no bound (6.12.5)
-DPH	inherited from OpFMul and OpFAdd	inherited from OpFMul and OpFAdd	no bound
-XPD	cross: inherited from OpFSub and OpFMul	inherited from OpFSub and OpFMul	cross: no bound (6.12.5)
-LRP	mix: inherited from x*(1-a) + y*a	inherited from x*(1-a) + y*a	mix: no bound (6.12.4)
-FRC	fract: inherited from x - floor(x)	inherited from x - floor(x)	fract: correctly rounded
-NRM3	normalize: inherited from x * inversesqrt(dot(x, x))	inherited	normalize: no bound (6.12.5; fast_normalize 8192 ULP)
-RCP	1/x: OpFDiv, 2.5 ULP for \|x\| in [2^-126, 2^126]	2.5 ULP for \|x\| in [2^-14, 2^14]	1.0/x: 2.5 ULP
-RSQ	inversesqrt: 2 ULP	2 ULP	rsqrt: 2 ULP
-SQRT	sqrt: inherited from 1.0 / inversesqrt()	inherited from 1.0 / inversesqrt()	sqrt: 3 ULP
-EX2	exp2: 3 + 2\|x\| ULP	1 + 2\|x\| ULP	exp2: 3 ULP
-LG2	log2: 3 ULP outside [0.5, 2], absolute 2^-21 inside	3 ULP outside [0.5, 2], absolute 2^-7 inside	log2: 3 ULP
-POW	pow: inherited from exp2(y * log2(x))	inherited from exp2(y * log2(x))	pow: 16 ULP
-SIN	sin: absolute 2^-11 inside [-pi, pi]	absolute 2^-7 inside [-pi, pi]	sin: 4 ULP
-COS	cos: absolute 2^-11 inside [-pi, pi]	absolute 2^-7 inside [-pi, pi]	cos: 4 ULP
-MOV	exact	exact	exact
-MIN	fmin: exact	exact	fmin: 0 ULP
-MAX	fmax: exact	exact	fmax: 0 ULP
-ABS	fabs: exact	exact	fabs: 0 ULP
-FLR	floor: exact	exact	floor: correctly rounded
-CMP	exact (a select)	exact	select: exact
-SLT	exact (a comparison)	exact	isless: exact
-SGE	exact (a comparison)	exact	isgreaterequal: exact
-SEQ	exact (a comparison)	exact	isequal: exact
-SNE	exact (a comparison)	exact	isnotequal: exact
+ADD	OpFAdd: correctly rounded	OpFAdd: correctly rounded	x + y: correctly rounded	x + y: correctly rounded
+MUL	OpFMul: correctly rounded	OpFMul: correctly rounded	x * y: correctly rounded	x * y: correctly rounded
+MAD	fma: inherited from OpFMul followed by OpFAdd	fma: inherited from OpFMul followed by OpFAdd	mad: a correctly rounded fma, or a multiply and an add both correctly rounded	mad: implementation-defined
+DP2	OpDot: inherited from sum of x_i * y_i	OpDot: inherited from sum of x_i * y_i	dot: absolute max * max * (2n - 1) * FLT_EPSILON (n = 2)	dot: absolute max * max * (2 (n - 1)) * HLF_EPSILON (n = 2)
+DP3	OpDot: inherited from sum of x_i * y_i	OpDot: inherited from sum of x_i * y_i	dot: absolute max * max * (2n - 1) * FLT_EPSILON (n = 3)	dot: absolute max * max * (2 (n - 1)) * HLF_EPSILON (n = 3)
+DP4	OpDot: inherited from sum of x_i * y_i	OpDot: inherited from sum of x_i * y_i	dot: absolute max * max * (2n - 1) * FLT_EPSILON (n = 4)	dot: absolute max * max * (2 (n - 1)) * HLF_EPSILON (n = 4)
+DPH	no entry (as OpDot, then OpFAdd)	no entry (as OpDot, then OpFAdd)	no entry (as dot, then x + y)	no entry (as dot, then x + y)
+XPD	cross: inherited from OpFSub(OpFMul, OpFMul)	cross: inherited from OpFSub(OpFMul, OpFMul)	cross: absolute max * max * (3 * FLT_EPSILON) per component	cross: absolute max * max * (3 * HLF_EPSILON)
+LRP	fmix: inherited from x * (1.0 - a) + y * a	fmix: inherited from x * (1.0 - a) + y * a	mix: absolute 1e-3	mix: implementation-defined
+FRC	fract: correctly rounded	fract: correctly rounded	fract: correctly rounded	fract: correctly rounded
+NRM3	normalize: inherited from x * inversesqrt(dot(x, x))	normalize: inherited from x * inversesqrt(dot(x, x))	normalize: <= 2 + n ulp (n = 3: 5 ulp)	normalize: <= 1.5 + 0.5 n + 0.5 (n - 1) ulp (n = 3: 4 ulp)
+RCP	OpFDiv: 2.5 ULP for \|y\| in [2^-126, 2^126]	OpFDiv: 2.5 ULP for \|y\| in [2^-14, 2^14]	1.0 / x: <= 2.5 ulp	1.0 / x: correctly rounded
+RSQ	inversesqrt: 2 ULP	inversesqrt: 2 ULP	rsqrt: <= 2 ulp	rsqrt: <= 1 ulp
+SQRT	sqrt: inherited from 1.0 / inversesqrt()	sqrt: inherited from 1.0 / inversesqrt()	sqrt: <= 3 ulp	sqrt: correctly rounded
+EX2	exp2: 3 + 2 \|x\| ULP	exp2: 1 + 2 \|x\| ULP	exp2: <= 3 ulp	exp2: <= 2 ulp
+LG2	log2: 3 ULP outside [0.5, 2.0], absolute < 2^-21 inside	log2: 3 ULP outside [0.5, 2.0], absolute < 2^-7 inside	log2: <= 3 ulp	log2: <= 2 ulp
+POW	pow: inherited from exp2(y * log2(x))	pow: inherited from exp2(y * log2(x))	pow: <= 16 ulp	pow: <= 4 ulp
+SIN	sin: absolute <= 2^-11 inside [-pi, pi]	sin: absolute <= 2^-7 inside [-pi, pi]	sin: <= 4 ulp	sin: <= 2 ulp
+COS	cos: absolute <= 2^-11 inside [-pi, pi]	cos: absolute <= 2^-7 inside [-pi, pi]	cos: <= 4 ulp	cos: <= 2 ulp
+MOV	no entry (a copy)	no entry (a copy)	no entry (an assignment)	no entry (an assignment)
+MIN	fmin: correctly rounded	fmin: correctly rounded	fmin: 0 ulp	fmin: 0 ulp
+MAX	fmax: correctly rounded	fmax: correctly rounded	fmax: 0 ulp	fmax: 0 ulp
+ABS	fabs: correctly rounded	fabs: correctly rounded	fabs: 0 ulp	fabs: 0 ulp
+FLR	floor: correctly rounded	floor: correctly rounded	floor: correctly rounded	floor: correctly rounded
+CMP	no entry (OpSelect)	no entry (OpSelect)	no entry (select)	no entry (select)
+SLT	OpFOrdLessThan: correct result	OpFOrdLessThan: correct result	no entry (isless)	no entry (isless)
+SGE	OpFOrdGreaterThanEqual: correct result	OpFOrdGreaterThanEqual: correct result	no entry (isgreaterequal)	no entry (isgreaterequal)
+SEQ	OpFOrdEqual: correct result	OpFOrdEqual: correct result	no entry (isequal)	no entry (isequal)
+SNE	no entry (OpFUnordNotEqual)	no entry (OpFUnordNotEqual)	no entry (isnotequal)	no entry (isnotequal)
 REF
 }
 
@@ -93,11 +104,30 @@ enforces these numbers is `tests/smash_math/`.
   `rsqrt` as 1/sqrt in float, `pow` as exp2(y * log2 x) in float (as GPUs
   do). Denormal inputs and constants (as they are loaded) and results are
   flushed to zero, keeping the sign.
-- **half**: every register holds a binary16 value: inputs and constants as
-  they are loaded and every result as it is stored go through `round_to_half`
-  (binary16, round to nearest even, subnormal halfs
-  kept, |x| >= 65520 becomes inf, NaN stays NaN), exact; checked on all 65536
-  halfs and on every midpoint between adjacent halfs.
+- **half**: models a unit that holds half-precision values and computes
+  each instruction in single precision (what the `cl_khr_fp16` extension
+  allows: "Implementations may perform floating-point operations on half
+  scalar or vector data types by converting the half values to single
+  precision floating-point values and performing the operation in single
+  precision floating-point"). Every register holds a binary16 value:
+  inputs (vertex attributes and the rasterizer's interpolated fragment
+  parameters) and constants as they are loaded, and every result (a texture
+  lookup's too) as it is stored, go through `round_to_half` (binary16,
+  round to nearest even, subnormal halfs kept, |x| >= 65520 becomes inf,
+  NaN stays NaN), exact; checked on all 65536 halfs and on every midpoint
+  between adjacent halfs. Inside one instruction the arithmetic is binary32
+  with accurate's transcendentals, rounded to binary16 once as it is
+  stored. For one correctly rounded operation (add, multiply, divide,
+  sqrt) that is exactly what binary16 hardware gives (binary32 then
+  binary16 rounding is innocuous: 24 >= 2 * 11 + 2). Not modelled: a unit
+  whose arithmetic is binary16 step by step (a MAD, LRP, DP*, XPD or NRM3
+  rounded to half after each product and sum, which can be off by up to one
+  more half rounding per step), half-precision transcendental
+  approximations (Vulkan's half column allows 1 + 2\|x\| ULP for exp2, the
+  rows below measure 0.5), the rasterizer's interpolation and depth and the
+  texture unit's filtering (binary32, the value rounded to half as it is
+  loaded), and the host program's matrix operations (binary64, rounded to
+  half once).
 
 Every accurate, fast and half result is the same bits on every host: plain
 IEEE binary32/binary64 arithmetic, no FMA contraction (`-ffp-contract=off`),
@@ -129,22 +159,66 @@ wherever it is computed (SPEC 7.9, 7.10):
 - **outside shader definitions** (C++ code on Sh values, the paper's
   "evaluated immediately"): accurate mode, once, when the statement runs.
 
+## Picking a variant
+
+A scene may declare the error it accepts against its reference render
+(`"tolerance": {"psnr": 40}`, or `max_abs`, `max_rms`, `max_bad_pixels`;
+docs/scene.md). `shc bench SCENE --pick` renders the reference (reference
+mode) and every variant: each precision mode as written, and each mode with
+the scene's textures stored as u8, f16 or f32 and with the interpolated
+parameters packed as u8, u16 or f32 (one storage change at a time); a
+variant whose levels ran native code is measured with the interpreter too,
+since the engine changes the time but never the bits. It prints the table,
+then the fastest variant (by median time over `--runs`) whose error meets
+every bound the tolerance gives; the reference render always does, so there
+is always a pick. The pick is written to shc's per-user cache
+(`$SHC_CACHE_DIR`, else `$XDG_CACHE_HOME/shc`, else `~/.cache/shc`, folder
+`picks/`), keyed by the SHA-256 of the scene file, the artifact, every
+texture's texels and the resolution: any change of these needs a new pick.
+`shc render SCENE --precision auto` (at the same `--size`) renders with the
+cached pick and says so (`picked: fast, textures u8`); without a tolerance,
+or without a pick for this scene, artifact and resolution, it fails and
+says which `shc bench --pick` command to run.
+
+Why the per-user cache and not a file beside the output: a pick is a
+measurement of this machine (its timings), so it should not travel with an
+image or an artifact, and a file beside an output may come from anyone. The
+folder follows the native code cache's trust rules (docs/native.md): shc
+creates it with mode 0700 and uses a pick only when the folder is not a
+symbolic link, belongs to the user and no one else may write it, and the
+pick is a regular file of the user that no one else may write (opened
+without following links). Timings on a loaded machine are noisy, so pick at
+the size you render and with several `--runs`; the error columns are exact.
+
 ## What the numbers mean
 
-The error of a result is measured against MPFR at 128 bits. **ULP** errors are
+Every number below comes from the long sweep, `SH_LONG_SWEEP=1` (this
+script sets it): 2^19 random samples per opcode row (2^17 lanes of four
+independent components for the per-component opcodes). The default sweep
+that `./test.sh` runs is the same test with 16 times fewer random samples
+and the same special inputs, so it enforces the same bounds.
+
+The error of a result is measured against MPFR. **ULP** errors are
 |result - exact| divided by the float ULP of the exact value (2^(e-23) for
 |exact| in [2^e, 2^(e+1)), 2^-149 below FLT_MIN); a correctly rounded result
-has at most 0.5 ULP. A result of inf for a finite exact value counts as 2^128.
-In fast mode the input is flushed before the exact value is computed, and a
-flushed result is exact when the exact value is below FLT_MIN. **abs** rows
-give the absolute error. Samples: evenly spaced float bit patterns over the
-domain, random bit patterns and random values (fixed seeds), and the extremes
-(+-0, denormals, FLT_MIN, FLT_MAX, +-inf, NaN, the overflow edges of exp2 and
-pow).
+has at most 0.5 ULP. A result of inf for a finite exact value below the
+overflow threshold counts as 2^128; at or above it inf is the correctly
+rounded result. In fast mode the input is flushed before the exact value is
+computed, and a flushed result is exact when the exact value is below
+FLT_MIN and the sign is kept. **abs** rows give the absolute error.
+Samples: random inputs of both signs over the domain (fixed seeds; the
+function rows also evenly spaced bit patterns), every result component,
+and the fixed special inputs: +-0, the smallest and the largest subnormal,
+the smallest normal, +-1, +-2, the floats next to 1 and 2 (binade edges),
+FLT_MAX, +-inf, NaN and binary16's edges (2^-24, 2^-14, 65504, 65520), in
+every combination of operand x and mixed into the other components. A
+special input must give the class SPEC 7.2/7.3 gives (NaN, +-inf, a zero of
+the right sign) and, inside the row's domain kind, stay within its bound.
 
-The one deliberate departure from correct rounding is normative: exp2(x) for
-x < -149 is +0 in every mode (correct rounding would give 2^-149 down to
-x = -150), hence the 1 ULP bound of accurate exp2.
+The one deliberate departure from correct rounding is normative (SPEC
+7.3): exp2(x) for x < -149 is +0 in every mode (correct rounding would
+give 2^-149 down to x = -150), hence the 1 ULP bound of accurate exp2 in
+the function table.
 
 ## Special values (all modes)
 
@@ -179,26 +253,41 @@ echo "### Per opcode and mode"
 echo
 echo "Every arithmetic and transcendental opcode, run through the shader unit"
 echo "(\`OpcodeSweep.*\` in \`tests/smash_math/opcode_sweep_test.cpp\`) in each mode on"
-echo "random inputs of the domain (fixed seeds); the error of component x against"
-echo "MPFR at 256 bits of SPEC's formula on the inputs the machine saw (flushed in"
-echo "fast). **ULP** is the float ULP in reference, accurate and fast and the"
-echo "**half ULP** (2^(e-10), 2^-24 below 2^-14) in half, whose results are"
-echo "binary16; half rows take domains whose results stay inside binary16's"
-echo "range (overflow to inf and the other extremes: docs/extremes.md). **abs** is"
-echo "the absolute error, used where results cross zero and ULP means nothing"
-echo "(FRC, XPD, NRM3, LG2 near 1, SIN/COS). Reference is the host's libm in fp64"
-echo "rounded once to float (not bit-reproducible across hosts). The exact"
-echo "opcodes are compared bit for bit. Vulkan: Vulkan 1.3, appendix \"Vulkan"
-echo "Environment for SPIR-V\", \"Precision and Operation of SPIR-V Instructions\""
-echo "(the fp16 / RelaxedPrecision column for half rows). OpenCL: OpenCL 1.2 full"
-echo "profile, section 7.4, table 7.1 (single precision)."
+echo "random inputs of both signs (fixed seeds) and the special inputs; the error of"
+echo "every result component against MPFR at 256 bits of SPEC's formula on the inputs"
+echo "the machine saw (flushed in fast, rounded to binary16 in half). **ULP** is the"
+echo "float ULP in reference, accurate and fast and the **half ULP** (2^(e-10),"
+echo "2^-24 below 2^-14) in half, whose results are binary16; half rows take"
+echo "domains whose results stay inside binary16's range (overflow to inf and the"
+echo "other extremes: docs/extremes.md). For MAD, LRP, XPD and the dot products"
+echo "the ULP is that of the sum of the terms' magnitudes (|a b| + |c|, ...): with"
+echo "both signs a sum may cancel to anything, and this is what a sum of rounded"
+echo "terms can promise. **abs** is the absolute error, used where results cross"
+echo "zero and ULP means nothing (NRM3, LG2 near 1, SIN/COS). Reference is the"
+echo "host's libm in fp64 rounded once to float (not bit-reproducible across"
+echo "hosts). ADD, MUL, MAD, the dot products, XPD, LRP, FRC and NRM3 are also"
+echo "checked bit for bit, on every lane, against SPEC 7.2's formula evaluated"
+echo "operation by operation in the mode's arithmetic; the exact opcodes are"
+echo "compared bit for bit."
 echo
-echo "| opcode | mode | domain | measured worst | at input | enforced bound | Vulkan | OpenCL 1.2 | samples |"
+echo "The last four columns quote the bound the specifications give for the same"
+echo "operation (**Vulkan**: Vulkan-Docs \`appendices/spirvenv.adoc\`, \"Precision and"
+echo "Operation of SPIR-V Instructions\", tables \"Precision of core SPIR-V"
+echo "Instructions\" and \"Precision of GLSL.std.450 Instructions\", the single"
+echo "precision column for fp32 rows and the half precision column for half rows;"
+echo "**OpenCL**: the OpenCL C 3.0 specification, \"Relative Error as ULPs\", table"
+echo "\"ULP values for single precision built-in math functions\" (full profile) for"
+echo "fp32 rows, and the \`cl_khr_fp16\` extension's \"Relative Error as ULPs\" table"
+echo "\"ULP Values for Half Precision Floating-Point Arithmetic Operations\" (full"
+echo "profile) for half rows). \"inherited from F\" means at least as accurate as F"
+echo "evaluated with each operation's own bound; \"no entry\": the table has no row."
+echo
+echo "| opcode | mode | domain | measured worst | at input | enforced bound | Vulkan | OpenCL | samples |"
 echo "|---|---|---|---|---|---|---|---|---|"
-awk -F'\t' 'NR == FNR { v32[$1] = $2; v16[$1] = $3; cl[$1] = $4; next }
-  { vk = ($2 == "half") ? v16[$1] : v32[$1];
-    if (vk == "") vk = "?";
-    c = cl[$1]; if (c == "") c = "?";
+awk -F'\t' 'NR == FNR { v32[$1] = $2; v16[$1] = $3; cl32[$1] = $4; cl16[$1] = $5; next }
+  { half = ($2 == "half");
+    vk = half ? v16[$1] : v32[$1]; if (vk == "") vk = "?";
+    c = half ? cl16[$1] : cl32[$1]; if (c == "") c = "?";
     printf "| %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", $1, $2, $3, $4, $5, $6, vk, c, $7 }' \
   <(reference_bounds) "$optable"
 echo
@@ -206,7 +295,9 @@ echo "### Math library functions (accurate and fast)"
 echo
 echo "The functions of \`formats/src/math/\` that the accurate, fast and half"
 echo "modes call, swept densely including the extremes (\`Sweep.*\` in"
-echo "\`tests/smash_math/sweep_test.cpp\`):"
+echo "\`tests/smash_math/sweep_test.cpp\`). The Vulkan and OpenCL columns quote the"
+echo "same tables as above (spirvenv.adoc's single precision column; OpenCL C's"
+echo "\"ULP values for single precision built-in math functions\", full profile):"
 echo
 cat "$table"
 } > docs/precision.md

@@ -38,8 +38,10 @@ enum class Metric { Ulp, Abs };
 constexpr float kPi = 3.14159265f;
 constexpr float kInfF = std::numeric_limits<float>::infinity();
 
-// The enforced bounds, with the Vulkan and OpenCL 1.2 (full profile) bounds
-// for the same operation beside them.
+// The enforced bounds, with the Vulkan (spirvenv.adoc, single precision
+// column) and OpenCL C (table "ULP values for single precision built-in math
+// functions", full profile) bounds of the same operation beside them, as
+// docs/precision.md names the sources.
 struct Bound {
   Fn fn;
   Mode mode;
@@ -52,30 +54,30 @@ struct Bound {
 };
 
 constexpr Bound kBounds[] = {
-    {Fn::Rcp, Mode::Accurate, Metric::Ulp, -kInfF, kInfF, "all floats", 0.5, "2.5 ULP (as 1/x)", "2.5 ULP (divide)"},
-    {Fn::Rcp, Mode::Fast, Metric::Ulp, -kInfF, kInfF, "all floats", 0.5, "2.5 ULP (as 1/x)", "2.5 ULP (divide)"},
-    {Fn::Rsqrt, Mode::Accurate, Metric::Ulp, 0.0f, kInfF, "x >= 0", 0.501, "2 ULP", "2 ULP"},
-    {Fn::Rsqrt, Mode::Fast, Metric::Ulp, 0.0f, kInfF, "x >= 0", 1.5, "2 ULP", "2 ULP"},
-    {Fn::Sqrt, Mode::Accurate, Metric::Ulp, 0.0f, kInfF, "x >= 0", 0.5, "1/inversesqrt (~2.5+2 ULP)", "3 ULP"},
-    {Fn::Sqrt, Mode::Fast, Metric::Ulp, 0.0f, kInfF, "x >= 0", 0.5, "1/inversesqrt (~2.5+2 ULP)", "3 ULP"},
-    {Fn::Exp2, Mode::Accurate, Metric::Ulp, -160.0f, 130.0f, "[-160, 130]", 1.0, "3 + 2\\|x\\| ULP", "3 ULP"},
-    {Fn::Exp2, Mode::Fast, Metric::Ulp, -160.0f, 130.0f, "[-160, 130]", 2.0, "3 + 2\\|x\\| ULP", "3 ULP"},
-    {Fn::Log2, Mode::Accurate, Metric::Ulp, 0.0f, kInfF, "x > 0", 0.501, "3 ULP outside [0.5, 2]", "3 ULP"},
-    {Fn::Log2, Mode::Fast, Metric::Ulp, 0.0f, kInfF, "x > 0", 3.0, "3 ULP outside [0.5, 2]", "3 ULP"},
-    {Fn::Log2, Mode::Accurate, Metric::Abs, 0.5f, 2.0f, "[0.5, 2] absolute", 3.0e-8, "2^-21 absolute", "3 ULP"},
-    {Fn::Log2, Mode::Fast, Metric::Abs, 0.5f, 2.0f, "[0.5, 2] absolute", 0x1p-22, "2^-21 absolute", "3 ULP"},
-    {Fn::Pow, Mode::Accurate, Metric::Ulp, 0, 0, "x, y floats", 0.501, "exp2(y log2 x) (>= 3+2\\|y log2 x\\| ULP)", "16 ULP"},
-    {Fn::Pow, Mode::Fast, Metric::Ulp, 0, 0, "x, y floats", 512.0, "exp2(y log2 x) (>= 3+2\\|y log2 x\\| ULP)", "16 ULP"},
-    {Fn::Sin, Mode::Accurate, Metric::Ulp, -FLT_MAX, FLT_MAX, "all finite floats", 0.501, "undefined outside [-pi, pi]", "4 ULP"},
-    {Fn::Sin, Mode::Accurate, Metric::Abs, -kPi, kPi, "[-pi, pi] absolute", 3.0e-8, "2^-11 absolute", "4 ULP"},
-    {Fn::Sin, Mode::Fast, Metric::Abs, -kPi, kPi, "[-pi, pi] absolute", 0x1p-22, "2^-11 absolute", "4 ULP"},
-    {Fn::Sin, Mode::Fast, Metric::Abs, -1e5f, 1e5f, "[-1e5, 1e5] absolute", 0x1p-22, "undefined", "4 ULP"},
-    {Fn::Sin, Mode::Fast, Metric::Abs, -FLT_MAX, FLT_MAX, "all finite floats absolute", 0x1p-22, "undefined", "4 ULP"},
-    {Fn::Cos, Mode::Accurate, Metric::Ulp, -FLT_MAX, FLT_MAX, "all finite floats", 0.501, "undefined outside [-pi, pi]", "4 ULP"},
-    {Fn::Cos, Mode::Accurate, Metric::Abs, -kPi, kPi, "[-pi, pi] absolute", 3.0e-8, "2^-11 absolute", "4 ULP"},
-    {Fn::Cos, Mode::Fast, Metric::Abs, -kPi, kPi, "[-pi, pi] absolute", 0x1p-22, "2^-11 absolute", "4 ULP"},
-    {Fn::Cos, Mode::Fast, Metric::Abs, -1e5f, 1e5f, "[-1e5, 1e5] absolute", 0x1p-22, "undefined", "4 ULP"},
-    {Fn::Cos, Mode::Fast, Metric::Abs, -FLT_MAX, FLT_MAX, "all finite floats absolute", 0x1p-22, "undefined", "4 ULP"},
+    {Fn::Rcp, Mode::Accurate, Metric::Ulp, -kInfF, kInfF, "all floats", 0.5, "OpFDiv: 2.5 ULP for \\|y\\| in [2^-126, 2^126]", "1.0 / x: <= 2.5 ulp"},
+    {Fn::Rcp, Mode::Fast, Metric::Ulp, -kInfF, kInfF, "all floats", 0.5, "OpFDiv: 2.5 ULP for \\|y\\| in [2^-126, 2^126]", "1.0 / x: <= 2.5 ulp"},
+    {Fn::Rsqrt, Mode::Accurate, Metric::Ulp, 0.0f, kInfF, "x >= 0", 0.501, "inversesqrt: 2 ULP", "rsqrt: <= 2 ulp"},
+    {Fn::Rsqrt, Mode::Fast, Metric::Ulp, 0.0f, kInfF, "x >= 0", 1.5, "inversesqrt: 2 ULP", "rsqrt: <= 2 ulp"},
+    {Fn::Sqrt, Mode::Accurate, Metric::Ulp, 0.0f, kInfF, "x >= 0", 0.5, "inherited from 1.0 / inversesqrt()", "sqrt: <= 3 ulp"},
+    {Fn::Sqrt, Mode::Fast, Metric::Ulp, 0.0f, kInfF, "x >= 0", 0.5, "inherited from 1.0 / inversesqrt()", "sqrt: <= 3 ulp"},
+    {Fn::Exp2, Mode::Accurate, Metric::Ulp, -160.0f, 130.0f, "[-160, 130]", 1.0, "exp2: 3 + 2 \\|x\\| ULP", "exp2: <= 3 ulp"},
+    {Fn::Exp2, Mode::Fast, Metric::Ulp, -160.0f, 130.0f, "[-160, 130]", 2.0, "exp2: 3 + 2 \\|x\\| ULP", "exp2: <= 3 ulp"},
+    {Fn::Log2, Mode::Accurate, Metric::Ulp, 0.0f, kInfF, "x > 0", 0.501, "log2: 3 ULP outside [0.5, 2.0]", "log2: <= 3 ulp"},
+    {Fn::Log2, Mode::Fast, Metric::Ulp, 0.0f, kInfF, "x > 0", 3.0, "log2: 3 ULP outside [0.5, 2.0]", "log2: <= 3 ulp"},
+    {Fn::Log2, Mode::Accurate, Metric::Abs, 0.5f, 2.0f, "[0.5, 2] absolute", 3.0e-8, "log2: absolute error < 2^-21 inside [0.5, 2.0]", "log2: <= 3 ulp"},
+    {Fn::Log2, Mode::Fast, Metric::Abs, 0.5f, 2.0f, "[0.5, 2] absolute", 0x1p-22, "log2: absolute error < 2^-21 inside [0.5, 2.0]", "log2: <= 3 ulp"},
+    {Fn::Pow, Mode::Accurate, Metric::Ulp, 0, 0, "x, y floats", 0.501, "pow: inherited from exp2(y * log2(x))", "pow: <= 16 ulp"},
+    {Fn::Pow, Mode::Fast, Metric::Ulp, 0, 0, "x, y floats", 512.0, "pow: inherited from exp2(y * log2(x))", "pow: <= 16 ulp"},
+    {Fn::Sin, Mode::Accurate, Metric::Ulp, -FLT_MAX, FLT_MAX, "all finite floats", 0.501, "none stated outside [-pi, pi]", "<= 4 ulp"},
+    {Fn::Sin, Mode::Accurate, Metric::Abs, -kPi, kPi, "[-pi, pi] absolute", 3.0e-8, "absolute error <= 2^-11 inside [-pi, pi]", "<= 4 ulp"},
+    {Fn::Sin, Mode::Fast, Metric::Abs, -kPi, kPi, "[-pi, pi] absolute", 0x1p-22, "absolute error <= 2^-11 inside [-pi, pi]", "<= 4 ulp"},
+    {Fn::Sin, Mode::Fast, Metric::Abs, -1e5f, 1e5f, "[-1e5, 1e5] absolute", 0x1p-22, "none stated outside [-pi, pi]", "<= 4 ulp"},
+    {Fn::Sin, Mode::Fast, Metric::Abs, -FLT_MAX, FLT_MAX, "all finite floats absolute", 0x1p-22, "none stated outside [-pi, pi]", "<= 4 ulp"},
+    {Fn::Cos, Mode::Accurate, Metric::Ulp, -FLT_MAX, FLT_MAX, "all finite floats", 0.501, "none stated outside [-pi, pi]", "<= 4 ulp"},
+    {Fn::Cos, Mode::Accurate, Metric::Abs, -kPi, kPi, "[-pi, pi] absolute", 3.0e-8, "absolute error <= 2^-11 inside [-pi, pi]", "<= 4 ulp"},
+    {Fn::Cos, Mode::Fast, Metric::Abs, -kPi, kPi, "[-pi, pi] absolute", 0x1p-22, "absolute error <= 2^-11 inside [-pi, pi]", "<= 4 ulp"},
+    {Fn::Cos, Mode::Fast, Metric::Abs, -1e5f, 1e5f, "[-1e5, 1e5] absolute", 0x1p-22, "none stated outside [-pi, pi]", "<= 4 ulp"},
+    {Fn::Cos, Mode::Fast, Metric::Abs, -FLT_MAX, FLT_MAX, "all finite floats absolute", 0x1p-22, "none stated outside [-pi, pi]", "<= 4 ulp"},
 };
 constexpr std::size_t kRows = sizeof(kBounds) / sizeof(kBounds[0]);
 
@@ -382,7 +384,7 @@ class TableWriter : public ::testing::Environment {
     const char* path = std::getenv("SH_PRECISION_TABLE");
     if (path == nullptr || *path == '\0') return;
     std::ofstream out(path);
-    out << "| function | mode | domain | measured worst | at input | enforced bound | Vulkan | OpenCL 1.2 |\n"
+    out << "| function | mode | domain | measured worst | at input | enforced bound | Vulkan | OpenCL C |\n"
         << "|---|---|---|---|---|---|---|---|\n";
     for (std::size_t i = 0; i < kRows; ++i) {
       const Bound& b = kBounds[i];
