@@ -229,7 +229,12 @@ pow follows ISO C Annex F: pow(x, +-0) = 1 for every x (NaN too),
 pow(1, y) = 1 for every y, pow(+-0, y > 0) = +0 (-0 for odd integer y and -0),
 pow(+-0, y < 0) = +inf (-inf for odd integer y and -0), pow(x < 0, non-integer
 y) = NaN, pow(x < 0, integer y) = |x|^y negated for odd y, pow(-1, +-inf) = 1;
-sin/cos(+-inf) = NaN; NaN in gives NaN out.
+sin/cos(+-inf) = NaN; NaN in gives NaN out. FRC is one correctly rounded
+subtraction: frc(+-0) = +0, frc(x) = +0 for |x| >= 2^23, and frc of a tiny
+negative rounds to 1.0; NRM3 of a zero vector is NaN in x, y, z, and NRM3
+does not rescale: where the squared length overflows (binary32 components
+above about 1.8e19) the result is +-0. All of these are SPEC 7.2/7.3's
+rules, and docs/extremes.md tests each in every mode.
 
 ## Noise
 
