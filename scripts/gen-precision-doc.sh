@@ -193,10 +193,12 @@ the size you render and with several `--runs`; the error columns are exact.
 ## What the numbers mean
 
 Every number below comes from the long sweep, `SH_LONG_SWEEP=1` (this
-script sets it): 2^19 random samples per opcode row (2^17 lanes of four
-independent components for the per-component opcodes). The default sweep
-that `./test.sh` runs is the same test with 16 times fewer random samples
-and the same special inputs, so it enforces the same bounds.
+script sets it): 2^19 random lanes per opcode row (2^17 for the
+per-component opcodes, whose four components are independent samples); the
+samples column counts the result components measured (three per lane for
+XPD and NRM3). The default sweep that `./test.sh` runs is the same test with
+16 times fewer random lanes and the same special inputs, so it enforces the
+same bounds.
 
 The error of a result is measured against MPFR. **ULP** errors are
 |result - exact| divided by the float ULP of the exact value (2^(e-23) for
