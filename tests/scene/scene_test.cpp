@@ -132,7 +132,7 @@ TEST_F(SceneTest, ParsesEveryTopLevelKey) {
   j["precision"] = "half";
   j["threads"] = 3;
   j["output"] = "img/out.png";
-  j["tolerance"] = {{"max_abs", 0.01}, {"max_rms", 0.002}, {"max_bad_pixels", 12}};
+  j["tolerance"] = {{"max_abs", 0.01}, {"max_rms", 0.002}, {"max_bad_pixels", 12}, {"psnr", 45}};
   smash::Scene s = load(j);
   EXPECT_EQ(s.file, (dir_ / "scene.json").string());
   EXPECT_EQ(s.artifact, (dir_ / "phong.smb").string());
@@ -150,6 +150,7 @@ TEST_F(SceneTest, ParsesEveryTopLevelKey) {
   EXPECT_EQ(s.tolerance->max_abs, 0.01);
   EXPECT_EQ(s.tolerance->max_rms, 0.002);
   EXPECT_EQ(s.tolerance->max_bad_pixels, 12u);
+  EXPECT_EQ(s.tolerance->min_psnr, 45.0);
   ASSERT_EQ(s.attributes.size(), 5u);
   ASSERT_EQ(s.textures.size(), 2u);
   ASSERT_EQ(s.geometry.size(), 1u);
@@ -490,6 +491,8 @@ TEST_F(SceneTest, ErrorsNameTheirJsonPath) {
       {[](json& j) { j["precision"] = "double"; }, "/precision", "not a precision mode"},
       {[](json& j) { j["threads"] = -1; }, "/threads", "whole number"},
       {[](json& j) { j["tolerance"] = {{"max_err", 1}}; }, "/tolerance/max_err", "unknown key"},
+      {[](json& j) { j["tolerance"] = {{"psnr", -3}}; }, "/tolerance/psnr", "expected a number >= 0"},
+      {[](json& j) { j["tolerance"] = {{"max_abs", -0.5}}; }, "/tolerance/max_abs", "expected a number >= 0"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.path + " / " + c.detail);
