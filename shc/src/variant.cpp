@@ -6,8 +6,9 @@
 #include <unistd.h>
 
 #include <array>
+#include <cerrno>
+#include <cmath>
 #include <cstring>
-#include <sstream>
 #include <stdexcept>
 #include <vector>
 
@@ -70,21 +71,30 @@ std::string key_of(const std::string& scene_file, const smash::Scene& scene) {
   return formats::sha256_hex(text);
 }
 
-// The file's bytes, only if the file is one this user may trust (variant.h).
-std::string read_trusted(const fs::path& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
-  if (fd < 0) return {};
-  struct stat st {};
+// A pick file as read: missing, present but not one this user may trust
+// (variant.h), or its bytes.
+struct PickFile {
+  enum class Status { Missing, Untrusted, Read } status = Status::Missing;
   std::string bytes;
+};
+
+PickFile read_pick_file(const fs::path& path) {
+  PickFile f;
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+  if (fd < 0) {
+    // A symbolic link (ELOOP) is there but refused; anything else counts as missing.
+    if (errno == ELOOP) f.status = PickFile::Status::Untrusted;
+    return f;
+  }
+  struct stat st {};
+  f.status = PickFile::Status::Untrusted;
   if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_uid == ::geteuid() && !(st.st_mode & (S_IWGRP | S_IWOTH)) &&
       st.st_size < (1 << 20)) {
-    bytes.resize(size_t(st.st_size));
-    if (::read(fd, bytes.data(), bytes.size()) != ssize_t(bytes.size())) bytes.clear();
-  } else {
-    bytes = "untrusted";
+    f.bytes.resize(size_t(st.st_size));
+    if (::read(fd, f.bytes.data(), f.bytes.size()) == ssize_t(f.bytes.size())) f.status = PickFile::Status::Read;
   }
   ::close(fd);
-  return bytes;
+  return f;
 }
 
 }  // namespace
@@ -158,13 +168,14 @@ Pick load_pick(const std::string& scene_file, const smash::Scene& scene) {
   if (std::string why = smash::native::untrusted_cache_dir(dir); !why.empty())
     throw std::runtime_error(scene_file + ": no pick for --precision auto: " + why + "; " + run_bench);
   const fs::path path = pick_path(scene_file, scene);
-  const std::string text = read_trusted(path);
-  if (text.empty())
+  const PickFile file = read_pick_file(path);
+  if (file.status == PickFile::Status::Missing)
     throw std::runtime_error(scene_file + ": no pick for --precision auto at " + size +
                              " for this scene, artifact and textures (a change of any needs a new pick); " + run_bench);
-  if (text == "untrusted")
+  if (file.status == PickFile::Status::Untrusted)
     throw std::runtime_error(path.string() + ": the pick may not be trusted (not a regular file of this user, or "
                              "others may write it); delete it and " + run_bench);
+  const std::string& text = file.bytes;
   Pick p;
   try {
     const nlohmann::json j = nlohmann::json::parse(text);

@@ -103,5 +103,8 @@ chmod 0777 "$work/cache/picks"
 fails_with "an untrusted pick folder is refused" 'the cache folder .*picks is not trusted: others may write it' \
   "$shc" render "$work/tol.json" --precision auto --size 16x16 -o "$work/auto.png"
 chmod 0700 "$work/cache/picks"
+chmod g+w "$work"/cache/picks/*.json
+fails_with "a pick others may write is refused" 'the pick may not be trusted .*; delete it and run .shc bench --pick' \
+  "$shc" render "$work/tol.json" --precision auto --size 16x16 -o "$work/auto.png"
 unset SHC_CACHE_DIR
 summary "shc bench"
