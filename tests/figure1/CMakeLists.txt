@@ -35,6 +35,12 @@ if(NOT SH_SANITIZE)
   target_compile_definitions(figure1_trace_test PRIVATE SH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FIGURE1_WORK_DIR="${_work}")
   sh_warnings(figure1_trace_test)
   gtest_discover_tests(figure1_trace_test DISCOVERY_TIMEOUT 60 PROPERTIES FIXTURES_REQUIRED figure1_panels)
+  # 3c. shc bench --pick and shc render --precision auto on the panels'
+  #     scenes with their declared tolerances (issue 21).
+  add_test(NAME figure1_pick
+    COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/pick_test.sh $<TARGET_FILE:shc> ${PROJECT_SOURCE_DIR} ${_work}
+            ${CMAKE_CURRENT_BINARY_DIR}/pick_work ${Python3_EXECUTABLE})
+  set_tests_properties(figure1_pick PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED figure1_panels)
   # 4. The optimizer changes no image: every scene of the figure (and marble
   #    without a NOISE opcode, the modular Phong) rendered in all four
   #    precision modes from `shc build -O0` and from -O1 artifacts, compared
