@@ -24,9 +24,43 @@ constexpr Semantic add_semantic(Semantic a, Semantic b, bool subtract) {
   if (a == Semantic::Vector && b == Semantic::Point && !subtract) return Semantic::Point;
   return a;
 }
+
+// Compile-time messages for tuples whose sizes disagree (docs/language.md,
+// "Compile-time errors"). Each catch-all overload below is chosen only when
+// the sizes are wrong, and its body instantiates one of these, so the
+// message is the compiler's first error instead of a list of candidates.
+template <bool B>
+inline constexpr bool always = B;
+#define SH_DETAIL_SIZE_PAIR(A, B, PREFIX, MID, SUFFIX) static_assert(!(kA == A && kB == B), PREFIX #A MID #B SUFFIX);
+#define SH_DETAIL_SIZE_PAIRS(PREFIX, MID, SUFFIX)                                                         \
+  SH_DETAIL_SIZE_PAIR(1, 2, PREFIX, MID, SUFFIX) SH_DETAIL_SIZE_PAIR(1, 3, PREFIX, MID, SUFFIX)           \
+  SH_DETAIL_SIZE_PAIR(1, 4, PREFIX, MID, SUFFIX) SH_DETAIL_SIZE_PAIR(2, 1, PREFIX, MID, SUFFIX)           \
+  SH_DETAIL_SIZE_PAIR(2, 3, PREFIX, MID, SUFFIX) SH_DETAIL_SIZE_PAIR(2, 4, PREFIX, MID, SUFFIX)           \
+  SH_DETAIL_SIZE_PAIR(3, 1, PREFIX, MID, SUFFIX) SH_DETAIL_SIZE_PAIR(3, 2, PREFIX, MID, SUFFIX)           \
+  SH_DETAIL_SIZE_PAIR(3, 4, PREFIX, MID, SUFFIX) SH_DETAIL_SIZE_PAIR(4, 1, PREFIX, MID, SUFFIX)           \
+  SH_DETAIL_SIZE_PAIR(4, 2, PREFIX, MID, SUFFIX) SH_DETAIL_SIZE_PAIR(4, 3, PREFIX, MID, SUFFIX)
+// `to` components are assigned (or initialized) from `from`.
+template <int To, int From>
+constexpr void assignment_sizes() {
+  constexpr int kA = From, kB = To;
+  SH_DETAIL_SIZE_PAIRS("sh: a ", "-component value is assigned to a ",
+                       "-component tuple; the sizes must agree (select components with a swizzle, v(0, 1, 2), "
+                       "or build the tuple from its components)")
+}
+// A binary operator or function of two tuples.
+template <int A, int B>
+constexpr void operand_sizes() {
+  constexpr int kA = A, kB = B;
+  SH_DETAIL_SIZE_PAIRS("sh: the operands have ", " and ",
+                       " components; they must have the same size, or one of them 1 component or a number "
+                       "(select components with a swizzle, v(0, 1, 2))")
+}
+#undef SH_DETAIL_SIZE_PAIRS
+#undef SH_DETAIL_SIZE_PAIR
 }  // namespace detail
 
-// The right side of an assignment: captures where the assignment is.
+// The right side of an assignment: captures where the assignment is. A
+// number is broadcast to every component.
 template <int N>
 struct ShRhs {
   detail::Ref ref;
@@ -36,6 +70,22 @@ struct ShRhs {
       : ref(g.ref()), loc(detail::to_loc(l)) {}
   ShRhs(double v, std::source_location l = std::source_location::current())
       : ref(detail::literal_ref(v, N)), loc(detail::to_loc(l)) {}
+};
+// A 1-component right side: v *= s scales every component of v.
+struct ShScalarRhs {
+  detail::Ref ref;
+  ir::SourceLoc loc;
+  template <Semantic S>
+  ShScalarRhs(const ShGeneric<1, S>& g, std::source_location l = std::source_location::current())
+      : ref(g.ref()), loc(detail::to_loc(l)) {}
+};
+// One component of a tuple constructor: a number or a 1-component tuple,
+// ShParam4f(x, y, z, 1.0).
+struct ShComponent {
+  detail::Ref ref;
+  ShComponent(double v) : ref(detail::literal_ref(v, 1)) {}
+  template <Semantic S>
+  ShComponent(const ShGeneric<1, S>& g) : ref(g.ref()) {}
 };
 
 // A handle to N components of a variable or expression node. Copying a
@@ -54,49 +104,92 @@ class ShGeneric {
   template <Semantic S2>
     requires(S2 != S)
   explicit ShGeneric(const ShGeneric<N, S2>& o) : ref_(o.ref()) {}
-  // Scalars from host numbers: max(0, x), 1.0 / x.
-  ShGeneric(double v)
+  // A scalar from a host number: ShGeneric<1, Param>(16.0). (Explicit, so
+  // that `s = 1.0` has one meaning; operators and functions take numbers
+  // directly.)
+  explicit ShGeneric(double v)
     requires(N == 1)
       : ref_(detail::literal_ref(v, 1)) {}
+  // A copy shares the node; it notes where it was made, which is where an
+  // assignment `x = y` taking it by value is (see operator=).
+  ShGeneric(const ShGeneric& o, std::source_location l = std::source_location::current()) : ref_(o.ref_) {
+    detail::note_loc(detail::to_loc(l));
+  }
+  ShGeneric(ShGeneric&&) = default;
 
   const detail::Ref& ref() const { return ref_; }
 
-  // Swizzle, component selection and write masking: u(0), v(2,1,0).
-  ShGeneric<1, S> operator()(int a) const { return ShGeneric<1, S>(detail::swizzled(ref_, {a}, detail::current_loc())); }
-  ShGeneric<2, S> operator()(int a, int b) const {
-    return ShGeneric<2, S>(detail::swizzled(ref_, {a, b}, detail::current_loc()));
+  // Swizzle, component selection and write masking: u(0), v(2,1,0). Each
+  // notes its own location, so an error of the statement names its line.
+  ShGeneric<1, S> operator()(int a, std::source_location l = std::source_location::current()) const {
+    return ShGeneric<1, S>(detail::swizzled(ref_, {a}, noted(l)));
   }
-  ShGeneric<3, S> operator()(int a, int b, int c) const {
-    return ShGeneric<3, S>(detail::swizzled(ref_, {a, b, c}, detail::current_loc()));
+  ShGeneric<2, S> operator()(int a, int b, std::source_location l = std::source_location::current()) const {
+    return ShGeneric<2, S>(detail::swizzled(ref_, {a, b}, noted(l)));
   }
-  ShGeneric<4, S> operator()(int a, int b, int c, int d) const {
-    return ShGeneric<4, S>(detail::swizzled(ref_, {a, b, c, d}, detail::current_loc()));
+  ShGeneric<3, S> operator()(int a, int b, int c, std::source_location l = std::source_location::current()) const {
+    return ShGeneric<3, S>(detail::swizzled(ref_, {a, b, c}, noted(l)));
+  }
+  ShGeneric<4, S> operator()(int a, int b, int c, int d,
+                             std::source_location l = std::source_location::current()) const {
+    return ShGeneric<4, S>(detail::swizzled(ref_, {a, b, c, d}, noted(l)));
   }
 
   // Assignment through a handle writes the variable it views (u(0) = ...).
+  // A right side of the same type is taken by value: its copy (or the
+  // swizzle that made it) noted the statement's location.
+  ShGeneric& operator=(ShGeneric o) {
+    detail::assign(ref_, o.ref_, detail::current_loc());
+    return *this;
+  }
+  // Another semantic, or a number (broadcast).
   ShGeneric& operator=(const ShRhs<N>& r) {
     detail::assign(ref_, r.ref, r.loc);
     return *this;
   }
-  ShGeneric& operator=(const ShGeneric& o) {
-    detail::assign(ref_, o.ref_, detail::current_loc());
+  template <int M, Semantic S2>
+    requires(M != N)
+  ShGeneric& operator=(const ShGeneric<M, S2>&) {
+    detail::assignment_sizes<N, M>();
     return *this;
   }
-  ShGeneric(const ShGeneric&) = default;
-  ShGeneric(ShGeneric&&) = default;
 
   ShGeneric& operator+=(const ShRhs<N>& r) { return compound(Opcode::Add, r.ref, false, r.loc); }
   ShGeneric& operator-=(const ShRhs<N>& r) { return compound(Opcode::Add, r.ref, true, r.loc); }
   ShGeneric& operator*=(const ShRhs<N>& r) { return compound(Opcode::Mul, r.ref, false, r.loc); }
   ShGeneric& operator/=(const ShRhs<N>& r);
   // Scaling by a scalar: lvv *= sqrt(rsq).
-  ShGeneric& operator*=(const ShRhs<1>& r)
+  ShGeneric& operator*=(const ShScalarRhs& r)
     requires(N > 1)
   {
     return compound(Opcode::Mul, detail::broadcast(r.ref, N), false, r.loc);
   }
-  ShGeneric& operator/=(const ShRhs<1>& r)
+  ShGeneric& operator/=(const ShScalarRhs& r)
     requires(N > 1);
+  template <int M, Semantic S2>
+    requires(M != N && M != 1)
+  ShGeneric& operator*=(const ShGeneric<M, S2>&) {
+    detail::assignment_sizes<N, M>();
+    return *this;
+  }
+  template <int M, Semantic S2>
+    requires(M != N && M != 1)
+  ShGeneric& operator/=(const ShGeneric<M, S2>&) {
+    detail::assignment_sizes<N, M>();
+    return *this;
+  }
+  template <int M, Semantic S2>
+    requires(M != N)
+  ShGeneric& operator+=(const ShGeneric<M, S2>&) {
+    detail::assignment_sizes<N, M>();
+    return *this;
+  }
+  template <int M, Semantic S2>
+    requires(M != N)
+  ShGeneric& operator-=(const ShGeneric<M, S2>&) {
+    detail::assignment_sizes<N, M>();
+    return *this;
+  }
 
  protected:
   ShGeneric& compound(Opcode op, detail::Ref src, bool negate, ir::SourceLoc loc) {
@@ -104,6 +197,11 @@ class ShGeneric {
     detail::Ref result = detail::emit(op, N, S, {ref_, src});
     detail::assign(ref_, result, loc);
     return *this;
+  }
+  static ir::SourceLoc noted(const std::source_location& l) {
+    ir::SourceLoc loc = detail::to_loc(l);
+    detail::note_loc(loc);
+    return loc;
   }
   detail::Ref ref_;
 };
@@ -117,50 +215,81 @@ class ShTuple : public ShGeneric<N, S> {
 
  public:
   ShTuple(std::source_location l = std::source_location::current())
-      : Base(detail::whole(detail::new_value(N, S, detail::to_loc(l)))) {}
+      : Base(detail::whole(detail::new_value(N, S, detail::to_loc(l)))), loc_(detail::to_loc(l)) {}
   template <Semantic S2>
-  ShTuple(const ShGeneric<N, S2>& e, std::source_location l = std::source_location::current())
+  ShTuple(const ShGeneric<N, S2>& e, std::source_location l = std::source_location::current()) : ShTuple(l) {
+    detail::assign(this->ref_, e.ref(), loc_);
+  }
+  ShTuple(const ShTuple& o, std::source_location l = std::source_location::current()) : ShTuple(l) {
+    detail::assign(this->ref_, o.ref(), loc_);
+  }
+  ShTuple(ShTuple&& o) noexcept : Base(std::move(o)), loc_(o.loc_) {}
+  // A number: every component (ShParam1f i = 0.0; ShColor3f black = 0.0).
+  ShTuple(double x, std::source_location l = std::source_location::current()) : ShTuple(l) {
+    detail::assign(this->ref_, detail::literal_ref(x, N), loc_);
+  }
+  // One component per argument, each a number or a 1-component tuple:
+  // ShColor3f(0.0, 0.0, 0.0), ShParam4f(x, y, z, 1.0),
+  // ShRegVector3f((vvv|t1), (vvv|t2), (vvv|nv)).
+  ShTuple(ShComponent a, ShComponent b, std::source_location l = std::source_location::current())
+    requires(N == 2)
       : ShTuple(l) {
-    detail::assign(this->ref_, e.ref(), detail::to_loc(l));
+    from_components({a, b});
   }
-  ShTuple(const ShTuple& o) : Base(detail::whole(detail::new_value(N, S, detail::current_loc()))) {
-    detail::assign(this->ref_, o.ref(), detail::current_loc());
-  }
-  ShTuple(ShTuple&& o) noexcept : Base(std::move(o)) {}
-  ShTuple(double x, std::source_location l = std::source_location::current())
-    requires(N == 1)
+  ShTuple(ShComponent a, ShComponent b, ShComponent c, std::source_location l = std::source_location::current())
+    requires(N == 3)
       : ShTuple(l) {
-    detail::assign(this->ref_, detail::literal_ref(x, 1), detail::to_loc(l));
+    from_components({a, b, c});
   }
-  // ShColor3f(0.0, 0.0, 0.0): literal components.
-  template <class... T>
-    requires(sizeof...(T) == N && N > 1 && (std::is_arithmetic_v<T> && ...))
-  ShTuple(T... xs) : ShTuple(std::source_location::current()) {
-    float v[4] = {float(xs)...};
-    detail::assign(this->ref_, detail::whole(detail::new_literal(v, N, S)), detail::current_loc());
+  ShTuple(ShComponent a, ShComponent b, ShComponent c, ShComponent d,
+          std::source_location l = std::source_location::current())
+    requires(N == 4)
+      : ShTuple(l) {
+    from_components({a, b, c, d});
   }
-  // ShRegVector3f((vvv|t1), (vvv|t2), (vvv|nv)): one scalar per component.
-  template <Semantic... S2>
-    requires(sizeof...(S2) == N && N > 1)
-  ShTuple(const ShGeneric<1, S2>&... xs) : ShTuple(std::source_location::current()) {
-    int k = 0;
-    (assign_component(k++, xs.ref()), ...);
+  // Anything else is a compile-time error that says what was expected.
+  template <class... A>
+    requires(sizeof...(A) >= 2 && !(std::is_same_v<std::remove_cvref_t<A>, std::source_location> || ...) &&
+             !(sizeof...(A) == N && (std::is_convertible_v<const A&, ShComponent> && ...)))
+  ShTuple(const A&...) {
+    static_assert(detail::always<sizeof...(A) == N>,
+                  "sh: a tuple is built from as many arguments as it has components (ShColor3f(r, g, b))");
+    static_assert(detail::always<sizeof...(A) != N>,
+                  "sh: each argument of a tuple constructor is one component: a number or a 1-component "
+                  "tuple (select one with v(i))");
   }
 
-  using Base::operator=;
-  ShTuple& operator=(const ShTuple& o) {
-    detail::assign(this->ref_, o.ref(), detail::current_loc());
+  // Every assignment takes its right side by value: the copy or conversion
+  // that makes it records where the statement is (x = y, x = y + z,
+  // x = 1.0 all name their own line in errors and in the debug section).
+  ShTuple& operator=(ShTuple o) {
+    detail::assign(this->ref_, o.ref(), o.loc_);
     return *this;
   }
-  ShTuple& operator=(const ShRhs<N>& r) {
-    detail::assign(this->ref_, r.ref, r.loc);
+  template <int M, Semantic S2>
+    requires(M != N)
+  ShTuple& operator=(const ShGeneric<M, S2>&) {
+    detail::assignment_sizes<N, M>();
     return *this;
   }
 
  private:
-  void assign_component(int k, const detail::Ref& src) {
-    detail::assign(detail::swizzled(this->ref_, {k}, detail::current_loc()), src, detail::current_loc());
+  void from_components(std::initializer_list<ShComponent> comps) {
+    bool literal = true;
+    float v[4] = {};
+    int k = 0;
+    for (const ShComponent& c : comps) {
+      literal = literal && detail::is_literal(c.ref);
+      v[k++] = literal ? detail::literal_value(c.ref) : 0.0f;
+    }
+    if (literal) {
+      detail::assign(this->ref_, detail::whole(detail::new_literal(v, N, S)), loc_);
+      return;
+    }
+    k = 0;
+    for (const ShComponent& c : comps) detail::assign(detail::swizzled(this->ref_, {k++}, loc_), c.ref, loc_);
   }
+  ir::SourceLoc loc_;  // where this value was made
 };
 
 // Inputs: unpacked from the incoming packet in declaration order.
@@ -190,11 +319,26 @@ class ShOutput : public ShGeneric<N, S> {
     detail::assign(this->ref_, init.ref(), detail::to_loc(l));
   }
   ShOutput(const ShOutput&) = delete;
-  using ShGeneric<N, S>::operator=;
+  // Every right side converts to ShRhs, which records the statement's
+  // location (fc = c, fc = 1.0 included).
   ShOutput& operator=(const ShRhs<N>& r) {
     detail::assign(this->ref_, r.ref, r.loc);
     return *this;
   }
+  ShOutput& operator=(const ShOutput& o) {
+    detail::assign(this->ref_, o.ref(), detail::current_loc());
+    return *this;
+  }
+  template <int M, Semantic S2>
+    requires(M != N)
+  ShOutput& operator=(const ShGeneric<M, S2>&) {
+    detail::assignment_sizes<N, M>();
+    return *this;
+  }
+  using ShGeneric<N, S>::operator+=;
+  using ShGeneric<N, S>::operator-=;
+  using ShGeneric<N, S>::operator*=;
+  using ShGeneric<N, S>::operator/=;
 };
 
 // A named attribute: set outside definitions, read-only inside; reading
@@ -219,7 +363,16 @@ class ShAttribute : public ShGeneric<N, S> {
     detail::set_attribute(this->ref_.var, r.ref, r.loc);
     return *this;
   }
-  ShAttribute& operator=(const ShAttribute& o) { return *this = ShRhs<N>(o); }
+  ShAttribute& operator=(const ShAttribute& o) {
+    detail::set_attribute(this->ref_.var, o.ref(), detail::current_loc());
+    return *this;
+  }
+  template <int M, Semantic S2>
+    requires(M != N)
+  ShAttribute& operator=(const ShGeneric<M, S2>&) {
+    detail::assignment_sizes<N, M>();
+    return *this;
+  }
   template <class... T>
     requires(sizeof...(T) == N && (std::is_arithmetic_v<T> && ...))
   void set(T... xs) {
@@ -285,6 +438,12 @@ ShGeneric<N, S> operator-(const ShGeneric<N, S>& a) {
     detail::Ref ra = detail::literal_ref(av, N);                                              \
     const detail::Ref& rb = b.ref();                                                          \
     return detail::make<N, S>(BODY_SAME);                                                     \
+  }                                                                                           \
+  template <int N, int M, Semantic S1, Semantic S2>                                           \
+    requires(N != M && N > 1 && M > 1)                                                        \
+  ShGeneric<N, S1> OPNAME(const ShGeneric<N, S1>& a, const ShGeneric<M, S2>&) {               \
+    detail::operand_sizes<N, M>();                                                            \
+    return a;                                                                                 \
   }
 
 // The result semantic of a mixed pair is the left one's except for + and -.
@@ -315,15 +474,44 @@ ShGeneric<N, Semantic::Param> operator!(const ShGeneric<N, S>& a) {
       detail::emit(Opcode::Seq, N, Semantic::Param, {a.ref(), detail::literal_ref(0.0, N)}));
 }
 
-// The inner product: (a|b).
+// The inner product: (a|b); a number is that number in every component.
 template <int N, Semantic S1, Semantic S2>
 ShGeneric<1, Semantic::Param> operator|(const ShGeneric<N, S1>& a, const ShGeneric<N, S2>& b) {
   return detail::make<1, Semantic::Param>(detail::dot(a.ref(), b.ref(), N));
+}
+template <int N, Semantic S>
+ShGeneric<1, Semantic::Param> operator|(const ShGeneric<N, S>& a, double b) {
+  return detail::make<1, Semantic::Param>(detail::dot(a.ref(), detail::literal_ref(b, N), N));
+}
+template <int N, Semantic S>
+ShGeneric<1, Semantic::Param> operator|(double a, const ShGeneric<N, S>& b) {
+  return detail::make<1, Semantic::Param>(detail::dot(detail::literal_ref(a, N), b.ref(), N));
+}
+template <int N, int M, Semantic S1, Semantic S2>
+  requires(N != M)
+ShGeneric<1, Semantic::Param> operator|(const ShGeneric<N, S1>& a, const ShGeneric<M, S2>&) {
+  detail::operand_sizes<N, M>();
+  return a(0);
 }
 // The cross product of 3-tuples: (a&b).
 template <Semantic S1, Semantic S2>
 ShGeneric<3, S1> operator&(const ShGeneric<3, S1>& a, const ShGeneric<3, S2>& b) {
   return detail::make<3, S1>(detail::emit(Opcode::Xpd, 3, S1, {a.ref(), b.ref()}));
+}
+template <Semantic S>
+ShGeneric<3, S> operator&(const ShGeneric<3, S>& a, double b) {
+  return detail::make<3, S>(detail::emit(Opcode::Xpd, 3, S, {a.ref(), detail::literal_ref(b, 3)}));
+}
+template <Semantic S>
+ShGeneric<3, S> operator&(double a, const ShGeneric<3, S>& b) {
+  return detail::make<3, S>(detail::emit(Opcode::Xpd, 3, S, {detail::literal_ref(a, 3), b.ref()}));
+}
+template <int N, int M, Semantic S1, Semantic S2>
+  requires(N != 3 || M != 3)
+ShGeneric<3, S1> operator&(const ShGeneric<N, S1>&, const ShGeneric<M, S2>&) {
+  static_assert(detail::always<N == 3 && M == 3>,
+                "sh: the cross product (a & b, cross(a, b)) is defined for 3-component tuples only");
+  return ShGeneric<3, S1>(detail::Ref{});
 }
 
 template <int N, Semantic S>
@@ -332,7 +520,7 @@ ShGeneric<N, S>& ShGeneric<N, S>::operator/=(const ShRhs<N>& r) {
   return *this;
 }
 template <int N, Semantic S>
-ShGeneric<N, S>& ShGeneric<N, S>::operator/=(const ShRhs<1>& r)
+ShGeneric<N, S>& ShGeneric<N, S>::operator/=(const ShScalarRhs& r)
   requires(N > 1)
 {
   detail::assign(ref_, detail::divide(ref_, detail::broadcast(r.ref, N), N), r.loc);

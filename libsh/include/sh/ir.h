@@ -44,6 +44,7 @@ namespace sh::ir {
 struct SourceLoc {
   const char* file = "";
   uint32_t line = 0;
+  uint32_t column = 0;  // 1-based where the compiler gives one, else 0; messages show file:line
   bool known() const { return line != 0; }
 };
 

@@ -69,6 +69,17 @@ ShGeneric<1, Semantic::Param> dot(const ShGeneric<N, S1>& a, const ShGeneric<N, 
   SH_NOTE;
   return a | b;
 }
+// A number is that number in every component: dot(v, 1.0) sums v.
+template <int N, Semantic S>
+ShGeneric<1, Semantic::Param> dot(const ShGeneric<N, S>& a, double b, SH_LOC) {
+  SH_NOTE;
+  return a | b;
+}
+template <int N, Semantic S>
+ShGeneric<1, Semantic::Param> dot(double a, const ShGeneric<N, S>& b, SH_LOC) {
+  SH_NOTE;
+  return a | b;
+}
 template <Semantic S1, Semantic S2>
 ShGeneric<3, S1> cross(const ShGeneric<3, S1>& a, const ShGeneric<3, S2>& b, SH_LOC) {
   SH_NOTE;
@@ -100,6 +111,15 @@ template <int N, Semantic S1, Semantic S2>
 ShGeneric<N, S1> mix(const ShGeneric<N, S1>& a, const ShGeneric<N, S2>& b, double t, SH_LOC) {
   return mix(a, b, ShGeneric<1, Semantic::Param>(t), loc);
 }
+// Either end a number: mix(0.0, c, t), mix(c, 1.0, t).
+template <int N, Semantic S, class T>
+ShGeneric<N, S> mix(double a, const ShGeneric<N, S>& b, const T& t, SH_LOC) {
+  return mix(ShGeneric<N, S>(detail::literal_ref(a, N)), b, t, loc);
+}
+template <int N, Semantic S, class T>
+ShGeneric<N, S> mix(const ShGeneric<N, S>& a, double b, const T& t, SH_LOC) {
+  return mix(a, ShGeneric<N, S>(detail::literal_ref(b, N)), t, loc);
+}
 
 // Projective normalization: a 3D point gains w = 1; a homogeneous point is
 // divided by its w. Both give 4-tuples (x = projnorm(pm) in 5.3.1).
@@ -126,7 +146,7 @@ ShGeneric<4, Semantic::Param> noise4(const ShGeneric<N, S>& x, SH_LOC) {
 }
 template <int N, Semantic S>
 ShGeneric<1, Semantic::Param> noise(const ShGeneric<N, S>& x, SH_LOC) {
-  return noise4(x, loc)(0);
+  return noise4(x, loc)(0, loc);
 }
 
 // Turbulence t(x) = sum_i alpha_i |n(2^i x)| (section 5.3). The number of

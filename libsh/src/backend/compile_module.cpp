@@ -43,10 +43,20 @@ void check_interface(const ir::Program& v, const ir::Program& f) {
     fail(f, "the fragment shader has " + std::to_string(in.size()) + " inputs; it must have the " +
                 std::to_string(out.size() - 1) + " outputs of vertex shader '" + v.name +
                 "' other than the position, then the depth and x,y (" + std::to_string(out.size() + 1) + " in all)");
+  // A mismatch is the input's mistake as often as the output's; it is
+  // reported where the input is declared, naming both declarations.
+  auto declared_at = [](const ir::Program& p, const std::vector<ir::ValueId>& ids, size_t i) {
+    return i < ids.size() && p.values[ids[i]].loc.known() ? p.values[ids[i]].loc : p.loc;
+  };
   for (size_t i = 0; i + 1 < out.size(); ++i)
-    if (in[i].components != out[i].components)
-      fail(f, "fragment input " + std::to_string(i) + " " + decl_text(in[i]) + " does not match vertex output " +
-                  std::to_string(i) + " " + decl_text(out[i]) + " (component counts differ)");
+    if (in[i].components != out[i].components) {
+      ir::SourceLoc out_loc = declared_at(v, v.outputs, i);
+      throw DefinitionError(declared_at(f, f.inputs, i),
+                            backend::describe(f) + ": fragment input " + std::to_string(i) + " " + decl_text(in[i]) +
+                                " does not match vertex output " + std::to_string(i) + " " + decl_text(out[i]) +
+                                (out_loc.known() ? " (declared at " + format_loc(out_loc) + ")" : std::string()) +
+                                ": component counts differ; declare both with the same number of components");
+    }
   if (in[in.size() - 2].components != 1 || in.back().components != 2)
     fail(f, "the fragment shader's inputs must end with the depth (1 component) and x,y (2 components)");
   const auto& fo = f.output_decls;

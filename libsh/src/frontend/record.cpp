@@ -55,18 +55,22 @@ Vec4 read(const Ref& r) {
 
 void record(ShaderDef& d, Token t) { d.tokens.push_back(std::move(t)); }
 
-void check_owned(const Ref& r, const char* role) {
+// `loc` is where the statement is; unknown inside an operator (which cannot
+// know its own line), where the error waits for the statement's end.
+void check_owned(const Ref& r, const char* role, ir::SourceLoc loc) {
   const Var& v = *r.var;
   if (v.kind == VarKind::Temp || v.kind == VarKind::Input || v.kind == VarKind::Output) {
     if (!g.current)
       throw DefinitionError(v.loc, std::string("a shader variable declared here is ") + role +
                                        " outside any shader definition; shader variables exist only "
                                        "between SH_BEGIN_SHADER and SH_END_SHADER");
-    if (v.owner != g.current->id)
-      throw DefinitionError(current_loc(), std::string("a variable declared at ") + format_loc(v.loc) +
-                                               " in another shader definition is " + role +
-                                               " here; pass values between levels through outputs "
-                                               "and inputs");
+    if (v.owner != g.current->id) {
+      std::string what = std::string("a variable declared at ") + format_loc(v.loc) +
+                         " in another shader definition is " + role +
+                         " here; pass values between levels through outputs and inputs";
+      if (loc.known()) throw DefinitionError(loc, what);
+      if (g.current->deferred_error.empty()) g.current->deferred_error = what;
+    }
   }
 }
 
@@ -107,13 +111,22 @@ ir::SourceLoc current_loc() {
 }
 
 void note_loc(ir::SourceLoc loc) {
-  if (g.current && !g.current->pending_loc.known()) g.current->pending_loc = loc;
+  if (g.current && loc.known()) g.current->pending_loc = loc;
+}
+
+// An error an operator found waits for the location of its statement.
+static void raise_deferred(ShaderDef& d, ir::SourceLoc loc) {
+  if (d.deferred_error.empty()) return;
+  std::string what = std::move(d.deferred_error);
+  d.deferred_error.clear();
+  throw DefinitionError(loc.known() ? loc : current_loc(), what);
 }
 
 void end_statement(ir::SourceLoc loc) {
   ShaderDef* d = g.current;
   if (!d) return;
   if (!loc.known()) loc = d->pending_loc;
+  raise_deferred(*d, loc);
   for (size_t i = d->statement_start; i < d->tokens.size(); ++i)
     if (!d->tokens[i].loc.known()) d->tokens[i].loc = loc;
   d->statement_start = d->tokens.size();
@@ -145,6 +158,12 @@ VarPtr new_literal(const float* v, int size, formats::Semantic sem) {
   return p;
 }
 
+float literal_value(const Ref& r) {
+  float x = r.var->value[size_t(r.row) * 4 + r.swz[0]];
+  if (r.abs) x = std::fabs(x);
+  return r.neg ? -x : x;
+}
+
 Ref literal_ref(double v, int n) {
   float vals[4] = {float(v), float(v), float(v), float(v)};
   return whole(new_literal(vals, n, formats::Semantic::Param));
@@ -156,7 +175,10 @@ static VarPtr declare_io(VarKind kind, int size, formats::Semantic sem, formats:
   ShaderDef& d = require_definition(what, loc);
   VarPtr v = new_var(kind, size, sem, loc);
   v->storage = st;
-  if (name) v->name = name;
+  if (name) {
+    check_io_name(name, loc);
+    v->name = name;  // empty: named when the definition ends
+  }
   auto& list = kind == VarKind::Input ? d.inputs : d.outputs;
   v->position = uint32_t(list.size());
   list.push_back(v);
@@ -230,7 +252,7 @@ Ref swizzled(const Ref& r, std::initializer_list<int> comps, ir::SourceLoc loc) 
 Ref emit(Opcode op, int size, formats::Semantic sem, std::initializer_list<Ref> srcs, uint8_t control) {
   bool all_literal = true, all_uniform = true;
   for (const Ref& r : srcs) {
-    check_owned(r, "read");
+    check_owned(r, "read", {});
     all_literal = all_literal && is_const_kind(r.var->kind);
     all_uniform = all_uniform && is_uniform_kind(r.var->kind);
   }
@@ -331,7 +353,7 @@ void assign(const Ref& dst, const Ref& src, ir::SourceLoc loc) {
                               "a value that was defined outside this shader definition (at " + format_loc(v.loc) +
                                   ") is assigned inside it; shader code cannot change host values: copy it "
                                   "into a ShReg variable first");
-      check_owned(src, "read");
+      check_owned(src, "read", loc);
       if (!is_uniform_kind(src.var->kind))
         throw DefinitionError(loc, "a host value is assigned a shader value outside a definition");
       Vec4 x = read(src);
@@ -340,8 +362,8 @@ void assign(const Ref& dst, const Ref& src, ir::SourceLoc loc) {
     }
     default: break;
   }
-  check_owned(dst, "assigned");
-  check_owned(src, "read");
+  check_owned(dst, "assigned", loc.known() ? loc : current_loc());
+  check_owned(src, "read", loc.known() ? loc : current_loc());
   record_write(dst, Opcode::Mov, {src}, loc);
   end_statement(loc);
 }
@@ -391,7 +413,7 @@ static Ref combine(const std::vector<Ref>& comps, formats::Semantic sem) {
   }
   Ref dst = whole(new_var(VarKind::Temp, n, sem, current_loc()));
   for (int k = 0; k < n; ++k) {
-    check_owned(comps[size_t(k)], "read");
+    check_owned(comps[size_t(k)], "read", {});
     Ref view = swizzled(dst, {k}, current_loc());
     record_write(view, Opcode::Mov, {comps[size_t(k)]}, {});
   }
@@ -550,7 +572,7 @@ Ref row_times_matrix(const Ref& v, int n, formats::Semantic sem, const VarPtr& m
 
 Ref texture_lookup(const TexPtr& t, const Ref& coord, int coord_size, ir::SourceLoc loc) {
   ShaderDef& d = require_definition("a texture lookup", loc);
-  check_owned(coord, "read");
+  check_owned(coord, "read", loc);
   int dims = formats::texture_target_dims(t->target);
   Opcode op;
   if (coord_size == dims) op = Opcode::Tex;
@@ -579,7 +601,7 @@ Ref texture_lookup(const TexPtr& t, const Ref& coord, int coord_size, ir::Source
 void kill(const Ref& cond, ir::SourceLoc loc) {
   ShaderDef& d = require_definition("discard()", loc);
   if (d.level < 1) throw DefinitionError(loc, "discard() in a vertex shader; only fragment shaders can discard");
-  check_owned(cond, "read");
+  check_owned(cond, "read", loc);
   Token t;
   t.op = Opcode::Kil;
   t.has_dst = false;
@@ -616,6 +638,7 @@ void for_body(std::source_location loc) {
 
 void control_token(int kind, const Ref* cond, ir::SourceLoc loc) {
   ShaderDef& d = require_definition("a control keyword", loc);
+  raise_deferred(d, loc);
   // The condition's instructions belong to this keyword's line.
   for (size_t i = d.statement_start; i < d.tokens.size(); ++i)
     if (!d.tokens[i].loc.known()) d.tokens[i].loc = loc;
@@ -625,7 +648,7 @@ void control_token(int kind, const Ref* cond, ir::SourceLoc loc) {
   t.kind = kind;
   t.has_dst = false;
   if (cond) {
-    check_owned(*cond, "read");
+    check_owned(*cond, "read", loc);
     t.cond = *cond;
     t.has_cond = true;
   }
@@ -672,6 +695,7 @@ void end_shader(ir::SourceLoc loc) {
   g.current = nullptr;
   g.current_owner.reset();
   d->ended = true;
+  name_interface(*d);
   parse_definition(*d);
 }
 

@@ -39,6 +39,7 @@ struct ShaderDef {
   size_t statement_start = 0;    // first token of the statement being recorded
   ir::SourceLoc pending_loc;     // a location noted within that statement
   ir::SourceLoc last_loc;        // the last statement's
+  std::string deferred_error;    // found by an operator, raised at the statement's end
   std::vector<VarPtr> inputs, outputs;
   // After the definition ends:
   ir::Program program;
@@ -48,5 +49,11 @@ struct ShaderDef {
 
 // Parses the tokens of an ended definition into def.program.
 void parse_definition(ShaderDef& def);
+
+// Names the inputs and outputs that were given none (io_names.cpp); throws
+// DefinitionError for two given the same name.
+void name_interface(ShaderDef& def);
+// Throws DefinitionError unless `name` may name a packet parameter.
+void check_io_name(const char* name, ir::SourceLoc loc);
 
 }  // namespace sh::detail

@@ -27,7 +27,7 @@ class ShShader;
 namespace sh::detail {
 
 inline ir::SourceLoc to_loc(const std::source_location& l) {
-  return ir::SourceLoc{l.file_name(), l.line()};
+  return ir::SourceLoc{l.file_name(), l.line(), l.column()};
 }
 
 enum class VarKind : uint8_t {
@@ -140,6 +140,9 @@ Ref matrix_row(const VarPtr& m, int i);
 
 // Helpers the operators expand to.
 Ref literal_ref(double v, int n);
+inline bool is_literal(const Ref& r) { return r.var->kind == VarKind::Literal; }
+// Component 0 of a literal reference, with its modifiers.
+float literal_value(const Ref& r);
 Ref divide(const Ref& a, const Ref& b, int n);   // a * RCP(b), per component
 Ref pow_ref(const Ref& a, const Ref& b, int n);  // POW per component
 Ref dot(const Ref& a, const Ref& b, int n);      // DP2 / DP3 / DP4 (MUL for n = 1)
@@ -149,8 +152,9 @@ Ref per_component(formats::Opcode op, const Ref& a, int n, formats::Semantic sem
 Ref extend(const Ref& a, int n, float fill, formats::Semantic sem);
 // NOISE of an n-component coordinate: 4 octaves.
 Ref noise(const Ref& x, int n);
-// The location capture of a library call: tokens of the statement so far
-// that have no location get `loc`.
+// A location seen in the statement being recorded (a library call, a
+// swizzle, a copy): the latest is what current_loc() gives until the
+// statement ends, and what its instructions get if it ends without one.
 void note_loc(ir::SourceLoc loc);
 
 TexPtr declare_texture(formats::TextureTarget target, uint8_t channels, const char* name, ir::SourceLoc loc);
