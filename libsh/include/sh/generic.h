@@ -251,7 +251,7 @@ class ShTuple : public ShGeneric<N, S> {
   template <class... A>
     requires(sizeof...(A) >= 2 && !(std::is_same_v<std::remove_cvref_t<A>, std::source_location> || ...) &&
              !(sizeof...(A) == N && (std::is_convertible_v<const A&, ShComponent> && ...)))
-  ShTuple(const A&...) {
+  ShTuple(const A&...) : ShTuple(std::source_location::current()) {
     static_assert(detail::always<sizeof...(A) == N>,
                   "sh: a tuple is built from as many arguments as it has components (ShColor3f(r, g, b))");
     static_assert(detail::always<sizeof...(A) != N>,

@@ -80,8 +80,8 @@ ShGeneric<1, Semantic::Param> dot(double a, const ShGeneric<N, S>& b, SH_LOC) {
   SH_NOTE;
   return a | b;
 }
-template <Semantic S1, Semantic S2>
-ShGeneric<3, S1> cross(const ShGeneric<3, S1>& a, const ShGeneric<3, S2>& b, SH_LOC) {
+template <int N, Semantic S1, int M, Semantic S2>
+ShGeneric<3, S1> cross(const ShGeneric<N, S1>& a, const ShGeneric<M, S2>& b, SH_LOC) {
   SH_NOTE;
   return a & b;
 }

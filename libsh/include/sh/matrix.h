@@ -117,4 +117,22 @@ ShGeneric<N, S> operator*(const ShGeneric<N, S>& v, const ShMatrix<R, C, K>& m) 
   return ShGeneric<N, S>(detail::row_times_matrix(v.ref(), N, S, m.var()));
 }
 
+// Any other size is a compile-time error that says which sizes fit.
+template <int R, int C, AttributeKind K, int N, Semantic S>
+  requires(!(N == C || N == C - 1))
+ShGeneric<R, S> operator*(const ShMatrix<R, C, K>&, const ShGeneric<N, S>& v) {
+  static_assert(detail::always<N == C || N == C - 1>,
+                "sh: a matrix times a tuple (a column) needs as many components as the matrix has columns, "
+                "or one fewer (a point or vector extended with w)");
+  return ShGeneric<R, S>(v.ref());
+}
+template <int R, int C, AttributeKind K, int N, Semantic S>
+  requires(!(N == R || N == R - 1 || (R == 3 && N == 3)))
+ShGeneric<N, S> operator*(const ShGeneric<N, S>& v, const ShMatrix<R, C, K>&) {
+  static_assert(detail::always<N == R || N == R - 1>,
+                "sh: a tuple (a row) times a matrix needs as many components as the matrix has rows, "
+                "or one fewer (a point or vector extended with w)");
+  return v;
+}
+
 }  // namespace sh

@@ -7,3 +7,9 @@ sh_lang_test(sh_control_test control_test.cpp)
 add_executable(sh_error_catalogue error_catalogue.cpp)
 target_link_libraries(sh_error_catalogue PRIVATE sh)
 sh_warnings(sh_error_catalogue)
+
+# The forms users write: errors at their own line, numbers as operands,
+# inputs and outputs named after their variables (issue 20 items 3 and 4,
+# issue 22 item 4).
+sh_lang_machine_test(sh_forms_test forms_test.cpp)
+target_link_libraries(sh_forms_test PRIVATE formats)
