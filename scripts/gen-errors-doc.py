@@ -108,6 +108,10 @@ SH_ERRORS = {
         "Use level 0 (vertex) or 1 (fragment)."),
     "end-without-begin": ("record", "`SH_END_SHADER` with no definition open",
         "Remove it, or add the missing `SH_BEGIN_SHADER(level)`."),
+    "io-name-invalid": ("record", "`ShInputColor3f c(\"tab\\there\");` (a control character in a given name)",
+        "Give a name of printable UTF-8 text (at most 4096 bytes), or none to use the variable's."),
+    "io-name-duplicate": ("parse", "`ShInputColor3f a(\"rgb\");` and `ShInputColor3f b(\"rgb\");` in one definition",
+        "Give each input (and each output) of a shader a distinct name, or none to use the variable's."),
     "vertex-position-missing": ("parse", "a vertex shader whose last output is a `ShOutputPoint3f`",
         "Declare the device-space position last, as a `ShOutputPoint4f`."),
     "fragment-raster-inputs": ("parse", "a fragment shader with the input `ShInputColor3f c` only",
@@ -604,6 +608,7 @@ def generate(shc, sh_errors, runtime_errors):
             out.append(f"| {rule} | `shc {shown}` | `{md(msg)}` | {todo} |")
 
         out.extend(sh_sections(sh_errors))
+        out.extend(compile_fail_section())
         out.extend(build_section(shc, work))
         out.extend(runtime_sections(runtime_errors))
     finally:
@@ -647,6 +652,27 @@ def sh_sections(sh_errors):
             g, trigger, todo = SH_ERRORS[ident]
             if g == group:
                 out.append(f"| {ident} | {md(trigger)} | {code_lines(msg)} | {md(todo)} |")
+    return out
+
+
+def compile_fail_section():
+    """The language's compile-time errors: one file per mistake in
+    tests/sh/compile_fail, each checked by the test sh_compile_error_NAME."""
+    folder = os.path.join(ROOT, "tests/sh/compile_fail")
+    out = ["\n### Compile-time errors (C++)\n"]
+    out.append("Size mismatches do not compile; the compiler's first error is the language's `static_assert`")
+    out.append("message (GCC 12: `static assertion failed: sh: ...`), and its `required from here` note names the")
+    out.append("line. Each row is a file of `tests/sh/compile_fail/`, compiled by the test `sh_compile_error_NAME`,")
+    out.append("which checks the first error.\n")
+    out.append("| test | mistake | first error contains | what to do |")
+    out.append("| --- | --- | --- | --- |")
+    for name in sorted(f for f in os.listdir(folder) if f.endswith(".cpp")):
+        with open(os.path.join(folder, name), encoding="utf-8") as f:
+            lines = f.read().splitlines()
+        mistake = lines[0].removeprefix("// ").rstrip(".")
+        first = next(l for l in lines if l.startswith("// first error: ")).removeprefix("// first error: ")
+        todo = next((l.removeprefix("// fix: ") for l in lines if l.startswith("// fix: ")), "")
+        out.append(f"| sh_compile_error_{name[:-4]} | {md(mistake)} | `{md(first)}` | {md(todo)} |")
     return out
 
 

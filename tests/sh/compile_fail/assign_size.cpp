@@ -1,5 +1,6 @@
-// A 4-tuple assigned to a 3-tuple output (issue 20's example).
+// A 4-tuple assigned to a 3-tuple output.
 // first error: sh: a 4-component value is assigned to a 3-component tuple
+// fix: Make the sizes agree: take components with a swizzle (`c(0, 1, 2)`) or build the tuple from its components.
 // The headers shader code uses (sh/sh.h adds the compiler's, which only
 // slow this test down).
 #include <sh/library.h>

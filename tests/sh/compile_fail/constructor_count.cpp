@@ -1,5 +1,6 @@
 // A 3-tuple built from two components.
 // first error: sh: a tuple is built from as many arguments as it has components
+// fix: Give one argument per component.
 // The headers shader code uses (sh/sh.h adds the compiler's, which only
 // slow this test down).
 #include <sh/library.h>

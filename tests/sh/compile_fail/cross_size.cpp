@@ -1,5 +1,6 @@
 // The cross product of 4-tuples.
 // first error: sh: the cross product (a & b, cross(a, b)) is defined for 3-component tuples only
+// fix: Take the cross product of 3-component tuples (`a(0, 1, 2) & b(0, 1, 2)`).
 // The headers shader code uses (sh/sh.h adds the compiler's, which only
 // slow this test down).
 #include <sh/library.h>

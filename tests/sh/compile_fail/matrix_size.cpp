@@ -1,5 +1,6 @@
 // A 3x4 matrix times a 2-tuple.
 // first error: sh: a matrix times a tuple
+// fix: Multiply by a tuple with as many components as the matrix has columns, or one fewer (extended with w).
 // The headers shader code uses (sh/sh.h adds the compiler's, which only
 // slow this test down).
 #include <sh/library.h>

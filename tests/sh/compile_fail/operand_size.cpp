@@ -1,5 +1,6 @@
 // Operands of different sizes, neither a scalar.
 // first error: sh: the operands have 3 and 4 components
+// fix: Give both operands the same size (a swizzle selects components), or use a 1-component tuple or a number, which is broadcast.
 // The headers shader code uses (sh/sh.h adds the compiler's, which only
 // slow this test down).
 #include <sh/library.h>

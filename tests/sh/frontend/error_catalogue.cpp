@@ -208,8 +208,27 @@ const std::vector<Trigger>& triggers() {
        }},
       {"shader-level-out-of-range", [] { ShShader s = SH_BEGIN_SHADER(2); }},
       {"end-without-begin", [] { SH_END_SHADER }},
+      {"io-name-invalid",
+       [] {
+         ShShader s = SH_BEGIN_SHADER(1) {
+           ShInputColor3f c("tab\there");
+         } SH_END_SHADER;
+       }},
 
       // ---- the front end: parsing a definition (parse.cpp) ----
+      {"io-name-duplicate",
+       [] {
+         ShShader s = SH_BEGIN_SHADER(1) {
+           ShInputColor3f a("rgb");
+           ShInputColor3f b("rgb");
+           ShInputParam1f pdz;
+           ShInputParam2us pdxy;
+           ShOutputColor3f fc;
+           ShOutputParam1f fpdz(pdz);
+           ShOutputParam2us fpdxy(pdxy);
+           fc = a + b;
+         } SH_END_SHADER;
+       }},
       {"vertex-position-missing",
        [] {
          ShShader s = SH_BEGIN_SHADER(0) {
