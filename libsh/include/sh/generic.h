@@ -491,7 +491,7 @@ template <int N, int M, Semantic S1, Semantic S2>
   requires(N != M)
 ShGeneric<1, Semantic::Param> operator|(const ShGeneric<N, S1>& a, const ShGeneric<M, S2>&) {
   detail::operand_sizes<N, M>();
-  return a(0);
+  return ShGeneric<1, Semantic::Param>(a.ref());
 }
 // The cross product of 3-tuples: (a&b).
 template <Semantic S1, Semantic S2>

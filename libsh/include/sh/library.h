@@ -64,8 +64,9 @@ ShGeneric<N, S> abs(const ShGeneric<N, S>& a, SH_LOC) {
   return detail::make<N, S>(detail::emit(Opcode::Mov, N, S, {r}));
 }
 
-template <int N, Semantic S1, Semantic S2>
-ShGeneric<1, Semantic::Param> dot(const ShGeneric<N, S1>& a, const ShGeneric<N, S2>& b, SH_LOC) {
+// (Any sizes: operator| says which disagree.)
+template <int N, Semantic S1, int M, Semantic S2>
+ShGeneric<1, Semantic::Param> dot(const ShGeneric<N, S1>& a, const ShGeneric<M, S2>& b, SH_LOC) {
   SH_NOTE;
   return a | b;
 }
