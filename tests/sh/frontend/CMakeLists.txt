@@ -14,3 +14,8 @@ target_link_libraries(sh_shading_eval PRIVATE sh smash)
 sh_warnings(sh_shading_eval)
 add_test(NAME sh_shading_numpy
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/shading_numpy_test.py $<TARGET_FILE:sh_shading_eval>)
+# The forms users write: errors at their own line, numbers as operands,
+# inputs and outputs named after their variables (issue 20 items 3 and 4,
+# issue 22 item 4).
+sh_lang_machine_test(sh_forms_test forms_test.cpp)
+target_link_libraries(sh_forms_test PRIVATE formats)
