@@ -27,19 +27,30 @@ sh_ensure_packages() {
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 }
 
-# sh_build DIR [cmake options...]: configure DIR once, then build it (only
-# the targets in $SH_TARGETS, when set).
+# sh_build DIR [cmake options...]: configure DIR, then build it (only the
+# targets in $SH_TARGETS, when set). DIR is configured when it is new or
+# when it was configured with other options than these (kept in
+# DIR/.sh_build_options): then afresh (cmake --fresh: options of an earlier
+# call that are not given now are forgotten, not kept in the cache), its
+# build outputs kept, so only what the new options change is rebuilt. A
+# folder configured with the same options is only built (incrementally).
 sh_build() {
   local dir=$1
   shift
   local log="$dir.log"
   mkdir -p "$dir"
-  if [ ! -f "$dir/build.ninja" ]; then
-    if ! cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "$@" >"$log" 2>&1; then
+  local options
+  options=$(printf '%s\n' -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "$@")
+  if [ ! -f "$dir/build.ninja" ] || [ "$(cat "$dir/.sh_build_options" 2>/dev/null)" != "$options" ]; then
+    local fresh=()
+    [ -f "$dir/CMakeCache.txt" ] && fresh=(--fresh) && sh_log "reconfiguring $dir: other options than its last configuration"
+    rm -f "$dir/.sh_build_options"
+    if ! cmake "${fresh[@]}" -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "$@" >"$log" 2>&1; then
       cat "$log"
       sh_log "configuring $dir failed"
       return 1
     fi
+    printf '%s\n' "$options" >"$dir/.sh_build_options"
   fi
   local targets=()
   [ -n "${SH_TARGETS:-}" ] && targets=(--target $SH_TARGETS)

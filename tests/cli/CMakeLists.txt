@@ -37,3 +37,8 @@ add_test(NAME shc_bench
 add_test(NAME shc_native
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/shc_native_test.sh $<TARGET_FILE:shc> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/native_work $<TARGET_FILE:image_bits_equal>)
+
+# scripts/common.sh's sh_build reconfigures a folder configured with other
+# options (./test.sh tests the build it asks for), and only such a folder.
+add_test(NAME sh_build_options
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sh_build_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sh_build_work)
