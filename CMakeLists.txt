@@ -1,5 +1,9 @@
 cmake_minimum_required(VERSION 3.25)
-project(sh_smash VERSION 0.1.0 LANGUAGES C CXX)
+# The one version number of the project (VERSION): the library's
+# smash_version(), its SONAME's file name, the producer of artifacts, shc
+# --version, the CMake package and the Python package all read it.
+file(STRINGS "${CMAKE_CURRENT_SOURCE_DIR}/VERSION" SH_VERSION LIMIT_COUNT 1)
+project(sh_smash VERSION ${SH_VERSION} LANGUAGES C CXX)
 
 # Sh + SMASH: the embedded shading language of "Shader Metaprogramming",
 # its compiler, the SMASH machine, and the tools around them.

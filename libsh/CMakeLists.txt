@@ -19,3 +19,6 @@ target_include_directories(sh PUBLIC include PRIVATE src)
 target_link_libraries(sh PUBLIC formats nlohmann_json::nlohmann_json)
 set_target_properties(sh PROPERTIES POSITION_INDEPENDENT_CODE ON)
 sh_warnings(sh)
+# The producer version artifacts record (the project's VERSION file); on
+# codegen.cpp alone, so a new version recompiles one file.
+set_property(SOURCE src/backend/codegen.cpp APPEND PROPERTY COMPILE_DEFINITIONS SH_SMASH_VERSION="${PROJECT_VERSION}")

@@ -346,7 +346,7 @@ struct Generator {
 formats::Module generate_module(const ModuleIR& m, const std::vector<Allocation>& levels, const Allocation& host,
                                 const Target& t, bool debug_info, std::vector<uint32_t>* used_textures) {
   Generator g{m, t, debug_info, {}, {}, {}, {}, {}, {}, 0, {}, {}, {}};
-  g.out.producer = {"libsh", "0.1"};
+  g.out.producer = {"libsh", SH_SMASH_VERSION};  // the VERSION file (libsh/CMakeLists.txt)
   g.choose_bindings();
   for (const Program& p : m.levels) g.collect_literals(p, nullptr);
   g.collect_literals(m.host, &g.host_keep);

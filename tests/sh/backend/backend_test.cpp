@@ -109,7 +109,7 @@ TEST(Backend, VertexFragmentModuleRunsOnTheMachine) {
   const formats::Module& mod = a.module;
   dump(formats::disassemble(mod));
   EXPECT_EQ(mod.producer.name, "libsh");
-  EXPECT_EQ(mod.producer.version, "0.1");
+  EXPECT_EQ(mod.producer.version, SH_PROJECT_VERSION);  // the VERSION file
   // Exactly the used attributes, compacted: mvp c0..c3, tint c4, scale2 c5.
   ASSERT_EQ(mod.attributes.size(), 3u);
   EXPECT_EQ(mod.attributes[0].name, "mvp");
