@@ -2,6 +2,8 @@
 # the headers of libsh, formats and the stub mainline, the static libraries
 # sh, sh_stub and formats as the imported targets Sh::sh, Sh::sh_stub and
 # Sh::formats, and the function sh_add_shaders (cmake/ShShaders.cmake).
+# The runtime (Sh::smash, Sh::smash_cxx, smash.pc) joins the same export
+# set in libsmash/CMakeLists.txt.
 # Included from stubs/CMakeLists.txt, once sh, formats and sh_stub exist.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)

@@ -474,6 +474,12 @@ RUNTIME_ERRORS = {
         "Call `smash_set_framebuffer` (and draw) first."),
     "capi-image-channels": ("capi", "`smash_write_image_channels(ctx, \"out.png\", 2)`",
         "Write 3 (RGB) or 4 (RGBA) channels."),
+    "capi-scene-not-found": ("capi", "`smash_render_scene(ctx, \"scene-missing.json\", 0, 0)`, which does not exist",
+        "Check the path of the scene file (relative to the working directory)."),
+    "capi-scene-invalid": ("capi", "`smash_render_scene(ctx, \"capi-scene.json\", 0, 0)`, a scene with the key "
+        "`\"cul\"`", "Fix the scene at the JSON path the message names (the section Scenes lists every such error)."),
+    "capi-scene-size": ("capi", "`smash_render_scene(ctx, \"capi-scene.json\", 64, 0)`",
+        "Give both width and height, or both 0 for the scene's resolution."),
 }
 
 
@@ -589,6 +595,11 @@ def generate(shc, sh_errors, runtime_errors):
         edited["attributes"][2]["name"] = "light_colour"
         with open(os.path.join(work, "edited.json"), "w") as f:
             json.dump(edited, f, indent=2)
+        # provenance.json: a manifest whose provenance (formats/manifest.h) holds a malformed hash.
+        edited["provenance"] = {"sources": [{"file": "shaders.cpp", "sha256": "not-a-hash"}], "params": [],
+                                "target": None, "options": ["-O1"], "toolchain": {"libsh": "0.1.0"}}
+        with open(os.path.join(work, "provenance.json"), "w") as f:
+            json.dump(edited, f, indent=2)
         for rule, args, todo in [
             ("manifest-hash-mismatch", ["validate", "phong.smb", "--manifest", "julia.json"], WHAT_TO_DO["manifest"]),
             ("manifest-json", ["validate", "other.smb", "--manifest", "broken.json"], WHAT_TO_DO["manifest"]),
@@ -598,6 +609,8 @@ def generate(shc, sh_errors, runtime_errors):
              "Name a regular file: a FIFO, device, socket or folder is never read (it could block forever)."),
             ("manifest-field-mismatch", ["validate", "edited.smb"],
              "Regenerate the manifest from the artifact (shc asm, shc build); never edit it by hand."),
+            ("manifest-field", ["info", "provenance.json"],
+             "Regenerate the manifest (shc build writes the provenance); never edit it by hand."),
         ]:
             msg = run(shc, args, work)
             shown = " ".join("ROOT/" + os.path.relpath(a, ROOT) if a.startswith(ROOT) else a for a in args)

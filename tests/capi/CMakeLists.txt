@@ -22,7 +22,7 @@ add_custom_target(capi_artifacts ALL DEPENDS ${capi_artifacts})
 # (a) Every entry point, misuse included. Links only the shared library.
 add_executable(capi_test capi_test.cpp)
 target_link_libraries(capi_test PRIVATE smash_c smash GTest::gtest_main Threads::Threads)
-target_compile_definitions(capi_test PRIVATE CAPI_ARTIFACTS="${CAPI_ARTIFACTS}")
+target_compile_definitions(capi_test PRIVATE CAPI_ARTIFACTS="${CAPI_ARTIFACTS}" SH_PROJECT_VERSION="${PROJECT_VERSION}")
 add_dependencies(capi_test capi_artifacts)
 sh_warnings(capi_test)
 gtest_discover_tests(capi_test DISCOVERY_TIMEOUT 60 TEST_PREFIX "capi.")
@@ -78,14 +78,24 @@ add_test(NAME capi_python
   COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
 set_tests_properties(capi_python PROPERTIES ENVIRONMENT "${capi_python_env}" TIMEOUT 300)
 
-# (e) pip install ./python works (into a fresh venv, offline).
+# (e) pip install ./python works (into a fresh venv, offline): the wheel
+# carries libsmash.so, `import smash` renders with no variable set, and
+# nothing is left in the tree.
 add_test(NAME capi_pip_install
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pip_install_test.sh ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}
-          ${CMAKE_CURRENT_BINARY_DIR}/pip_install $<TARGET_FILE:smash_c>)
+          ${CMAKE_CURRENT_BINARY_DIR}/pip_install $<TARGET_FILE:smash_c> ${CAPI_ARTIFACTS})
 set_tests_properties(capi_pip_install PROPERTIES TIMEOUT 300)
+# (e') The installed runtime (cmake --install): SONAME, smash.pc, Sh::smash,
+# C hosts built with docs/c-host.md's lines, pip install through pkg-config.
+add_test(NAME capi_installed_runtime
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/installed_runtime_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/installed_runtime ${CAPI_ARTIFACTS} ${Python3_EXECUTABLE} ${CMAKE_C_COMPILER}
+          ${CMAKE_COMMAND})
+set_tests_properties(capi_installed_runtime PROPERTIES TIMEOUT 300)
 if(SH_SANITIZE)
-  # Only the final import loads the instrumented library: preload there.
-  set_tests_properties(capi_pip_install PROPERTIES
+  # Only the Python processes load the instrumented library without being
+  # built with the sanitizers: preload there.
+  set_tests_properties(capi_pip_install capi_installed_runtime PROPERTIES
     ENVIRONMENT "SH_TEST_PRELOAD=${capi_libasan}:${capi_libstdcxx};ASAN_OPTIONS=detect_leaks=0")
 endif()
 

@@ -121,7 +121,10 @@ bool contains(const std::string& s, const std::string& part) { return s.find(par
 // ---- library -------------------------------------------------------------------
 
 TEST(CApi, VersionAndStatusNames) {
-  EXPECT_STREQ(smash_version(), "0.1.0");
+  EXPECT_STREQ(smash_version(), SH_PROJECT_VERSION);  // the VERSION file
+  EXPECT_EQ(std::to_string(SMASH_VERSION_MAJOR) + "." + std::to_string(SMASH_VERSION_MINOR) + "." +
+                std::to_string(SMASH_VERSION_PATCH),
+            SH_PROJECT_VERSION);
   EXPECT_EQ(smash_abi_version(), uint32_t(SMASH_ABI_VERSION));
   EXPECT_STREQ(smash_status_name(SMASH_OK), "SMASH_OK");
   EXPECT_STREQ(smash_status_name(SMASH_ERROR_MISMATCH), "SMASH_ERROR_MISMATCH");

@@ -650,6 +650,22 @@ const std::vector<CapiTrigger>& capi_triggers() {
          smash_set_framebuffer(ctx, 8, 8);
          return smash_write_image_channels(ctx, path("out.png").c_str(), 2);
        }},
+      // Scenes (smash_render_scene): a scene's own mistakes are the Scenes
+      // section's, with the scene file named in front.
+      {"capi-scene-not-found",
+       [](smash_context*& ctx) { return smash_render_scene(ctx, path("scene-missing.json").c_str(), 0, 0); }},
+      {"capi-scene-invalid",
+       [](smash_context*& ctx) {
+         json s = base_scene();
+         s["cul"] = "back";
+         write_file("capi-scene.json", s.dump());
+         return smash_render_scene(ctx, path("capi-scene.json").c_str(), 0, 0);
+       }},
+      {"capi-scene-size",
+       [](smash_context*& ctx) {
+         write_file("capi-scene.json", base_scene().dump());
+         return smash_render_scene(ctx, path("capi-scene.json").c_str(), 64, 0);
+       }},
   };
   return all;
 }

@@ -58,9 +58,9 @@
 extern "C" {
 #endif
 
-#define SMASH_VERSION_MAJOR 0
-#define SMASH_VERSION_MINOR 1
-#define SMASH_VERSION_PATCH 0
+/* SMASH_VERSION_MAJOR, _MINOR, _PATCH and SMASH_VERSION_STRING: generated
+ * from the project's VERSION file (installed beside this header). */
+#include "smash/version.h"
 /* Incremented on every incompatible change of this header. */
 #define SMASH_ABI_VERSION 1
 
@@ -385,6 +385,29 @@ SMASH_API smash_status smash_get_level_stats(smash_context* ctx, smash_level_sta
  * every vertex of smash_draw_arrays. Over smash_stats.vertices (vertices
  * shaded) it is the draws' vertex reuse. */
 SMASH_API smash_status smash_get_indices_referenced(smash_context* ctx, uint64_t* out);
+
+/* ---- scenes (docs/scene.md) ------------------------------------------------ */
+
+/* Loads the scene file `scene_path` (a JSON file naming an artifact, its
+ * attribute values, textures, meshes and render state; paths in it are
+ * relative to it) and renders it with ctx, as `shc render` does: binds the
+ * scene's program (as smash_load does; the context's limits apply to its
+ * artifact), sets the framebuffer to the scene's resolution, or to width x
+ * height when both are nonzero, sets the render state, attributes and
+ * textures, clears and draws every object. The scene's precision and
+ * threads, where it gives them, become the context's. Afterwards the
+ * framebuffer is read or written as after any draw. Everything is checked
+ * before anything is drawn: a mistake in the scene gives
+ * SMASH_ERROR_FORMAT with the message "SCENE: JSON-POINTER: what to do", a
+ * scene file that cannot be read SMASH_ERROR_IO, and ctx is then unchanged. */
+SMASH_API smash_status smash_render_scene(smash_context* ctx, const char* scene_path, uint32_t width,
+                                          uint32_t height);
+/* smash_render_scene at the scene's resolution, then writes the image (RGB,
+ * format from the extension) to image_path; NULL: where `shc render SCENE`
+ * writes it, the scene's "output" (which must lie inside the scene file's
+ * folder, else SMASH_ERROR_FORMAT naming /output, and nothing is rendered)
+ * or else the scene file with .png. */
+SMASH_API smash_status smash_render_scene_to_file(smash_context* ctx, const char* scene_path, const char* image_path);
 
 #ifdef __cplusplus
 } /* extern "C" */

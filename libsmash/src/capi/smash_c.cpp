@@ -32,6 +32,7 @@
 #include "formats/smb.h"
 #include "smash/context.h"
 #include "smash/machine_error.h"
+#include "smash/scene.h"
 #include "smash/texture.h"
 
 namespace {
@@ -367,7 +368,7 @@ void check_framebuffer_size(const smash::Context& ctx, size_t given, const char*
 
 extern "C" {
 
-SMASH_API const char* smash_version(void) { return "0.1.0"; }
+SMASH_API const char* smash_version(void) { return SMASH_VERSION_STRING; }
 SMASH_API uint32_t smash_abi_version(void) { return SMASH_ABI_VERSION; }
 
 SMASH_API const char* smash_status_name(smash_status status) {
@@ -922,6 +923,82 @@ SMASH_API smash_status smash_get_indices_referenced(smash_context* ctx, uint64_t
     need(out, "out");
     *out = c.stats().indices_referenced;
   });
+}
+
+}  // extern "C"
+
+// ---- scenes (smash_render_scene) -------------------------------------------------
+
+namespace {
+
+// Reads and checks a scene (load_scene) with the context's limits, its
+// mistakes as SMASH_ERROR_FORMAT and an unreadable file as SMASH_ERROR_IO.
+smash::Scene load_scene_for(const ContextObject& obj, const char* scene_path) {
+  std::string path = need_string(scene_path, "scene_path");
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    fail(SMASH_ERROR_IO, path + ": no such scene file (or not a regular file); give the path of a scene .json");
+  try {
+    return smash::load_scene(path, obj.limits);
+  } catch (const smash::SceneError& e) {
+    fail(SMASH_ERROR_FORMAT, e.what());
+  }
+}
+
+void render_scene_on(ContextObject& obj, const smash::Scene& scene) {
+  try {
+    smash::render_scene(scene, obj.ctx);
+  } catch (const smash::SceneError& e) {
+    fail(SMASH_ERROR_FORMAT, e.what());
+  }
+}
+
+}  // namespace
+
+extern "C" {
+
+SMASH_API smash_status smash_render_scene(smash_context* ctx, const char* scene_path, uint32_t width,
+                                          uint32_t height) {
+  return with_context_object("smash_render_scene", ctx, [&](ContextObject& obj) {
+    if ((width == 0) != (height == 0))
+      fail(SMASH_ERROR_INVALID_ARGUMENT, "width " + std::to_string(width) + " and height " + std::to_string(height) +
+                                             ": give both (a resolution) or both 0 (the scene's)");
+    smash::Scene scene = load_scene_for(obj, scene_path);
+    if (width != 0) {
+      scene.width = width;
+      scene.height = height;
+      try {
+        smash::check_resolution(scene);
+      } catch (const smash::SceneError& e) {
+        fail(SMASH_ERROR_INVALID_ARGUMENT, e.what());
+      }
+    }
+    render_scene_on(obj, scene);
+  }, true);
+}
+
+SMASH_API smash_status smash_render_scene_to_file(smash_context* ctx, const char* scene_path, const char* image_path) {
+  return with_context_object("smash_render_scene_to_file", ctx, [&](ContextObject& obj) {
+    smash::Scene scene = load_scene_for(obj, scene_path);
+    std::string out;
+    if (image_path) {
+      out = image_path;
+      if (out.empty()) fail(SMASH_ERROR_INVALID_ARGUMENT, "image_path is empty; pass NULL for the scene's own output");
+    } else {
+      try {
+        smash::check_output_inside_scene_folder(scene);  // docs/scene.md, "Where a scene writes"
+      } catch (const smash::SceneError& e) {
+        fail(SMASH_ERROR_FORMAT, e.what());
+      }
+      out = !scene.output.empty() ? scene.output : std::filesystem::path(scene.file).replace_extension(".png").string();
+    }
+    render_scene_on(obj, scene);
+    try {
+      obj.ctx.framebuffer().write_image(out);
+    } catch (const smash::ApiError& e) {
+      fail(SMASH_ERROR_IO, e.what());
+    }
+  }, true);
 }
 
 }  // extern "C"
