@@ -3,16 +3,14 @@
 
 Renders the Phong sphere of section 5.1 through the Python package, with
 exactly the scene of examples/render/phong_scene.h (the C++ example
-phong_sphere) and examples/hosts/c/render_phong.c: the same matrices (as GLM
-computes them, in float32, with libm's cosf/sinf/tanf), light, textures and
-sphere, so the image is the same bytes.
+phong_sphere) and examples/hosts/c/render_phong.c: the same matrices (smash.camera
+computes them as GLM does, in float32, with libm's cosf/sinf/tanf), light,
+textures and sphere, so the image is the same bytes.
 """
 
 from __future__ import annotations
 
 import argparse
-import ctypes
-import ctypes.util
 import os
 import sys
 
@@ -23,76 +21,17 @@ try:
 except ImportError:  # run from a source checkout without PYTHONPATH
     sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "src"))
     import smash
+from smash import camera
 from smash.geometry import make_sphere
-
-f32 = np.float32
-_libm = ctypes.CDLL(ctypes.util.find_library("m") or "libm.so.6")
-for _name in ("cosf", "sinf", "tanf", "sqrtf"):
-    getattr(_libm, _name).restype = ctypes.c_float
-    getattr(_libm, _name).argtypes = [ctypes.c_float]
-
-
-def _libm_f(name: str, x) -> np.float32:
-    return f32(getattr(_libm, name)(float(x)))
-
-
-# ---- GLM's float matrices: m[column][row], GLM's order of operations --------------
-
-def identity():
-    return [[f32(1) if c == r else f32(0) for r in range(4)] for c in range(4)]
-
-
-def translate(m, v):  # glm::translate
-    r = [list(col) for col in m]
-    r[3] = [m[0][k] * v[0] + m[1][k] * v[1] + m[2][k] * v[2] + m[3][k] for k in range(4)]
-    return r
-
-
-def rotate(m, angle, v):  # glm::rotate
-    c, s = _libm_f("cosf", angle), _libm_f("sinf", angle)
-    inv = f32(1) / _libm_f("sqrtf", v[0] * v[0] + v[1] * v[1] + v[2] * v[2])  # glm::normalize
-    axis = [v[0] * inv, v[1] * inv, v[2] * inv]
-    temp = [(f32(1) - c) * a for a in axis]
-    rot = [[c + temp[0] * axis[0], temp[0] * axis[1] + s * axis[2], temp[0] * axis[2] - s * axis[1]],
-           [temp[1] * axis[0] - s * axis[2], c + temp[1] * axis[1], temp[1] * axis[2] + s * axis[0]],
-           [temp[2] * axis[0] + s * axis[1], temp[2] * axis[1] - s * axis[0], c + temp[2] * axis[2]]]
-    r = [[m[0][k] * rot[i][0] + m[1][k] * rot[i][1] + m[2][k] * rot[i][2] for k in range(4)] for i in range(3)]
-    r.append(list(m[3]))
-    return r
-
-
-def perspective(fovy, aspect, znear, zfar):  # glm::perspective (RH, clip z -1..1)
-    tan_half = _libm_f("tanf", fovy / f32(2))
-    r = [[f32(0)] * 4 for _ in range(4)]
-    r[0][0] = f32(1) / (aspect * tan_half)
-    r[1][1] = f32(1) / tan_half
-    r[2][2] = -(zfar + znear) / (zfar - znear)
-    r[2][3] = -f32(1)
-    r[3][2] = -(f32(2) * zfar * znear) / (zfar - znear)
-    return r
-
-
-def mul(a, b):  # glm's mat4 * mat4
-    return [[a[0][k] * b[i][0] + a[1][k] * b[i][1] + a[2][k] * b[i][2] + a[3][k] * b[i][3] for k in range(4)]
-            for i in range(4)]
-
-
-def rows(m) -> np.ndarray:
-    """Row-major values, as set_attribute takes them."""
-    return np.array([[m[c][r] for c in range(4)] for r in range(4)], dtype=np.float32)
-
-
-def radians(degrees):  # glm::radians(float)
-    return f32(degrees) * f32(0.01745329251994329576923690768489)
 
 
 def modelview() -> np.ndarray:
-    return rows(mul(translate(identity(), [f32(0), f32(0), f32(-3)]),
-                    rotate(identity(), f32(0.4), [f32(1), f32(0), f32(0)])))
+    """glm::translate(0, 0, -3) * glm::rotate(0.4 radians about x), as GLM computes it (smash.camera)."""
+    return camera.compose(camera.translate([0, 0, -3]), camera.rotate([1, 0, 0], radians=0.4))
 
 
 def projection() -> np.ndarray:
-    return rows(perspective(radians(45.0), f32(1), f32(0.5), f32(10)))
+    return camera.perspective(45.0, 1.0, 0.5, 10.0)
 
 
 # ---- the scene of phong_scene.h -----------------------------------------------------

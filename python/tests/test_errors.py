@@ -29,7 +29,10 @@ def test_unknown_attribute(ctx):
     with pytest.raises(smash.UnknownNameError) as e:
         ctx.set_attribute("no_such", [1])
     assert e.value.status == smash.Status.UNKNOWN_NAME
-    assert "'no_such'" in e.value.message and "smash_set_attribute" in e.value.message
+    assert "'no_such'" in e.value.message
+    # Worded for Python: no C function in front; the library's own text keeps it.
+    assert not e.value.message.startswith("smash_") and "smash_" not in e.value.message
+    assert e.value.c_message.startswith("smash_set_attribute: ")
     assert "'light_color'" in e.value.message  # names what exists
     assert isinstance(e.value, smash.Error)
     with pytest.raises(smash.UnknownNameError):
@@ -82,7 +85,7 @@ def test_mismatched_manifest(ctx, artifacts):
 
 def test_missing_state():
     with smash.Context() as c:
-        with pytest.raises(smash.StateError, match="smash_load"):
+        with pytest.raises(smash.StateError, match=r"call Context\.load\(\) first"):  # Python's name of smash_load
             c.set_attribute("phong_exp", [1])
         with pytest.raises(smash.StateError, match="no program"):
             c.draw_elements("triangles", [np.zeros((3, 2)), np.zeros((3, 3)), np.zeros((3, 3))], [0, 1, 2])
@@ -137,7 +140,7 @@ def test_limits(artifacts):
         with pytest.raises(smash.FormatError) as e:
             c.load(artifacts / "phong.smb")
         assert f"the limit is {size - 1} [limit-exceeded]" in e.value.message
-        assert "smash_set_limit" in e.value.message
+        assert "raise max_file_bytes with Context.set_limit()" in e.value.message  # Python's name of smash_set_limit
         c.set_limit("max_file_bytes", size)
         c.load(artifacts / "phong.smb")  # raised again: loads
         with pytest.raises(smash.UnknownNameError) as e:
@@ -265,5 +268,6 @@ def test_overlapping_calls_on_one_context_raise_busy(artifacts):
         assert refused, "never refused"
         e = refused[0]
         assert e.status == smash.Status.BUSY
-        assert "smash_set_cull: the context is in use by another thread" in e.message
+        assert e.message.startswith("the context is in use by another thread")
+        assert e.c_message.startswith("smash_set_cull: the context is in use by another thread")
         assert_usable(c)

@@ -1,6 +1,7 @@
 """The Phong sphere through the Python package: the same bytes as the C++ example."""
 
 import subprocess
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -95,7 +96,10 @@ def test_stats_and_precision(artifacts):
 
 
 def test_library_found():
-    assert smash.version() == "0.1.0"
+    # One version number: the repository's VERSION file is the library's and the package's.
+    version = (Path(__file__).resolve().parents[2] / "VERSION").read_text().strip()
+    assert smash.version() == version
+    assert smash.__version__ == version
     assert smash.library_path()
 
 

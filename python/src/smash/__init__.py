@@ -13,12 +13,15 @@ import ctypes
 import enum
 import operator
 import os
-from typing import Any, Dict, Iterable, Optional, Sequence, Tuple, Union
+import re
+from typing import Any, Dict, Iterable, List, Optional, Sequence, Tuple, Type, TypeVar, Union
 
 import numpy as np
+import numpy.typing as npt
 
 from . import _lib
 from ._lib import LibraryNotFound, library_path
+from . import camera, geometry  # noqa: E402  (helpers: matrices as scenes build them, the scenes' meshes)
 
 __all__ = [
     "Context", "Texture", "Error", "InvalidHandleError", "InvalidArgumentError", "SmashIOError",
@@ -26,9 +29,32 @@ __all__ = [
     "BusyError",
     "LibraryNotFound", "Status", "Precision", "Engine", "Primitive", "DepthTest", "Cull", "TextureTarget", "TexelFormat",
     "Filter", "MipFilter", "Wrap", "version", "library_path", "limit_names",
+    "__version__", "camera", "geometry",
 ]
 
 PathLike = Union[str, "os.PathLike[str]"]
+
+
+def _package_version() -> str:
+    """The package's version: its metadata when installed, else the checkout's VERSION file (python/src
+    on PYTHONPATH). One number for the library, shc and this package (version() is the library's)."""
+    try:
+        from importlib.metadata import PackageNotFoundError, version as _dist_version
+        try:
+            return _dist_version("sh-smash")
+        except PackageNotFoundError:
+            pass
+    except ImportError:  # Python < 3.8
+        pass
+    version_file = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "VERSION")
+    try:
+        with open(version_file, encoding="utf-8") as f:
+            return f.read().strip()
+    except OSError:
+        return "0+unknown"
+
+
+__version__: str = _package_version()
 
 
 # ---- enums (the fixed values of smash.h) ---------------------------------------
@@ -113,11 +139,28 @@ class Wrap(enum.IntEnum):
     MIRROR = 2
 
 
+# What an enum argument takes: the member, or its name in any case ("accurate", "LESS", "2d").
+PrecisionArg = Union[Precision, str]
+EngineArg = Union[Engine, str]
+PrimitiveArg = Union[Primitive, str]
+DepthTestArg = Union[DepthTest, str]
+CullArg = Union[Cull, str]
+TextureTargetArg = Union[TextureTarget, str]
+TexelFormatArg = Union[TexelFormat, str]
+FilterArg = Union[Filter, str]
+MipFilterArg = Union[MipFilter, str]
+WrapArg = Union[Wrap, str]
+# Arrays of numbers: numpy arrays or nested sequences.
+ArrayLike = Union[np.ndarray, Sequence[Any]]
+
 _TARGET_NAMES = {"1d": TextureTarget.TEX1D, "2d": TextureTarget.TEX2D, "3d": TextureTarget.TEX3D,
                  "cube": TextureTarget.CUBE}
 
 
-def _enum(cls, value, what: str):
+E = TypeVar("E", bound=enum.IntEnum)
+
+
+def _enum(cls: Type[E], value: Union[E, str, int], what: str) -> E:
     """An enum member from a member, an int or a (case-insensitive) name."""
     if isinstance(value, cls):
         return value
@@ -140,11 +183,14 @@ def _enum(cls, value, what: str):
 # ---- errors ----------------------------------------------------------------------
 
 class Error(Exception):
-    """A failed call: `status` (Status) and `message` (the library's message)."""
+    """A failed call: `status` (Status) and `message` (what failed, where, what to do, in Python's
+    names: "Context.load()" where the C library says smash_load); `c_message` is the library's own
+    text (smash_last_global_error), which names the C function."""
 
-    def __init__(self, status: int, message: str):
-        self.status = Status(status) if status in Status._value2member_map_ else status
-        self.message = message
+    def __init__(self, status: int, message: str, c_message: Optional[str] = None):
+        self.status: Union[Status, int] = Status(status) if status in Status._value2member_map_ else status
+        self.message: str = message
+        self.c_message: str = message if c_message is None else c_message
         super().__init__(f"{message} [{getattr(self.status, 'name', self.status)}]")
 
 
@@ -157,8 +203,8 @@ class InvalidArgumentError(Error, ValueError):
 
 
 class SmashIOError(Error, OSError):
-    def __init__(self, status: int, message: str):
-        Error.__init__(self, status, message)
+    def __init__(self, status: int, message: str, c_message: Optional[str] = None):
+        Error.__init__(self, status, message, c_message)
 
     def __str__(self) -> str:
         return Error.__str__(self)
@@ -202,7 +248,33 @@ _ERRORS = {
 }
 
 
-def _raise(status: int, handle=None) -> None:
+# The C library's messages start with the function that failed ("smash_set_attribute: ...") and
+# name C functions in their advice ("call smash_load first"); a Python user reads Python's names.
+_C_FUNCTION_PREFIX = re.compile(r"^smash_[a-z0-9_]+: ")
+_C_FUNCTION = re.compile(r"\bsmash_[a-z0-9_]+\b")
+_PYTHON_NAMES = {"smash_context_create": "smash.Context()", "smash_texture_create": "smash.Texture()",
+                 "smash_texture_create_ex": "smash.Texture()", "smash_texture_load": "smash.Texture.load()",
+                 "smash_get_attribute": "Context.attribute()", "smash_write_image_channels": "Context.write_image()",
+                 "smash_read_framebuffer": "Context.framebuffer()", "smash_get_stats": "Context.stats()"}
+
+
+def _python_name(c_name: str) -> str:
+    if c_name in _PYTHON_NAMES:
+        return _PYTHON_NAMES[c_name]
+    name = c_name[len("smash_"):]
+    if hasattr(Context, name):
+        return f"Context.{name}()"
+    if name.startswith("texture_") and hasattr(Texture, name[len("texture_"):]):
+        return f"Texture.{name[len('texture_'):]}()"
+    return c_name
+
+
+def _python_message(c_message: str) -> str:
+    """The library's message in Python's words: without the C function in front, Python's names inside."""
+    return _C_FUNCTION.sub(lambda m: _python_name(m.group(0)), _C_FUNCTION_PREFIX.sub("", c_message))
+
+
+def _raise(status: int, handle: Optional[ctypes.c_void_p] = None) -> None:
     if status == Status.OK:
         return
     lib = _lib.lib()
@@ -210,7 +282,7 @@ def _raise(status: int, handle=None) -> None:
     # when another thread fails on the same context meanwhile.
     msg = lib.smash_last_global_error()
     text = msg.decode("utf-8", "replace") if msg else "(no message)"
-    raise _ERRORS.get(status, Error)(status, text)
+    raise _ERRORS.get(status, Error)(status, _python_message(text), text)
 
 
 def _bytes(s: Any, what: str) -> bytes:
@@ -265,7 +337,8 @@ class Texture:
     quantizes float data in 0..1. Texture.load(path) reads an image file.
     """
 
-    def __init__(self, data: Any = None, *, format: Any = None, target: Any = "2d", _handle=None):
+    def __init__(self, data: Optional[ArrayLike] = None, *, format: Optional[TexelFormatArg] = None,
+                 target: TextureTargetArg = "2d", _handle: Optional[ctypes.c_void_p] = None):
         self._handle = None
         if _handle is not None:
             self._handle = _handle
@@ -306,7 +379,7 @@ class Texture:
                                    "(2D: (H, W) or (H, W, C); 1D: (W,) or (W, C); 3D/cube: (D, H, W, C))")
 
     @classmethod
-    def load(cls, path: PathLike, target: Any = "2d") -> "Texture":
+    def load(cls, path: PathLike, target: TextureTargetArg = "2d") -> "Texture":
         """Reads an image file (PNG, EXR, TIFF, ... through OpenImageIO)."""
         out = ctypes.c_void_p()
         tgt = _enum(TextureTarget, target, "target")
@@ -336,7 +409,7 @@ class Texture:
             return (i["height"], i["width"], i["channels"])
         return (i["depth"], i["height"], i["width"], i["channels"])
 
-    def read(self, dtype: Any = np.float32) -> np.ndarray:
+    def read(self, dtype: npt.DTypeLike = np.float32) -> np.ndarray:
         """Level-0 texels; float32 (0..1 for u8/u16), or dtype uint8/uint16 to get back the stored integers."""
         shape = self.shape
         out = np.empty(int(np.prod(shape)), dtype=np.float32)
@@ -349,7 +422,7 @@ class Texture:
             return np.rint(out.astype(np.float64) * 65535.0).astype(np.uint16)
         return out.astype(dt, copy=False)
 
-    def write(self, data: Any) -> None:
+    def write(self, data: ArrayLike) -> None:
         """Replaces level-0 texels (an array of the shape read() returns)."""
         arr = np.asarray(data)
         scale = _DTYPE_FORMATS.get(arr.dtype, (None, 1.0))[1]
@@ -382,9 +455,10 @@ class Texture:
 class Context:
     """A SMASH machine with its state (program, attributes, textures, framebuffer).
 
-    Context(precision="accurate", threads=1, instruction_budget=None,
-    debug=False, stats=False, engine="auto"); threads=0 uses every core (the image does not
-    depend on the thread count). Use it as a context manager, or call close().
+    Context(precision="accurate", threads=0, instruction_budget=None,
+    debug=False, stats=False, engine="auto"); threads=0 (the default, as shc's) uses every core,
+    threads=N that many (the image does not depend on the thread count). Use it as a context
+    manager, or call close().
 
     Threads: a Context is used by one thread at a time. Contexts are independent, so each
     thread may render with its own at once, and a Context may be handed from one thread to
@@ -395,8 +469,8 @@ class Context:
     be written while another thread draws with it.
     """
 
-    def __init__(self, precision: Any = "accurate", threads: int = 1, instruction_budget: Optional[int] = None,
-                 debug: bool = False, stats: bool = False, engine: Any = "auto"):
+    def __init__(self, precision: PrecisionArg = "accurate", threads: int = 0, instruction_budget: Optional[int] = None,
+                 debug: bool = False, stats: bool = False, engine: EngineArg = "auto"):
         self._handle = None
         lib = _lib.lib()
         opts = _lib.Options()
@@ -502,7 +576,7 @@ class Context:
             out[name.value.decode()] = {"target": TextureTarget(target.value), "channels": channels.value}
         return out
 
-    def set_attribute(self, name: str, values: Any) -> None:
+    def set_attribute(self, name: str, values: Union[float, ArrayLike]) -> None:
         """Sets an attribute: its components, or a matrix as 16 (or 12) values row-major / a 4x4 array."""
         a = _floats(values, f"set_attribute('{name}')")
         self._call("smash_set_attribute", name.encode(), _fptr(a), a.size)
@@ -516,8 +590,10 @@ class Context:
         _raise(lib.smash_get_attribute(h, name.encode(), _fptr(out), out.size, ctypes.byref(count)), h)
         return out
 
-    def bind_texture(self, name: str, texture: Any, *, mag: Any = "linear", min: Any = "linear",
-                     mip: Any = "none", wrap: Any = "repeat", format: Any = None) -> Texture:
+    def bind_texture(self, name: str, texture: Union[Texture, ArrayLike, PathLike], *, mag: FilterArg = "linear",
+                     min: FilterArg = "linear", mip: MipFilterArg = "none",
+                     wrap: Union[WrapArg, Sequence[WrapArg]] = "repeat",
+                     format: Optional[TexelFormatArg] = None) -> Texture:
         """Binds a Texture, a numpy array (see Texture) or an image file path to the program's `name`.
 
         wrap is one mode or three (s, t, r). Returns the Texture bound.
@@ -561,16 +637,16 @@ class Context:
             raise InvalidArgumentError(Status.INVALID_ARGUMENT, f"clear: 4 values (r, g, b, a), {c.size} given")
         self._call("smash_clear", _fptr(c))
 
-    def set_depth_test(self, test: Any) -> None:
+    def set_depth_test(self, test: DepthTestArg) -> None:
         self._call("smash_set_depth_test", int(_enum(DepthTest, test, "depth test")))
 
-    def set_cull(self, cull: Any) -> None:
+    def set_cull(self, cull: CullArg) -> None:
         self._call("smash_set_cull", int(_enum(Cull, cull, "cull")))
 
-    def set_precision(self, precision: Any) -> None:
+    def set_precision(self, precision: PrecisionArg) -> None:
         self._call("smash_set_precision", int(_enum(Precision, precision, "precision")))
 
-    def set_engine(self, engine: Any) -> None:
+    def set_engine(self, engine: EngineArg) -> None:
         """Engine.AUTO, INTERPRETER or NATIVE (or its name). NATIVE is accepted here; the draw that needs
         native code the program lacks raises StateError and leaves the framebuffer as it was."""
         self._call("smash_set_engine", int(_enum(Engine, engine, "engine")))
@@ -582,7 +658,7 @@ class Context:
         return Engine(out.value)
 
     @engine.setter
-    def engine(self, engine: Any) -> None:
+    def engine(self, engine: EngineArg) -> None:
         self.set_engine(engine)
 
     def set_native_object(self, path: Optional[str]) -> None:
@@ -612,7 +688,7 @@ class Context:
 
     # -- drawing
     @staticmethod
-    def _arrays(arrays: Iterable[Any]):
+    def _arrays(arrays: Iterable[ArrayLike]):
         prepared = []
         for i, a in enumerate(arrays):
             a = np.ascontiguousarray(a, dtype=np.float32)
@@ -633,7 +709,7 @@ class Context:
         comps = (ctypes.c_uint32 * len(prepared))(*[a.shape[1] for a in prepared])
         return prepared, ptrs, comps, n
 
-    def draw_elements(self, primitive: Any, arrays: Sequence[Any], indices: Any) -> None:
+    def draw_elements(self, primitive: PrimitiveArg, arrays: Sequence[ArrayLike], indices: ArrayLike) -> None:
         """Draws vertices arrays[k][indices[i]]: one (vertices, components) array per input of the vertex
         program, in declaration order (the position last)."""
         prim = _enum(Primitive, primitive, "primitive")
@@ -645,7 +721,8 @@ class Context:
         self._call("smash_draw_elements", int(prim), len(keep), ptrs, comps, n,
                    idx.ctypes.data_as(_lib.c_uint32_p), idx.size)
 
-    def draw_arrays(self, primitive: Any, arrays: Sequence[Any], first: int = 0, count: Optional[int] = None) -> None:
+    def draw_arrays(self, primitive: PrimitiveArg, arrays: Sequence[ArrayLike], first: int = 0,
+                    count: Optional[int] = None) -> None:
         """Draws vertices first .. first + count - 1 of the arrays (count: to the end)."""
         prim = _enum(Primitive, primitive, "primitive")
         keep, ptrs, comps, n = self._arrays(arrays)
@@ -656,6 +733,20 @@ class Context:
                                        f"draw_arrays: vertices {first}..{first + count - 1} are outside the "
                                        f"{n} vertices of the arrays")
         self._call("smash_draw_arrays", int(prim), len(keep), ptrs, comps, int(first), int(count))
+
+    # -- scenes (docs/scene.md)
+    def render_scene(self, scene: PathLike, size: Optional[Tuple[int, int]] = None) -> np.ndarray:
+        """Loads the scene file and renders it as `shc render` does (its artifact, attributes, textures,
+        meshes and render state; at its resolution, or size=(width, height)); returns framebuffer().
+        A mistake in the scene raises FormatError naming the file and the JSON path at fault."""
+        width, height = (0, 0) if size is None else (int(size[0]), int(size[1]))
+        self._call("smash_render_scene", _bytes(scene, "scene"), width, height)
+        return self.framebuffer()
+
+    def render_scene_to_file(self, scene: PathLike, image: Optional[PathLike] = None) -> None:
+        """render_scene, then writes the image to `image`, or (None) where `shc render SCENE` writes it:
+        the scene's "output" (which must lie inside the scene's folder) or the scene file with .png."""
+        self._call("smash_render_scene_to_file", _bytes(scene, "scene"), None if image is None else _bytes(image, "image"))
 
     # -- results
     def framebuffer(self) -> np.ndarray:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import ctypes
 import ctypes.util
 import os
+import subprocess
 import threading
 from pathlib import Path
 from typing import Optional
@@ -113,11 +114,20 @@ _PROTOTYPES = {
     "smash_get_stats": (S, [ctx_p, ctypes.POINTER(Stats)]),
     "smash_get_level_stats": (S, [ctx_p, ctypes.POINTER(LevelStats), ctypes.c_uint32, c_uint32_p]),
     "smash_get_indices_referenced": (S, [ctx_p, ctypes.POINTER(ctypes.c_uint64)]),
+    # scenes
+    "smash_render_scene": (S, [ctx_p, ctypes.c_char_p, ctypes.c_uint32, ctypes.c_uint32]),
+    "smash_render_scene_to_file": (S, [ctx_p, ctypes.c_char_p, ctypes.c_char_p]),
 }
 
 
 class LibraryNotFound(OSError):
     """libsmash.so could not be found or loaded."""
+
+
+def _packaged() -> Optional[Path]:
+    """The libsmash.so a wheel carries (smash/_runtime/, put there by the build backend)."""
+    found = sorted((Path(__file__).resolve().parent / "_runtime").glob("libsmash.so*"))
+    return found[0] if found else None
 
 
 def _candidates() -> list[Path]:
@@ -133,14 +143,34 @@ def _candidates() -> list[Path]:
     return out
 
 
+def _from_pkg_config() -> Optional[Path]:
+    """libsmash.so in the libdir of pkg-config's smash.pc (a `cmake --install` prefix on PKG_CONFIG_PATH)."""
+    try:
+        done = subprocess.run(["pkg-config", "--variable=libdir", "smash"], capture_output=True, text=True,
+                              timeout=10, check=False)
+    except (OSError, subprocess.SubprocessError):
+        return None
+    libdir = done.stdout.strip()
+    if done.returncode != 0 or not libdir:
+        return None
+    lib = Path(libdir) / "libsmash.so"
+    return lib if lib.exists() else None
+
+
 def library_path() -> Optional[str]:
-    """The path the package loads the library from (None: the system loader decides)."""
+    """The path the package loads the library from (None: the system loader decides).
+
+    In order: the environment variable SMASH_LIBRARY; the library the installed wheel carries; a build
+    tree of the source checkout this file lies in (build*/libsmash/libsmash.so); the libdir of
+    pkg-config's smash.pc (an install prefix on PKG_CONFIG_PATH); the system's loader
+    (ctypes.util.find_library, e.g. after `cmake --install` into /usr/local and ldconfig)."""
     env = os.environ.get("SMASH_LIBRARY")
     if env:
         return env
-    found = _candidates()
-    if found:
-        return str(found[0])
+    for lookup in (_packaged, lambda: next(iter(_candidates()), None), _from_pkg_config):  # lazily, in order
+        found = lookup()
+        if found is not None:
+            return str(found)
     return ctypes.util.find_library("smash")
 
 
@@ -157,8 +187,10 @@ def lib() -> ctypes.CDLL:
         path = library_path()
         if not path:
             raise LibraryNotFound(
-                "libsmash.so not found: set SMASH_LIBRARY to its path (build it with `ninja -C build smash_c`; "
-                "it is build/libsmash/libsmash.so)")
+                "libsmash.so not found: install the package from a wheel that carries it (pip install ./python, "
+                "python/README.md), put an install prefix's lib/pkgconfig on PKG_CONFIG_PATH (after "
+                "`cmake --install build --prefix PREFIX`), or set SMASH_LIBRARY to its path "
+                "(build/libsmash/libsmash.so after `cmake --build build --target smash_c`)")
         try:
             handle = ctypes.CDLL(path)
         except OSError as e:
