@@ -15,3 +15,5 @@ add_library(Sh::formats ALIAS formats)
 
 # The CMake package (find_package(Sh)): headers, libraries, ShConfig.cmake.
 include(${PROJECT_SOURCE_DIR}/cmake/ShInstall.cmake)
+# The libsh version a manifest's provenance records (the VERSION file).
+set_property(SOURCE src/stub_main.cpp APPEND PROPERTY COMPILE_DEFINITIONS SH_SMASH_VERSION="${PROJECT_VERSION}")

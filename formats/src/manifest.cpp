@@ -180,6 +180,38 @@ void check_layout(const Checker& ck, const json& layout, const std::string& path
   }
 }
 
+void check_strings(const Checker& ck, const json& obj, const std::string& path, const char* key) {
+  const json& a = ck.get(obj, path, key, Want::Array);
+  for (size_t i = 0; i < a.size(); ++i) ck.check(a[i], path + "/" + key + "/" + std::to_string(i), Want::String);
+}
+
+// {"file": ..., "sha256": 64 hex digits}
+void check_hashed_file(const Checker& ck, const json& f, const std::string& path) {
+  ck.check(f, path, Want::Object);
+  ck.get(f, path, "file", Want::String);
+  const json& sha = ck.get(f, path, "sha256", Want::String);
+  if (!is_sha256_hex(sha.get_ref<const std::string&>()))
+    ck.fail(path + "/sha256", "is \"" + sha.get<std::string>() + "\"; expected 64 lowercase hexadecimal digits");
+}
+
+// The optional "provenance" (how the artifact was built; formats/manifest.schema.json).
+void check_provenance(const Checker& ck, const json& p) {
+  const std::string at = std::string("/") + kProvenanceKey;
+  ck.check(p, at, Want::Object);
+  const json& sources = ck.get(p, at, "sources", Want::Array);
+  for (size_t i = 0; i < sources.size(); ++i) check_hashed_file(ck, sources[i], at + "/sources/" + std::to_string(i));
+  check_strings(ck, p, at, "params");
+  auto target = p.find("target");
+  if (target == p.end()) ck.fail(at + "/target", "is missing; expected null (the default target) or an object");
+  if (!target->is_null()) check_hashed_file(ck, *target, at + "/target");
+  check_strings(ck, p, at, "options");
+  const json& toolchain = ck.get(p, at, "toolchain", Want::Object);
+  ck.get(toolchain, at + "/toolchain", "libsh", Want::String);
+  for (const char* key : {"shc", "compiler"})
+    if (toolchain.contains(key)) ck.get(toolchain, at + "/toolchain", key, Want::String);
+  if (toolchain.contains("compile_options")) check_strings(ck, toolchain, at + "/toolchain", "compile_options");
+}
+
 void check_structure(const Checker& ck, const json& root) {
   const json& producer = ck.get(root, "", "producer", Want::Object);
   ck.get(producer, "/producer", "name", Want::String);
@@ -250,6 +282,8 @@ void check_structure(const Checker& ck, const json& root) {
   const json& host = ck.get(root, "", "host_program", Want::Object);
   ck.get(host, "/host_program", "instructions", Want::Unsigned);
   ck.get(host, "/host_program", "temps", Want::Unsigned);
+
+  if (auto it = root.find(kProvenanceKey); it != root.end()) check_provenance(ck, *it);
 }
 
 }  // namespace
@@ -422,7 +456,11 @@ void check_manifest_matches(const json& manifest, const Module& module, std::spa
   // Through text, as a manifest on disk is: non-finite defaults become the
   // strings the schema gives them.
   json expected = json::parse(make_manifest(module, smb_bytes, file).dump());
-  if (auto d = first_difference(expected, manifest, ""))
+  // The provenance says how the artifact was built, which the artifact
+  // itself does not record: there is nothing to check it against.
+  json given = manifest;
+  if (given.is_object()) given.erase(kProvenanceKey);
+  if (auto d = first_difference(expected, given, ""))
     throw FormatError("manifest-field-mismatch", std::string(manifest_name),
                       d->first + " " + d->second + " (" + std::string(smb_name) +
                           "); the manifest was changed after it was written: regenerate it from the artifact "

@@ -288,6 +288,28 @@ fs::path build_generator(const BuildOptions& o, const Toolchain& t) {
   return generator;
 }
 
+// What only shc build knows of how the artifacts are built, for their
+// manifests' "provenance" (the generator adds -p, --target and -O): the
+// sources it compiled (absolute, with their SHA-256), the compiler and the
+// options it compiled them with, this shc's version.
+nlohmann::json build_provenance(const BuildOptions& o, const Toolchain& t) {
+  nlohmann::json sources = nlohmann::json::array();
+  for (const std::string& f : o.files) {
+    std::string bytes = read_all(f);
+    sources.push_back({{"file", fs::absolute(f).lexically_normal().string()},
+                       {"sha256", formats::sha256_hex(std::span(reinterpret_cast<const uint8_t*>(bytes.data()),
+                                                                bytes.size()))}});
+  }
+  std::vector<std::string> options = cfg::cxx_flags;
+  for (const std::string& d : o.include_dirs) options.push_back("-I" + fs::absolute(d).lexically_normal().string());
+  for (const std::string& d : t.includes) options.push_back("-I" + d);
+  return {{"sources", sources},
+          {"toolchain",
+           {{"shc", SH_SMASH_VERSION},
+            {"compiler", cfg::cxx_compiler_version + " (" + cfg::cxx_compiler + ")"},
+            {"compile_options", options}}}};
+}
+
 // The .smb files in `dir` with their stamps.
 std::map<std::string, std::string> artifact_stamps(const std::string& dir) {
   std::map<std::string, std::string> out;
@@ -317,6 +339,7 @@ void run_build(const BuildOptions& o) {
   std::vector<std::string> argv{generator.string(), "-o", o.out_dir};
   for (const std::string& p : o.params) argv.insert(argv.end(), {"-p", p});
   if (!o.target.empty()) argv.insert(argv.end(), {"--target", o.target});
+  argv.insert(argv.end(), {"--provenance", build_provenance(o, t).dump()});
   for (const std::string& m : o.only) argv.insert(argv.end(), {"--only", m});
   argv.push_back("-O" + o.opt_level);
   const std::map<std::string, std::string> before = artifact_stamps(o.out_dir);

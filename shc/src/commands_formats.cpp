@@ -87,12 +87,39 @@ std::string layout_table(const nlohmann::json& layout) {
   return out.str();
 }
 
+// How the artifact was built (a manifest's "provenance", formats/manifest.h;
+// parse_manifest checked its structure).
+void print_provenance(const nlohmann::json& p, std::ostream& out) {
+  auto joined = [](const nlohmann::json& strings) {
+    std::string s;
+    for (const auto& v : strings) s += (s.empty() ? "" : " ") + v.get<std::string>();
+    return s;
+  };
+  const nlohmann::json& tc = p["toolchain"];
+  out << "built by   libsh " << tc["libsh"].get<std::string>();
+  if (tc.contains("shc")) out << ", shc build " << tc["shc"].get<std::string>();
+  if (tc.contains("compiler")) out << ", " << tc["compiler"].get<std::string>();
+  out << "\n";
+  if (p["sources"].empty()) out << "source     (not recorded)\n";
+  for (const auto& f : p["sources"])
+    out << "source     " << f["file"].get<std::string>() << "  sha256 " << f["sha256"].get<std::string>() << "\n";
+  out << "params     " << (p["params"].empty() ? std::string("(none)") : joined(p["params"])) << "\n";
+  out << "target     "
+      << (p["target"].is_null() ? std::string("(the default target)")
+                                : p["target"]["file"].get<std::string>() + "  sha256 " +
+                                      p["target"]["sha256"].get<std::string>())
+      << "\n";
+  out << "options    " << joined(p["options"]) << "\n";
+  if (tc.contains("compile_options")) out << "compiled   " << joined(tc["compile_options"]) << "\n";
+}
+
 void print_manifest(const nlohmann::json& j, std::ostream& out) {
   out << "artifact   " << j["artifact"]["file"].get<std::string>() << " (" << j["artifact"]["bytes"] << " bytes, format "
       << j["artifact"]["format_version"].get<std::string>() << ")\n";
   out << "sha256     " << j["artifact"]["sha256"].get<std::string>() << "\n";
   out << "producer   " << j["producer"]["name"].get<std::string>() << " " << j["producer"]["version"].get<std::string>()
       << "\n";
+  if (auto p = j.find(formats::kProvenanceKey); p != j.end()) print_provenance(*p, out);
   std::string caps;
   for (const auto& c : j["capabilities"]) caps += (caps.empty() ? "" : ", ") + c.get<std::string>();
   out << "requires   " << (caps.empty() ? "(nothing beyond the base machine)" : caps) << "\n";
@@ -213,6 +240,17 @@ void add_info_command(CLI::App& app) {
       std::vector<uint8_t> bytes;
       formats::Module m = load_smb(*input, &bytes);
       j = formats::make_manifest(m, bytes, fs::path(*input).filename().string());
+      // How it was built is only in its manifest: shown when the manifest
+      // beside it is the artifact's.
+      std::string beside = sibling_manifest(*input);
+      if (fs::exists(beside)) {
+        try {
+          nlohmann::json b = formats::parse_manifest(read_text(beside, formats::kMaxManifestBytes), beside);
+          formats::check_manifest_matches(b, m, bytes, beside, *input);
+          if (b.contains(formats::kProvenanceKey)) j[formats::kProvenanceKey] = b[formats::kProvenanceKey];
+        } catch (const formats::FormatError&) {  // another build's manifest: it says nothing of this artifact
+        }
+      }
     }
     if (*json) {
       std::cout << j.dump(2) << "\n";  // JSON escapes control characters itself

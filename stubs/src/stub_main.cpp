@@ -4,7 +4,14 @@
 // textures the compiler generated) into the output directory.
 //
 //   GENERATOR -o DIR [-p NAME=VALUE]... [--target FILE] [--only NAME]... [-O0|-O1]
+//             [--provenance JSON]
 //   GENERATOR --list | --help
+//
+// Each manifest records how its artifact was built ("provenance",
+// formats/manifest.h): the sources with their SHA-256, the -p values, the
+// target, -O, the toolchain. shc build passes what only it knows (the files
+// it compiled, the compiler and its options) as --provenance; run without
+// it, the generator records the file of each SH_MODULE.
 //
 // Exit status: 0 when every module was written; 1 when a module failed (a
 // definition error: that module writes nothing, the others are written);
@@ -25,7 +32,11 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "formats/error.h"
+#include "formats/file_io.h"
+#include "formats/manifest.h"
 #include "formats/smb.h"
 #include "sh/compile.h"
 #include "sh/error.h"
@@ -46,6 +57,7 @@ struct Options {
   std::vector<std::string> only;
   bool optimize = true;  // -O1; -O0 turns the optimizer off (sh::CompileOptions::optimize)
   bool list = false, help = false;
+  nlohmann::json provenance = nlohmann::json::object();  // --provenance (from shc build)
 };
 
 [[noreturn]] void usage_error(const std::string& what) {
@@ -80,7 +92,11 @@ Options parse_args(int argc, char** argv) {
     else if (a.rfind("--only=", 0) == 0) o.only.push_back(a.substr(7));
     else if (a == "-O") o.optimize = parse_opt_level(value(i, a));
     else if (a.size() > 2 && a.rfind("-O", 0) == 0) o.optimize = parse_opt_level(a.substr(2));
-    else if (a == "--list") o.list = true;
+    else if (a == "--provenance" || a.rfind("--provenance=", 0) == 0) {
+      std::string text = a == "--provenance" ? value(i, a) : a.substr(13);
+      o.provenance = nlohmann::json::parse(text, nullptr, false);
+      if (!o.provenance.is_object()) usage_error("--provenance needs a JSON object (shc build writes it)");
+    } else if (a == "--list") o.list = true;
     else if (a == "-h" || a == "--help") o.help = true;
     else usage_error("unknown argument '" + a + "'");
   }
@@ -124,6 +140,7 @@ void print_help() {
             << "  --only NAME          build only module NAME (repeatable)\n"
             << "  -O0, -O1             optimizer off / on (the default); it never changes an image\n"
             << "                       in any precision mode, so -O0 is for checking it\n"
+            << "  --provenance JSON    what shc build records in each manifest's \"provenance\"\n"
             << "  --list               list the modules\n"
             << "  -h, --help           this text\n\n";
   std::cout << "modules:\n";
@@ -139,6 +156,32 @@ void print_help() {
     if (!p.description.empty()) std::cout << "  " << p.description;
     std::cout << "\n";
   }
+}
+
+// {"file": path, "sha256": ...} of a file as it is now; null if it cannot be read.
+nlohmann::json hashed_file(const std::string& path) {
+  try {
+    std::vector<uint8_t> bytes = formats::read_file_bytes(path, uint64_t(1) << 30);
+    return {{"file", path}, {"sha256", formats::sha256_hex(bytes)}};
+  } catch (const std::exception&) {
+    return nullptr;
+  }
+}
+
+// The manifest's "provenance" of module m: shc build's part (sources,
+// compiler), completed with what this run was given.
+nlohmann::json provenance_of(const Options& o, const ModuleInfo& m) {
+  nlohmann::json p = o.provenance;
+  if (!p.contains("sources")) {
+    p["sources"] = nlohmann::json::array();
+    if (nlohmann::json f = hashed_file(m.file); !f.is_null()) p["sources"].push_back(f);
+  }
+  p["params"] = o.params;
+  p["target"] = o.target.empty() ? nlohmann::json(nullptr) : hashed_file(o.target);
+  p["options"] = {o.optimize ? "-O1" : "-O0"};
+  if (!p["toolchain"].is_object()) p["toolchain"] = nlohmann::json::object();
+  p["toolchain"]["libsh"] = SH_SMASH_VERSION;
+  return p;
 }
 
 std::string sanitize(const std::string& s) {
@@ -266,6 +309,7 @@ int main(int argc, char** argv) {
       sh::CompileOptions copts;
       copts.optimize = o.optimize;
       built.push_back(sh::compile(m->name, shaders, sh::current_target(), copts));
+      built.back().manifest[formats::kProvenanceKey] = provenance_of(o, *m);
     } catch (const sh::stub::ParamError& e) {
       std::cerr << prog << ": error: " << e.what() << "\n";
       param_failed = true;

@@ -39,6 +39,25 @@ cp "$work/err.txt" "$work/build.err"
 check "installed shc build uses the install" grep -q "libsh from the install at $prefix" "$work/build.err"
 check "installed shc build writes what sh_add_shaders wrote" cmp "$work/shc-out/phong.smb" "$art/phong.smb"
 
+# Provenance (formats/manifest.h): each manifest says how its artifact was
+# built, and shc info shows it; the hash is sha256sum's, not the toolchain's.
+version=$(cat "$src/VERSION")
+source_sha=$(sha256sum "$src/examples/cmake-project/shaders.cpp" | cut -d' ' -f1)
+"$prefix/bin/shc" info "$work/shc-out/phong.smb" >"$work/info.txt" 2>&1
+for line in "source     $src/examples/cmake-project/shaders.cpp  sha256 $source_sha" "params     exp=64" \
+            "target     (the default target)" "options    -O1" "built by   libsh $version, shc build $version, GNU "; do
+  check "shc info shows: $line" grep -qF -- "$line" "$work/info.txt"
+done
+check "shc info shows the compile options" grep -q "^compiled   .*-std=c++20.*-I$prefix/include" "$work/info.txt"
+check "the manifest with provenance still pairs" "$prefix/bin/shc" validate "$work/shc-out/phong.smb"
+"$prefix/bin/shc" info "$art/phong.json" >"$work/info-cmake.txt" 2>&1
+check "sh_add_shaders' manifest: the module's source" \
+  grep -qF "sha256 $source_sha" "$work/info-cmake.txt"
+check "sh_add_shaders' manifest: its parameter" grep -qF "params     exp=64" "$work/info-cmake.txt"
+sed "s/$source_sha/not-a-hash/" "$work/shc-out/phong.json" >"$work/tampered.json"
+fails_with "a malformed provenance is refused, by JSON path" "/provenance/sources/0/sha256 is .not-a-hash.; expected 64" \
+  "$prefix/bin/shc" info "$work/tampered.json"
+
 # sh_add_shaders OPTIMIZE: OFF gives the -O0 program; turning it ON again
 # reruns the generator, whose sources did not change (the Makefile
 # generator this uses sees the new command line); a value that is not a

@@ -19,6 +19,15 @@ namespace formats {
 
 inline constexpr int kManifestSchemaVersion = 1;
 
+// The optional member that records how an artifact was built (shc build and
+// the generators of the stub mainline write it; formats/manifest.schema.json):
+//   "provenance": {"sources": [{"file", "sha256"}...], "params": ["NAME=VALUE"...],
+//                  "target": null | {"file", "sha256"}, "options": ["-O1"...],
+//                  "toolchain": {"libsh", "shc"?, "compiler"?, "compile_options"?: [...]}}
+// parse_manifest checks its structure; check_manifest_matches leaves it out
+// (the .smb does not record it). Manifests without it stay valid.
+inline constexpr const char* kProvenanceKey = "provenance";
+
 // `smb_file` is the artifact's file name as the manifest records it.
 nlohmann::json make_manifest(const Module& m, std::span<const uint8_t> smb_bytes,
                              std::string_view smb_file);
