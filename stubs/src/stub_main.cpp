@@ -158,11 +158,12 @@ void print_help() {
   }
 }
 
-// {"file": path, "sha256": ...} of a file as it is now; null if it cannot be read.
+// {"file": absolute path, "sha256": ...} of a file as it is now; null if it
+// cannot be read.
 nlohmann::json hashed_file(const std::string& path) {
   try {
     std::vector<uint8_t> bytes = formats::read_file_bytes(path, uint64_t(1) << 30);
-    return {{"file", path}, {"sha256", formats::sha256_hex(bytes)}};
+    return {{"file", fs::absolute(path).lexically_normal().string()}, {"sha256", formats::sha256_hex(bytes)}};
   } catch (const std::exception&) {
     return nullptr;
   }
