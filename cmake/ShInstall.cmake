@@ -24,7 +24,7 @@ if(SH_TSAN)
   list(APPEND _sh_link_flags -fsanitize=thread)
 endif()
 if(_sh_link_flags)
-  set_property(TARGET formats APPEND PROPERTY INTERFACE_LINK_OPTIONS $<INSTALL_INTERFACE:${_sh_link_flags}>)
+  set_property(TARGET formats smash_c APPEND PROPERTY INTERFACE_LINK_OPTIONS $<INSTALL_INTERFACE:${_sh_link_flags}>)
 endif()
 
 install(TARGETS sh sh_stub formats EXPORT ShTargets

@@ -14,14 +14,14 @@ import enum
 import operator
 import os
 import re
-from typing import Any, Dict, Iterable, List, Optional, Sequence, Tuple, Type, TypeVar, Union
+from typing import Any, Dict, Iterable, Optional, Sequence, Tuple, Type, TypeVar, Union
 
 import numpy as np
 import numpy.typing as npt
 
 from . import _lib
 from ._lib import LibraryNotFound, library_path
-from . import camera, geometry  # noqa: E402  (helpers: matrices as scenes build them, the scenes' meshes)
+from . import camera, geometry  # helpers: matrices as scenes build them, the scenes' meshes
 
 __all__ = [
     "Context", "Texture", "Error", "InvalidHandleError", "InvalidArgumentError", "SmashIOError",
