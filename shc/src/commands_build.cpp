@@ -339,9 +339,9 @@ void run_build(const BuildOptions& o) {
   std::vector<std::string> argv{generator.string(), "-o", o.out_dir};
   for (const std::string& p : o.params) argv.insert(argv.end(), {"-p", p});
   if (!o.target.empty()) argv.insert(argv.end(), {"--target", o.target});
-  argv.insert(argv.end(), {"--provenance", build_provenance(o, t).dump()});
   for (const std::string& m : o.only) argv.insert(argv.end(), {"--only", m});
   argv.push_back("-O" + o.opt_level);
+  argv.insert(argv.end(), {"--provenance", build_provenance(o, t).dump()});  // what the manifests record
   const std::map<std::string, std::string> before = artifact_stamps(o.out_dir);
   int rc = run_process(argv, o.verbose);
   if (rc > 128) fail("the generator was killed by signal " + std::to_string(rc - 128), 1);

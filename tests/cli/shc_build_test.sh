@@ -66,7 +66,7 @@ check "bad values: nothing written" bash -c "! ls '$work/bad'/* 2>/dev/null | gr
 check "build --help documents -O" bash -c "'$shc' build --help | grep -q -- '-O0 compiles without it'"
 check "-O0" "$shc" build redundant.cpp -o "$work/o0" -O0 -v
 cp "$work/err.txt" "$work/o0.err"
-check "-O0: the generator is run with -O0" grep -q -- "generator -o $work/o0 -O0\$" "$work/o0.err"
+check "-O0: the generator is run with -O0" grep -q -- "generator -o $work/o0 -O0 --provenance " "$work/o0.err"
 check "-O 1" "$shc" build redundant.cpp -o "$work/o1" -O 1 -v
 cp "$work/err.txt" "$work/o1.err"
 check "-O1 runs the generator -O0 compiled (the level is not in its key)" grep -q "up to date (cached)" "$work/o1.err"
