@@ -8,7 +8,11 @@ cd "$(dirname "$0")"
 source scripts/common.sh
 
 sh_ensure_packages
-sh_build build
+# The options ./test.sh builds build/ with: sh_build reconfigures a folder
+# whose options change, so the same ones here keep ./run.sh and ./test.sh
+# from rebuilding everything for each other (Debian 12's compiler, which
+# CI builds with, gives no warning).
+sh_build build -DSH_WERROR=ON
 if [ "${1:-}" = bench ]; then build/bench/bench_peers "${@:2}"; exit; fi
 
 shc=build/shc/shc
