@@ -17,8 +17,14 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(SH_WERROR "Treat warnings as errors (CI builds)" OFF)
 option(SH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SH_BUILD_TESTS "Build the tests" ON)
+option(SH_BUILD_BENCH "Build the benchmarks (bench/); the sanitizer builds leave them out" ON)
 option(SH_FUZZ "Build only the libFuzzer targets (needs clang)" OFF)
 option(SH_TSAN "Build with ThreadSanitizer" OFF)
+# The shc that assembles and builds artifacts during the build. Empty: this
+# tree's own shc target. ./test.sh's ThreadSanitizer build names build/'s,
+# so that it compiles only the libraries and tests it runs, not shc, libsh
+# and the stubs a second time under TSan.
+set(SH_BUILD_SHC "" CACHE FILEPATH "An existing shc to run at build time (empty: build this tree's)")
 
 include(cmake/Warnings.cmake)
 
@@ -65,13 +71,26 @@ if(SH_FUZZ)
   return()
 endif()
 
+if(SH_BUILD_SHC)
+  if(NOT EXISTS "${SH_BUILD_SHC}")
+    message(FATAL_ERROR "SH_BUILD_SHC=${SH_BUILD_SHC}: no such file; build shc first, or leave SH_BUILD_SHC empty")
+  endif()
+  set(SH_SHC_TOOL ${SH_BUILD_SHC})
+  set(SH_SHC_TOOL_DEPENDS ${SH_BUILD_SHC})
+else()
+  set(SH_SHC_TOOL $<TARGET_FILE:shc>)
+  set(SH_SHC_TOOL_DEPENDS shc)
+endif()
+
 add_subdirectory(formats)
 add_subdirectory(libsmash)
 add_subdirectory(libsh)
 add_subdirectory(stubs)
 add_subdirectory(shc)
 add_subdirectory(examples)
-add_subdirectory(bench)
+if(SH_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
 
 if(SH_BUILD_TESTS)
   enable_testing()

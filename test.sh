@@ -28,9 +28,11 @@ echo "== build/ (warnings as errors)"
 run_suite build
 echo "== build-asan/ (AddressSanitizer, UndefinedBehaviorSanitizer)"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  run_suite build-asan -DSH_SANITIZE=ON -DCMAKE_BUILD_TYPE=Debug
+  run_suite build-asan -DSH_SANITIZE=ON -DCMAKE_BUILD_TYPE=Debug -DSH_BUILD_BENCH=OFF
 echo "== build-tsan/ (ThreadSanitizer: the threaded pipeline and two contexts on two threads)"
-SH_TARGETS="smash_render_test capi_test" sh_build build-tsan -DSH_TSAN=ON -DSH_WERROR=ON
+# build/'s shc assembles the tests' artifacts, so shc, libsh and the stubs
+# are not compiled again under TSan.
+SH_TARGETS="smash_render_test capi_test" sh_build build-tsan -DSH_TSAN=ON -DSH_WERROR=ON -DSH_BUILD_SHC="$PWD/build/shc/shc"
 tsan_tests=0
 for t in "build-tsan/tests/smash/smash_render_test --gtest_filter=*ThreadCount*" \
          "build-tsan/tests/capi/capi_test --gtest_filter=*Thread*"; do

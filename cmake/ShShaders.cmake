@@ -71,7 +71,9 @@ function(sh_add_shaders)
   # Native code: the shc of Sh's own tree, or the one installed with it.
   set(native_command)
   if(NOT DEFINED SH_NATIVE OR SH_NATIVE)
-    if(TARGET shc)
+    if(SH_SHC_TOOL)  # Sh's own tree
+      set(shc_exe ${SH_SHC_TOOL})
+    elseif(TARGET shc)
       set(shc_exe $<TARGET_FILE:shc>)
     elseif(DEFINED Sh_SHC_EXECUTABLE AND EXISTS "${Sh_SHC_EXECUTABLE}")
       set(shc_exe ${Sh_SHC_EXECUTABLE})

@@ -7,8 +7,8 @@ foreach(src ${SH_EXAMPLE_ASM})
   get_filename_component(name ${src} NAME_WE)
   set(out ${CMAKE_CURRENT_BINARY_DIR}/${name}.smb)
   add_custom_command(OUTPUT ${out} ${CMAKE_CURRENT_BINARY_DIR}/${name}.json
-    COMMAND shc asm ${src} -o ${out}
-    DEPENDS shc ${src}
+    COMMAND ${SH_SHC_TOOL} asm ${src} -o ${out}
+    DEPENDS ${SH_SHC_TOOL_DEPENDS} ${src}
     COMMENT "Assembling ${name}.sasm")
   list(APPEND outputs ${out})
 endforeach()

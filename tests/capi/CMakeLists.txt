@@ -12,8 +12,8 @@ foreach(name phong julia)
   set(out ${CAPI_ARTIFACTS}/${name}.smb)
   add_custom_command(OUTPUT ${out} ${CAPI_ARTIFACTS}/${name}.json
     COMMAND ${CMAKE_COMMAND} -E make_directory ${CAPI_ARTIFACTS}
-    COMMAND shc asm ${PROJECT_SOURCE_DIR}/examples/asm/${name}.sasm -o ${out}
-    DEPENDS shc ${PROJECT_SOURCE_DIR}/examples/asm/${name}.sasm
+    COMMAND ${SH_SHC_TOOL} asm ${PROJECT_SOURCE_DIR}/examples/asm/${name}.sasm -o ${out}
+    DEPENDS ${SH_SHC_TOOL_DEPENDS} ${PROJECT_SOURCE_DIR}/examples/asm/${name}.sasm
     COMMENT "Assembling ${name}.sasm for the C ABI tests")
   list(APPEND capi_artifacts ${out})
 endforeach()

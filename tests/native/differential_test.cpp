@@ -4,10 +4,13 @@
 // answers) the arguments of every lookup. Programs: every opcode with source
 // modifiers, swizzles and write masks under mask patterns (all lanes, none,
 // one, alternating, lanes leaving a loop at different iterations, KIL,
-// derivatives and implicit-LOD lookups after loops), and 500 random valid
-// programs, in every precision mode, with batches that end in a partial gang
+// derivatives and implicit-LOD lookups after loops; pairwise over opcode,
+// pattern and precision mode), and 500 random valid programs, in every
+// precision mode, with batches that end in a partial gang
 // and that hold helper lanes.
 #include <gtest/gtest.h>
+
+#include <stdexcept>
 
 #include "differential.h"
 
@@ -15,8 +18,13 @@ namespace {
 
 using namespace native_test;
 
+// The mask patterns of opcode_programs, in its order: every lane; none;
+// one; alternating; after a loop.
+constexpr size_t kMaskPatterns = 5;
+
 // Each opcode alone with a modifier, a swizzle and a partial write mask,
-// then under the mask patterns of its level.
+// then under the mask patterns of its level: program k is opcode
+// k / kMaskPatterns under pattern k % kMaskPatterns.
 std::vector<std::string> opcode_programs(bool fragment) {
   std::vector<std::string> ops = {"MOV r0.xzw, -i0.yxwz",       "ADD r0.y, |i0|, -c1",
                                   "MUL r0, i0.xxyy, c5",         "MAD r0.xw, i0, -i1.w, |c4|",
@@ -51,6 +59,7 @@ std::vector<std::string> opcode_programs(bool fragment) {
        "  BRK r1.x\n  SGE r1.y, r2.x, c3.w\n  BRK r1.y\n  ENDLOOP\n",
        ""},
   };
+  if (patterns.size() != kMaskPatterns) throw std::logic_error("kMaskPatterns is not the number of mask patterns");
   std::vector<std::string> out;
   for (const std::string& op : ops)
     for (const auto& [before, after] : patterns)
@@ -85,15 +94,25 @@ void check_programs(const std::vector<std::string>& texts, bool fragment, size_t
   }
 }
 
-uint32_t all_modes(size_t) { return 0xF; }
 uint32_t one_mode(size_t k) { return 1u << (k % 4); }
 
+// Pairwise over opcode, mask pattern and precision mode: every opcode in
+// every mode with all lanes active, and every opcode under every other
+// pattern in one mode, the modes taken in turn along the opcodes, so that
+// each pattern also meets each mode (about ten opcodes apiece). Every mode
+// for every pair cost 2.5 times the compiler time, and the test's time is
+// nearly all the compiler's.
+uint32_t opcode_modes(size_t k) {
+  const size_t op = k / kMaskPatterns, pattern = k % kMaskPatterns;
+  return pattern == 0 ? 0xFu : 1u << ((op + pattern) % 4);
+}
+
 TEST(NativeDifferential, EveryOpcodeUnderEveryMaskPatternAtTheFragmentLevel) {
-  check_programs(opcode_programs(true), true, 60, all_modes, "opcode program");
+  check_programs(opcode_programs(true), true, 60, opcode_modes, "opcode program");
 }
 
 TEST(NativeDifferential, EveryOpcodeUnderEveryMaskPatternAtTheVertexLevel) {
-  check_programs(opcode_programs(false), false, 60, all_modes, "opcode program");
+  check_programs(opcode_programs(false), false, 60, opcode_modes, "opcode program");
 }
 
 // 500 random valid programs (400 fragment, 100 vertex), each in one mode
