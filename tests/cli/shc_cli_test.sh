@@ -5,19 +5,6 @@ set -u
 shc=$1 src=$2 work=$3 python=$4 manifest_test=$5
 rm -rf "$work" && mkdir -p "$work"
 source "$src/tests/lib/cli_checks.sh"
-fails_with() {  # fails_with NAME PATTERN COMMAND...: non-zero exit and stderr matching PATTERN
-  local name=$1 pattern=$2
-  shift 2
-  "$@" >"$work/out.txt" 2>"$work/err.txt"
-  local rc=$?
-  if [ $rc -ne 0 ] && grep -Eq -- "$pattern" "$work/err.txt"; then
-    passed=$((passed + 1))
-  else
-    failed=$((failed + 1))
-    echo "FAILED: $name (exit $rc, wanted non-zero and stderr matching '$pattern')"
-    sed 's/^/  | /' "$work/err.txt"
-  fi
-}
 
 check "help lists the subcommands" bash -c "'$shc' --help | grep -q asm && '$shc' --help | grep -q validate"
 for sub in asm dis validate info trace; do

@@ -7,19 +7,6 @@ set -u
 tool=$1 src=$2 work=$3 python=$4
 rm -rf "$work" && mkdir -p "$work"
 source "$src/tests/lib/cli_checks.sh"
-fails_with() {  # fails_with NAME PATTERN COMMAND...: non-zero exit and stderr matching PATTERN
-  local name=$1 pattern=$2
-  shift 2
-  "$@" >"$work/out.txt" 2>"$work/err.txt"
-  local rc=$?
-  if [ $rc -ne 0 ] && grep -Eq -- "$pattern" "$work/err.txt"; then
-    passed=$((passed + 1))
-  else
-    failed=$((failed + 1))
-    echo "FAILED: $name (exit $rc, wanted non-zero and stderr matching '$pattern')"
-    sed 's/^/  | /' "$work/err.txt"
-  fi
-}
 # json_check DIR PYTHON-EXPRESSION: the expression over d (the parsed JSON) is true
 json_check() {
   "$python" -c "import json, sys; d = json.load(open('$1/factorization.json')); sys.exit(0 if ($2) else 1)"
