@@ -54,6 +54,25 @@ class Mesh(NamedTuple):
         return getattr(self, arrays[name])
 
 
+def _grid_triangles(columns: int, rows: int, poles: bool = False) -> np.ndarray:
+    """Two triangles (a, c, b) and (b, c, d) per cell of a row-major grid of
+    (columns + 1) x (rows + 1) vertices, as scene.cpp's meshes order them; with
+    `poles`, the first row's (a, c, b) and the last row's (b, c, d), which
+    collapse to a pole, are left out."""
+    row = columns + 1
+    idx = []
+    for j in range(rows):
+        for i in range(columns):
+            a = j * row + i
+            b, c = a + 1, a + row
+            d = c + 1
+            if not (poles and j == 0):
+                idx += (a, c, b)
+            if not (poles and j == rows - 1):
+                idx += (b, c, d)
+    return np.array(idx, dtype=np.uint32)
+
+
 def make_sphere(slices: int, stacks: int) -> Mesh:
     """A unit sphere at the origin: `slices` around y, `stacks` pole to pole; counter-clockwise outside."""
     if slices < 3 or stacks < 2 or slices > 4096 or stacks > 4096:
@@ -69,20 +88,9 @@ def make_sphere(slices: int, stacks: int) -> Mesh:
             pos.append((math.sin(theta) * math.sin(phi), math.cos(theta), math.sin(theta) * math.cos(phi)))
             tan.append((math.cos(phi), 0.0, -math.sin(phi)))
             uv.append((u, v))
-    row = slices + 1
-    idx = []
-    for j in range(stacks):
-        for i in range(slices):
-            a = j * row + i
-            b, c = a + 1, a + row
-            d = c + 1
-            if j != 0:
-                idx += (a, c, b)
-            if j != stacks - 1:
-                idx += (b, c, d)
     p = np.array(pos, dtype=np.float32)
     return Mesh(p, p.copy(), np.array(tan, dtype=np.float32), np.array(uv, dtype=np.float32),
-                np.array(idx, dtype=np.uint32))
+                _grid_triangles(slices, stacks, poles=True))
 
 
 def make_plane(n: int) -> Mesh:
@@ -96,18 +104,10 @@ def make_plane(n: int) -> Mesh:
             u, v = f(i) / f(n), f(j) / f(n)
             pos.append((f(2) * u - f(1), f(1) - f(2) * v, f(0)))
             uv.append((u, v))
-    row = n + 1
-    idx = []
-    for j in range(n):
-        for i in range(n):
-            a = j * row + i
-            b, c = a + 1, a + row
-            d = c + 1
-            idx += (a, c, b, b, c, d)
     count = len(pos)
     return Mesh(np.array(pos, dtype=np.float32), np.tile(np.float32([0, 0, 1]), (count, 1)),
                 np.tile(np.float32([1, 0, 0]), (count, 1)), np.array(uv, dtype=np.float32),
-                np.array(idx, dtype=np.uint32))
+                _grid_triangles(n, n))
 
 
 def make_quad(uv: Sequence[float] = (0.0, 0.0, 1.0, 1.0)) -> Mesh:
@@ -164,13 +164,5 @@ def make_torus(major: float = 1.0, minor: float = 0.25, slices: int = 32, stacks
             nrm.append((nx, ny, nz))
             tan.append((math.cos(phi), 0.0, -math.sin(phi)))
             uv.append((u, v))
-    row = slices + 1
-    idx = []
-    for j in range(stacks):
-        for i in range(slices):
-            a = j * row + i
-            b, c = a + 1, a + row
-            d = c + 1
-            idx += (a, c, b, b, c, d)
     f = np.float32
-    return Mesh(np.array(pos, f), np.array(nrm, f), np.array(tan, f), np.array(uv, f), np.array(idx, np.uint32))
+    return Mesh(np.array(pos, f), np.array(nrm, f), np.array(tan, f), np.array(uv, f), _grid_triangles(slices, stacks))
