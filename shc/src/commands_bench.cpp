@@ -14,8 +14,8 @@
 // lookups and the level-1 instructions per fragment shaded, counted in one
 // more render with statistics on (not timed).
 //
-// --pick (the scene declares a "tolerance"): the storage variants are
-// measured in every mode, a variant that ran native code also with the
+// --pick (the scene declares a "tolerance"): every combination of texture
+// and parameter storage is measured in every mode, a variant that ran native code also with the
 // interpreter, and the fastest variant whose error meets the tolerance is
 // reported and cached for `shc render --precision auto` (variant.h).
 #include <algorithm>
@@ -248,22 +248,35 @@ void add_bench_command(CLI::App& app) {
       if (*p != smash::Precision::Reference) variants.push_back({m, *p, {}, {}});
     }
     if (!a->no_storage) {
-      // The storage variants in accurate mode; with --pick in every mode measured.
+      // The storage variants: in accurate mode one storage change at a time;
+      // with --pick every combination of texture and parameter storage in
+      // every mode measured, since the choice is all of them together.
       std::vector<Variant> modes;
       for (const Variant& v : variants)
         if (v.precision == smash::Precision::Accurate || (a->pick && v.precision != smash::Precision::Reference))
           modes.push_back(v);
       if (modes.empty() && !a->pick) modes.push_back({"accurate", smash::Precision::Accurate, {}, {}});
+      using TextureChoice = std::pair<const char*, std::optional<smash::TexelFormat>>;
+      using ParameterChoice = std::pair<const char*, std::optional<formats::Storage>>;
+      std::vector<TextureChoice> textures{{"", std::nullopt}};  // "": as the scene has them
+      std::vector<ParameterChoice> parameters{{"", std::nullopt}};
+      if (!base.textures.empty())
+        textures.insert(textures.end(), {{"u8", smash::TexelFormat::U8}, {"f16", smash::TexelFormat::F16},
+                                         {"f32", smash::TexelFormat::F32}});
+      if (base.module.levels.size() == 2 && base.module.levels[0].outputs.params.size() > 1)
+        parameters.insert(parameters.end(), {{"u8", formats::Storage::U8}, {"u16", formats::Storage::U16},
+                                             {"f32", formats::Storage::F32}});
       for (const Variant& m : modes) {
         const std::string mode(smash::precision_name(m.precision));
-        if (!base.textures.empty())
-          for (auto [name, f] : {std::pair{"u8", smash::TexelFormat::U8}, std::pair{"f16", smash::TexelFormat::F16},
-                                 std::pair{"f32", smash::TexelFormat::F32}})
-            variants.push_back({mode + ", textures " + name, m.precision, f, {}});
-        if (base.module.levels.size() == 2 && base.module.levels[0].outputs.params.size() > 1)
-          for (auto [name, s] : {std::pair{"u8", formats::Storage::U8}, std::pair{"u16", formats::Storage::U16},
-                                 std::pair{"f32", formats::Storage::F32}})
-            variants.push_back({mode + ", parameters " + name, m.precision, {}, s});
+        for (const auto& [tname, tformat] : textures)
+          for (const auto& [pname, pstorage] : parameters) {
+            if (!tformat && !pstorage) continue;  // the mode itself, measured already
+            if (!a->pick && tformat && pstorage) continue;
+            std::string name = mode;
+            if (tformat) name += std::string(", textures ") + tname;
+            if (pstorage) name += std::string(", parameters ") + pname;
+            variants.push_back({name, m.precision, tformat, pstorage});
+          }
       }
     }
     // The scenes to compare, loaded (and refused) before anything renders.
@@ -367,6 +380,12 @@ void add_bench_command(CLI::App& app) {
       js = nlohmann::json{{"variants", js},
                           {"pick", {{"variant", best->variant.name},
                                     {"precision", std::string(smash::precision_name(best->variant.precision))},
+                                    {"textures", best->variant.textures
+                                                     ? nlohmann::json(texel_format_name(*best->variant.textures))
+                                                     : nlohmann::json(nullptr)},
+                                    {"parameters", best->variant.packets
+                                                       ? nlohmann::json(std::string(formats::storage_name(*best->variant.packets)))
+                                                       : nlohmann::json(nullptr)},
                                     {"engine", std::string(smash::engine_kind_name(p.engine))},
                                     {"cache", where.string()}}}};
     }

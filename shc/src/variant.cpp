@@ -29,11 +29,6 @@ constexpr std::array<std::pair<const char*, smash::TexelFormat>, 4> kTexelFormat
     {{"u8", smash::TexelFormat::U8}, {"u16", smash::TexelFormat::U16}, {"f16", smash::TexelFormat::F16},
      {"f32", smash::TexelFormat::F32}}};
 
-std::string texel_format_name(smash::TexelFormat f) {
-  for (auto& [n, v] : kTexelFormats)
-    if (v == f) return n;
-  return "?";
-}
 std::optional<smash::TexelFormat> texel_format_from_name(const std::string& name) {
   for (auto& [n, v] : kTexelFormats)
     if (name == n) return v;
@@ -98,6 +93,12 @@ PickFile read_pick_file(const fs::path& path) {
 }
 
 }  // namespace
+
+std::string texel_format_name(smash::TexelFormat f) {
+  for (auto& [n, v] : kTexelFormats)
+    if (v == f) return n;
+  return "?";
+}
 
 smash::Scene apply_variant(const smash::Scene& base, const Variant& v) {
   smash::Scene s = base;

@@ -37,6 +37,9 @@ struct ImageError {
   double max_abs = 0, rmse = 0, psnr = std::numeric_limits<double>::infinity();
   uint64_t bad_pixels = 0;  // pixels with a channel off by more than 1/255
 };
+// "u8", "u16", "f16", "f32".
+std::string texel_format_name(smash::TexelFormat f);
+
 bool meets(const smash::SceneTolerance& t, const ImageError& e);
 std::string describe(const smash::SceneTolerance& t);  // {"psnr": 45, ...} as written
 

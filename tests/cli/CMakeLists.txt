@@ -31,7 +31,7 @@ add_test(NAME cmake_project
 # shc bench: the speed/accuracy table, CSV, JSON and plot.
 add_test(NAME shc_bench
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/shc_bench_test.sh $<TARGET_FILE:shc> ${PROJECT_SOURCE_DIR}
-          ${CMAKE_CURRENT_BINARY_DIR}/bench_work ${Python3_EXECUTABLE})
+          ${CMAKE_CURRENT_BINARY_DIR}/bench_work ${Python3_EXECUTABLE} $<TARGET_FILE:image_bits_equal>)
 
 # Native code: shc build / shc native, both engines on every example scene.
 add_test(NAME shc_native

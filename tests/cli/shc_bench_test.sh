@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
-# shc_bench_test.sh SHC SOURCE_DIR WORK_DIR PYTHON
+# shc_bench_test.sh SHC SOURCE_DIR WORK_DIR PYTHON BITS_EQUAL
 # shc bench on the hand-assembled Julia set (a tiny render): the table has
 # a row per mode and storage variant, the reference row is exact, half is
 # not, and the CSV, JSON and plot are written; bad options fail clearly.
 set -u
-shc=$1 src=$2 work=$3 python=$4
+shc=$1 src=$2 work=$3 python=$4 bits_equal=$5
 rm -rf "$work" && mkdir -p "$work"
 source "$src/tests/lib/cli_checks.sh"
 
@@ -78,6 +78,7 @@ fails_with "--precision auto needs a tolerance" 'needs the scene.s "tolerance"' 
 "$python" -c "
 import json; p = '$work/julia.json'; j = json.load(open(p)); j['tolerance'] = {'psnr': 45, 'max_abs': 0.1}
 j['artifact'] = 'jp.smb'
+j['textures']['julia_map']['format'] = 'f32'  # so that textures u8 changes them
 j.pop('output', None); json.dump(j, open('$work/tol.json', 'w'))
 j['tolerance'] = {'psnr': -3}; json.dump(j, open('$work/badtol.json', 'w'))"
 fails_with "a negative tolerance is refused" 'badtol.json: /tolerance/psnr: expected a number >= 0' \
@@ -97,6 +98,39 @@ picked=$("$python" -c "import json; p = json.load(open('$work/pick.json'))['pick
 if [ -n "$picked" ]; then
   check "the auto render is the picked mode's render" bash -c "'$shc' render '$work/tol.json' --precision $picked --size 16x16 -o '$work/mode.png' >/dev/null && cmp '$work/auto.png' '$work/mode.png'"
 fi
+check "--pick measures mode, texture and parameter storage together" \
+  grep -q '^half, textures u8, parameters u8 ' "$work/pick.txt"
+check "the pick names its storage" "$python" -c "
+import json; p = json.load(open('$work/pick.json'))['pick']
+assert p['textures'] in (None, 'u8', 'f16', 'f32') and p['parameters'] in (None, 'u8', 'u16', 'f32'), p"
+# --precision auto renders with the whole choice: a cached pick of half mode,
+# u8 textures and u8 parameters (rewritten here as bench writes one) gives
+# the bits of the same scene built that way by hand (the texture declared u8,
+# the interpolated texture coordinate u8 in the assembly), not those of
+# either storage change alone.
+"$python" -c "
+import glob, json
+[path] = glob.glob('$work/cache/picks/*.json')
+j = json.load(open(path))
+j.update(variant='half, textures u8, parameters u8', precision='half', textures='u8', parameters='u8',
+         engine='interpreter')
+open(path, 'w').write(json.dumps(j))"
+check "--precision auto renders a pick of mode and both storages" \
+  "$shc" render "$work/tol.json" --precision auto --size 16x16 -o "$work/auto.exr"
+cp "$work/out.txt" "$work/auto2.txt"
+check "--precision auto names the combined pick" grep -q "picked: half, textures u8, parameters u8" "$work/auto2.txt"
+sed -e 's|^.output "uo" texcoord f32x2|.output "uo" texcoord u8x2|' -e 's|^.input "u" texcoord f32x2|.input "u" texcoord u8x2|' \
+  "$src/examples/asm/julia.sasm" > "$work/jp8.sasm"
+"$shc" asm "$work/jp8.sasm" -o "$work/jp8.smb" >/dev/null
+"$python" -c "
+import json; j = json.load(open('$work/tol.json'))
+j['textures']['julia_map']['format'] = 'u8'; j['artifact'] = 'jp8.smb'; json.dump(j, open('$work/by_hand.json', 'w'))
+j['textures']['julia_map']['format'] = 'f32'; json.dump(j, open('$work/params_only.json', 'w'))"
+"$shc" render "$work/by_hand.json" --precision half --size 16x16 -o "$work/by_hand.exr" >/dev/null
+"$shc" render "$work/params_only.json" --precision half --size 16x16 -o "$work/params_only.exr" >/dev/null
+"$shc" render "$work/tol.json" --precision half --size 16x16 -o "$work/half.exr" >/dev/null
+check "the auto render is the scene with both storages" "$bits_equal" "$work/auto.exr" "$work/by_hand.exr"
+check "both storage changes count" bash -c "! '$bits_equal' '$work/auto.exr' '$work/params_only.exr' && ! '$bits_equal' '$work/auto.exr' '$work/half.exr'"
 fails_with "a pick is per resolution" 'no pick for --precision auto at 8x8' \
   "$shc" render "$work/tol.json" --precision auto --size 8x8 -o "$work/auto.png"
 chmod 0777 "$work/cache/picks"

@@ -5,6 +5,7 @@
 
 #include <initializer_list>
 #include <source_location>
+#include <type_traits>
 
 #include "sh/detail/record.h"
 
@@ -55,8 +56,73 @@ constexpr void operand_sizes() {
                        " components; they must have the same size, or one of them 1 component or a number "
                        "(select components with a swizzle, v(0, 1, 2))")
 }
+// A tuple initialized (constructed or returned) from a tuple of another size.
+template <int To, int From>
+constexpr void initialization_sizes() {
+  constexpr int kA = To, kB = From;
+  SH_DETAIL_SIZE_PAIRS("sh: a ", "-component tuple is initialized from a ",
+                       "-component value; the sizes must agree (select components with a swizzle, v(0, 1, 2), "
+                       "or build the tuple from parts whose sizes add up, ShPoint4f(p, 1.0))")
+}
+// Two tuples of a function that must have the same size (mix's ends,
+// reflect, refract, faceforward).
+template <int A, int B>
+constexpr void same_sizes() {
+  constexpr int kA = A, kB = B;
+  SH_DETAIL_SIZE_PAIRS("sh: the tuples have ", " and ",
+                       " components; they must have the same size (select components with a swizzle, v(0, 1, 2))")
+}
+// A scalar argument (mix's weight t, step's and smoothstep's edges) of a
+// function of an N-tuple: 1 component or N.
+template <int M, int N>
+constexpr void scalar_or_same_sizes() {
+  constexpr int kA = M, kB = N;
+  SH_DETAIL_SIZE_PAIRS("sh: an argument of ", " components is given with a ",
+                       "-component tuple; a weight (mix, lerp) or an edge (step, smoothstep) has 1 component, is a "
+                       "number, or has as many components as that tuple")
+}
 #undef SH_DETAIL_SIZE_PAIRS
 #undef SH_DETAIL_SIZE_PAIR
+
+// The parts of a concatenating constructor, ShPoint4f(p3, 1.0): a C++
+// number is 1 component, a tuple its size; anything else 0 (not a part).
+template <int M, Semantic S>
+constexpr int tuple_size_of(const ShGeneric<M, S>*) {
+  return M;
+}
+constexpr int tuple_size_of(const void*) { return 0; }
+template <class T>
+inline constexpr int part_size = std::is_arithmetic_v<T> ? 1 : tuple_size_of(static_cast<const T*>(nullptr));
+template <class... T>
+inline constexpr bool all_parts = ((part_size<T> > 0) && ...);
+template <int N, class... T>
+inline constexpr bool parts_fit = all_parts<T...> && (part_size<T> + ...) == N;
+
+// The message for parts whose sizes do not add up to the tuple's.
+#define SH_DETAIL_TOTAL(T, N) static_assert(!(kTotal == T && kN == N), "sh: the arguments give " #T " components to a " #N "-component tuple; the sizes of the parts (a number is 1) must add up to the tuple's (ShPoint4f(p3, 1.0) is 3 + 1)");
+#define SH_DETAIL_TOTALS(T) SH_DETAIL_TOTAL(T, 1) SH_DETAIL_TOTAL(T, 2) SH_DETAIL_TOTAL(T, 3) SH_DETAIL_TOTAL(T, 4)
+template <int N, class... T>
+constexpr void constructor_sizes() {
+  static_assert(all_parts<T...>, "sh: each argument of a tuple constructor is a number or a tuple (ShPoint4f(p3, 1.0))");
+  if constexpr (all_parts<T...>) {
+    constexpr int kTotal = (part_size<T> + ...), kN = N;
+    SH_DETAIL_TOTALS(1) SH_DETAIL_TOTALS(2) SH_DETAIL_TOTALS(3) SH_DETAIL_TOTALS(4) SH_DETAIL_TOTALS(5)
+    SH_DETAIL_TOTALS(6) SH_DETAIL_TOTALS(7) SH_DETAIL_TOTALS(8) SH_DETAIL_TOTALS(9) SH_DETAIL_TOTALS(10)
+    SH_DETAIL_TOTALS(11) SH_DETAIL_TOTALS(12) SH_DETAIL_TOTALS(13) SH_DETAIL_TOTALS(14) SH_DETAIL_TOTALS(15)
+    SH_DETAIL_TOTALS(16)
+    static_assert(kTotal <= 16, "sh: the arguments give more components than the tuple has; the sizes of the parts "
+                                "must add up to the tuple's");
+  }
+}
+#undef SH_DETAIL_TOTALS
+#undef SH_DETAIL_TOTAL
+// Components [first, first + count) of r.
+inline Ref components(Ref r, int first, int count) {
+  for (int k = 0; k < count; ++k) r.swz[size_t(k)] = r.swz[size_t(first + k)];
+  for (int k = count; k < 4; ++k) r.swz[size_t(k)] = r.swz[size_t(count - 1)];
+  r.count = uint8_t(count);
+  return r;
+}
 }  // namespace detail
 
 // The right side of an assignment: captures where the assignment is. A
@@ -79,15 +145,6 @@ struct ShScalarRhs {
   ShScalarRhs(const ShGeneric<1, S>& g, std::source_location l = std::source_location::current())
       : ref(g.ref()), loc(detail::to_loc(l)) {}
 };
-// One component of a tuple constructor: a number or a 1-component tuple,
-// ShParam4f(x, y, z, 1.0).
-struct ShComponent {
-  detail::Ref ref;
-  ShComponent(double v) : ref(detail::literal_ref(v, 1)) {}
-  template <Semantic S>
-  ShComponent(const ShGeneric<1, S>& g) : ref(g.ref()) {}
-};
-
 // A handle to N components of a variable or expression node. Copying a
 // handle shares the node; the value classes below copy values.
 template <int N, Semantic S>
@@ -228,35 +285,39 @@ class ShTuple : public ShGeneric<N, S> {
   ShTuple(double x, std::source_location l = std::source_location::current()) : ShTuple(l) {
     detail::assign(this->ref_, detail::literal_ref(x, N), loc_);
   }
-  // One component per argument, each a number or a 1-component tuple:
-  // ShColor3f(0.0, 0.0, 0.0), ShParam4f(x, y, z, 1.0),
-  // ShRegVector3f((vvv|t1), (vvv|t2), (vvv|nv)).
-  ShTuple(ShComponent a, ShComponent b, std::source_location l = std::source_location::current())
-    requires(N == 2)
-      : ShTuple(l) {
-    from_components({a, b});
+  // A tuple of another size does not initialize one (ShColor3f c = c4):
+  // the compile-time message says which sizes disagree.
+  template <int M, Semantic S2>
+    requires(M != N)
+  ShTuple(const ShGeneric<M, S2>&) : ShTuple(std::source_location::current()) {
+    detail::initialization_sizes<N, M>();
   }
-  ShTuple(ShComponent a, ShComponent b, ShComponent c, std::source_location l = std::source_location::current())
-    requires(N == 3)
-      : ShTuple(l) {
-    from_components({a, b, c});
+  // Concatenation: parts, each a number (1 component) or a tuple, whose
+  // sizes add up to N: ShColor3f(0.0, 0.0, 0.0), ShParam4f(x, y, z, 1.0),
+  // ShPoint4f(p3, 1.0), ShVector4f(v2, w2), ShParam4f(x, yz, 1.0).
+  template <class A, class B>
+    requires(detail::parts_fit<N, A, B>)
+  ShTuple(const A& a, const B& b, std::source_location l = std::source_location::current()) : ShTuple(l) {
+    concatenate({part(a), part(b)});
   }
-  ShTuple(ShComponent a, ShComponent b, ShComponent c, ShComponent d,
-          std::source_location l = std::source_location::current())
-    requires(N == 4)
+  template <class A, class B, class C>
+    requires(detail::parts_fit<N, A, B, C>)
+  ShTuple(const A& a, const B& b, const C& c, std::source_location l = std::source_location::current())
       : ShTuple(l) {
-    from_components({a, b, c, d});
+    concatenate({part(a), part(b), part(c)});
+  }
+  template <class A, class B, class C, class D>
+    requires(detail::parts_fit<N, A, B, C, D>)
+  ShTuple(const A& a, const B& b, const C& c, const D& d, std::source_location l = std::source_location::current())
+      : ShTuple(l) {
+    concatenate({part(a), part(b), part(c), part(d)});
   }
   // Anything else is a compile-time error that says what was expected.
   template <class... A>
     requires(sizeof...(A) >= 2 && !(std::is_same_v<std::remove_cvref_t<A>, std::source_location> || ...) &&
-             !(sizeof...(A) == N && (std::is_convertible_v<const A&, ShComponent> && ...)))
+             !detail::parts_fit<N, A...>)
   ShTuple(const A&...) : ShTuple(std::source_location::current()) {
-    static_assert(detail::always<sizeof...(A) == N>,
-                  "sh: a tuple is built from as many arguments as it has components (ShColor3f(r, g, b))");
-    static_assert(detail::always<sizeof...(A) != N>,
-                  "sh: each argument of a tuple constructor is one component: a number or a 1-component "
-                  "tuple (select one with v(i))");
+    detail::constructor_sizes<N, A...>();
   }
 
   // Every assignment takes its right side by value: the copy or conversion
@@ -274,20 +335,38 @@ class ShTuple : public ShGeneric<N, S> {
   }
 
  private:
-  void from_components(std::initializer_list<ShComponent> comps) {
+  // One part of a concatenation and its size.
+  struct Part {
+    detail::Ref ref;
+    int size;
+  };
+  template <class T>
+  static Part part(const T& x) {
+    if constexpr (std::is_arithmetic_v<T>)
+      return {detail::literal_ref(double(x), 1), 1};
+    else
+      return {x.ref(), detail::part_size<T>};
+  }
+  void concatenate(std::initializer_list<Part> parts) {
+    // All numbers: one literal. Otherwise each part is assigned to its
+    // components.
     bool literal = true;
     float v[4] = {};
     int k = 0;
-    for (const ShComponent& c : comps) {
-      literal = literal && detail::is_literal(c.ref);
-      v[k++] = literal ? detail::literal_value(c.ref) : 0.0f;
-    }
+    for (const Part& p : parts)
+      for (int c = 0; c < p.size; ++c, ++k) {
+        literal = literal && detail::is_literal(p.ref);
+        v[k] = literal ? detail::literal_value(detail::components(p.ref, c, 1)) : 0.0f;
+      }
     if (literal) {
       detail::assign(this->ref_, detail::whole(detail::new_literal(v, N, S)), loc_);
       return;
     }
     k = 0;
-    for (const ShComponent& c : comps) detail::assign(detail::swizzled(this->ref_, {k++}, loc_), c.ref, loc_);
+    for (const Part& p : parts) {
+      detail::assign(detail::components(this->ref_, k, p.size), p.ref, loc_);
+      k += p.size;
+    }
   }
   ir::SourceLoc loc_;  // where this value was made
 };
@@ -317,6 +396,11 @@ class ShOutput : public ShGeneric<N, S> {
   explicit ShOutput(const ShGeneric<N, S2>& init, std::source_location l = std::source_location::current())
       : ShOutput(l) {
     detail::assign(this->ref_, init.ref(), detail::to_loc(l));
+  }
+  template <int M, Semantic S2>
+    requires(M != N)
+  explicit ShOutput(const ShGeneric<M, S2>&) : ShOutput(std::source_location::current()) {
+    detail::initialization_sizes<N, M>();
   }
   ShOutput(const ShOutput&) = delete;
   // Every right side converts to ShRhs, which records the statement's

@@ -122,6 +122,26 @@ ShGeneric<N, S> mix(const ShGeneric<N, S>& a, double b, const T& t, SH_LOC) {
   return mix(a, ShGeneric<N, S>(detail::literal_ref(b, N)), t, loc);
 }
 
+// Ends of different sizes, or a weight t that is neither 1 component, a
+// number, nor the ends' size: the message says which sizes disagree.
+namespace detail {
+template <int N, int N2, class T>
+inline constexpr bool mix_sizes_ok =
+    N == N2 && (std::is_arithmetic_v<T> || part_size<T> == 1 || part_size<T> == N);
+template <int N, int N2, class T>
+constexpr void mix_sizes() {
+  same_sizes<N, N2>();
+  if constexpr (N == N2 && part_size<T> > 0) scalar_or_same_sizes<part_size<T>, N>();
+  static_assert(part_size<T> > 0, "sh: the weight t of mix or lerp is a number or a tuple");
+}
+}  // namespace detail
+template <int N, Semantic S1, int N2, Semantic S2, class T>
+  requires(!detail::mix_sizes_ok<N, N2, T>)
+ShGeneric<N, S1> mix(const ShGeneric<N, S1>& a, const ShGeneric<N2, S2>&, const T&, SH_LOC) {
+  detail::mix_sizes<N, N2, T>();
+  return a;
+}
+
 // Projective normalization: a 3D point gains w = 1; a homogeneous point is
 // divided by its w. Both give 4-tuples (x = projnorm(pm) in 5.3.1).
 template <Semantic S>

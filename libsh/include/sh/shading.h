@@ -132,6 +132,53 @@ ShGeneric<N, S1> lerp(const ShGeneric<N, S1>& a, const ShGeneric<N, S2>& b, doub
   return mix(a, b, t, loc);
 }
 
+// Arguments whose sizes disagree: a message that says which, instead of a
+// list of candidates.
+template <int M, Semantic SE, int N, Semantic S>
+  requires(M != N && M != 1)
+ShGeneric<N, S> step(const ShGeneric<M, SE>&, const ShGeneric<N, S>& x, SH_LOC) {
+  detail::scalar_or_same_sizes<M, N>();
+  return x;
+}
+template <int M0, Semantic S0, int M1, Semantic S1, int N, Semantic S>
+  requires(!((M0 == N || M0 == 1) && (M1 == N || M1 == 1)))
+ShGeneric<N, S> smoothstep(const ShGeneric<M0, S0>&, const ShGeneric<M1, S1>&, const ShGeneric<N, S>& x, SH_LOC) {
+  if constexpr (M0 != N && M0 != 1)
+    detail::scalar_or_same_sizes<M0, N>();
+  else
+    detail::scalar_or_same_sizes<M1, N>();
+  return x;
+}
+template <int N, Semantic SI, int M, Semantic SN>
+  requires(M != N)
+ShGeneric<N, SI> reflect(const ShGeneric<N, SI>& i, const ShGeneric<M, SN>&, SH_LOC) {
+  detail::same_sizes<N, M>();
+  return i;
+}
+template <int N, Semantic SI, int M, Semantic SN, class E>
+  requires(M != N || !(std::is_arithmetic_v<E> || detail::part_size<E> == 1))
+ShGeneric<N, SI> refract(const ShGeneric<N, SI>& i, const ShGeneric<M, SN>&, const E&, SH_LOC) {
+  detail::same_sizes<N, M>();
+  static_assert(M != N || detail::part_size<E> == 1,
+                "sh: eta, the ratio of indices of refraction, is a number or a 1-component tuple");
+  return i;
+}
+template <int N, Semantic SN, int M, Semantic SI, int K, Semantic SR>
+  requires(M != N || K != N)
+ShGeneric<N, SN> faceforward(const ShGeneric<N, SN>& n, const ShGeneric<M, SI>&, const ShGeneric<K, SR>&, SH_LOC) {
+  if constexpr (M != N)
+    detail::same_sizes<N, M>();
+  else
+    detail::same_sizes<N, K>();
+  return n;
+}
+template <int N, Semantic S1, int N2, Semantic S2, class T>
+  requires(!detail::mix_sizes_ok<N, N2, T>)
+ShGeneric<N, S1> lerp(const ShGeneric<N, S1>& a, const ShGeneric<N2, S2>&, const T&, SH_LOC) {
+  detail::mix_sizes<N, N2, T>();
+  return a;
+}
+
 #undef SH_NOTE
 #undef SH_LOC
 

@@ -42,6 +42,13 @@ SH_DETAIL_SEMANTIC_NAMES(TexCoord, Semantic::TexCoord)
 #undef SH_DETAIL_SEMANTIC_NAMES
 #undef SH_DETAIL_TUPLE_NAMES
 
+// The generic tuple under the name later Sh releases give it (ShAttrib4f):
+// a value of semantic Param, the same type as ShParam4f.
+using ShAttrib1f = ShTuple<1, Semantic::Param>;
+using ShAttrib2f = ShTuple<2, Semantic::Param>;
+using ShAttrib3f = ShTuple<3, Semantic::Param>;
+using ShAttrib4f = ShTuple<4, Semantic::Param>;
+
 using ShAttributeAffXform3x4f = ShAttributeMatrix<3, 4, AttributeKind::AffineXform>;
 using ShAttributeProjXform4x4f = ShAttributeMatrix<4, 4, AttributeKind::ProjXform>;
 using ShAttributeMatrix4x4f = ShAttributeMatrix<4, 4, AttributeKind::Matrix>;

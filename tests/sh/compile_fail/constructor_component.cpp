@@ -1,6 +1,6 @@
-// A 2-tuple given where one component is expected.
-// first error: sh: each argument of a tuple constructor is one component
-// fix: Pass one component per argument: a number or a 1-component tuple (`uv(0), uv(1)`).
+// A 4-tuple built from a 3-tuple and a 2-tuple.
+// first error: sh: the arguments give 5 components to a 4-component tuple
+// fix: Give parts whose sizes add up to the tuple's, a number counting 1 (`ShPoint4f(p3, 1.0)`, `ShVector4f(v2, w(0, 1))`).
 // The headers shader code uses (sh/sh.h adds the compiler's, which only
 // slow this test down).
 #include <sh/library.h>
@@ -9,5 +9,6 @@
 
 using namespace sh;
 
-ShTexCoord2f uv(0.5, 0.5);
-ShColor3f c(uv, 1.0, 0.0);
+ShPoint3f p3(1.0, 2.0, 3.0);
+ShVector2f v2(0.5, 0.5);
+ShPoint4f p(p3, v2);

@@ -356,6 +356,51 @@ TEST(Numbers, FunctionsAndCompoundAssignments) {
   EXPECT_NEAR(out[10][0], x * 2 - 0.5f, 1e-6f);
 }
 
+// Tuples built from parts: tuples and numbers whose sizes add up to the
+// tuple's (ShPoint4f(p3, 1.0)), each component checked against the inputs.
+TEST(Numbers, ConcatenatingConstructors) {
+  ShShader s = SH_BEGIN_SHADER(0) {
+    ShInputParam1f x;
+    ShInputVector3f v;
+    ShOutputPoint4f o0;
+    ShOutputVector4f o1;
+    ShOutputColor4f o2;
+    ShOutputParam4f o3, o4, o5;
+    ShOutputParam3f o6;
+    ShOutputPoint4f pd;
+    ShPoint3f p3 = ShPoint3f(v);
+    o0 = ShPoint4f(p3, 1.0);                    // 3 + 1
+    ShVector2f v2 = ShVector2f(v(0, 1)), v2b = ShVector2f(v(2, 0));
+    o1 = ShVector4f(v2, v2b);                   // 2 + 2
+    ShColor3f c3 = ShColor3f(v(2, 1, 0));
+    o2 = ShColor4f(1.0, c3);                    // 1 + 3
+    ShAttrib2f yz = ShAttrib2f(v(1, 2));
+    o3 = ShAttrib4f(x, yz, 1.0);                // 1 + 2 + 1, a semantic of its own
+    o4 = ShParam4f(2, v(0, 1), x);              // an int, a swizzle, a 1-tuple
+    o5 = ShParam4f(ShParam2f(0.5, 0.25), 3.0, 4);  // numbers only: one literal
+    o6 = ShParam3f(-v(0), v(1, 2) * 2.0);       // expressions as parts
+    pd = ShPoint4f(ShPoint3f(0.0, 0.0, 0.0), 1.0);
+  } SH_END_SHADER;
+  const float x = 1.5f, v0 = 2.0f, v1 = -3.0f, v2 = 0.25f;
+  auto out = run_vertex(s, x, {v0, v1, v2});
+  expect4(out, 0, {v0, v1, v2, 1.0f});
+  expect4(out, 1, {v0, v1, v2, v0});
+  expect4(out, 2, {1.0f, v2, v1, v0});
+  expect4(out, 3, {x, v1, v2, 1.0f});
+  expect4(out, 4, {2.0f, v0, v1, x});
+  expect4(out, 5, {0.5f, 0.25f, 3.0f, 4.0f});
+  for (size_t k = 0; k < 3; ++k) EXPECT_FLOAT_EQ(out[6][k], (std::array<float, 3>{-v0, v1 * 2, v2 * 2})[k]) << k;
+  expect4(out, 7, {0.0f, 0.0f, 0.0f, 1.0f});
+  // Outside definitions they evaluate at once.
+  ShPoint3f hp(1.0, 2.0, 3.0);
+  ShColor2f hc(5.0, 6.0);
+  auto value = [](const auto& e) { return sh::detail::value_of(e.ref(), {}); };
+  EXPECT_EQ(value(ShPoint4f(hp, 1.0)), (std::array<float, 4>{1.0f, 2.0f, 3.0f, 1.0f}));
+  EXPECT_EQ(value(ShColor4f(hc(1), hp(2), hc)), (std::array<float, 4>{6.0f, 3.0f, 5.0f, 6.0f}));
+  const std::array<float, 4> h3 = value(ShAttrib3f(hc, 7));
+  EXPECT_EQ((std::array<float, 3>{h3[0], h3[1], h3[2]}), (std::array<float, 3>{5.0f, 6.0f, 7.0f}));
+}
+
 // Outside definitions the same forms evaluate at once.
 TEST(Numbers, HostValues) {
   ShColor3f h(1.0, 2.0, 4);
