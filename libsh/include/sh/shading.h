@@ -74,6 +74,15 @@ template <int N, Semantic S>
 ShGeneric<N, S> smoothstep(double e0, double e1, const ShGeneric<N, S>& x, SH_LOC) {
   return smoothstep(detail::number(e0), detail::number(e1), x, loc);
 }
+// One edge a number: smoothstep(lo, 1.0, x), smoothstep(0.0, hi, x).
+template <int M0, Semantic S0, int N, Semantic S>
+ShGeneric<N, S> smoothstep(const ShGeneric<M0, S0>& e0, double e1, const ShGeneric<N, S>& x, SH_LOC) {
+  return smoothstep(e0, detail::number(e1), x, loc);
+}
+template <int M1, Semantic S1, int N, Semantic S>
+ShGeneric<N, S> smoothstep(double e0, const ShGeneric<M1, S1>& e1, const ShGeneric<N, S>& x, SH_LOC) {
+  return smoothstep(detail::number(e0), e1, x, loc);
+}
 
 // reflect(i, n) = i - 2 dot(n, i) n: the direction i reflected about the
 // plane of normal n, which must be normalized for the result to be.

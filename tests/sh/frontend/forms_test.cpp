@@ -311,6 +311,7 @@ TEST(Numbers, FunctionsAndCompoundAssignments) {
     ShOutputParam4f f8;
     ShOutputVector3f g0;
     ShOutputParam1f g1;
+    ShOutputVector3f h0, h1;
     ShOutputPoint4f pd;
     f0 = max(v, 0.0);
     f1 = max(0, v);
@@ -332,6 +333,8 @@ TEST(Numbers, FunctionsAndCompoundAssignments) {
     t *= 2;
     t -= 0.5;
     g1 = t;
+    h0 = smoothstep(x, 4.0, v);  // one edge a tuple, the other a number
+    h1 = smoothstep(-4.0, x, v);
     pd = ShPoint4f(0.0, 0.0, 0.0, 1.0);
   } SH_END_SHADER;
   const float x = 0.75f;
@@ -354,6 +357,12 @@ TEST(Numbers, FunctionsAndCompoundAssignments) {
   expect4(out, 8, {v[0] + v[1] + v[2], 0.5f * (v[0] + v[1] + v[2]), std::min(x, 1.0f), std::max(2.0f, x)});
   row(9, [&](float a) { return (a + 1.0f - 2.0f) * 3.0f / 2.0f * x; });
   EXPECT_NEAR(out[10][0], x * 2 - 0.5f, 1e-6f);
+  auto smooth = [](float e0, float e1, float a) {
+    float t = std::min(std::max((a - e0) / (e1 - e0), 0.0f), 1.0f);
+    return t * t * (3 - 2 * t);
+  };
+  row(11, [&](float a) { return smooth(x, 4.0f, a); });
+  row(12, [&](float a) { return smooth(-4.0f, x, a); });
 }
 
 // Tuples built from parts: tuples and numbers whose sizes add up to the
