@@ -99,17 +99,20 @@ template <int N, class... T>
 inline constexpr bool parts_fit = all_parts<T...> && (part_size<T> + ...) == N;
 
 // The message for parts whose sizes do not add up to the tuple's.
-#define SH_DETAIL_TOTAL(T, N) static_assert(!(kTotal == T && kN == N), "sh: the arguments give " #T " components to a " #N "-component tuple; the sizes of the parts (a number is 1) must add up to the tuple's (ShPoint4f(p3, 1.0) is 3 + 1)");
+#define SH_DETAIL_TOTAL(T, N)                                                                                 \
+  static_assert(!(kTotal == T && kN == N), "sh: the arguments give " #T " components to a " #N                  \
+                                           "-component tuple; the sizes of the parts (a number is 1) must add " \
+                                           "up to the tuple's (ShPoint4f(p3, 1.0) is 3 + 1)");
 #define SH_DETAIL_TOTALS(T) SH_DETAIL_TOTAL(T, 1) SH_DETAIL_TOTAL(T, 2) SH_DETAIL_TOTAL(T, 3) SH_DETAIL_TOTAL(T, 4)
 template <int N, class... T>
 constexpr void constructor_sizes() {
   static_assert(all_parts<T...>, "sh: each argument of a tuple constructor is a number or a tuple (ShPoint4f(p3, 1.0))");
   if constexpr (all_parts<T...>) {
     constexpr int kTotal = (part_size<T> + ...), kN = N;
-    SH_DETAIL_TOTALS(1) SH_DETAIL_TOTALS(2) SH_DETAIL_TOTALS(3) SH_DETAIL_TOTALS(4) SH_DETAIL_TOTALS(5)
-    SH_DETAIL_TOTALS(6) SH_DETAIL_TOTALS(7) SH_DETAIL_TOTALS(8) SH_DETAIL_TOTALS(9) SH_DETAIL_TOTALS(10)
-    SH_DETAIL_TOTALS(11) SH_DETAIL_TOTALS(12) SH_DETAIL_TOTALS(13) SH_DETAIL_TOTALS(14) SH_DETAIL_TOTALS(15)
-    SH_DETAIL_TOTALS(16)
+    // (At least 2 parts: a total of 2 to 16.)
+    SH_DETAIL_TOTALS(2) SH_DETAIL_TOTALS(3) SH_DETAIL_TOTALS(4) SH_DETAIL_TOTALS(5) SH_DETAIL_TOTALS(6)
+    SH_DETAIL_TOTALS(7) SH_DETAIL_TOTALS(8) SH_DETAIL_TOTALS(9) SH_DETAIL_TOTALS(10) SH_DETAIL_TOTALS(11)
+    SH_DETAIL_TOTALS(12) SH_DETAIL_TOTALS(13) SH_DETAIL_TOTALS(14) SH_DETAIL_TOTALS(15) SH_DETAIL_TOTALS(16)
     static_assert(kTotal <= 16, "sh: the arguments give more components than the tuple has; the sizes of the parts "
                                 "must add up to the tuple's");
   }
