@@ -35,3 +35,10 @@ sh_warnings(bench_peers)
 add_executable(bench_scaling bench_scaling.cpp)
 target_link_libraries(bench_scaling PRIVATE smash formats OpenImageIO::OpenImageIO)
 sh_warnings(bench_scaling)
+
+# Texture lookups per second: the specialized sampler against the reference
+# one in the same run (through the private texture/texture_data.h).
+add_executable(bench_sampler bench_sampler.cpp)
+target_include_directories(bench_sampler PRIVATE ${PROJECT_SOURCE_DIR}/libsmash/src)
+target_link_libraries(bench_sampler PRIVATE smash formats)
+sh_warnings(bench_sampler)

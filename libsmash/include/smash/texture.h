@@ -71,6 +71,10 @@ class TextureError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A lookup function specialized for one texture's static state and one
+// sampler (sample.cpp); TextureBindings::bind chooses it once.
+struct SamplePlan;
+
 // The texture units of one render: unit -> (texture, sampler).
 class TextureBindings : public TextureUnits {
  public:
@@ -84,6 +88,7 @@ class TextureBindings : public TextureUnits {
   struct Entry {
     Texture texture;
     Sampler sampler;
+    std::shared_ptr<const SamplePlan> plan;  // chosen at bind for (texture, sampler)
   };
   std::vector<std::unique_ptr<Entry>> units_;
 };

@@ -9,7 +9,9 @@
 //   (z: slice 0 first); cube maps take coord[0..2] as a direction.
 //
 // Wrap, per axis (s: normalized coordinate, u = s * n in texels; all in
-//   double, so huge coordinates never reach an integer conversion unreduced):
+//   double in the reference sampler, so huge coordinates never reach an
+//   integer conversion unreduced; the specialized sampler computes the same
+//   values exactly in fixed point, huge coordinates reduced first, below):
 //   Repeat: s -> s - floor(s); texel indices wrap modulo n.
 //   Clamp:  clamp to edge: s -> clamp(s, 0, 1); texel indices clamp to
 //           [0, n-1] (so filtering never reaches outside the edge texels).
@@ -42,10 +44,12 @@
 //   rho = max(|(du/dx, dv/dx, dw/dx)|, |(du/dy, dv/dy, dw/dy)|) in texels of
 //   level 0 (the GL spec's exact form, not its approximation), for cube maps
 //   from the derivatives of the face coordinates s, t (quotient rule, GL 4.6
-//   section 8.13.4), lambda = log2(rho) + bias (bias: args.bias, TXB). log2
-//   comes from <cmath>: it only chooses levels and blend weights, and every
-//   host's log2 is exact at the powers of two that tests and typical renders
-//   hit. Without derivatives (vertex level): lambda = bias (0 without TXB).
+//   section 8.13.4), lambda = log2(rho) + bias (bias: args.bias, TXB). The
+//   reference takes log2 from <cmath>: it only chooses levels and blend
+//   weights, and every host's log2 is exact at the powers of two that tests
+//   and typical renders hit; the specialized sampler computes it without
+//   libm and picks the same levels and weights (below). Without derivatives
+//   (vertex level): lambda = bias (0 without TXB).
 //   NaN lambda reads as 0; a NaN in either derivative makes lambda NaN.
 //   lambda <= 0: magnification, the mag filter on level 0.
 //   lambda > 0: minification, the min filter; mip None: level 0; mip Nearest:
@@ -59,17 +63,23 @@
 // count read (0, 0, 0, 1). Inactive lanes (args.active[l] == 0) are left
 // untouched; active == nullptr means every lane.
 //
-// Two paths compute these rules: a per-lane path for every target, format
-// and sampler, and a staged path for the common case (linear 1D and 2D
-// lookups of u8 textures: the procedural textures of scenes, 8-bit images),
-// which takes a batch in stages over arrays: the active lanes, every lane's
-// LOD and levels, the wrap reduction of every coordinate (once per lane,
-// not once per level read), then the taps with the channel count known at
-// compile time. Both share the helpers below, in the same order of
-// operations, so they give the same bits (tests/smash_texture checks it).
+// Texture::sample and bound texture units run the specialized sampler
+// (SamplePlan, texture_data.h; the last section of this file), chosen once
+// per texture and sampler. The reference sampler (sample_reference), which
+// it is tested against bit for bit, has two paths: a per-lane path for
+// every target, format and sampler, and a staged path for the common case
+// (linear 1D and 2D lookups of u8 textures: the procedural textures of
+// scenes, 8-bit images), which takes a batch in stages over arrays: the
+// active lanes, every lane's LOD and levels, the wrap reduction of every
+// coordinate (once per lane, not once per level read), then the taps with
+// the channel count known at compile time. All share the helpers below, in
+// the same order of operations, so they give the same bits
+// (tests/smash_texture checks it).
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include "formats/semantics/math.h"
 #include "texture/texture_data.h"
@@ -227,24 +237,28 @@ CubeFace select_face(const float r[3], const float (*d)[3], double ds[2], double
 
 // lambda from the derivatives dd[d/dx, d/dy][axis] of the `dims` filtered
 // coordinates (header comment, LOD), added to `bias`; NaN reads as 0.
+// rho (header comment, LOD) from the derivatives dd of the `dims` filtered
+// coordinates.
+template <int MaxDims = 3>
+[[gnu::always_inline]] inline double lod_rho(const double (*dd)[3], const double* size, int dims) {
+  double len2[2] = {0.0, 0.0};
+  for (int k = 0; k < 2; ++k) {
+    for (int c = 0; c < dims && c < MaxDims; ++c) {
+      const double v = dd[k][c] * size[c];
+      len2[k] += v * v;
+    }
+  }
+  // A NaN in either derivative vector makes lambda NaN (read as 0, SPEC
+  // 7.6), whichever of the two it is in: std::max drops a NaN second
+  // argument, so it would take d/dx alone when only d/dy is NaN.
+  const double longer = std::isnan(len2[1]) ? len2[1] : std::max(len2[0], len2[1]);
+  return std::sqrt(longer);
+}
+
 template <int MaxDims = 3>
 [[gnu::always_inline]] inline double lod_lambda(double bias, const double (*dd)[3], const double* size, int dims) {
   double lambda = bias;
-  if (dd) {
-    double len2[2] = {0.0, 0.0};
-    for (int k = 0; k < 2; ++k) {
-      for (int c = 0; c < dims && c < MaxDims; ++c) {
-        const double v = dd[k][c] * size[c];
-        len2[k] += v * v;
-      }
-    }
-    // A NaN in either derivative vector makes lambda NaN (read as 0, SPEC
-    // 7.6), whichever of the two it is in: std::max drops a NaN second
-    // argument, so it would take d/dx alone when only d/dy is NaN.
-    const double longer = std::isnan(len2[1]) ? len2[1] : std::max(len2[0], len2[1]);
-    const double rho = std::sqrt(longer);
-    lambda += std::log2(rho);  // LOD selection only (see the header comment)
-  }
+  if (dd) lambda += std::log2(lod_rho<MaxDims>(dd, size, dims));  // LOD selection only (header comment)
   if (std::isnan(lambda)) lambda = 0.0;
   return lambda;
 }
@@ -340,6 +354,160 @@ void sample_per_lane_impl(Texture::Data& data, const Sampler& smp, const LookupA
 }
 
 // ---------------------------------------------------------------------------
+// The specialized sampler (texture_data.h, SamplePlan): the reference's
+// rules and order of operations, staged over blocks of kStageLanes lanes
+// like the staged path, each stage a function chosen by plan_sampler for the
+// static state (format, target, channels, filters, MIP filter, wrap of each
+// axis). Two changes of method, each proven to give the reference's bits:
+//
+// Wrap reduction in fixed point. A float x with 2^-15 <= |x| < 2^24 is a
+// multiple of 2^-38 (its last significand bit is worth at least 2^-38), so
+// X = x * 2^38 is an exact int64 (|X| < 2^62), and the reduced coordinate s
+// of every wrap mode is S * 2^-38 with S = X mod 2^38 (Repeat), X mod 2^39
+// (Mirror) or X (Clamp, x in [2^-15, 1]). Every double the reference
+// computes from such an s is exact (S * n < 2^53 for n <= 2^14: u = s n,
+// v = u - 1/2 and v - floor(v) are multiples of 2^-38 below 2^15), so its
+// taps are floor(v) = V >> 38 and a = float(V mod 2^38) * 2^-38 with
+// V = S n - 2^37: one rounding to float of the same exact value. Zero, NaN,
+// infinities and |x| >= 2^24 (even integers) reduce to 0 or the clamp edge
+// without arithmetic. Only 0 < |x| < 2^-15 (Clamp: 0 < x < 2^-15) takes the
+// reference's reduction in double, lane by lane.
+//
+// log2 without libm. lambda = bias + log2(rho) comes from the exponent of
+// rho and a series for the log2 of its significand (error below 2^-43 +
+// 2^-48 |lambda| against the exact value, and so against libm's log2, whose
+// error is below an ulp). The levels and blend weight are picked at both
+// ends of that interval; when they agree, they are the reference's picks
+// (each is monotone in lambda or constant between its steps); when they do
+// not (lambda within the interval of a level step or of a rounding edge of
+// the float blend weight: a few lanes in 10^5), the lane takes the
+// reference's lod_lambda. A power of two rho has an exact log2 (its
+// integer exponent) and no interval.
+
+constexpr int kFixBits = 38;
+constexpr int64_t kFixOne = int64_t(1) << kFixBits;
+
+// The reduced coordinate of x as S (above), or -1 where the lane needs the
+// reference's reduction.
+template <Wrap W>
+[[gnu::always_inline]] inline int64_t reduce_fixed(float x) {
+  if constexpr (W == Wrap::Clamp) {
+    if (!(x > 0.0f)) return 0;  // NaN, -inf, negatives and zeros
+    if (x >= 1.0f) return kFixOne;
+    if (x < 0x1p-15f) return -1;
+    return static_cast<int64_t>(x * 0x1p38f);
+  } else {
+    const float ax = std::fabs(x);
+    if (!(ax < 0x1p24f)) return 0;  // NaN, infinities, even integers
+    if (ax < 0x1p-15f) return ax == 0.0f ? 0 : -1;
+    const int64_t period = W == Wrap::Repeat ? kFixOne : 2 * kFixOne;
+    return static_cast<int64_t>(x * 0x1p38f) & (period - 1);  // two's complement: X mod period
+  }
+}
+
+// An index of a reduced coordinate's taps (in [-1, n] for Repeat and Clamp,
+// [-1, 2n] for Mirror) wrapped into the level: wrap_index for that range.
+template <Wrap W>
+[[gnu::always_inline]] inline uint32_t wrap_bounded(int64_t i, int64_t n) {
+  if constexpr (W == Wrap::Repeat) {
+    return static_cast<uint32_t>(i < 0 ? i + n : (i >= n ? i - n : i));
+  } else if constexpr (W == Wrap::Clamp) {
+    return static_cast<uint32_t>(i < 0 ? 0 : (i >= n ? n - 1 : i));
+  } else {
+    const int64_t m = i < 0 ? i + 2 * n : (i >= 2 * n ? i - 2 * n : i);
+    return static_cast<uint32_t>(m < n ? m : 2 * n - 1 - m);
+  }
+}
+
+// axis_taps(reduce_coord(x, W), size, W, Fl), the same bits.
+template <Wrap W, Filter Fl>
+[[gnu::always_inline]] inline Axis planned_axis_taps(float x, uint32_t size) {
+  const int64_t s = reduce_fixed<W>(x);
+  if (s < 0) return axis_taps(reduce_coord(x, W), size, W, Fl);
+  const auto n = static_cast<int64_t>(size);
+  const int64_t u = s * n;
+  Axis ax;
+  if constexpr (Fl == Filter::Nearest) {
+    ax.i0 = ax.i1 = wrap_bounded<W>(u >> kFixBits, n);
+  } else {
+    const int64_t v = u - kFixOne / 2;
+    const int64_t i = v >> kFixBits;  // floor: arithmetic shift (C++20)
+    ax.i0 = wrap_bounded<W>(i, n);
+    ax.i1 = wrap_bounded<W>(i + 1, n);
+    ax.a = static_cast<float>(v & (kFixOne - 1)) * 0x1p-38f;
+  }
+  return ax;
+}
+
+// log2(rho) for a positive normal finite rho: e + log2(m) with rho = m 2^e,
+// m in [sqrt(1/2), sqrt(2)), log2(m) = 2 atanh(t) / ln 2 with t = (m - 1) /
+// (m + 1), |t| < 0.1716, by its series to t^17 (the first term left out is
+// below 2 |t|^19 / (19 ln 2) < 6e-16). m - 1 is exact; t has a relative
+// error of at most 2 ulps and the sum a few ulps of its size (< 1/2): all
+// within the 2^-43 of the slack (above).
+inline double log2_normal(double rho) {
+  const auto b = std::bit_cast<uint64_t>(rho);
+  int e = static_cast<int>(b >> 52) - 1023;
+  double m = std::bit_cast<double>((b & 0x000FFFFFFFFFFFFFull) | 0x3FF0000000000000ull);
+  if (m > 1.4142135623730951) m *= 0.5, ++e;
+  const double t = (m - 1.0) / (m + 1.0);
+  const double t2 = t * t;
+  constexpr double k2OverLn2 = 2.8853900817779268;  // 2 / ln 2
+  double p = k2OverLn2 / 17.0;
+  p = p * t2 + k2OverLn2 / 15.0;
+  p = p * t2 + k2OverLn2 / 13.0;
+  p = p * t2 + k2OverLn2 / 11.0;
+  p = p * t2 + k2OverLn2 / 9.0;
+  p = p * t2 + k2OverLn2 / 7.0;
+  p = p * t2 + k2OverLn2 / 5.0;
+  p = p * t2 + k2OverLn2 / 3.0;
+  p = p * t2 + k2OverLn2;
+  return static_cast<double>(e) + t * p;
+}
+
+// lambda (lod_lambda) within `slack` of the reference's.
+struct Lambda {
+  double value = 0.0;
+  double slack = 0.0;
+};
+
+template <int Dims>
+[[gnu::always_inline]] inline Lambda planned_lambda(double bias, const double (*dd)[3], const double* size) {
+  Lambda lam{bias, 0.0};
+  if (dd) {
+    const double rho = lod_rho<Dims>(dd, size, Dims);
+    const auto b = std::bit_cast<uint64_t>(rho);
+    const uint64_t exponent = (b >> 52) & 0x7FF;
+    if (exponent != 0 && exponent != 0x7FF && (b >> 63) == 0) {
+      lam.value += log2_normal(rho);
+      if ((b & 0x000FFFFFFFFFFFFFull) != 0) lam.slack = 0x1p-43 + std::fabs(lam.value) * 0x1p-48;
+    } else if (rho == 0.0) {
+      lam.value += -std::numeric_limits<double>::infinity();
+    } else if (exponent == 0x7FF) {
+      lam.value += rho;  // +inf, or NaN
+    } else {
+      lam.value += std::log2(rho);  // subnormal
+    }
+  }
+  if (std::isnan(lam.value)) lam = {0.0, 0.0};
+  return lam;
+}
+
+// The levels of a lane of lambda `lam` (planned_lambda): pick_levels at both
+// ends of its interval, or where they differ at the reference's lambda
+// (`exact()`).
+template <class Exact>
+[[gnu::always_inline]] inline LevelPick verified_pick(const Lambda& lam, MipFilter mip, uint32_t last, Exact exact) {
+  if (lam.slack == 0.0) return pick_levels(lam.value, mip, last);
+  const LevelPick lo = pick_levels(lam.value - lam.slack, mip, last);
+  const LevelPick hi = pick_levels(lam.value + lam.slack, mip, last);
+  if (lo.level == hi.level && lo.minified == hi.minified &&
+      std::bit_cast<uint32_t>(lo.blend) == std::bit_cast<uint32_t>(hi.blend))
+    return lo;
+  return pick_levels(exact(), mip, last);
+}
+
+// ---------------------------------------------------------------------------
 // The staged path: linear (mag and min) 1D/2D lookups of u8 textures, in
 // blocks of kStageLanes lanes. The arithmetic stages run over the whole block
 // (fixed trip counts, local arrays: GCC vectorizes them); LOD, wrap
@@ -404,16 +572,26 @@ template <Wrap W>
   }
 }
 
-template <Wrap W>
+// kPlanned: reduce_coord's value from reduce_fixed (S 2^-38, exact in double).
+template <Wrap W, bool kPlanned>
 void reduce_lanes(const float* coord, uint32_t begin, const uint32_t* lane, uint32_t n, double* s) {
-  for (uint32_t k = 0; k < n; ++k) s[lane[k]] = reduce_coord(coord[begin + lane[k]], W);
+  for (uint32_t k = 0; k < n; ++k) {
+    const float x = coord[begin + lane[k]];
+    if constexpr (kPlanned) {
+      const int64_t fixed = reduce_fixed<W>(x);
+      s[lane[k]] = fixed >= 0 ? static_cast<double>(fixed) * 0x1p-38 : reduce_coord(x, W);
+    } else {
+      s[lane[k]] = reduce_coord(x, W);
+    }
+  }
 }
 
+template <bool kPlanned>
 void reduce_lanes(const float* coord, uint32_t begin, const uint32_t* lane, uint32_t n, Wrap w, double* s) {
   switch (w) {
-    case Wrap::Repeat: reduce_lanes<Wrap::Repeat>(coord, begin, lane, n, s); return;
-    case Wrap::Clamp: reduce_lanes<Wrap::Clamp>(coord, begin, lane, n, s); return;
-    case Wrap::Mirror: reduce_lanes<Wrap::Mirror>(coord, begin, lane, n, s); return;
+    case Wrap::Repeat: reduce_lanes<Wrap::Repeat, kPlanned>(coord, begin, lane, n, s); return;
+    case Wrap::Clamp: reduce_lanes<Wrap::Clamp, kPlanned>(coord, begin, lane, n, s); return;
+    case Wrap::Mirror: reduce_lanes<Wrap::Mirror, kPlanned>(coord, begin, lane, n, s); return;
   }
 }
 
@@ -484,7 +662,9 @@ template <int Dims, uint32_t C>
   }
 }
 
-template <int Dims, uint32_t C>
+// kPlanned: the specialized sampler's lambda (planned_lambda, verified_pick)
+// and wrap reduction (reduce_fixed), the same bits.
+template <int Dims, uint32_t C, bool kPlanned>
 void sample_staged_block(Texture::Data& data, const Sampler& smp, const LookupArgs& args, uint32_t begin,
                          uint32_t end) {
   // The active lanes (offsets from `begin`).
@@ -501,14 +681,20 @@ void sample_staged_block(Texture::Data& data, const Sampler& smp, const LookupAr
   const bool use_lod = have_derivs && smp.mip != MipFilter::None;  // min == mag
   const double size[3] = {static_cast<double>(data.base.width), static_cast<double>(data.base.height), 1.0};
   double lambda[kStageLanes];
+  Lambda planned[kStageLanes];
   for (uint32_t k = 0; k < n; ++k) {
     const uint32_t l = begin + lane[k];
     double dd[2][3] = {};
     if (use_lod) {
       for (int c = 0; c < Dims; ++c) dd[0][c] = args.ddx[c][l], dd[1][c] = args.ddy[c][l];
     }
-    lambda[k] = lod_lambda<Dims>(args.bias ? static_cast<double>(args.bias[l]) : 0.0, use_lod ? dd : nullptr, size,
-                                 Dims);
+    const double bias = args.bias ? static_cast<double>(args.bias[l]) : 0.0;
+    if constexpr (kPlanned) {
+      planned[k] = planned_lambda<Dims>(bias, use_lod ? dd : nullptr, size);
+      lambda[k] = planned[k].value + planned[k].slack;  // the largest it may be, for `minifies`
+    } else {
+      lambda[k] = lod_lambda<Dims>(bias, use_lod ? dd : nullptr, size, Dims);
+    }
   }
   uint32_t last = 0;
   if (smp.mip != MipFilter::None) {
@@ -529,7 +715,17 @@ void sample_staged_block(Texture::Data& data, const Sampler& smp, const LookupAr
   uint32_t blended[kStageLanes];  // the active lanes that read two levels
   uint32_t nb = 0;
   for (uint32_t k = 0; k < n; ++k) {
-    const LevelPick p = pick_levels(lambda[k], smp.mip, last);
+    LevelPick p;
+    if constexpr (kPlanned) {
+      p = verified_pick(planned[k], smp.mip, last, [&] {
+        double dd[2][3] = {};
+        const uint32_t l = begin + lane[k];
+        for (int c = 0; c < Dims; ++c) dd[0][c] = args.ddx[c][l], dd[1][c] = args.ddy[c][l];
+        return lod_lambda<Dims>(args.bias ? static_cast<double>(args.bias[l]) : 0.0, dd, size, Dims);
+      });
+    } else {
+      p = pick_levels(lambda[k], smp.mip, last);
+    }
     const uint32_t l = lane[k];
     level[l] = level2[l] = p.level;
     blend[l] = p.blend;
@@ -541,7 +737,9 @@ void sample_staged_block(Texture::Data& data, const Sampler& smp, const LookupAr
 
   // Wrap reduction of every coordinate, once for all the levels a lane reads.
   double s[2][kStageLanes] = {};
-  for (int d = 0; d < Dims; ++d) reduce_lanes(args.coord[d], begin, lane, n, smp.wrap[static_cast<size_t>(d)], s[d]);
+  for (int d = 0; d < Dims; ++d) {
+    reduce_lanes<kPlanned>(args.coord[d], begin, lane, n, smp.wrap[static_cast<size_t>(d)], s[d]);
+  }
 
   // Taps, and the blend of two levels.
   float acc[C][kStageLanes];
@@ -563,10 +761,10 @@ void sample_staged_block(Texture::Data& data, const Sampler& smp, const LookupAr
   }
 }
 
-template <int Dims, uint32_t C>
+template <int Dims, uint32_t C, bool kPlanned = false>
 void sample_staged_impl(Texture::Data& data, const Sampler& smp, const LookupArgs& args) {
   for (uint32_t begin = 0; begin < args.lanes; begin += kStageLanes) {
-    sample_staged_block<Dims, C>(data, smp, args, begin, std::min(args.lanes, begin + kStageLanes));
+    sample_staged_block<Dims, C, kPlanned>(data, smp, args, begin, std::min(args.lanes, begin + kStageLanes));
   }
 }
 
@@ -577,6 +775,224 @@ void sample_staged_dims(Texture::Data& data, const Sampler& smp, const LookupArg
     case 2: sample_staged_impl<Dims, 2>(data, smp, args); return;
     case 3: sample_staged_impl<Dims, 3>(data, smp, args); return;
     default: sample_staged_impl<Dims, 4>(data, smp, args); return;
+  }
+}
+
+// The specialized sampler's run for the staged path's lookups.
+template <int Dims, uint32_t C>
+void planned_staged(Texture::Data& data, const SamplePlan& plan, const LookupArgs& args) {
+  sample_staged_impl<Dims, C, true>(data, plan.sampler, args);
+}
+
+
+}  // namespace
+
+// The state of one block of a planned lookup. Per active lane k (0..n): its
+// offset from `begin`, level, blend weight, filter; per lane j of the
+// blended list (0..nb): the index k of a lane that reads two levels. Taps
+// and sums: [second level][axis or channel][k or j].
+struct SampleBlock {
+  const LookupArgs* args = nullptr;
+  uint32_t begin = 0;
+  uint32_t n = 0, nb = 0;
+  uint32_t lane[kStageLanes];
+  uint32_t level[kStageLanes];
+  float blend[kStageLanes];
+  bool minified[kStageLanes];
+  uint32_t blended[kStageLanes];
+  uint32_t last = 0;
+  Level const* views[32];  // the chain, levels 0..last
+  Axis ax[2][3][kStageLanes];
+  float acc[2][4][kStageLanes];
+};
+
+namespace {
+
+template <int Dims, MipFilter Mip>
+void planned_levels(Texture::Data& data, const SamplePlan& plan, SampleBlock& b) {
+  const LookupArgs& args = *b.args;
+  bool have_derivs = true;
+  for (int c = 0; c < Dims; ++c) have_derivs = have_derivs && args.ddx[c] && args.ddy[c];
+  const bool use_lod = have_derivs && lod_matters(plan.sampler);
+  const double size[3] = {static_cast<double>(data.base.width), static_cast<double>(data.base.height),
+                          static_cast<double>(data.base.depth)};
+  Lambda lam[kStageLanes];
+  bool minifies = false;
+  for (uint32_t k = 0; k < b.n; ++k) {
+    const uint32_t l = b.begin + b.lane[k];
+    double dd[2][3] = {};
+    if (use_lod) {
+      for (int c = 0; c < Dims; ++c) dd[0][c] = args.ddx[c][l], dd[1][c] = args.ddy[c][l];
+    }
+    lam[k] = planned_lambda<Dims>(args.bias ? static_cast<double>(args.bias[l]) : 0.0, use_lod ? dd : nullptr, size);
+    minifies = minifies || lam[k].value + lam[k].slack > 0.0;
+  }
+  b.last = 0;
+  if (Mip != MipFilter::None && minifies) {
+    data.ensure_mips();
+    b.last = data.built_levels() - 1;
+  }
+  for (uint32_t k = 0; k <= b.last; ++k) b.views[k] = &data.level(k);
+  b.nb = 0;
+  for (uint32_t k = 0; k < b.n; ++k) {
+    const LevelPick p = verified_pick(lam[k], Mip, b.last, [&] {
+      const uint32_t l = b.begin + b.lane[k];
+      double dd[2][3] = {};
+      for (int c = 0; c < Dims; ++c) dd[0][c] = args.ddx[c][l], dd[1][c] = args.ddy[c][l];
+      return lod_lambda<Dims>(args.bias ? static_cast<double>(args.bias[l]) : 0.0, dd, size, Dims);
+    });
+    b.level[k] = p.level;
+    b.blend[k] = p.blend;
+    b.minified[k] = p.minified;
+    if (p.blend != 0.0f) b.blended[b.nb++] = k;
+  }
+}
+
+inline uint32_t level_size(const Level& lv, int axis) {
+  return axis == 0 ? lv.width : (axis == 1 ? lv.height : lv.depth);
+}
+
+template <Wrap W, Filter Mag, Filter Min>
+void planned_taps(SampleBlock& b, int axis, bool second) {
+  const uint32_t count = second ? b.nb : b.n;
+  const float* coord = b.args->coord[axis] + b.begin;
+  Axis* out = b.ax[second][axis];
+  for (uint32_t j = 0; j < count; ++j) {
+    const uint32_t k = second ? b.blended[j] : j;
+    const uint32_t size = level_size(*b.views[b.level[k] + (second ? 1 : 0)], axis);
+    const float x = coord[b.lane[k]];
+    if constexpr (Mag == Min) {
+      out[j] = planned_axis_taps<W, Mag>(x, size);
+    } else {
+      out[j] = b.minified[k] ? planned_axis_taps<W, Min>(x, size) : planned_axis_taps<W, Mag>(x, size);
+    }
+  }
+}
+
+// lookup_level<F> for the block's lanes, the same taps in the same order.
+template <TexelFormat F, int Dims, uint32_t C>
+void planned_fetch(SampleBlock& b, bool second) {
+  const uint32_t count = second ? b.nb : b.n;
+  for (uint32_t j = 0; j < count; ++j) {
+    const uint32_t k = second ? b.blended[j] : j;
+    const Level& lv = *b.views[b.level[k] + (second ? 1 : 0)];
+    const Axis& ax = b.ax[second][0][j];
+    const Axis ay = Dims >= 2 ? b.ax[second][1][j] : Axis{};
+    const Axis az = Dims >= 3 ? b.ax[second][2][j] : Axis{};
+    const float wx[2] = {1.0f - ax.a, ax.a};
+    const float wy[2] = {1.0f - ay.a, ay.a};
+    const float wz[2] = {1.0f - az.a, az.a};
+    const uint32_t xs[2] = {ax.i0, ax.i1};
+    const uint32_t ys[2] = {ay.i0, ay.i1};
+    const uint32_t zs[2] = {az.i0, az.i1};
+    const uint8_t* bytes = lv.bytes.data();
+    float acc[C] = {};
+    for (int kz = 0; kz < (Dims >= 3 ? 2 : 1); ++kz) {
+      if (wz[kz] == 0.0f) continue;
+      for (int jy = 0; jy < (Dims >= 2 ? 2 : 1); ++jy) {
+        const float wzy = wz[kz] * wy[jy];
+        if (wzy == 0.0f) continue;
+        const size_t row = (static_cast<size_t>(zs[kz]) * lv.height + ys[jy]) * lv.width;
+        for (int ix = 0; ix < 2; ++ix) {
+          const float w = wzy * wx[ix];
+          if (w == 0.0f) continue;
+          const size_t o = (row + xs[ix]) * C;
+          for (uint32_t c = 0; c < C; ++c) acc[c] += w * texel::load<F>(bytes, o + c);
+        }
+      }
+    }
+    for (uint32_t c = 0; c < C; ++c) b.acc[second][c][j] = acc[c];
+  }
+}
+
+template <int Dims, uint32_t C>
+void planned_run(Texture::Data& data, const SamplePlan& plan, const LookupArgs& args) {
+  SampleBlock b;
+  b.args = &args;
+  for (uint32_t begin = 0; begin < args.lanes; begin += kStageLanes) {
+    const uint32_t end = std::min(args.lanes, begin + kStageLanes);
+    b.begin = begin;
+    b.n = 0;
+    for (uint32_t l = begin; l < end; ++l) {
+      if (!args.active || args.active[l] != 0) b.lane[b.n++] = l - begin;
+    }
+    if (b.n == 0) continue;
+    plan.levels(data, plan, b);
+    for (int d = 0; d < Dims; ++d) plan.taps[d](b, d, false);
+    plan.fetch(b, false);
+    if (b.nb != 0) {
+      for (int d = 0; d < Dims; ++d) plan.taps[d](b, d, true);
+      plan.fetch(b, true);
+      for (uint32_t j = 0; j < b.nb; ++j) {
+        const uint32_t k = b.blended[j];
+        const float f = b.blend[k];
+        for (uint32_t c = 0; c < C; ++c) b.acc[0][c][k] = (1.0f - f) * b.acc[0][c][k] + f * b.acc[1][c][j];
+      }
+    }
+    for (uint32_t k = 0; k < b.n; ++k) {
+      const uint32_t l = begin + b.lane[k];
+      for (uint32_t c = 0; c < 4; ++c) args.out[c][l] = c < C ? b.acc[0][c][k] : (c == 3 ? 1.0f : 0.0f);
+    }
+  }
+}
+
+// Cube maps: the reference's per-lane path (face selection and the quotient
+// rule for the face derivatives, in double).
+void planned_cube(Texture::Data& data, const SamplePlan& plan, const LookupArgs& args) {
+  sample_per_lane(data, plan.sampler, args);
+}
+
+template <Wrap W>
+auto taps_for(Filter mag, Filter min) -> void (*)(SampleBlock&, int, bool) {
+  if (mag == Filter::Nearest) {
+    return min == Filter::Nearest ? planned_taps<W, Filter::Nearest, Filter::Nearest>
+                                  : planned_taps<W, Filter::Nearest, Filter::Linear>;
+  }
+  return min == Filter::Nearest ? planned_taps<W, Filter::Linear, Filter::Nearest>
+                                : planned_taps<W, Filter::Linear, Filter::Linear>;
+}
+
+auto taps_for(Wrap w, Filter mag, Filter min) -> void (*)(SampleBlock&, int, bool) {
+  switch (w) {
+    case Wrap::Repeat: return taps_for<Wrap::Repeat>(mag, min);
+    case Wrap::Clamp: return taps_for<Wrap::Clamp>(mag, min);
+    case Wrap::Mirror: return taps_for<Wrap::Mirror>(mag, min);
+  }
+  return nullptr;
+}
+
+template <int Dims>
+void plan_dims(SamplePlan& p, TexelFormat format, uint32_t channels) {
+  switch (p.sampler.mip) {
+    case MipFilter::None: p.levels = planned_levels<Dims, MipFilter::None>; break;
+    case MipFilter::Nearest: p.levels = planned_levels<Dims, MipFilter::Nearest>; break;
+    case MipFilter::Linear: p.levels = planned_levels<Dims, MipFilter::Linear>; break;
+  }
+  const auto with_channels = [&]<TexelFormat F>() {
+    switch (channels) {
+      case 1: p.fetch = planned_fetch<F, Dims, 1>, p.run = planned_run<Dims, 1>; return;
+      case 2: p.fetch = planned_fetch<F, Dims, 2>, p.run = planned_run<Dims, 2>; return;
+      case 3: p.fetch = planned_fetch<F, Dims, 3>, p.run = planned_run<Dims, 3>; return;
+      default: p.fetch = planned_fetch<F, Dims, 4>, p.run = planned_run<Dims, 4>; return;
+    }
+  };
+  switch (format) {
+    case TexelFormat::U8: with_channels.template operator()<TexelFormat::U8>(); break;
+    case TexelFormat::U16: with_channels.template operator()<TexelFormat::U16>(); break;
+    case TexelFormat::F16: with_channels.template operator()<TexelFormat::F16>(); break;
+    case TexelFormat::F32: with_channels.template operator()<TexelFormat::F32>(); break;
+  }
+  for (int d = 0; d < Dims; ++d) p.taps[d] = taps_for(p.sampler.wrap[static_cast<size_t>(d)], p.sampler.mag, p.sampler.min);
+  // Linear 1D and 2D lookups of u8 textures: the staged path's stages (they
+  // vectorize), with the specialized lambda and wrap reduction.
+  if (Dims <= 2 && format == TexelFormat::U8 && p.sampler.mag == Filter::Linear && p.sampler.min == Filter::Linear) {
+    constexpr int kStagedDims = Dims <= 2 ? Dims : 2;
+    switch (channels) {
+      case 1: p.run = planned_staged<kStagedDims, 1>; break;
+      case 2: p.run = planned_staged<kStagedDims, 2>; break;
+      case 3: p.run = planned_staged<kStagedDims, 3>; break;
+      default: p.run = planned_staged<kStagedDims, 4>; break;
+    }
   }
 }
 
@@ -600,9 +1016,25 @@ bool sample_staged(Texture::Data& data, const Sampler& s, const LookupArgs& args
   }
 }
 
+void sample_reference(Texture::Data& data, const Sampler& s, const LookupArgs& args) {
+  if (!sample_staged(data, s, args)) sample_per_lane(data, s, args);
+}
+
+SamplePlan plan_sampler(const Texture::Data& data, const Sampler& s) {
+  SamplePlan p;
+  p.sampler = s;
+  switch (data.target) {
+    case TextureTarget::Tex1D: plan_dims<1>(p, data.format, data.channels); break;
+    case TextureTarget::Tex2D: plan_dims<2>(p, data.format, data.channels); break;
+    case TextureTarget::Tex3D: plan_dims<3>(p, data.format, data.channels); break;
+    case TextureTarget::Cube: p.run = planned_cube; break;
+  }
+  return p;
+}
+
 void Texture::sample(const Sampler& s, const LookupArgs& args) const {
   if (!data) throw TextureError("texture: cannot sample an empty texture; create or load one first");
-  if (!sample_staged(*data, s, args)) sample_per_lane(*data, s, args);
+  sample_planned(*data, plan_sampler(*data, s), args);
 }
 
 }  // namespace smash

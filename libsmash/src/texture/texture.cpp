@@ -276,7 +276,10 @@ void TextureBindings::bind(uint32_t unit, Texture texture, Sampler sampler) {
                        ": cannot bind an empty texture; create or load one first");
   }
   if (unit >= units_.size()) units_.resize(static_cast<size_t>(unit) + 1);
-  units_[unit] = std::make_unique<Entry>(Entry{std::move(texture), sampler});
+  // The lookup function is chosen here, once, for the texture's format,
+  // target and channels and the sampler's state (sample.cpp).
+  auto plan = std::make_shared<const SamplePlan>(plan_sampler(*texture.data, sampler));
+  units_[unit] = std::make_unique<Entry>(Entry{std::move(texture), sampler, std::move(plan)});
 }
 
 bool TextureBindings::bound(uint32_t unit) const { return unit < units_.size() && units_[unit] != nullptr; }
@@ -297,7 +300,7 @@ void TextureBindings::sample(uint32_t unit, TextureTarget target, const LookupAr
                        std::string(formats::texture_target_name(target)) +
                        "; bind a texture of the program's target to this unit");
   }
-  e.texture.sample(e.sampler, args);
+  sample_planned(*e.texture.data, *e.plan, args);
 }
 
 }  // namespace smash

@@ -182,11 +182,40 @@ inline constexpr uint64_t kMaxTextureBytes = uint64_t(1) << 30;
 uint64_t texture_bytes_with_mips(formats::TextureTarget target, TexelFormat format, uint32_t channels, uint32_t width,
                                  uint32_t height, uint32_t depth);
 
-// The two paths of Texture::sample (sample.cpp), apart so that tests can
-// check they give the same bits. sample_per_lane takes any lookup;
-// sample_staged takes linear (mag and min) 1D and 2D lookups of u8
-// textures and returns false, sampling nothing, for the rest.
+// The reference sampler (sample.cpp): the general implementation of the
+// sampling rules, kept to check the specialized one against. Two paths:
+// sample_per_lane takes any lookup; sample_staged takes linear (mag and
+// min) 1D and 2D lookups of u8 textures and returns false, sampling
+// nothing, for the rest. sample_reference takes any lookup through them.
 void sample_per_lane(Texture::Data& data, const Sampler& s, const LookupArgs& args);
 bool sample_staged(Texture::Data& data, const Sampler& s, const LookupArgs& args);
+void sample_reference(Texture::Data& data, const Sampler& s, const LookupArgs& args);
+
+// The specialized sampler (sample.cpp): plan_sampler chooses, once per
+// (texture, sampler), the function of every stage of a lookup for the
+// state that does not change between lookups: the texel format, target,
+// channel count, filters, MIP filter and wrap of each axis, so a lookup
+// runs no switch on that state per lane. It gives the bits of
+// sample_reference for every lookup (tests/smash_texture/
+// planned_sample_test.cpp). The stage functions work on a block of lanes
+// (SampleBlock, sample.cpp).
+struct SampleBlock;
+struct SamplePlan {
+  Sampler sampler;
+  // Runs one lookup of `args.lanes` lanes.
+  void (*run)(Texture::Data& data, const SamplePlan& plan, const LookupArgs& args) = nullptr;
+  // Each lane's level of detail and the level(s) it reads.
+  void (*levels)(Texture::Data& data, const SamplePlan& plan, SampleBlock& b) = nullptr;
+  // The taps of axis `axis` (0..2) for the block's lanes at their first
+  // level (second == false) or at the second level of the lanes that blend
+  // two (second == true).
+  void (*taps[3])(SampleBlock& b, int axis, bool second) = {nullptr, nullptr, nullptr};
+  // The weighted sum of the taps' texels of one level.
+  void (*fetch)(SampleBlock& b, bool second) = nullptr;
+};
+SamplePlan plan_sampler(const Texture::Data& data, const Sampler& s);
+inline void sample_planned(Texture::Data& data, const SamplePlan& plan, const LookupArgs& args) {
+  plan.run(data, plan, args);
+}
 
 }  // namespace smash

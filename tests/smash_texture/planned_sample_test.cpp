@@ -1,0 +1,190 @@
+// The specialized sampler (plan_sampler, sample.cpp) against the reference
+// sampler (sample_reference: the general per-lane and staged paths it
+// replaced in Texture::sample): the same bits for random textures of every
+// target, format and channel count (inf and NaN texels included in the
+// float formats), samplers of every filter, MIP filter and per-axis wrap,
+// and coordinates, derivatives, biases, active masks and batch lengths that
+// reach its exact fallbacks (coordinates below 2^-15, levels of detail at a
+// step of the level pick or of the blend weight's rounding).
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <random>
+
+#include "texture/texture_data.h"
+#include "texture_test_util.h"
+
+namespace {
+
+using namespace smash_texture_test;
+using formats::TextureTarget;
+using smash::Filter;
+using smash::MipFilter;
+using smash::TexelFormat;
+using smash::Wrap;
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+const float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+float random_coord(std::mt19937& rng) {
+  const float special[] = {0.0f,      -0.0f,     1.0f,         -1.0f,       0.5f,        2.0f,        -1e-30f,
+                           1e-30f,    1e30f,     -1e30f,       kInf,        -kInf,       kNaN,        0.999999f,
+                           1.000001f, -0.5f,     8388607.5f,   8388609.0f,  -8388607.5f, 16777216.0f, 16777218.0f,
+                           0x1p-15f,  -0x1p-15f, 0x1.fffffep-16f, -0x1.fffffep-16f, 1e-40f, -1e-40f, 0x1p24f};
+  std::uniform_int_distribution<int> kind(0, 11);
+  switch (kind(rng)) {
+    case 0: return special[std::uniform_int_distribution<size_t>(0, std::size(special) - 1)(rng)];
+    case 1: return std::uniform_real_distribution<float>(-1e6f, 1e6f)(rng);
+    case 2: {  // texel centres and edges of small sizes, where weights are 0
+      const int n = std::uniform_int_distribution<int>(1, 16)(rng);
+      const int k = std::uniform_int_distribution<int>(-2 * n, 2 * n)(rng);
+      return (static_cast<float>(k) + (kind(rng) < 6 ? 0.5f : 0.0f)) / static_cast<float>(n);
+    }
+    case 3: {  // small magnitudes on both sides of 2^-15, the fixed point's edge
+      const float m = std::ldexp(1.0f, std::uniform_int_distribution<int>(-40, -10)(rng)) *
+                      std::uniform_real_distribution<float>(1.0f, 2.0f)(rng);
+      return kind(rng) < 6 ? m : -m;
+    }
+    case 4: return std::uniform_real_distribution<float>(-2e7f, 2e7f)(rng);
+    default: return std::uniform_real_distribution<float>(-3.0f, 3.0f)(rng);
+  }
+}
+
+float random_derivative(std::mt19937& rng) {
+  std::uniform_int_distribution<int> kind(0, 19);
+  const int k = kind(rng);
+  if (k == 0) return 0.0f;
+  if (k == 1) return kNaN;
+  if (k == 2) return kInf;
+  if (k == 3) return 1e-42f;  // subnormal
+  float mag;
+  if (k < 8) {  // a power of two, or a few ulps from one: lambda at or next to an integer
+    mag = std::ldexp(1.0f, std::uniform_int_distribution<int>(-14, 4)(rng));
+    const int ulps = std::uniform_int_distribution<int>(-2, 2)(rng);
+    for (int u = 0; u < ulps; ++u) mag = std::nextafter(mag, kInf);
+    for (int u = 0; u > ulps; --u) mag = std::nextafter(mag, 0.0f);
+  } else {
+    mag = std::pow(2.0f, std::uniform_real_distribution<float>(-14.0f, 4.0f)(rng));
+  }
+  return kind(rng) < 10 ? mag : -mag;
+}
+
+float random_texel(std::mt19937& rng, TexelFormat f) {
+  if (f == TexelFormat::F16 || f == TexelFormat::F32) {
+    const int k = std::uniform_int_distribution<int>(0, 49)(rng);
+    if (k == 0) return kInf;
+    if (k == 1) return kNaN;
+    if (k == 2) return -0.0f;
+    if (k < 6) return std::uniform_real_distribution<float>(-100.0f, 100.0f)(rng);
+  }
+  return std::uniform_real_distribution<float>(0.0f, 1.0f)(rng);
+}
+
+Texture random_texture(std::mt19937& rng, TextureTarget target, TexelFormat format) {
+  const uint32_t channels = std::uniform_int_distribution<uint32_t>(1, 4)(rng);
+  const auto size = [&](uint32_t hi) { return std::uniform_int_distribution<uint32_t>(1, hi)(rng); };
+  uint32_t w = 1, h = 1, d = 1;
+  switch (target) {
+    case TextureTarget::Tex1D: w = std::uniform_int_distribution<int>(0, 9)(rng) == 0 ? 16384 - size(2) + 1 : size(40); break;
+    case TextureTarget::Tex2D: w = size(37), h = size(37); break;
+    case TextureTarget::Tex3D: w = size(9), h = size(9), d = size(9); break;
+    case TextureTarget::Cube: w = h = size(9), d = 6; break;
+  }
+  Texture t = Texture::create(target, format, channels, w, h, d);
+  for (uint32_t z = 0; z < d; ++z)
+    for (uint32_t y = 0; y < h; ++y)
+      for (uint32_t x = 0; x < w; ++x)
+        t.set_texel(x, y, z, {random_texel(rng, format), random_texel(rng, format), random_texel(rng, format),
+                              random_texel(rng, format)});
+  return t;
+}
+
+TEST(TexturePlanned, MatchesTheReferenceSamplerBitForBit) {
+  std::mt19937 rng(20261224);
+  const TextureTarget targets[] = {TextureTarget::Tex1D, TextureTarget::Tex2D, TextureTarget::Tex2D,
+                                   TextureTarget::Tex3D, TextureTarget::Cube};
+  const TexelFormat formats_[] = {TexelFormat::U8, TexelFormat::U8, TexelFormat::U16, TexelFormat::F16,
+                                  TexelFormat::F32};
+  const Wrap wraps[] = {Wrap::Repeat, Wrap::Clamp, Wrap::Mirror};
+  const Filter filters[] = {Filter::Nearest, Filter::Linear};
+  const MipFilter mips[] = {MipFilter::None, MipFilter::Nearest, MipFilter::Linear};
+  const uint32_t lane_counts[] = {64, 64, 1, 37, 130};
+  uint64_t compared = 0;
+  for (int round = 0; round < 600; ++round) {
+    const TextureTarget target = targets[round % std::size(targets)];
+    const TexelFormat format = formats_[(round / 5) % std::size(formats_)];
+    Texture t = random_texture(rng, target, format);
+    Sampler s;
+    s.mag = filters[std::uniform_int_distribution<int>(0, 1)(rng)];
+    s.min = filters[std::uniform_int_distribution<int>(0, 1)(rng)];
+    s.mip = mips[round % 3];
+    for (auto& wr : s.wrap) wr = wraps[std::uniform_int_distribution<int>(0, 2)(rng)];
+
+    const uint32_t lanes = lane_counts[round % std::size(lane_counts)];
+    Batch planned(lanes), reference(lanes);
+    for (uint32_t l = 0; l < lanes; ++l) {
+      for (int c = 0; c < 4; ++c) {
+        planned.coord[c][l] = random_coord(rng);
+        planned.ddx[c][l] = random_derivative(rng);
+        planned.ddy[c][l] = random_derivative(rng);
+      }
+      planned.bias[l] = std::uniform_int_distribution<int>(0, 3)(rng) == 0
+                            ? static_cast<float>(std::uniform_int_distribution<int>(-2, 3)(rng))
+                            : std::uniform_real_distribution<float>(-2.0f, 3.0f)(rng);
+      planned.active[l] = std::uniform_int_distribution<int>(0, 3)(rng) != 0 ? 1u : 0u;
+    }
+    reference.coord = planned.coord, reference.ddx = planned.ddx, reference.ddy = planned.ddy;
+    reference.bias = planned.bias, reference.active = planned.active;
+    const bool derivs = round % 7 != 6, with_bias = round % 4 == 1, with_active = round % 2 == 0;
+
+    const smash::SamplePlan plan = smash::plan_sampler(*t.data, s);
+    smash::sample_planned(*t.data, plan, planned.args(derivs, with_bias, with_active));
+    smash::sample_reference(*t.data, s, reference.args(derivs, with_bias, with_active));
+    for (uint32_t l = 0; l < lanes; ++l) {
+      for (int c = 0; c < 4; ++c) {
+        ASSERT_EQ(std::bit_cast<uint32_t>(planned.out[c][l]), std::bit_cast<uint32_t>(reference.out[c][l]))
+            << "round " << round << " lane " << l << " channel " << c << ": coordinate (" << planned.coord[0][l]
+            << ", " << planned.coord[1][l] << ", " << planned.coord[2][l] << "), target "
+            << formats::texture_target_name(target) << ", " << t.width() << "x" << t.height() << "x" << t.depth()
+            << "x" << t.channels() << ", format " << static_cast<int>(format) << ", mip "
+            << static_cast<int>(s.mip);
+      }
+    }
+    compared += lanes;
+  }
+  EXPECT_GT(compared, 30000u);
+}
+
+// Texture::sample and bound texture units take the specialized sampler.
+TEST(TexturePlanned, TextureSampleAndBindingsUseIt) {
+  std::mt19937 rng(7);
+  Texture t = random_texture(rng, TextureTarget::Tex2D, TexelFormat::F32);
+  Sampler s = sampler(Filter::Linear, Wrap::Mirror, MipFilter::Linear);
+  s.wrap[1] = Wrap::Clamp;
+  Batch direct(64), bound(64), reference(64);
+  for (uint32_t l = 0; l < 64; ++l) {
+    for (int c = 0; c < 4; ++c) {
+      direct.coord[c][l] = random_coord(rng);
+      direct.ddx[c][l] = random_derivative(rng);
+      direct.ddy[c][l] = random_derivative(rng);
+    }
+  }
+  bound.coord = reference.coord = direct.coord;
+  bound.ddx = reference.ddx = direct.ddx;
+  bound.ddy = reference.ddy = direct.ddy;
+  t.sample(s, direct.args(true, false));
+  smash::TextureBindings units;
+  units.bind(3, t, s);
+  units.sample(3, TextureTarget::Tex2D, bound.args(true, false));
+  smash::sample_reference(*t.data, s, reference.args(true, false));
+  for (uint32_t l = 0; l < 64; ++l)
+    for (int c = 0; c < 4; ++c) {
+      EXPECT_EQ(std::bit_cast<uint32_t>(direct.out[c][l]), std::bit_cast<uint32_t>(reference.out[c][l])) << l;
+      EXPECT_EQ(std::bit_cast<uint32_t>(bound.out[c][l]), std::bit_cast<uint32_t>(reference.out[c][l])) << l;
+    }
+}
+
+}  // namespace
