@@ -1,9 +1,10 @@
-// bench_sampler [RUNS]: texture lookups per second of the specialized
+// bench_sampler [RUNS [FILTER]]: texture lookups per second of the specialized
 // sampler (plan_sampler, libsmash/src/texture/sample.cpp) and of the
 // reference sampler it replaced (sample_reference), measured in the same
 // run, for the samplers the scenes use and a few others. Each lookup is a
 // batch of 64 lanes of one 8x8 pixel block, with the quad derivatives a
-// fragment lookup has. A benchmark, not a test: it asserts nothing.
+// fragment lookup has. FILTER: only the lookups whose name contains it.
+// A benchmark, not a test: it asserts nothing.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -99,6 +100,7 @@ Texture make_texture(TextureTarget target, TexelFormat format, uint32_t channels
 
 int main(int argc, char** argv) {
   const int runs = argc > 1 ? std::max(1, std::atoi(argv[1])) : 7;
+  const std::string filter = argc > 2 ? argv[2] : "";
   std::printf("bench_sampler: %d runs, CPU %s, load average %s\n", runs, bench::cpu_model().c_str(),
               bench::load_average().c_str());
   struct Case {
@@ -127,6 +129,7 @@ int main(int argc, char** argv) {
   Lookups in;
   std::printf("%-46s %14s %14s %8s\n", "lookup", "reference M/s", "planned M/s", "ratio");
   for (const Case& c : cases) {
+    if (std::string(c.name).find(filter) == std::string::npos) continue;
     Texture t = make_texture(c.target, c.format, c.channels, c.size);
     Sampler s;
     s.mag = s.min = c.filter;

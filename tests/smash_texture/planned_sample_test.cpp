@@ -158,6 +158,35 @@ TEST(TexturePlanned, MatchesTheReferenceSamplerBitForBit) {
   EXPECT_GT(compared, 30000u);
 }
 
+// Levels of detail at a step of the level pick, where the specialized
+// log2's slack covers the step and the lane takes the exact fallback:
+// derivatives (a, a) give rho = sqrt(2) a (lambda = log2(a) + 1/2 within an
+// ulp: mip Nearest's step between two levels, decided by lambda's last
+// bit), and (2^j, 2^(j - q)) give lambda a hair above an integer (mip
+// Linear's step, where the blend weight has steps far finer than the slack).
+TEST(TexturePlanned, LevelsOfDetailAtAStepMatchTheReference) {
+  Texture square = Texture::create(TextureTarget::Tex2D, TexelFormat::F32, 1, 32, 32);
+  for (uint32_t y = 0; y < 32; ++y)
+    for (uint32_t x = 0; x < 32; ++x) square.set_texel(x, y, 0, {float(x * 32 + y) / 1024.0f, 0, 0, 0});
+  for (MipFilter mip : {MipFilter::Linear, MipFilter::Nearest}) {
+    const Sampler s = sampler(Filter::Linear, Wrap::Repeat, mip);
+    Batch planned(64), reference(64);
+    for (uint32_t l = 0; l < 64; ++l) {
+      const int j = -9 + static_cast<int>(l % 4), q = 8 + static_cast<int>(l / 8) % 8;
+      planned.coord[0][l] = 0.3f + 0.01f * static_cast<float>(l), planned.coord[1][l] = 0.7f;
+      planned.ddx[0][l] = std::ldexp(1.0f, j);
+      planned.ddx[1][l] = l % 8 < 4 ? std::ldexp(1.0f, j) : std::ldexp(l % 2 ? 1.0f : -1.0f, j - q);
+      planned.ddy[0][l] = 0.0f, planned.ddy[1][l] = 0.0f;
+    }
+    reference.coord = planned.coord, reference.ddx = planned.ddx, reference.ddy = planned.ddy;
+    smash::sample_planned(*square.data, smash::plan_sampler(*square.data, s), planned.args(true, false));
+    smash::sample_reference(*square.data, s, reference.args(true, false));
+    for (uint32_t l = 0; l < 64; ++l)
+      EXPECT_EQ(std::bit_cast<uint32_t>(planned.out[0][l]), std::bit_cast<uint32_t>(reference.out[0][l]))
+          << "lane " << l << ", mip " << static_cast<int>(mip);
+  }
+}
+
 // Texture::sample and bound texture units take the specialized sampler.
 TEST(TexturePlanned, TextureSampleAndBindingsUseIt) {
   std::mt19937 rng(7);

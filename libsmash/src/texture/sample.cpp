@@ -374,15 +374,15 @@ void sample_per_lane_impl(Texture::Data& data, const Sampler& smp, const LookupA
 // reference's reduction in double, lane by lane.
 //
 // log2 without libm. lambda = bias + log2(rho) comes from the exponent of
-// rho and a series for the log2 of its significand (error below 2^-43 +
-// 2^-48 |lambda| against the exact value, and so against libm's log2, whose
-// error is below an ulp). The levels and blend weight are picked at both
-// ends of that interval; when they agree, they are the reference's picks
-// (each is monotone in lambda or constant between its steps); when they do
-// not (lambda within the interval of a level step or of a rounding edge of
-// the float blend weight: a few lanes in 10^5), the lane takes the
-// reference's lod_lambda. A power of two rho has an exact log2 (its
-// integer exponent) and no interval.
+// rho, a table and a series for the log2 of its significand: within a slack
+// of 2^-43 + 2^-48 |lambda| of the reference's lambda (both are within a few
+// ulps of bias + the exact log2: libm's log2 is within an ulp). The levels
+// and blend weight are picked at both ends of that interval; when they
+// agree, they are the reference's picks (each is monotone in lambda between
+// the steps of the level pick); when they do not (lambda within the slack
+// of a level step or of a rounding edge of the float blend weight), the
+// lane takes the reference's lod_lambda. A power of two rho has an exact
+// log2 (its integer exponent) and no slack.
 
 constexpr int kFixBits = 38;
 constexpr int64_t kFixOne = int64_t(1) << kFixBits;
@@ -439,30 +439,36 @@ template <Wrap W, Filter Fl>
   return ax;
 }
 
-// log2(rho) for a positive normal finite rho: e + log2(m) with rho = m 2^e,
-// m in [sqrt(1/2), sqrt(2)), log2(m) = 2 atanh(t) / ln 2 with t = (m - 1) /
-// (m + 1), |t| < 0.1716, by its series to t^17 (the first term left out is
-// below 2 |t|^19 / (19 ln 2) < 6e-16). m - 1 is exact; t has a relative
-// error of at most 2 ulps and the sum a few ulps of its size (< 1/2): all
-// within the 2^-43 of the slack (above).
+// log2(rho) for a positive normal finite rho: rho = m 2^e with m in [1, 2),
+// m = c (1 + r) with c the centre of m's 1/128 of [1, 2) (a table of 1/c and
+// log2 c, made once with <cmath>), |r| < 2^-8, and log2(1 + r) by its
+// series to r^5 (the first term left out is below r^6 / (6 ln 2) < 1e-15).
+// The table's entries and r (from one rounded product) are within an ulp:
+// all within the 2^-43 of the slack (above).
+struct Log2Table {
+  double inv_centre[128], log2_centre[128];
+  Log2Table() {
+    for (int i = 0; i < 128; ++i) {
+      const double c = 1.0 + (i + 0.5) / 128.0;
+      inv_centre[i] = 1.0 / c;
+      log2_centre[i] = std::log2(c);
+    }
+  }
+};
+const Log2Table kLog2Table;
+
 inline double log2_normal(double rho) {
   const auto b = std::bit_cast<uint64_t>(rho);
-  int e = static_cast<int>(b >> 52) - 1023;
-  double m = std::bit_cast<double>((b & 0x000FFFFFFFFFFFFFull) | 0x3FF0000000000000ull);
-  if (m > 1.4142135623730951) m *= 0.5, ++e;
-  const double t = (m - 1.0) / (m + 1.0);
-  const double t2 = t * t;
-  constexpr double k2OverLn2 = 2.8853900817779268;  // 2 / ln 2
-  double p = k2OverLn2 / 17.0;
-  p = p * t2 + k2OverLn2 / 15.0;
-  p = p * t2 + k2OverLn2 / 13.0;
-  p = p * t2 + k2OverLn2 / 11.0;
-  p = p * t2 + k2OverLn2 / 9.0;
-  p = p * t2 + k2OverLn2 / 7.0;
-  p = p * t2 + k2OverLn2 / 5.0;
-  p = p * t2 + k2OverLn2 / 3.0;
-  p = p * t2 + k2OverLn2;
-  return static_cast<double>(e) + t * p;
+  const int e = static_cast<int>(b >> 52) - 1023;
+  const double m = std::bit_cast<double>((b & 0x000FFFFFFFFFFFFFull) | 0x3FF0000000000000ull);
+  const auto i = static_cast<size_t>((b >> 45) & 127);  // m's top 7 fraction bits
+  const double r = m * kLog2Table.inv_centre[i] - 1.0;
+  constexpr double kInvLn2 = 1.4426950408889634;  // 1 / ln 2
+  double p = r * (1.0 / 5.0) - 0.25;
+  p = p * r + 1.0 / 3.0;
+  p = p * r - 0.5;
+  p = p * r + 1.0;
+  return (static_cast<double>(e) + kLog2Table.log2_centre[i]) + r * p * kInvLn2;
 }
 
 // lambda (lod_lambda) within `slack` of the reference's.
@@ -479,8 +485,12 @@ template <int Dims>
     const auto b = std::bit_cast<uint64_t>(rho);
     const uint64_t exponent = (b >> 52) & 0x7FF;
     if (exponent != 0 && exponent != 0x7FF && (b >> 63) == 0) {
-      lam.value += log2_normal(rho);
-      if ((b & 0x000FFFFFFFFFFFFFull) != 0) lam.slack = 0x1p-43 + std::fabs(lam.value) * 0x1p-48;
+      if ((b & 0x000FFFFFFFFFFFFFull) == 0) {  // a power of two: its exponent
+        lam.value += static_cast<double>(static_cast<int>(exponent) - 1023);
+      } else {
+        lam.value += log2_normal(rho);
+        lam.slack = 0x1p-43 + std::fabs(lam.value) * 0x1p-48;
+      }
     } else if (rho == 0.0) {
       lam.value += -std::numeric_limits<double>::infinity();
     } else if (exponent == 0x7FF) {
