@@ -455,20 +455,26 @@ struct Log2Table {
     }
   }
 };
-const Log2Table kLog2Table;
+// Made on first use (a function-local static), so a lookup from any static
+// initializer finds it made.
+inline const Log2Table& log2_table() {
+  static const Log2Table table;
+  return table;
+}
 
 inline double log2_normal(double rho) {
   const auto b = std::bit_cast<uint64_t>(rho);
   const int e = static_cast<int>(b >> 52) - 1023;
   const double m = std::bit_cast<double>((b & 0x000FFFFFFFFFFFFFull) | 0x3FF0000000000000ull);
   const auto i = static_cast<size_t>((b >> 45) & 127);  // m's top 7 fraction bits
-  const double r = m * kLog2Table.inv_centre[i] - 1.0;
+  const Log2Table& table = log2_table();
+  const double r = m * table.inv_centre[i] - 1.0;
   constexpr double kInvLn2 = 1.4426950408889634;  // 1 / ln 2
   double p = r * (1.0 / 5.0) - 0.25;
   p = p * r + 1.0 / 3.0;
   p = p * r - 0.5;
   p = p * r + 1.0;
-  return (static_cast<double>(e) + kLog2Table.log2_centre[i]) + r * p * kInvLn2;
+  return (static_cast<double>(e) + table.log2_centre[i]) + r * p * kInvLn2;
 }
 
 // lambda (lod_lambda) within `slack` of the reference's.
