@@ -358,7 +358,9 @@ void sample_per_lane_impl(Texture::Data& data, const Sampler& smp, const LookupA
 // rules and order of operations, staged over blocks of kStageLanes lanes
 // like the staged path, each stage a function chosen by plan_sampler for the
 // static state (format, target, channels, filters, MIP filter, wrap of each
-// axis). Two changes of method, each proven to give the reference's bits:
+// axis; the stages are the last section of this file, and its linear 1D and
+// 2D u8 lookups run the staged path's stages with kPlanned). Two changes of
+// method, each proven to give the reference's bits:
 //
 // Wrap reduction in fixed point. A float x with 2^-15 <= |x| < 2^24 is a
 // multiple of 2^-38 (its last significand bit is worth at least 2^-38), so
@@ -800,8 +802,11 @@ void planned_staged(Texture::Data& data, const SamplePlan& plan, const LookupArg
   sample_staged_impl<Dims, C, true>(data, plan.sampler, args);
 }
 
-
 }  // namespace
+
+// ---------------------------------------------------------------------------
+// The specialized sampler's stages (SamplePlan) for every other lookup but
+// cube maps.
 
 // The state of one block of a planned lookup. Per active lane k (0..n): its
 // offset from `begin`, level, blend weight, filter; per lane j of the
