@@ -2,8 +2,10 @@
 // linear in screen space, helper lanes.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <numbers>
+#include <random>
 
 #include "raster_test_util.h"
 
@@ -223,6 +225,77 @@ TEST(RasterInterpolation, GeneralTrianglesMatchReference) {
                            win_vertex(W, H, 0.5, 20.0, {0, 1, 0, 0}, 0.2, 1.0),
                            win_vertex(W, H, 30.0, 39.5, {0, 0, 1, 0}, -0.2, 1.0)},
                           W, H, 1);
+}
+
+
+// Interpolation::Planes (every precision mode but reference) against the
+// exact rule, over random clip-space triangles (many crossing clip planes,
+// w from 0.1 to 4, varyings of magnitudes 1e-3 to 1e3): the same lanes, and
+// on every covered lane each varying and the depth within the bound of
+// formats/SPEC.md (section 12.1): |v' - v| <= ulp(max(|v|, |v'|)) +
+// 2^-48 M, with M = |v0| + |v1 - v0| + |v2 - v0| of the drawn triangle,
+// here bounded from the input vertices by max |v_i| + 2 (max v_i - min v_i)
+// (clipping makes convex combinations of them). A varying equal at the
+// three vertices stays bit-exact.
+TEST(RasterInterpolation, PlanesStayWithinTheStatedBoundOfExact) {
+  constexpr uint32_t W = 64, H = 64, kVaryings = 2, kTriangles = 600;
+  std::mt19937 rng(9182);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), wdist(0.1, 4.0), expo(-3.0, 3.0);
+  uint64_t live_lanes = 0, changed = 0;
+  double worst = 0;  // largest error as a fraction of the bound
+  for (uint32_t t = 0; t < kTriangles; ++t) {
+    Tri tri;
+    const double scale = std::pow(10.0, expo(rng));
+    const float constant = float(unit(rng) * scale);
+    for (Vertex& v : tri) {
+      for (uint32_t k = 0; k < kVaryings * 4; ++k) v.push_back(k == 3 ? constant : float(unit(rng) * scale));
+      const double w = wdist(rng);
+      v.push_back(float(1.5 * unit(rng) * w));
+      v.push_back(float(1.5 * unit(rng) * w));
+      v.push_back(float(1.2 * unit(rng) * w));
+      v.push_back(float(w));
+    }
+    RasterConfig planes;
+    planes.interpolation = smash::Interpolation::Planes;
+    const Output exact = render(W, H, kVaryings, {tri});
+    const Output fast = render(W, H, kVaryings, {tri}, CullMode::None, 64, planes);
+    ASSERT_EQ(exact.bad_lanes, 0u);
+    ASSERT_EQ(fast.bad_lanes, 0u);
+    ASSERT_EQ(exact.frags.size(), fast.frags.size()) << "triangle " << t;
+    double m[kVaryings * 4];
+    for (uint32_t k = 0; k < kVaryings * 4; ++k) {
+      const auto [lo, hi] = std::minmax({tri[0][k], tri[1][k], tri[2][k]});
+      m[k] = std::max(std::abs(lo), std::abs(hi)) + 2.0 * (double(hi) - double(lo));
+    }
+    auto bound = [](float a, float b, double mag) {
+      const float big = std::max(std::abs(a), std::abs(b));
+      return double(std::nextafter(big, INFINITY) - big) + 0x1p-48 * mag;
+    };
+    for (size_t i = 0; i < exact.frags.size(); ++i) {
+      const Frag &e = exact.frags[i], &f = fast.frags[i];
+      ASSERT_TRUE(e.x == f.x && e.y == f.y && e.live == f.live) << "triangle " << t << " lane " << i;
+      for (uint32_t k = 0; k < kVaryings * 4; ++k) ASSERT_TRUE(std::isfinite(f.values[k]));
+      if (!e.live) continue;  // helpers: extrapolated, the bound is for covered lanes
+      ++live_lanes;
+      if (!(e == f)) ++changed;
+      const double db = bound(e.depth, f.depth, 3.0);
+      EXPECT_LE(std::abs(double(e.depth) - double(f.depth)), db) << "triangle " << t << " lane " << i;
+      worst = std::max(worst, std::abs(double(e.depth) - double(f.depth)) / db);
+      for (uint32_t k = 0; k < kVaryings * 4; ++k) {
+        const float a = e.values[k], b = f.values[k];
+        if (k == 3) {
+          EXPECT_EQ(a, constant);
+          EXPECT_EQ(b, constant);
+        }
+        const double vb = bound(a, b, m[k]);
+        EXPECT_LE(std::abs(double(a) - double(b)), vb) << "triangle " << t << " lane " << i << " component " << k;
+        worst = std::max(worst, std::abs(double(a) - double(b)) / vb);
+      }
+    }
+  }
+  EXPECT_GT(live_lanes, 100000u);  // the triangles cover enough to mean something
+  std::printf("covered lanes %llu, of which %llu changed bits; largest error %.3f of the bound\n",
+              (unsigned long long)live_lanes, (unsigned long long)changed, worst);
 }
 
 }  // namespace

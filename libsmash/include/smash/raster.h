@@ -41,6 +41,16 @@ inline constexpr uint32_t kMaxFramebufferSize = 16384;
 
 enum class CullMode : uint8_t { None, Back, Front };
 
+// How a fragment's barycentrics are made from the triangle (formats/SPEC.md,
+// section 12, "Interpolation"). Exact: each divided by the doubled area and
+// normalized by a division per barycentric, in double (the reference
+// precision mode's rule). Planes: the per-triangle coefficients 1/(w_i A)
+// and (d_i - d_0)/A are set up once, and a fragment evaluates the planes of
+// 1/w and depth from its exact edge functions with one division (1/q) per
+// fragment, in double; the results differ from Exact's by the bound the
+// SPEC states (every other precision mode).
+enum class Interpolation : uint8_t { Exact, Planes };
+
 struct RasterConfig {
   uint32_t width = 0, height = 0;  // framebuffer size, at most 16384 each
   // Front faces are counter-clockwise on screen as the viewer sees it, that
@@ -71,6 +81,7 @@ struct RasterConfig {
   // lanes and their values are the same as with whole quads, in the same
   // order.
   bool whole_quads = true;
+  Interpolation interpolation = Interpolation::Exact;
 };
 
 // Fragments in 2x2 quads, structure-of-arrays. Lane 4q+i is pixel i of quad
@@ -133,11 +144,12 @@ class Rasterizer {
   // band_index >= band_count) or a scissor edge is odd.
   //
   // Per-pixel results are a pure function of the triangle and the pixel
-  // (never of batching or emission order): barycentrics are the exact int64
-  // edge functions at the pixel centre divided by the exact doubled area, in
-  // double; varyings are v0 + p1 (v1 - v0) + p2 (v2 - v0) with p_i the
-  // perspective-corrected barycentrics (b_i / w_i normalized), in double,
-  // rounded to float once. Depth uses the screen-space barycentrics.
+  // (never of batching or emission order): barycentrics come from the exact
+  // int64 edge functions at the pixel centre and the exact doubled area, in
+  // double, by the rule of `config.interpolation`; varyings are
+  // v0 + p1 (v1 - v0) + p2 (v2 - v0) with p_i the perspective-corrected
+  // barycentrics (b_i / w_i normalized), in double, rounded to float once.
+  // Depth uses the screen-space barycentrics.
   Rasterizer(const RasterConfig& config, uint32_t varyings, uint32_t batch_lanes, FragmentSink sink);
 
   // One triangle: each vertex is (varyings + 1) x 4 floats, register-major

@@ -563,6 +563,9 @@ class Context::Impl {
     // them the lanes shaded (and the statistics) do not depend on batching.
     rc.whole_quads = detail::needs_quads(level(1), textures);
     if (tracing) tracing->whole_quads = rc.whole_quads;
+    // The reference mode keeps the exact barycentrics; the others take the
+    // plane equations' one division per fragment (formats/SPEC.md, 12.1).
+    rc.interpolation = options.precision == Precision::Reference ? Interpolation::Exact : Interpolation::Planes;
     const auto vertex = [&](uint32_t v) { return shaded_vertices.vertex(v); };
     std::vector<RasterStats> raster_stats;
     detail::FragmentCounters fragment_counted;

@@ -16,6 +16,13 @@
 // formulas at their own pixel centre (extrapolation), with sum_j b_j / w_j
 // kept above min_j (1/w_j) / 256 so they stay finite beyond the vanishing
 // line of the triangle's plane.
+//
+// Interpolation::Planes (every precision mode but reference) sets up, per
+// triangle, k_i = (1/w_i) / area and the depth slopes (d_i - d0) / area;
+// per lane q = E0 k0 + E1 k1 + E2 k2 (the plane of 1/w in the basis of the
+// edge functions, from their exact integers), one division 1/q, and
+// p_i = E_i k_i / q: one division per lane instead of five, the same floor
+// on q, the same varying formula (so constant varyings stay exact).
 #include "smash/raster.h"
 
 #include <algorithm>
@@ -236,6 +243,10 @@ void Rasterizer::raster_triangle(uint32_t i0, uint32_t i1, uint32_t i2) {
   // Floor of sum_j b_j / w_j: it is >= min 1/w_j inside the triangle, but a
   // helper beyond the plane's vanishing line would divide by <= 0.
   const double q_floor = std::min({iw0, iw1, iw2}) * 0x1p-8;
+  // Interpolation::Planes: the planes' coefficients per edge function.
+  const bool planes = config_.interpolation == Interpolation::Planes;
+  const double k0 = iw0 / darea, k1 = iw1 / darea, k2 = iw2 / darea;
+  const double kd1 = d01 / darea, kd2 = d02 / darea;
   const double* va = &poly_[size_t(i0) * stride_];
   const double* vb = &poly_[size_t(i1) * stride_];
   const double* vc = &poly_[size_t(i2) * stride_];
@@ -298,18 +309,30 @@ void Rasterizer::raster_triangle(uint32_t i0, uint32_t i1, uint32_t i2) {
       }
       if (ncovered == 0) continue;
 
-      // Lane l's depth and perspective-corrected barycentrics.
+      // Lane l's depth and perspective-corrected barycentrics, by the
+      // configured rule.
       float depth[4];
       double r1[4], r2[4];
-      for (uint32_t l = 0; l < 4; ++l) {
-        const double b0 = double(e[0][l]) / darea;
-        const double b1 = double(e[1][l]) / darea;
-        const double b2 = double(e[2][l]) / darea;
-        depth[l] = float(std::clamp(d0 + b1 * d01 + b2 * d02, 0.0, 1.0));
-        const double p0 = b0 * iw0, p1 = b1 * iw1, p2 = b2 * iw2;
-        const double q = std::max(p0 + p1 + p2, q_floor);
-        r1[l] = p1 / q;
-        r2[l] = p2 / q;
+      if (planes) {
+        for (uint32_t l = 0; l < 4; ++l) {
+          const double e0l = double(e[0][l]), e1l = double(e[1][l]), e2l = double(e[2][l]);
+          depth[l] = float(std::clamp(d0 + e1l * kd1 + e2l * kd2, 0.0, 1.0));
+          const double p1 = e1l * k1, p2 = e2l * k2;
+          const double inv_q = 1.0 / std::max(e0l * k0 + p1 + p2, q_floor);
+          r1[l] = p1 * inv_q;
+          r2[l] = p2 * inv_q;
+        }
+      } else {
+        for (uint32_t l = 0; l < 4; ++l) {
+          const double b0 = double(e[0][l]) / darea;
+          const double b1 = double(e[1][l]) / darea;
+          const double b2 = double(e[2][l]) / darea;
+          depth[l] = float(std::clamp(d0 + b1 * d01 + b2 * d02, 0.0, 1.0));
+          const double p0 = b0 * iw0, p1 = b1 * iw1, p2 = b2 * iw2;
+          const double q = std::max(p0 + p1 + p2, q_floor);
+          r1[l] = p1 / q;
+          r2[l] = p2 / q;
+        }
       }
       const bool whole = config_.whole_quads;
       if (!whole && batch_.count + 4 > batch_.capacity) deliver();
