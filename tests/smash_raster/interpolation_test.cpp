@@ -1,6 +1,7 @@
 // Interpolation: perspective-correct varyings against ray casting, depth
 // linear in screen space, helper lanes.
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -236,7 +237,7 @@ TEST(RasterInterpolation, GeneralTrianglesMatchReference) {
 // 2^-48 M, with M = |v0| + |v1 - v0| + |v2 - v0| of the drawn triangle,
 // here bounded from the input vertices by max |v_i| + 2 (max v_i - min v_i)
 // (clipping makes convex combinations of them). A varying equal at the
-// three vertices stays bit-exact.
+// three vertices stays bit-exact (-0 becomes +0, as the formula gives).
 TEST(RasterInterpolation, PlanesStayWithinTheStatedBoundOfExact) {
   constexpr uint32_t W = 64, H = 64, kVaryings = 2, kTriangles = 600;
   std::mt19937 rng(9182);
@@ -248,7 +249,8 @@ TEST(RasterInterpolation, PlanesStayWithinTheStatedBoundOfExact) {
     const double scale = std::pow(10.0, expo(rng));
     const float constant = float(unit(rng) * scale);
     for (Vertex& v : tri) {
-      for (uint32_t k = 0; k < kVaryings * 4; ++k) v.push_back(k == 3 ? constant : float(unit(rng) * scale));
+      for (uint32_t k = 0; k < kVaryings * 4; ++k)
+        v.push_back(k == 3 ? constant : k == 7 ? -0.0f : float(unit(rng) * scale));
       const double w = wdist(rng);
       v.push_back(float(1.5 * unit(rng) * w));
       v.push_back(float(1.5 * unit(rng) * w));
@@ -283,9 +285,12 @@ TEST(RasterInterpolation, PlanesStayWithinTheStatedBoundOfExact) {
       worst = std::max(worst, std::abs(double(e.depth) - double(f.depth)) / db);
       for (uint32_t k = 0; k < kVaryings * 4; ++k) {
         const float a = e.values[k], b = f.values[k];
-        if (k == 3) {
-          EXPECT_EQ(a, constant);
-          EXPECT_EQ(b, constant);
+        if (k == 3 || k == 7) {
+          // v0 + r1 (v1 - v0) + r2 (v2 - v0) of a constant: the constant,
+          // but -0 + (+0) = +0.
+          const float expect = k == 3 ? constant : 0.0f;
+          EXPECT_EQ(std::bit_cast<uint32_t>(a), std::bit_cast<uint32_t>(expect));
+          EXPECT_EQ(std::bit_cast<uint32_t>(b), std::bit_cast<uint32_t>(expect));
         }
         const double vb = bound(a, b, m[k]);
         EXPECT_LE(std::abs(double(a) - double(b)), vb) << "triangle " << t << " lane " << i << " component " << k;

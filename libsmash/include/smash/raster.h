@@ -185,6 +185,14 @@ class Rasterizer {
   std::vector<int64_t> fx_, fy_;
   std::vector<double> inv_w_, depth_;
   std::vector<double> dvb_, dvc_;  // per triangle: varyings of vertex 1 and 2 minus vertex 0
+  // Per triangle: the varying components that differ between its vertices,
+  // and those equal at all three with their value.
+  struct Flat {
+    uint32_t component;
+    float value;
+  };
+  std::vector<uint32_t> varying_;
+  std::vector<Flat> flat_;
 };
 
 // Primitive assembly: the triangles of a vertex sequence in a mode, as index

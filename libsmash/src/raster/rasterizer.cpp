@@ -122,6 +122,8 @@ Rasterizer::Rasterizer(const RasterConfig& config, uint32_t varyings, uint32_t b
   depth_.assign(raster::kMaxClipVertices, 0.0);
   dvb_.assign(size_t(varyings) * 4, 0.0);
   dvc_.assign(size_t(varyings) * 4, 0.0);
+  varying_.reserve(size_t(varyings) * 4);
+  flat_.reserve(size_t(varyings) * 4);
 }
 
 void Rasterizer::triangle(std::span<const float> v0, std::span<const float> v1, std::span<const float> v2) {
@@ -253,9 +255,20 @@ void Rasterizer::raster_triangle(uint32_t i0, uint32_t i1, uint32_t i2) {
   const uint32_t comps = varyings_ * 4;
   // The varyings' differences to vertex 0, once per triangle (the same
   // double operations the per-lane formula would repeat).
+  // A component equal at the three vertices (the (0, 0, 0, 1) a vertex
+  // output of fewer than 4 components unpacks to, a constant colour) is
+  // written as that value without the per-lane formula: with r1, r2 finite
+  // (q >= q_floor > 0), a + r1 (+-0) + r2 (+-0) is a, except that a = -0
+  // gives +0, so -0 takes the formula. Bit for bit what the formula gives.
+  varying_.clear();
+  flat_.clear();
   for (uint32_t k = 0; k < comps; ++k) {
     dvb_[k] = vb[k] - va[k];
     dvc_[k] = vc[k] - va[k];
+    if (dvb_[k] == 0 && dvc_[k] == 0 && !(va[k] == 0 && std::signbit(va[k])))
+      flat_.push_back({k, float(va[k])});
+    else
+      varying_.push_back(k);
   }
 
   // Edge functions step exactly in int64 from quad to quad (one pixel is
@@ -350,10 +363,11 @@ void Rasterizer::raster_triangle(uint32_t i0, uint32_t i1, uint32_t i2) {
           batch_.live[base + l] = covered[l] ? 1 : 0;
           batch_.depth[base + l] = depth[l];
         }
-        for (uint32_t k = 0; k < comps; ++k) {
+        for (uint32_t k : varying_) {
           const double a = va[k], db = dvb_[k], dc = dvc_[k];
           for (uint32_t l = 0; l < 4; ++l) out[size_t(k) * cap + l] = float(a + r1[l] * db + r2[l] * dc);
         }
+        for (const Flat& f : flat_) std::fill_n(out + size_t(f.component) * cap, 4, f.value);
       } else {
         // Only the covered lanes, each at the next free lane (the same
         // values: a lane's results do not depend on where it is stored).
@@ -364,8 +378,8 @@ void Rasterizer::raster_triangle(uint32_t i0, uint32_t i1, uint32_t i2) {
           batch_.y[base + j] = uint16_t(py);
           batch_.live[base + j] = 1;
           batch_.depth[base + j] = depth[l];
-          for (uint32_t k = 0; k < comps; ++k)
-            out[size_t(k) * cap + j] = float(va[k] + r1[l] * dvb_[k] + r2[l] * dvc_[k]);
+          for (uint32_t k : varying_) out[size_t(k) * cap + j] = float(va[k] + r1[l] * dvb_[k] + r2[l] * dvc_[k]);
+          for (const Flat& f : flat_) out[size_t(f.component) * cap + j] = f.value;
           ++j;
         }
       }
