@@ -42,7 +42,7 @@ inline constexpr uint32_t kMaxFramebufferSize = 16384;
 enum class CullMode : uint8_t { None, Back, Front };
 
 // How a fragment's barycentrics are made from the triangle (formats/SPEC.md,
-// section 12, "Interpolation"). Exact: each divided by the doubled area and
+// 12.1, "Interpolation"). Exact: each divided by the doubled area and
 // normalized by a division per barycentric, in double (the reference
 // precision mode's rule). Planes: the per-triangle coefficients 1/(w_i A)
 // and (d_i - d_0)/A are set up once, and a fragment evaluates the planes of
