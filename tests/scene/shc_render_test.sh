@@ -169,8 +169,21 @@ fails_with "--budget draw_instructions" "ran more lane-instructions than the dra
   "$shc" render "$work/julia_scene.json" -o "$work/bad.png" --size 256x256 --set julia_c=-1,0 --set julia_max_iter=60000 \
   --budget draw_instructions=100000000
 rm -f "$work/bad.png"
-timeout --preserve-status -s INT 1 "$shc" render "$work/julia_scene.json" -o "$work/bad.png" --size 2048x2048 \
-  --set julia_c=-1,0 --set julia_max_iter=60000 >"$work/out.txt" 2>"$work/err.txt"
+"$shc" render "$work/julia_scene.json" -o "$work/bad.png" --size 2048x2048 \
+  --set julia_c=-1,0 --set julia_max_iter=60000 >"$work/out.txt" 2>"$work/err.txt" &
+pid=$!
+# The signal goes once shc has installed its SIGINT handler (bit 2 of
+# SigCgt in /proc/PID/status), not after a fixed time: under load, start-up
+# (the dynamic loader) can outlast any fixed delay, and the default action
+# would end the process with 130 but no message.
+for _ in $(seq 1200); do
+  mask=$(awk '/^SigCgt:/ {print $2}' "/proc/$pid/status" 2>/dev/null) || break
+  [ -z "$mask" ] && break
+  (( (16#$mask >> 1) & 1 )) && break
+  sleep 0.05
+done
+kill -INT "$pid" 2>/dev/null
+wait "$pid"
 rc=$?
 if [ $rc -eq 130 ] && grep -q "interrupted (Ctrl-C); no image written" "$work/err.txt" && [ ! -e "$work/bad.png" ]; then
   passed=$((passed + 1))
