@@ -860,8 +860,8 @@ int main(int argc, char** argv) {
       s.width = s.height = size;
       for (uint32_t threads : opt.threads) {
         std::fprintf(stderr, "%s %ux%u, %u thread(s): ", ps.name.c_str(), size, size, threads);
-        // Our variants: the interpreter, and the native engine in accurate
-        // and fast (when the artifact's native code is in the cache).
+        // Our variants: the interpreter and the native engine (when the
+        // artifact's native code is in the cache), each in accurate and fast.
         struct Variant {
           std::string name;
           std::unique_ptr<Ours> ours;
@@ -876,6 +876,8 @@ int main(int argc, char** argv) {
         } catch (const smash::EngineUnavailable& e) {
           std::printf("no native rows for %s: %s\n", ps.name.c_str(), e.what());
         }
+        variants.push_back({"ours interp fast",
+                            std::make_unique<Ours>(s, threads, smash::EngineKind::Interpreter, smash::Precision::Fast), {}});
         std::optional<JuliaLoop> loop;
         if (ps.full_screen) loop.emplace(s);
         std::vector<double> t_soft, t_llvm, t_loop;
@@ -917,7 +919,7 @@ int main(int argc, char** argv) {
         if (!llvm_error.empty()) std::printf("llvmpipe unavailable for %s: %s\n", ps.name.c_str(), llvm_error.c_str());
         // The ratio column compares our default path: native code where it
         // exists (accurate), else the interpreter.
-        const Variant& main_variant = variants.size() > 1 ? variants[1] : variants[0];
+        const Variant& main_variant = variants.size() > 2 ? variants[1] : variants[0];
         const double ours_ms = median(main_variant.t);
         Image img_ours = main_variant.ours->image();
         auto add = [&](const std::string& name, const std::vector<double>& t, const std::optional<Image>& im) {

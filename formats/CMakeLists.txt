@@ -11,6 +11,7 @@ add_library(formats
   src/file_io.cpp
   src/limits.cpp
   src/math/transcendental.cpp
+  src/math/fma.cpp
   src/math/noise.cpp
   src/math/half.cpp
   src/math/fp_env.cpp

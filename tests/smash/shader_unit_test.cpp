@@ -139,7 +139,7 @@ TEST(Transcendentals, Nrm3WithinTolerance) {
   }
 }
 
-TEST(Precision, HalfRoundsWrittenValuesFastFlushesDenormals) {
+TEST(Precision, HalfRoundsWrittenValuesFastKeepsDenormals) {
   formats::Module m = load(vertex_text(kConsts, "  MOV o0.x, c5.x\n  MUL o0.y, c6.x, c6.x\n  ADD o0.z, c5.x, c5.x"));
   auto get = [&](Precision p) {
     smash::ShaderUnit unit(m, 0, "p", p);
@@ -154,20 +154,20 @@ TEST(Precision, HalfRoundsWrittenValuesFastFlushesDenormals) {
   EXPECT_EQ(acc[1], 1e-20f * 1e-20f);  // a float denormal
   EXPECT_NE(acc[1], 0.0f);
   EXPECT_EQ(ref[1], static_cast<float>(double(1e-20f) * double(1e-20f)));
-  EXPECT_EQ(fast[1], 0.0f);
+  EXPECT_EQ(fast[1], acc[1]);  // fast keeps subnormals (SPEC 7.1)
   EXPECT_EQ(half[1], 0.0f);  // below the smallest half subnormal
   EXPECT_EQ(acc[2], 0.1f + 0.1f);
   EXPECT_EQ(half[2], formats::math::round_to_half(0.1f + 0.1f));
 }
 
-TEST(Precision, InlineFlushMatchesMathLibrary) {
+// Fast loads and stores as accurate does: a subnormal input is copied as
+// it is, sign and all (SPEC 7.1).
+TEST(Precision, FastLoadsSubnormalsAsTheyAre) {
   for (float x : {0.0f, -0.0f, 1e-40f, -1e-40f, 1.17549435e-38f, 1.0f, -3.5f}) {
-    float y = formats::math::flush_denormal(x);
     formats::Module m = load(vertex_text(kConsts, "  MOV o0, i0"));
     smash::ShaderUnit unit(m, 0, "f", Precision::Fast);
     float got = run(unit, m, {{{x, 0, 0, 0}, {}, {}}})[0][0][0];
-    EXPECT_EQ(std::signbit(got), std::signbit(y));
-    EXPECT_EQ(got, y);
+    EXPECT_EQ(std::bit_cast<uint32_t>(got), std::bit_cast<uint32_t>(x));
   }
 }
 

@@ -5,8 +5,8 @@
 // i2" on a smash::ShaderUnit in that mode over two sets of lanes:
 //
 // - random inputs of both signs over the domain (fixed seeds): the exact
-//   value of SPEC's formula on the inputs the machine saw (flushed in Fast,
-//   rounded to binary16 in Half) is computed with MPFR at 256 bits, and the
+//   value of SPEC's formula on the inputs the machine saw (rounded to
+//   binary16 in Half) is computed with MPFR at 256 bits, and the
 //   error of every result component is measured: in ULP of the mode's
 //   result format (binary32; binary16 in Half, whose ULP is 2^(e-10), 2^-24
 //   below 2^-14); for MAD, LRP, XPD and the dot products in ULP of the sum of
@@ -23,8 +23,8 @@
 // The opcodes whose result SPEC defines operation by operation (ADD, MUL,
 // MAD, DP*, XPD, LRP, FRC) are in addition checked bit for bit, on every
 // lane and component, against that formula evaluated here in the mode's
-// arithmetic (binary64 rounded once in reference, binary32, binary32 with
-// flushed loads and stores in fast, binary32 between binary16 loads and
+// arithmetic (binary64 rounded once in reference, binary32 in accurate,
+// binary32 with MAD fused in fast, binary32 between binary16 loads and
 // stores in half). Scalar and dot results must be the same bits in every
 // component. The test fails when a measured error exceeds the row's bound.
 // With SH_OPCODE_TABLE=path it writes the rows as tab-separated values (op,
@@ -113,7 +113,7 @@ int arity_of(const std::string& op) {
 }
 // SPEC defines these operation by operation (7.2): checked bit for bit.
 // NRM3 too: a / sqrt(squared length), in fast a * rsqrt with fast's rsqrt
-// (1 / sqrt in float, flushed).
+// (1 / sqrt in float).
 bool defined_by_formula(const std::string& op) { return shape_of(op) != Shape::Scalar; }
 
 // ------------------------------------------------------------------ exact values (MPFR)
@@ -262,8 +262,6 @@ double abs_error(float got, mpfr_srcptr e) {
   return mpfr_get_d(d.v, MPFR_RNDU);
 }
 
-float ftz(float x) { return std::fabs(x) < FLT_MIN ? std::copysign(0.0f, x) : x; }
-Vec4 ftz4(const Vec4& v) { return Vec4{ftz(v[0]), ftz(v[1]), ftz(v[2]), ftz(v[3])}; }
 // Half registers hold binary16 values (SPEC 7.1): inputs are rounded as they
 // are loaded, so the sweep measures each opcode on the operands it really sees.
 Vec4 half4(const Vec4& v) {
@@ -272,7 +270,6 @@ Vec4 half4(const Vec4& v) {
 }
 // The operands as `mode` loads them (SPEC 7.1).
 Sample loaded(const Sample& s, Precision mode) {
-  if (mode == Precision::Fast) return {ftz4(s.a), ftz4(s.b), ftz4(s.c)};
   if (mode == Precision::Half) return {half4(s.a), half4(s.b), half4(s.c)};
   return s;
 }
@@ -320,15 +317,16 @@ template <class T> T formula(const std::string& op, const Sample& s, int k) {
 }
 float formula_in_mode(const std::string& op, const Sample& in, int k, Precision mode) {
   if (mode == Precision::Reference) return float(formula<double>(op, in, k));
-  if (op == "NRM3" && mode == Precision::Fast && k < 3) {  // fast: a.k * (1 / sqrt(d)), each flushed
+  if (op == "NRM3" && mode == Precision::Fast && k < 3) {  // fast: a.k * (1 / sqrt(d))
     float d = in.a[0] * in.a[0];
     const float y = in.a[1] * in.a[1], z = in.a[2] * in.a[2];
     d = d + y;
-    d = ftz(d + z);
-    return ftz(in.a[size_t(k)] * ftz(1.0f / std::sqrt(d)));
+    d = d + z;
+    return in.a[size_t(k)] * (1.0f / std::sqrt(d));
   }
+  // fast: MAD fused, one rounding (SPEC 7.2).
+  if (op == "MAD" && mode == Precision::Fast) return std::fma(in.a[size_t(k)], in.b[size_t(k)], in.c[size_t(k)]);
   const float r = formula<float>(op, in, k);
-  if (mode == Precision::Fast) return ftz(r);
   if (mode == Precision::Half) return formats::math::round_to_half(r);
   return r;
 }
@@ -541,7 +539,7 @@ Result measure(const Row& row, uint64_t seed) {
       b.in(2, c, l) = s[l].c[c];
     }
   unit.run(b, m.constants);
-  const bool half = row.mode == Precision::Half, fast = row.mode == Precision::Fast;
+  const bool half = row.mode == Precision::Half;
   const bool by_formula = defined_by_formula(op);
   Result res;
   res.specials = sp.size();
@@ -577,13 +575,10 @@ Result measure(const Row& row, uint64_t seed) {
       double err;
       if (row.metric == Metric::Abs) err = abs_error(got, e.v);
       else err = ulp_error(got, e.v, row.metric == Metric::UlpSum ? mag.v : e.v, half);
-      // Flushed below FLT_MIN: exact, if the sign is kept.
-      const bool flushed = fast && got == 0.0f && mpfr_number_p(e.v) && (mpfr_zero_p(e.v) || mpfr_get_exp(e.v) <= -126);
-      if (flushed) err = 0.0;
       if (special) {
         // The class: NaN, infinities (via the error), a zero's sign.
         const bool zero_sign_wrong = got == 0.0f && mpfr_number_p(e.v) && !mpfr_nan_p(e.v) &&
-                                     (mpfr_zero_p(e.v) || flushed) && std::signbit(got) != (mpfr_signbit(e.v) != 0);
+                                     mpfr_zero_p(e.v) && std::signbit(got) != (mpfr_signbit(e.v) != 0);
         const bool class_wrong = (std::isnan(got) != (mpfr_nan_p(e.v) != 0)) ||
                                  (mpfr_inf_p(e.v) && !(std::isinf(got) && std::signbit(got) == (mpfr_signbit(e.v) != 0)));
         const bool bounded = row.special_in_domain == nullptr || row.special_in_domain(in.a[0]);
@@ -669,7 +664,7 @@ void sweep_op(const char* op) {
 }  // namespace
 
 // The exact opcodes: the machine's result is the formula's, bit for bit
-// (binary16-rounded in Half, flushed in Fast; NaN matches any NaN), in every
+// (binary16-rounded in Half; NaN matches any NaN), in every
 // component, on random inputs with |x| in [2^-60, 2^60), random signs, a
 // share of +-0 and equal operands, and the special inputs.
 TEST(OpcodeSweep, Exact) {
@@ -717,7 +712,6 @@ TEST(OpcodeSweep, Exact) {
           else if (op == "SEQ") want = x == y ? 1.0f : 0.0f;
           else if (op == "SNE") want = x != y ? 1.0f : 0.0f;
           if (p == H) want = formats::math::round_to_half(want);
-          if (p == F) want = ftz(want);
           const float got = b.out(0, k, l);
           if (std::bit_cast<uint32_t>(got) != std::bit_cast<uint32_t>(want) && !(std::isnan(got) && std::isnan(want))) {
             if (bad++ == 0) first_bad = s[l];

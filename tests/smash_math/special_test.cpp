@@ -105,11 +105,13 @@ TEST(Special, Exp2) {
   EXPECT_TRUE(std::isfinite(sm::exp2_accurate(127.99f)));
   EXPECT_TRUE(std::isfinite(sm::exp2_fast(127.99f)));
   EXPECT_TRUE(std::isfinite(sm::exp2_accurate(std::nextafter(128.0f, 0.0f))));
-  // Below FLT_MIN accurate keeps denormals, fast flushes them.
-  EXPECT_TRUE(same(sm::exp2_accurate(-149.0f), kDenorm));
-  EXPECT_TRUE(same(sm::exp2_accurate(-140.0f), 0x1p-140f));
-  EXPECT_TRUE(same(sm::exp2_fast(-140.0f), 0.0f));
-  EXPECT_TRUE(same(sm::exp2_fast(-149.0f), 0.0f));
+  // Below FLT_MIN both keep denormals (fast too since it stopped flushing,
+  // SPEC 7.1): 2^-140 and 2^-149 are exact subnormals.
+  for (const F1 f : {kExp2.acc, kExp2.fast}) {
+    EXPECT_TRUE(same(f(-149.0f), kDenorm));
+    EXPECT_TRUE(same(f(-140.0f), 0x1p-140f));
+    EXPECT_TRUE(same(f(-130.0f), 0x1p-130f));
+  }
 }
 
 TEST(Special, Log2) {
@@ -124,8 +126,9 @@ TEST(Special, Log2) {
   check(kLog2, 0x1p-126f, -126.0f);
   check(kLog2, 0x1p127f, 127.0f);
   EXPECT_TRUE(same(sm::log2_accurate(kDenorm), -149.0f));
-  EXPECT_TRUE(same(sm::log2_fast(kDenorm), -kInf));  // flushed to 0
-  EXPECT_TRUE(same(sm::log2_fast(-kDenorm), -kInf));  // flushed to -0
+  EXPECT_TRUE(same(sm::log2_fast(kDenorm), -149.0f));  // a subnormal is a number, not 0
+  EXPECT_TRUE(same(sm::log2_fast(0x1p-140f), -140.0f));
+  EXPECT_TRUE(std::isnan(sm::log2_fast(-kDenorm)));
 }
 
 TEST(Special, Pow) {
@@ -188,7 +191,7 @@ TEST(Special, Pow) {
   check(kPow, -10.0f, 39.0f, -kInf);
   EXPECT_TRUE(std::isfinite(sm::pow_accurate(2.0f, 127.99f)));
   EXPECT_TRUE(same(sm::pow_accurate(2.0f, -149.0f), kDenorm));
-  EXPECT_TRUE(same(sm::pow_fast(2.0f, -149.0f), 0.0f));
+  EXPECT_TRUE(same(sm::pow_fast(2.0f, -149.0f), kDenorm));
 }
 
 TEST(Special, SinCos) {
@@ -202,8 +205,8 @@ TEST(Special, SinCos) {
   check(kCos, 0.0f, 1.0f);
   check(kCos, -0.0f, 1.0f);
   EXPECT_TRUE(same(sm::sin_accurate(kDenorm), kDenorm));
-  EXPECT_TRUE(same(sm::sin_fast(kDenorm), 0.0f));
-  EXPECT_TRUE(same(sm::sin_fast(-kDenorm), -0.0f));
+  EXPECT_TRUE(same(sm::sin_fast(kDenorm), kDenorm));
+  EXPECT_TRUE(same(sm::sin_fast(-kDenorm), -kDenorm));
   for (float x : {1e10f, -1e20f, FLT_MAX, -FLT_MAX}) {
     for (const Modes1* f : {&kSin, &kCos}) {
       EXPECT_LE(std::fabs(f->acc(x)), 1.0f);
@@ -212,39 +215,12 @@ TEST(Special, SinCos) {
   }
 }
 
-// The flush against its definition (|x| < FLT_MIN gives a zero of x's
-// sign), on every 97th bit pattern and every pattern near the boundaries.
-TEST(Special, FlushDenormalMatchesItsDefinition) {
-  auto check = [](uint32_t b) {
-    const float x = std::bit_cast<float>(b);
-    const float want = std::fabs(x) < FLT_MIN ? std::copysign(0.0f, x) : x;
-    const float got = sm::flush_denormal(x);
-    if (std::bit_cast<uint32_t>(got) != std::bit_cast<uint32_t>(want) && !(std::isnan(x) && std::isnan(got))) {
-      ADD_FAILURE() << std::hex << b;
-      return false;
-    }
-    return true;
-  };
-  for (uint64_t b = 0; b <= 0xffffffffu; b += 97)
-    if (!check(uint32_t(b))) return;
-  for (uint32_t edge : {0x00000000u, 0x00800000u, 0x7f800000u, 0x80000000u, 0x80800000u, 0xff800000u})
-    for (uint32_t d = 0; d < 4096; ++d) {
-      if (!check(edge + d) || !check(edge - d)) return;
-    }
-}
-
-TEST(Special, FlushDenormal) {
-  EXPECT_TRUE(same(sm::flush_denormal(kDenorm), 0.0f));
-  EXPECT_TRUE(same(sm::flush_denormal(-kDenorm), -0.0f));
-  EXPECT_TRUE(same(sm::flush_denormal(std::bit_cast<float>(0x807fffffu)), -0.0f));
-  EXPECT_TRUE(same(sm::flush_denormal(FLT_MIN), FLT_MIN));
-  EXPECT_TRUE(same(sm::flush_denormal(-FLT_MIN), -FLT_MIN));
-  EXPECT_TRUE(same(sm::flush_denormal(1.5f), 1.5f));
-  EXPECT_TRUE(same(sm::flush_denormal(kInf), kInf));
-  EXPECT_TRUE(std::isnan(sm::flush_denormal(kNaN)));
+// Fast keeps subnormals as accurate does (SPEC 7.1, since it stopped
+// flushing them): the IEEE results, checked against the exact values.
+TEST(Special, FastKeepsSubnormals) {
   EXPECT_TRUE(same(sm::rcp_fast(kDenorm), kInf));
-  EXPECT_TRUE(same(sm::rcp_fast(0x1p127f), 0.0f));  // 2^-127 is denormal: flushed
+  EXPECT_TRUE(same(sm::rcp_fast(0x1p127f), 0x1p-127f));
   EXPECT_TRUE(same(sm::rcp_accurate(0x1p127f), 0x1p-127f));
-  EXPECT_TRUE(same(sm::sqrt_fast(kDenorm), 0.0f));
-  EXPECT_TRUE(same(sm::rsqrt_fast(kDenorm), kInf));
+  EXPECT_TRUE(same(sm::sqrt_fast(0x1p-140f), 0x1p-70f));
+  EXPECT_TRUE(same(sm::rsqrt_fast(0x1p-140f), 0x1p70f));
 }

@@ -187,8 +187,6 @@ double abs_error(float got, mpfr_srcptr e) {
   return mpfr_get_d(d.v, MPFR_RNDU);
 }
 
-float ftz(float x) { return std::fabs(x) < FLT_MIN ? std::copysign(0.0f, x) : x; }
-bool is_denormal(float x) { return x != 0.0f && std::fabs(x) < FLT_MIN; }
 
 // ------------------------------------------------------------------ samples
 std::int64_t ord(float x) {
@@ -298,27 +296,7 @@ void measure_row(std::size_t row, float x, float y, mpfr_srcptr exact_at_x) {
   const float got = evaluate(b.fn, b.mode, x, y);
   if (b.fn == Fn::Rsqrt && x == 0.0f && std::signbit(x)) return;  // normative -inf (MPFR: +inf)
   mpfr_srcptr e = exact_at_x;
-  Mp flushed;
-  if (b.mode == Mode::Fast && (is_denormal(x) || is_denormal(y))) {
-    reference(b.fn, ftz(x), ftz(y), flushed.v);  // fast mode sees the flushed input
-    e = flushed.v;
-  }
-  double err = 0.0;
-  if (b.metric == Metric::Abs) {
-    err = abs_error(got, e);
-  } else {
-    err = ulp_error(got, e);
-    if (b.mode == Mode::Fast) {
-      const bool tiny = mpfr_zero_p(e) || (mpfr_number_p(e) && mpfr_cmpabs_ui(e, 0) > 0 &&
-                                           mpfr_get_exp(e) <= -126);  // |e| < FLT_MIN
-      if (is_denormal(got)) {
-        err = kHuge;  // fast mode must flush results
-      } else if (got == 0.0f) {
-        // Flushed: fine below FLT_MIN; above it, charge the distance to FLT_MIN plus 1.
-        err = tiny ? 0.0 : ulp_error(mpfr_sgn(e) < 0 ? -FLT_MIN : FLT_MIN, e) + 1.0;
-      }
-    }
-  }
+  const double err = b.metric == Metric::Abs ? abs_error(got, e) : ulp_error(got, e);
   record(row, err, x, y, got, e);
 }
 

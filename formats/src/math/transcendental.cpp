@@ -23,8 +23,9 @@
 //     of 2/pi chosen at bit offset e, integer arithmetic. The reduced
 //     argument has a relative error of about 2^-52 for every float, so sin
 //     and cos are within 0.5 + 2^-20 ULP over the whole float range.
-// Fast mode computes in float with short polynomials and flushes denormal
-// inputs and results to zero (keeping the sign). Bounds: docs/precision.md.
+// Fast mode computes in float with short polynomials (inline, in
+// formats/semantics/fast_math.h; sin and cos of |x| > 4096 here). Bounds:
+// docs/precision.md.
 #include "formats/semantics/math.h"
 
 #include <bit>
@@ -65,23 +66,13 @@ inline bool sign_bit(float x) { return (bits_of(x) >> 31) != 0; }
 inline float abs_f(float x) { return float_of(bits_of(x) & 0x7fffffffu); }
 inline float neg_if(bool neg, float v) { return neg ? -v : v; }
 
-// Round to nearest integer (ties to even).
-inline float round_f(float t) {  // |t| < 2^22
-  constexpr float kMagic = 0x1.8p23f;
-  return (t + kMagic) - kMagic;
-}
-
 // ---------------------------------------------------------------- masks
 // The batch forms compute every lane and choose results with bit masks
-// (all ones where a condition holds): GCC vectorizes a blend of bits, not a
-// select whose arm is an FP operation (it may trap, so it is not
-// speculated).
-TM_INLINE u32 mask_of(bool c) { return 0u - static_cast<u32>(c); }
-TM_INLINE u32 blend(u32 m, u32 a, u32 b) { return (a & m) | (b & ~m); }
-TM_INLINE u64 blend(u64 m, u64 a, u64 b) { return (a & m) | (b & ~m); }
-
-constexpr u32 kOneBits = 0x3f800000u, kInfBits = 0x7f800000u;
-constexpr u32 kNaNBits = std::bit_cast<u32>(kNaN);
+// (formats/semantics/fast_math.h's helpers, shared with the fast functions).
+using detail::blend;
+using detail::kInfBits;
+using detail::kNaNBits;
+using detail::mask_of;
 
 // ---------------------------------------------------------------- exp2
 // Taylor coefficients ln2^k / k!, computed at compile time in double.
@@ -220,116 +211,9 @@ TM_INLINE double cos_kernel(double r) {
 }
 
 // ---------------------------------------------------------------- pow
-// The special cases of C pow (ISO C Annex F.10.4.4), shared by both modes.
-struct PowCase {
-  u32 special;  // all ones where the result is `value`, not |x|^y
-  u32 value;    // the special result
-  u32 sign;     // the sign bit of the result where it is +-|x|^y
-};
-TM_INLINE PowCase pow_case(float x, float y) {
-  const u32 xb = bits_of(x), yb = bits_of(y);
-  // |x| and |y| as integers order like the floats, NaN above inf.
-  const i32 axb = static_cast<i32>(xb & 0x7fffffffu), ayb = static_cast<i32>(yb & 0x7fffffffu);
-  // Whether y is an integer and odd: |y| >= 2^24 is an even integer (as are
-  // inf and NaN here, whose results do not use it); below, the conversion is
-  // in range and exact for integers.
-  // (The mask comes from the bits: GCC would make ay < 2^24 a branch
-  // around the conversions, which does not vectorize.)
-  const u32 small = detail::top_bit_mask(static_cast<u32>(ayb) - bits_of(0x1p24f));
-  const float ay_small = float_of(static_cast<u32>(ayb) & small);
-  const i32 iy = static_cast<i32>(ay_small);
-  const u32 integer = mask_of(static_cast<float>(iy) == ay_small);
-  const u32 sign = xb & 0x80000000u & integer & (0u - static_cast<u32>(iy & 1));  // x < 0, y odd
-  // y > 0 where it is used (y is neither 0 nor NaN there).
-  const u32 y_pos = mask_of((yb >> 31) == 0);
-  // From the lowest priority up, each case overriding those before.
-  u32 special = mask_of((xb >> 31) != 0) & ~integer;  // x < 0, y not an integer
-  u32 value = kNaNBits;
-  const u32 x_inf = mask_of(axb == 0x7f800000);
-  value = blend(x_inf, blend(y_pos, kInfBits, 0u) ^ sign, value);
-  const u32 x_zero = mask_of(axb == 0);
-  value = blend(x_zero, blend(y_pos, 0u, kInfBits) ^ sign, value);
-  const u32 y_inf = mask_of(ayb == 0x7f800000);
-  const u32 grows = mask_of((axb > 0x3f800000) == ((yb >> 31) == 0));  // |x| > 1 and y = +inf, or < 1 and -inf
-  value = blend(y_inf, blend(mask_of(axb == 0x3f800000), kOneBits, blend(grows, kInfBits, 0u)), value);
-  const u32 nan = mask_of((axb > 0x7f800000) | (ayb > 0x7f800000));
-  value = blend(nan, kNaNBits, value);
-  const u32 one = mask_of((xb == kOneBits) | (ayb == 0));  // even for NaN
-  value = blend(one, kOneBits, value);
-  special |= x_inf | x_zero | y_inf | nan | one;
-  return {special, value, sign};
-}
-// The result given |x|^y computed for finite x != 0, finite y != 0 (any
-// value elsewhere).
-TM_INLINE float pow_result(const PowCase& c, float abs_pow) {
-  return float_of(blend(c.special, c.value, bits_of(abs_pow) ^ c.sign));
-}
-
-// ---------------------------------------------------------------- fast helpers
-inline float ftz(float x) { return flush_denormal(x); }
-
-// 2^x for x in [-126, 128), float, no specials. Degree-6 polynomial on
-// |f| <= 1/2 (Cephes exp2f coefficients).
-inline float exp2_fast_core(float x) {
-  const float kf = round_f(x);
-  const float f = x - kf;  // exact
-  float p = 1.535336188319500e-4f;
-  p = p * f + 1.339887440266574e-3f;
-  p = p * f + 9.618437357674640e-3f;
-  p = p * f + 5.550332471162809e-2f;
-  p = p * f + 2.402264791363012e-1f;
-  p = p * f + 6.931472028550421e-1f;
-  p = p * f + 1.0f;
-  const i32 k = static_cast<i32>(kf);
-  const i32 rb = static_cast<i32>(bits_of(p)) + k * (1 << 23);
-  if (rb >= 0x7f800000) return kInf;
-  return float_of(static_cast<u32>(rb));
-}
-
-// log2(x) for positive normal finite x, float. atanh series to s^9.
-inline float log2_fast_core(float x) {
-  const u32 b = bits_of(x);
-  i32 e = static_cast<i32>(b >> 23) - 127;
-  float m = float_of((b & 0x7fffffu) | 0x3f800000u);
-  if (m > 1.41421356f) {
-    m *= 0.5f;
-    e += 1;
-  }
-  const float s = (m - 1.0f) / (m + 1.0f);
-  const float s2 = s * s;
-  // 2/(ln2 (2k+1)), k = 0..4
-  float p = 0.32059889797532527f;
-  p = p * s2 + 0.41219858311113255f;
-  p = p * s2 + 0.57707801635558536f;
-  p = p * s2 + 0.96179669392597560f;
-  p = p * s2 + 2.8853900817779268f;
-  return static_cast<float>(e) + s * p;
-}
-
-inline float sin_poly_f(float r) {  // |r| <= pi/4, Cephes sinf
-  const float z = r * r;
-  return r + (r * z) * ((-1.9515295891e-4f * z + 8.3321608736e-3f) * z - 1.6666654611e-1f);
-}
-inline float cos_poly_f(float r) {  // |r| <= pi/4, Cephes cosf
-  const float z = r * r;
-  return (1.0f - 0.5f * z) +
-         (z * z) * ((2.443315711809948e-5f * z - 1.388731625493765e-3f) * z + 4.166664568298827e-2f);
-}
-
-// Fast reduction: float Cody-Waite for ax <= 4096 (k < 2^12: the products
-// k*F1, k*F2 are exact), the accurate reduction beyond.
-inline int reduce_fast(float ax, float& r) {
-  if (ax <= 4096.0f) {
-    constexpr float kF1 = 1.5703125f, kF2 = 0x1.fb4p-12f, kF3 = 7.54978995489188216e-8f;
-    const float kf = round_f(ax * 0.636619772f);
-    r = ((ax - kf * kF1) - kf * kF2) - kf * kF3;
-    return static_cast<int>(kf) & 3;
-  }
-  double rd = 0.0;
-  const int q = static_cast<int>(reduce_half_pi(ax, rd));
-  r = static_cast<float>(rd);
-  return q;
-}
+// The special cases of C pow, shared with fast mode (fast_math.h).
+using detail::pow_case;
+using detail::pow_result;
 
 // ---------------------------------------------------------------- batches
 // Each accurate function is a template over a compile-time lane count L: the
@@ -482,62 +366,21 @@ void cos_accurate(const float* x, float* out, std::size_t n) {
 }
 
 // =============================================================== fast
-// (flush_denormal, rcp_fast, rsqrt_fast and sqrt_fast are inline in
-// formats/semantics/math.h.)
-
-float exp2_fast(float x) {
-  x = ftz(x);
-  if (is_nan(x)) return x;
-  if (x >= 128.0f) return kInf;
-  if (x < -126.0f) return 0.0f;  // result below FLT_MIN: flushed
-  return exp2_fast_core(x);
+// (rcp_fast, rsqrt_fast, sqrt_fast, exp2_fast, log2_fast and pow_fast are
+// inline in formats/semantics/math.h and fast_math.h.) sin and cos: the
+// inline kernel up to |x| = 4096, beyond it accurate's reduction, rounded to
+// float, and the same polynomials.
+namespace {
+template <bool kCos> float sin_cos_fast_lane(float x) {
+  const float ax = abs_f(x);
+  if (!(ax > detail::kFastReductionLimit) || is_inf(ax)) return detail::sin_cos_fast_kernel<kCos>(x);
+  double rd = 0.0;
+  const u64 q = reduce_half_pi(ax, rd);
+  return detail::sin_cos_fast_from_reduced<kCos>(x, static_cast<u32>(q), static_cast<float>(rd));
 }
+}  // namespace
 
-float log2_fast(float x) {
-  x = ftz(x);
-  if (is_nan(x)) return x;
-  if (x < 0.0f) return kNaN;
-  if (x == 0.0f) return -kInf;
-  if (is_inf(x)) return kInf;
-  return log2_fast_core(x);
-}
-
-float pow_fast(float x, float y) {
-  x = ftz(x);
-  y = ftz(y);
-  const PowCase c = pow_case(x, y);
-  if (c.special) return ftz(float_of(c.value));
-  const float t = y * log2_fast_core(abs_f(x));
-  float abs_pow = kNaN;  // for a NaN t, which finite inputs cannot give; kept for safety
-  if (t >= 128.0f)
-    abs_pow = kInf;
-  else if (t < -126.0f)
-    abs_pow = 0.0f;
-  else if (!is_nan(t))
-    abs_pow = exp2_fast_core(t);
-  return ftz(pow_result(c, abs_pow));
-}
-
-float sin_fast(float x) {
-  x = ftz(x);
-  if (is_nan(x)) return x;
-  if (is_inf(x)) return kNaN;
-  float r = 0.0f;
-  const int q = reduce_fast(abs_f(x), r);
-  float v = (q & 1) ? cos_poly_f(r) : sin_poly_f(r);
-  if (q & 2) v = -v;
-  return ftz(neg_if(sign_bit(x), v));
-}
-
-float cos_fast(float x) {
-  x = ftz(x);
-  if (is_nan(x)) return x;
-  if (is_inf(x)) return kNaN;
-  float r = 0.0f;
-  const int q = reduce_fast(abs_f(x), r);
-  float v = (q & 1) ? sin_poly_f(r) : cos_poly_f(r);
-  if (q == 1 || q == 2) v = -v;
-  return ftz(v);
-}
+float sin_fast(float x) { return sin_cos_fast_lane<false>(x); }
+float cos_fast(float x) { return sin_cos_fast_lane<true>(x); }
 
 }  // namespace formats::math

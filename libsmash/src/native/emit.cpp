@@ -45,6 +45,13 @@ std::string_view opcode_name(Opcode op) {
   return "?";
 }
 
+// The ops.h function object of a PerComponent opcode in the generated
+// code's mode M (MAD's depends on the mode).
+std::string per_component_function(Opcode op) {
+  if (op == Opcode::Mad) return "formats::ops::MadOf<M>";
+  return "formats::ops::" + std::string(opcode_name(op));
+}
+
 // A comment may hold anything the disassembler prints, but never the end
 // of a comment or a line break.
 std::string comment_text(std::string s) {
@@ -246,7 +253,7 @@ class LevelEmitter {
         case OpClass::PerComponent:
           for (int c = 0; c < 4; ++c) {
             if (!(mask >> c & 1)) continue;
-            out << "        const T v" << c << " = formats::ops::" << opcode_name(in.op) << "{}(";
+            out << "        const T v" << c << " = " << per_component_function(in.op) << "{}(";
             for (size_t j = 0; j < ks.size(); ++j) out << (j ? ", " : "") << src(in, ks[j], c);
             out << ");\n";
             value[size_t(c)] = "v" + std::to_string(c);
@@ -312,7 +319,7 @@ class LevelEmitter {
         out << "      T res[4][N];\n      for (uint32_t i = 0; i < N; ++i) {\n";
         for (int c = 0; c < 4; ++c) {
           if (!(mask >> c & 1)) continue;
-          out << "        res[" << c << "][i] = formats::ops::" << opcode_name(in.op) << "{}(";
+          out << "        res[" << c << "][i] = " << per_component_function(in.op) << "{}(";
           for (size_t j = 0; j < ks.size(); ++j) out << (j ? ", " : "") << src(in, ks[j], c);
           out << ");\n";
         }

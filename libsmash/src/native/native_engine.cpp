@@ -44,7 +44,8 @@ std::vector<std::string> isas() { return {"x86-64", "x86-64-avx2"}; }
 bool cpu_supports(std::string_view isa) {
   if (isa == "x86-64") return true;
 #if defined(__x86_64__)
-  if (isa == "x86-64-avx2") return __builtin_cpu_supports("avx2");
+  // The AVX2 variant is built with -mfma too (fast mode's fused MAD).
+  if (isa == "x86-64-avx2") return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
 #endif
   return false;
 }
@@ -58,6 +59,7 @@ std::vector<std::string> Toolchain::flags(std::string_view isa) const {
                              "-fno-rtti", "-fvisibility=hidden", "-w"};
   if (isa == "x86-64-avx2") {
     f.push_back("-mavx2");
+    f.push_back("-mfma");  // fast's MAD (std::fma) as the instruction; -ffp-contract=off fuses nothing else
   } else {
     f.push_back("-march=x86-64");
     f.push_back("-mtune=generic");

@@ -14,9 +14,12 @@ namespace smash::interpreter {
 
 namespace ops = formats::ops;
 
-// r[i] = f(a[0][off + i], ...) for i < L (r is a local: no aliasing).
+// r[i] = f(a[0][off + i], ...) for i < L (r is a local: no aliasing),
+// through F's own form over rows where it has one (fast's fused MAD).
 template <uint32_t L, int NS, class F, class T> SMASH_INLINE void apply(F f, const T* const* a, uint32_t off, T* r) {
-  if constexpr (NS == 1)
+  if constexpr (NS == 3 && requires { F::rows(a[0], a[1], a[2], r, L); })
+    F::rows(a[0] + off, a[1] + off, a[2] + off, r, L);
+  else if constexpr (NS == 1)
     for (uint32_t i = 0; i < L; ++i) r[i] = f(a[0][off + i]);
   else if constexpr (NS == 2)
     for (uint32_t i = 0; i < L; ++i) r[i] = f(a[0][off + i], a[1][off + i]);

@@ -205,13 +205,15 @@ template <class P> class Executor final : public LevelWorker {
     for (uint32_t r = 0; r < 4 * p.layout.outputs; ++r) {
       const T* s = m_.row(p.layout.output_row() + r);
       float* d = b.outputs.data() + size_t(r) * b.count + base;
-      if constexpr (std::is_same_v<T, float>)
+      // (A copy where the registers hold canonical NaNs already.)
+      if constexpr (std::is_same_v<T, float> && !formats::modes::AnyNaNInRegisters<P>)
         if (all) {
           std::memcpy(d, s, n * sizeof(float));
           continue;
         }
       for (uint32_t l = 0; l < n; ++l) {
-        const uint32_t v = std::bit_cast<uint32_t>(static_cast<float>(s[l])), old = std::bit_cast<uint32_t>(d[l]);
+        const uint32_t v = std::bit_cast<uint32_t>(formats::modes::leave(static_cast<float>(s[l]))),
+                       old = std::bit_cast<uint32_t>(d[l]);
         d[l] = std::bit_cast<float>((v & keep[l]) | (old & ~keep[l]));
       }
     }

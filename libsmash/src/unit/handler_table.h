@@ -71,7 +71,10 @@ template <class P, formats::Opcode op, formats::OpClass cls, uint32_t flags, int
 Handler<P> choose_handler(const BoundInstruction<P>& I) {
   using formats::OpClass;
   if constexpr (cls == OpClass::PerComponent) {
-    return per_component_handler<P, kSources, typename PerComponentFunction<op>::type>(I);
+    if constexpr (op == formats::Opcode::Mad)
+      return per_component_handler<P, kSources, formats::ops::MadOf<P>>(I);  // fused in some modes
+    else
+      return per_component_handler<P, kSources, typename PerComponentFunction<op>::type>(I);
   } else if constexpr (cls == OpClass::Scalar) {
     return &scalar<P, kSources, op>;
   } else if constexpr (cls == OpClass::Dot) {

@@ -42,7 +42,7 @@ class Host {
     // caller's exact values, whatever the mode's load did to them).
     for (size_t i = 0; i < constants_.size(); ++i)
       for (size_t k = 0; k < 4; ++k)
-        if (written_[i] >> k & 1) constants_[i][k] = static_cast<float>(c_[i][k]);
+        if (written_[i] >> k & 1) constants_[i][k] = formats::modes::leave(static_cast<float>(c_[i][k]));
     return res;
   }
 

@@ -85,11 +85,13 @@ template <class M, uint32_t N> inline void load_row(typename M::T* d, const floa
   for (uint32_t i = 0; i < N; ++i) d[i] = i < n ? M::load(static_cast<T>(s[i])) : T(0);
 }
 // One output row back to the batch: lanes [0, n) that are live and not
-// killed; the others keep the batch's value.
+// killed (as the value leaves the machine, modes::leave); the others keep
+// the batch's value.
 template <class M, uint32_t N>
 inline void store_row(float* d, const typename M::T* s, const uint32_t* keep, uint32_t n) {
   for (uint32_t i = 0; i < n; ++i) {
-    const uint32_t v = std::bit_cast<uint32_t>(static_cast<float>(s[i])), old = std::bit_cast<uint32_t>(d[i]);
+    const uint32_t v = std::bit_cast<uint32_t>(modes::leave(static_cast<float>(s[i]))),
+                   old = std::bit_cast<uint32_t>(d[i]);
     d[i] = std::bit_cast<float>((v & keep[i]) | (old & ~keep[i]));
   }
 }
@@ -105,7 +107,9 @@ template <uint32_t N> inline bool lanes_remain(const uint32_t* saved, const uint
 }  // namespace formats::native
 
 // formats/semantics/math.h's out-of-line functions, through the runtime:
-// the machine code that computes them is the runtime's own.
+// the machine code that computes them is the runtime's own. (exp2_fast,
+// log2_fast and pow_fast are inline, fast_math.h: the generated code
+// computes them itself, with the same bits.)
 namespace formats::math {
 float rcp_accurate(float x) { return native::rt().rcp_accurate(x); }
 float rsqrt_accurate(float x) { return native::rt().rsqrt_accurate(x); }
@@ -122,9 +126,6 @@ void pow_accurate(const float* x, const float* y, float* out, std::size_t n) {
 }
 void sin_accurate(const float* x, float* out, std::size_t n) { native::rt().sin_accurate_n(x, out, n); }
 void cos_accurate(const float* x, float* out, std::size_t n) { native::rt().cos_accurate_n(x, out, n); }
-float exp2_fast(float x) { return native::rt().exp2_fast(x); }
-float log2_fast(float x) { return native::rt().log2_fast(x); }
-float pow_fast(float x, float y) { return native::rt().pow_fast(x, y); }
 float sin_fast(float x) { return native::rt().sin_fast(x); }
 float cos_fast(float x) { return native::rt().cos_fast(x); }
 float round_to_half(float x) { return native::rt().round_to_half(x); }

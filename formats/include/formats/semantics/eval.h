@@ -66,7 +66,7 @@ Lane4<M> evaluate(Opcode op, uint8_t control, const Lane4<M>& a, const Lane4<M>&
     case Opcode::Sge: return each2(ops::Sge{});
     case Opcode::Seq: return each2(ops::Seq{});
     case Opcode::Sne: return each2(ops::Sne{});
-    case Opcode::Mad: return each3(ops::Mad{});
+    case Opcode::Mad: return each3(ops::MadOf<M>{});
     case Opcode::Cmp: return each3(ops::Cmp{});
     case Opcode::Lrp: return each3(ops::Lrp{});
     case Opcode::Dp2: return splat(ops::dot<2, false>(A, B));
@@ -136,7 +136,8 @@ inline EveryMode evaluate_in_every_mode(Opcode op, uint8_t control, const std::a
   for (size_t k = 0; k < 4; ++k) {
     r.value[k] = acc[k];
     const uint32_t bits = std::bit_cast<uint32_t>(acc[k]);
-    const bool same = std::bit_cast<uint32_t>(fast[k]) == bits && std::bit_cast<uint32_t>(half[k]) == bits &&
+    // (fast's registers may hold any NaN: as it leaves, it is canonical.)
+    const bool same = std::bit_cast<uint32_t>(modes::leave(fast[k])) == bits && std::bit_cast<uint32_t>(half[k]) == bits &&
                       std::bit_cast<uint64_t>(ref[k]) == std::bit_cast<uint64_t>(static_cast<double>(acc[k]));
     if (same) r.agree = uint8_t(r.agree | (1u << k));
   }

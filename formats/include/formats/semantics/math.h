@@ -125,28 +125,18 @@ void pow_accurate(const float* x, const float* y, float* out, std::size_t n);
 void sin_accurate(const float* x, float* out, std::size_t n);
 void cos_accurate(const float* x, float* out, std::size_t n);
 
-// Fast mode: float polynomials; inputs and results flush denormals to zero
-// (same sign). Measured bounds: rcp, sqrt 0.5 ULP; rsqrt 1.5 ULP; exp2 2 ULP;
-// log2 3 ULP (2^-22 absolute in [0.5, 2]); pow = exp2(y log2 x) in float,
-// 512 ULP (grows with |y log2 x|); sin/cos 2^-22 absolute for every finite x.
-// flush_denormal(x): +-0 for a denormal x, x otherwise (NaN and inf as they
-// are). Inline and in integer bit operations only (|x| below FLT_MIN's bits
-// keeps just the sign bit), so the shader unit's stores in fast mode
-// vectorize: GCC kept a branch for the select form. The three fast
-// functions built on it are one IEEE operation each, inline too.
-inline float flush_denormal(float x) {
-  const std::uint32_t b = std::bit_cast<std::uint32_t>(x);
-  const std::uint32_t tiny = detail::top_bit_mask((b & 0x7fffffffu) - 0x00800000u);  // |x| < FLT_MIN
-  return std::bit_cast<float>(b & ~(tiny & 0x7fffffffu));
-}
-inline float rcp_fast(float x) { return flush_denormal(1.0f / flush_denormal(x)); }
-inline float rsqrt_fast(float x) { return flush_denormal(1.0f / std::sqrt(flush_denormal(x))); }
-inline float sqrt_fast(float x) { return flush_denormal(std::sqrt(flush_denormal(x))); }
-float exp2_fast(float x);
-float log2_fast(float x);
-float pow_fast(float x, float y);
-float sin_fast(float x);
-float cos_fast(float x);
+// Fast mode (SPEC 7.3): accurate's storage (no flush), rcp, rsqrt and
+// sqrt as the IEEE operations in float (1/x, 1/sqrt(x), sqrt(x): inline,
+// they vectorize), the others short float polynomials, inline and without
+// branches (formats/semantics/fast_math.h, included below). Bounds:
+// docs/precision.md.
+inline float rcp_fast(float x) { return 1.0f / x; }
+inline float rsqrt_fast(float x) { return 1.0f / std::sqrt(x); }
+inline float sqrt_fast(float x) { return std::sqrt(x); }
+// out[i] = fma(a[i], b[i], c[i]) (fast mode's MAD, one rounding) for i < n:
+// the FMA instruction where the CPU has it, else the C library's fmaf;
+// out may be one of the inputs.
+void fma_rows(const float* a, const float* b, const float* c, float* out, std::size_t n);
 
 // fp16 storage: round-to-nearest-even to binary16 and back (overflow to
 // +-inf, NaN kept NaN, subnormal halfs kept).
@@ -165,3 +155,5 @@ void perlin_noise(const float* x, const float* y, const float* z, float* out, st
 void perlin_noise(const double* x, const double* y, const double* z, double* out, std::size_t n);
 
 }  // namespace formats::math
+
+#include "formats/semantics/fast_math.h"

@@ -89,16 +89,23 @@ struct Accurate {
   static void noise(const T* x, const T* y, const T* z, T* out, uint32_t n) { math::perlin_noise(x, y, z, out, n); }
 };
 
-// Fast: fp32, cheap approximations, every value flushed to zero when
-// denormal, on load and on store.
-struct Fast : LaneByLane<Fast, float> {
-  SMASH_LANE_BY_LANE(Fast, float);
+// Fast: binary32 registers with subnormals kept, as accurate, but a NaN
+// in a register is any NaN: loads and stores are plain copies, and a NaN
+// becomes the canonical one only as it leaves the machine (an output, a
+// host-program result: leave() below). No opcode's result depends on a
+// NaN's sign or payload (only on whether it is one), so the engines still
+// agree bit for bit on everything that leaves. Cheaper arithmetic where it
+// is deterministic: MAD fused (one rounding, std::fma: exactly defined, so
+// the same bits everywhere), rsqrt and NRM3 as 1/sqrt in float, and short
+// float polynomials for the transcendentals, inline and branch-free so that
+// loops of them vectorize (fast_math.h).
+struct Fast {
   using T = float;
   static constexpr const char* kName = "fast";
-  static T store(T x) { return math::canonical_nan(math::flush_denormal(x)); }
-  // SPEC 7.1: in a flush-to-zero mode a subnormal input counts as a zero of
-  // the same sign, so subnormal inputs and constants are flushed on load.
-  static T load(T x) { return math::canonical_nan(math::flush_denormal(x)); }
+  static constexpr bool kFusedMad = true;
+  static constexpr bool kAnyNaNInRegisters = true;
+  static T store(T x) { return x; }
+  static T load(T x) { return x; }
   static T rcp(T x) { return math::rcp_fast(x); }
   static T rsq(T x) { return math::rsqrt_fast(x); }
   static T sqrt(T x) { return math::sqrt_fast(x); }
@@ -107,6 +114,11 @@ struct Fast : LaneByLane<Fast, float> {
   static T pow(T x, T y) { return math::pow_fast(x, y); }
   static T sin(T x) { return math::sin_fast(x); }
   static T cos(T x) { return math::cos_fast(x); }
+  static void ex2(const T* x, T* out, uint32_t n) { math::exp2_fast(x, out, n); }
+  static void lg2(const T* x, T* out, uint32_t n) { math::log2_fast(x, out, n); }
+  static void pow(const T* x, const T* y, T* out, uint32_t n) { math::pow_fast(x, y, out, n); }
+  static void sin(const T* x, T* out, uint32_t n) { math::sin_fast(x, out, n); }
+  static void cos(const T* x, T* out, uint32_t n) { math::cos_fast(x, out, n); }
   static T nrm(T x, T dot) { return x * math::rsqrt_fast(dot); }
   static void noise(const T* x, const T* y, const T* z, T* out, uint32_t n) { math::perlin_noise(x, y, z, out, n); }
 };
@@ -122,6 +134,13 @@ struct Half : Accurate {
   static T store(T x) { return math::canonical_nan(math::round_to_half(x)); }
   static T load(T x) { return math::canonical_nan(math::round_to_half(x)); }
 };
+
+// Whether mode M's registers may hold any NaN (fast), so that its values
+// must be made canonical as they leave the machine; in the other modes
+// store() already did. leave(x): a register's value as it leaves (an
+// output, a host-program result), in every mode.
+template <class M> concept AnyNaNInRegisters = M::kAnyNaNInRegisters;
+template <class T> inline T leave(T x) { return math::canonical_nan(x); }
 
 // The modes by name at run time, in the order of smash::Precision and the
 // C ABI's SMASH_PRECISION_*.

@@ -55,6 +55,20 @@ struct Mad {
     return p + z;
   }
 };
+// Fused (one rounding of x*y + z), in a mode that says so (M::kFusedMad:
+// fast). std::fma is exactly defined, so its bits are the same in every
+// engine: an FMA instruction where the code is built for one (native code's
+// AVX2 variant), the C library's fmaf otherwise.
+struct MadFused {
+  template <class T> T operator()(T x, T y, T z) const { return std::fma(x, y, z); }
+  // Over rows of float lanes (the interpreter's form, math::fma_rows).
+  static void rows(const float* x, const float* y, const float* z, float* r, uint32_t n) {
+    math::fma_rows(x, y, z, r, n);
+  }
+};
+template <class M> concept FusesMad = M::kFusedMad;
+// MAD's definition in mode M.
+template <class M> using MadOf = std::conditional_t<FusesMad<M>, MadFused, Mad>;
 // Exactly one NaN gives the other operand; min(+-0, -+0) = -0.
 struct Min {
   template <class T> T operator()(T x, T y) const {
