@@ -98,12 +98,20 @@ enforces these numbers is `tests/smash_math/`.
   and a Payne-Hanek reduction with 128 bits of 2/pi for sin/cos of
   |x| >= 2^23) and rounded once to float, so they are within 0.5 ULP plus a
   tiny amount over the whole float range. Denormals are kept.
-- **fast**: fp32 with short float polynomials (exp2 degree 6, log2 atanh
-  series to s^9, sin/cos degree 7/8 on [-pi/4, pi/4] after a float
-  Cody-Waite reduction up to |x| = 4096, the accurate reduction beyond),
-  `rsqrt` as 1/sqrt in float, `pow` as exp2(y * log2 x) in float (as GPUs
-  do). Denormal inputs and constants (as they are loaded) and results are
-  flushed to zero, keeping the sign.
+- **fast**: accurate's fp32 registers and arithmetic (denormals kept), with
+  what SIMD hardware does quickly and deterministically: MAD fused (one
+  rounding, IEEE fusedMultiplyAdd: the FMA instruction in native code's
+  AVX2 variant and in the interpreter where the CPU has it, the C library's
+  correctly rounded `fmaf` otherwise), `rsqrt` and NRM3's reciprocal length
+  as 1/sqrt in float, and short float polynomials, inline and branch-free
+  so that both engines run them as vector code
+  (`formats/include/formats/semantics/fast_math.h`): exp2 degree 6 (results
+  below FLT_MIN rounded once to a denormal), log2 atanh series to s^9,
+  sin/cos degree 7/8 on [-pi/4, pi/4] after a float Cody-Waite reduction up
+  to |x| = 4096 (the accurate reduction beyond), `pow` as exp2(y * log2 x)
+  in float (as GPUs do). A register may hold any NaN; NaNs are made
+  canonical as they leave the machine (SPEC 7.1). Until 2026-12-24 fast
+  flushed denormals to zero on every load and store and did not fuse MAD.
 - **half**: models a unit that holds half-precision values and computes
   each instruction in single precision (what the `cl_khr_fp16` extension
   allows: "Implementations may perform floating-point operations on half
@@ -130,8 +138,8 @@ enforces these numbers is `tests/smash_math/`.
   half once).
 
 Every accurate, fast and half result is the same bits on every host: plain
-IEEE binary32/binary64 arithmetic, no FMA contraction (`-ffp-contract=off`),
-no libm. Reference uses the host's libm and may differ between libms.
+IEEE binary32/binary64 arithmetic, no FMA contraction (`-ffp-contract=off`;
+fast's MAD is an explicit, correctly rounded fma), no libm. Reference uses the host's libm and may differ between libms.
 
 ## Folded, host-computed and run-time values
 
@@ -205,9 +213,7 @@ The error of a result is measured against MPFR. **ULP** errors are
 |exact| in [2^e, 2^(e+1)), 2^-149 below FLT_MIN); a correctly rounded result
 has at most 0.5 ULP. A result of inf for a finite exact value below the
 overflow threshold counts as 2^128; at or above it inf is the correctly
-rounded result. In fast mode the input is flushed before the exact value is
-computed, and a flushed result is exact when the exact value is below
-FLT_MIN and the sign is kept. **abs** rows give the absolute error.
+rounded result. **abs** rows give the absolute error.
 Samples: random inputs of both signs over the domain (fixed seeds; the
 function rows also evenly spaced bit patterns), every result component,
 and the fixed special inputs: +-0, the smallest and the largest subnormal,
@@ -262,7 +268,7 @@ echo "Every arithmetic and transcendental opcode, run through the shader unit"
 echo "(\`OpcodeSweep.*\` in \`tests/smash_math/opcode_sweep_test.cpp\`) in each mode on"
 echo "random inputs of both signs (fixed seeds) and the special inputs; the error of"
 echo "every result component against MPFR at 256 bits of SPEC's formula on the inputs"
-echo "the machine saw (flushed in fast, rounded to binary16 in half). **ULP** is the"
+echo "the machine saw (rounded to binary16 in half). **ULP** is the"
 echo "float ULP in reference, accurate and fast and the **half ULP** (2^(e-10),"
 echo "2^-24 below 2^-14) in half, whose results are binary16; half rows take"
 echo "domains whose results stay inside binary16's range (overflow to inf and the"

@@ -83,12 +83,11 @@ Vec4 splat(float v) { return Vec4{v, v, v, v}; }
 
 // NRM3 of a zero vector is NaN in x, y, z (0/0) and 0 in w in every mode
 // (SPEC 7.2). A vector whose squared length is a float subnormal (3e-20,
-// 4e-20, 0): length^2 = 2.5e-39 is kept by Reference (fp64), Accurate and
-// Half, which return (0.6, 0.8, 0) to float (resp. half) precision; Fast
-// flushes the subnormal squared length to 0 and returns x/0: (+inf, +inf,
-// NaN). A vector of subnormal components (1e-39, 0, 0): its square
-// underflows to 0 in every fp32 mode, so Accurate gives (+inf, NaN, NaN);
-// Fast flushes the input to 0 first: (NaN, NaN, NaN); Reference (fp64)
+// 4e-20, 0): length^2 = 2.5e-39 is kept by every mode (fast too: it no
+// longer flushes, SPEC 7.1), which return (0.6, 0.8, 0) to float (resp.
+// half) precision. A vector of subnormal components (1e-39, 0, 0): its
+// square underflows to 0 in every fp32 mode, so Accurate and Fast give
+// (+inf, NaN, NaN) (1e-39 / 0, 0 / 0; fast's 1e-39 * (1 / sqrt(0))); Reference (fp64)
 // gives (1, 0, 0). Half registers hold binary16 values (SPEC 7.1): both
 // vectors are rounded to zero as they are loaded, so both give NaN.
 TEST(Extremes, NormalizeZeroAndDenormalLength) {
@@ -104,10 +103,6 @@ TEST(Extremes, NormalizeZeroAndDenormalLength) {
     const Vec4 d = o[2][0];
     if (p == Precision::Half) {
       for (int c = 0; c < 3; ++c) EXPECT_TRUE(std::isnan(d[size_t(c)])) << c;
-    } else if (p == Precision::Fast) {
-      EXPECT_TRUE(same(d[0], kInf));
-      EXPECT_TRUE(same(d[1], kInf));
-      EXPECT_TRUE(std::isnan(d[2]));
     } else {
       EXPECT_NEAR(d[0], 0.6f, 1e-6f);
       EXPECT_NEAR(d[1], 0.8f, 1e-6f);
@@ -118,7 +113,7 @@ TEST(Extremes, NormalizeZeroAndDenormalLength) {
       EXPECT_TRUE(same(e[0], 1.0f));
       EXPECT_TRUE(same(e[1], 0.0f));
       EXPECT_TRUE(same(e[2], 0.0f));
-    } else if (p == Precision::Fast || p == Precision::Half) {
+    } else if (p == Precision::Half) {
       for (int c = 0; c < 3; ++c) EXPECT_TRUE(std::isnan(e[size_t(c)])) << c;
     } else {
       EXPECT_TRUE(same(e[0], kInf));
@@ -131,8 +126,9 @@ TEST(Extremes, NormalizeZeroAndDenormalLength) {
 // --------------------------------------------------------------- RSQ/RCP of zeros
 
 // RSQ(+0) = +inf, RSQ(-0) = -inf, RCP(+0) = +inf, RCP(-0) = -inf in every
-// mode (SPEC 7.3); in Fast a subnormal input counts as a zero of its sign,
-// and so it does in Half, where it rounds to a zero of its sign on load.
+// mode (SPEC 7.3); in Half a subnormal input rounds to a zero of its sign
+// on load; the fp32 modes (fast too, since it stopped flushing) take it as
+// the number it is.
 TEST(Extremes, RsqRcpOfSignedZeros) {
   const std::vector<Regs> lanes = {lane({0.0f, 0, 0, 0}), lane({-0.0f, 0, 0, 0}), lane({kDen, 0, 0, 0}),
                                    lane({-kDen, 0, 0, 0})};
@@ -144,7 +140,7 @@ TEST(Extremes, RsqRcpOfSignedZeros) {
     EXPECT_TRUE(same(o[0][1][0], kInf));
     EXPECT_TRUE(same(o[1][1][0], -kInf));
     for (int c = 1; c < 4; ++c) EXPECT_TRUE(same(o[1][0][size_t(c)], -kInf)) << "scalar replicated";
-    if (p == Precision::Fast || p == Precision::Half) {
+    if (p == Precision::Half) {
       EXPECT_TRUE(same(o[2][0][0], kInf));
       EXPECT_TRUE(same(o[3][0][0], -kInf));
       EXPECT_TRUE(same(o[2][1][0], kInf));
@@ -191,9 +187,9 @@ TEST(Extremes, PowZeroNegativeOverflow) {
 // --------------------------------------------------------------- LG2, EX2
 
 // LG2(+-0) = -inf, LG2(x < 0) = NaN (-1, -inf, -FLT_MIN), LG2(+inf) = +inf in
-// every mode; Fast treats a subnormal as 0 (-inf), and so does Half, which
-// rounds it (and -FLT_MIN, to -0) on load; the other modes take its
-// logarithm (log2(1e-40) = -132.877).
+// every mode; Half rounds a subnormal (and -FLT_MIN, to -0) to 0 on load
+// (-inf); the other modes, fast included since it stopped flushing, take
+// its logarithm (log2(1e-40) = -132.877).
 TEST(Extremes, Lg2OfZeroAndNegatives) {
   const std::vector<Regs> lanes = {lane({0.0f, 0, 0, 0}),     lane({-0.0f, 0, 0, 0}), lane({-1, 0, 0, 0}),
                                    lane({-kInf, 0, 0, 0}),    lane({-FLT_MIN, 0, 0, 0}), lane({kInf, 0, 0, 0}),
@@ -210,7 +206,7 @@ TEST(Extremes, Lg2OfZeroAndNegatives) {
     else
       EXPECT_TRUE(std::isnan(o[4][0][0]));
     EXPECT_TRUE(same(o[5][0][0], kInf));
-    if (p == Precision::Fast || p == Precision::Half)
+    if (p == Precision::Half)
       EXPECT_TRUE(same(o[6][0][0], -kInf));
     else
       EXPECT_NEAR(o[6][0][0], -132.877f, 0.05f);
@@ -219,8 +215,9 @@ TEST(Extremes, Lg2OfZeroAndNegatives) {
 
 // EX2(+large) = +inf (x >= 128; in Half already for x >= 16), EX2(-large) =
 // +0 (x < -149), EX2(+-inf) = +inf / +0 in every mode. EX2(-140) = 2^-140
-// is a float subnormal: kept in Reference and Accurate, flushed to +0 in Fast
-// and rounded to 0 in Half (below the smallest half subnormal, 2^-24).
+// is a float subnormal: kept in Reference, Accurate and Fast (which
+// stopped flushing, SPEC 7.1) and rounded to 0 in Half (below the smallest
+// half subnormal, 2^-24).
 TEST(Extremes, Ex2OfLargeMagnitudes) {
   const std::vector<Regs> lanes = {lane({200, 0, 0, 0}),  lane({128, 0, 0, 0}),    lane({-200, 0, 0, 0}),
                                    lane({-150, 0, 0, 0}), lane({kInf, 0, 0, 0}),   lane({-kInf, 0, 0, 0}),
@@ -238,7 +235,7 @@ TEST(Extremes, Ex2OfLargeMagnitudes) {
     EXPECT_TRUE(same(o[8][0][0], kInf));
     EXPECT_TRUE(same(o[9][0][0], 0.0f));
     const float tiny = std::ldexp(1.0f, -140);
-    if (p == Precision::Reference || p == Precision::Accurate)
+    if (p != Precision::Half)
       EXPECT_TRUE(same(o[6][0][0], tiny));
     else
       EXPECT_TRUE(same(o[6][0][0], 0.0f));
@@ -897,14 +894,15 @@ TEST(Extremes, JuliaNearTheBoundary) {
 
 // --------------------------------------------------------------- denormals
 
-// Denormals: only Fast flushes to zero. A subnormal result (1e-20 * 1e-20
-// = 1e-40, -1e-20 * 1e-20, 2^-126 / 2, a subnormal input moved or added to
-// 0) is kept by Reference (fp64, then rounded to float: still subnormal) and
-// Accurate; Fast gives a zero of the same sign. Half keeps the subnormals of
-// binary16 (1e-3 * 1e-2 = 1e-5 < 2^-14 stays ~1.0014e-5 in Half; Fast and
-// the others keep it as a normal float) and rounds float subnormals to 0
-// (they are below 2^-24, the smallest half), which is rounding, not a flush.
-TEST(Extremes, DenormalsFlushOnlyInFast) {
+// Denormals: no mode flushes them (fast did until SPEC 7.1 redefined it to
+// keep accurate's storage). A subnormal result (1e-20 * 1e-20 = 1e-40,
+// -1e-20 * 1e-20, 2^-126 / 2, a subnormal input moved, added to 0 or
+// through MAD) is kept by Reference (fp64, then rounded to float: still
+// subnormal), Accurate and Fast. Half keeps the subnormals of binary16
+// (1e-3 * 1e-2 = 1e-5 < 2^-14 stays ~1.0014e-5 in Half; the others keep it
+// as a normal float) and rounds float subnormals to 0 (they are below
+// 2^-24, the smallest half), which is rounding, not a flush.
+TEST(Extremes, DenormalsKeptInEveryFp32Mode) {
   const std::vector<Regs> lanes = {lane(splat(1e-20f), splat(1e-20f)), lane(splat(-1e-20f), splat(1e-20f)),
                                    lane(splat(FLT_MIN), splat(0.5f)), lane(splat(kDen), splat(1.0f)),
                                    lane(splat(1e-3f), splat(1e-2f))};
@@ -916,7 +914,7 @@ TEST(Extremes, DenormalsFlushOnlyInFast) {
     for (size_t l = 0; l < 4; ++l) {
       const float pr = prod[l];
       ASSERT_TRUE(std::fpclassify(pr) == FP_SUBNORMAL);
-      const float want = (p == Precision::Fast || p == Precision::Half) ? std::copysign(0.0f, pr) : pr;
+      const float want = p == Precision::Half ? std::copysign(0.0f, pr) : pr;
       if (p == Precision::Reference && l < 2)
         EXPECT_NEAR(o[l][0][0], pr, 1e-45f);  // fp64 product rounded to float once
       else
@@ -924,7 +922,7 @@ TEST(Extremes, DenormalsFlushOnlyInFast) {
     }
     // A subnormal input (lane 3: 1e-40) moved, added to +0 and through MAD.
     const float in = kDen;
-    const float want_in = (p == Precision::Fast || p == Precision::Half) ? 0.0f : in;
+    const float want_in = p == Precision::Half ? 0.0f : in;
     EXPECT_TRUE(same(o[3][1][0], want_in));
     EXPECT_TRUE(same(o[3][1][1], want_in));
     EXPECT_TRUE(same(o[3][1][2], want_in));
@@ -961,9 +959,9 @@ std::vector<Regs> run_fragment_twice(const std::string& text, Precision mode, co
 // KIL discards a lane where any of x, y, z, w is < 0 (SPEC 7.5): NaN and
 // -0 are not < 0, so KIL of NaN, of -0, of -NaN (a negated NaN operand) and
 // of -|0| keeps the lane, in every mode. A tiny negative is < 0 where the
-// mode keeps it: -1e-40 (a float subnormal) kills in reference and
-// accurate, but loads as -0 in fast (flushed) and half (rounded) and so
-// keeps the lane; -1e-30 is a normal float (kills in fast) but below half's
+// mode keeps it: -1e-40 (a float subnormal) kills in reference, accurate
+// and fast (which keeps subnormals), but loads as -0 in half (rounded) and
+// so keeps the lane; -1e-30 is a normal float (kills in fast) but below half's
 // smallest subnormal (keeps the lane in half).
 TEST(Extremes, KilOfNaNAndNegativeZero) {
   const std::string text = fragment_text("", "  KIL i0\n  KIL -i1\n  KIL -|i1.y|\n  MOV o0, i0");
@@ -979,7 +977,7 @@ TEST(Extremes, KilOfNaNAndNegativeZero) {
     auto o = run_fragment_twice(text, p, lanes, nullptr, &killed);
     ASSERT_EQ(killed.size(), lanes.size());
     for (size_t l = 0; l < 4; ++l) EXPECT_EQ(killed[l], 0) << "lane " << l << " (NaN / -0) was killed";
-    const bool keeps_subnormal = p == Precision::Reference || p == Precision::Accurate;
+    const bool keeps_subnormal = p != Precision::Half;
     EXPECT_EQ(killed[4] != 0, keeps_subnormal) << "KIL of -1e-40";
     EXPECT_EQ(killed[5] != 0, p != Precision::Half) << "KIL of -1e-30";
     EXPECT_NE(killed[6], 0) << "KIL of -inf";
@@ -1209,8 +1207,8 @@ TEST(Extremes, InfTimesZeroInsideDotAndMad) {
 
 // FRC (SPEC 7.2: x - floor(x), rounded) at its extremes, every mode: a tiny
 // negative rounds to 1.0 (-1e-10: 1 - 1e-10 is nearer 1 than any float
-// below it; -1e-40 likewise where the subnormal is kept; fast loads -1e-40
-// as -0, half loads both as -0); FRC(-0) = -0 - (-0) = +0; FRC(+-0) is +0; every float
+// below it; -1e-40 likewise where the subnormal is kept: every fp32 mode;
+// half loads both as -0); FRC(-0) = -0 - (-0) = +0; FRC(+-0) is +0; every float
 // >= 2^23 in magnitude is an integer, so FRC is +0 there (8388608, 1e30,
 // -1e30); 8388607.5 gives 0.5. In half, 1 - 1e-4 rounds to 1.0 (half's
 // spacing below 1 is 2^-11) and values beyond 65504 load as inf (NaN).
@@ -1221,7 +1219,7 @@ TEST(Extremes, FrcOfTinyNegativesZeroAndLarge) {
   for (Precision p : kAllModes) {
     SCOPED_TRACE(mode_str(p));
     auto o = op_mode("  FRC o0, i0", p, lanes);
-    const bool half = p == Precision::Half, keeps_subnormal = p == Precision::Reference || p == Precision::Accurate;
+    const bool half = p == Precision::Half, keeps_subnormal = !half;
     for (size_t l = 0; l < lanes.size(); ++l)
       for (int c = 1; c < 4; ++c) EXPECT_EQ(bits(o[l][0][size_t(c)]), bits(o[l][0][0])) << "per component";
     EXPECT_TRUE(same(o[0][0][0], half ? 0.0f : 1.0f)) << "FRC(-1e-10)";  // half loads it as -0

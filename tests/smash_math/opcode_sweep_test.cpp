@@ -449,6 +449,7 @@ std::vector<Row> rows() {
   both("ADD", any, Metric::Ulp, 0.5, 0.501, any2, anyh, any2h);
   both("MUL", any, Metric::Ulp, 0.5, 0.501, any2, anyh, any2h);
   both("MAD", any3d, Metric::UlpSum, 1.01, 0.51, any3, any3dh, any3h);
+  v[v.size() - 2].bound = 0.5;  // fast: fused, one correctly rounded operation (SPEC 7.2)
   both("DP2", any3d, Metric::UlpSum, 1.5, 0.51, any3, any3dh, any3h);
   both("DP3", any3d, Metric::UlpSum, 2.5, 0.51, any3, any3dh, any3h);
   both("DP4", any3d, Metric::UlpSum, 3.5, 0.51, any3, any3dh, any3h);
