@@ -141,6 +141,18 @@ Every accurate, fast and half result is the same bits on every host: plain
 IEEE binary32/binary64 arithmetic, no FMA contraction (`-ffp-contract=off`;
 fast's MAD is an explicit, correctly rounded fma), no libm. Reference uses the host's libm and may differ between libms.
 
+What fast buys (measured, not generated: `bench/bench_peers --runs 7
+--sizes 512 --threads 1 --no-softpipe`, 2026-12-24, 2-core VM at load
+average 15.5 to 16.5, so times are about 2.5 times a quiet machine's;
+ratios within one run; docs/native.md "Speed" discusses them), median ms
+per frame at 512x512, one thread:
+
+| scene | interpreter accurate | interpreter fast | native accurate | native fast | native fast / accurate |
+| --- | ---: | ---: | ---: | ---: | ---: |
+| Phong sphere | 310.9 | 296.0 | 231.9 | 205.1 | 1.13x faster |
+| Julia set | 383.0 | 405.6 | 192.9 | 176.2 | 1.09x faster |
+| marble, 8 octaves | 288.5 | 317.8 | 239.3 | 208.9 | 1.15x faster |
+
 ## Folded, host-computed and run-time values
 
 Every opcode has one definition, `formats/include/formats/semantics/`
