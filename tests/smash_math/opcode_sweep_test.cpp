@@ -467,12 +467,12 @@ std::vector<Row> rows() {
   for (Precision p : {R, A, F}) {
     v.push_back({"RSQ", p, "x in [2^-126, 2^127)", Metric::Ulp, p == F ? 1.5 : 0.501, pos_all});
     v.push_back({"SQRT", p, "x in [2^-126, 2^127)", Metric::Ulp, 0.501, pos_all});
-    v.push_back({"EX2", p, "[-126, 127]", Metric::Ulp, p == F ? 2.0 : 0.501,
+    v.push_back({"EX2", p, "[-126, 127]", Metric::Ulp, p == F ? 1.25 : 0.501,
                  scalar([](std::mt19937_64& r) { return uni(r, -126, 127); })});
     v.push_back({"LG2", p, "x in [2^-126, 2^127)", Metric::Ulp, p == F ? 3.0 : 0.501, pos_all, outside_half_to_2});
     v.push_back({"LG2", p, "[0.5, 2] absolute", Metric::Abs, p == F ? 0x1p-22 : 3e-8,
                  scalar([](std::mt19937_64& r) { return uni(r, 0.5, 2); }), inside_half_to_2});
-    v.push_back({"POW", p, "x in [2^-8, 2^8], \\|y log2 x\\| <= 120", Metric::Ulp, p == F ? 256.0 : 0.501,
+    v.push_back({"POW", p, "x in [2^-8, 2^8], \\|y log2 x\\| <= 120", Metric::Ulp, p == F ? 128.0 : 0.501,
                  [](std::mt19937_64& r) { return pw(r, 120); }});
     v.push_back({"SIN", p, "[-pi, pi] absolute", Metric::Abs, p == F ? 0x1p-22 : 3e-8,
                  scalar([](std::mt19937_64& r) { return uni(r, -kPi, kPi); })});
