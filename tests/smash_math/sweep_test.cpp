@@ -61,13 +61,13 @@ constexpr Bound kBounds[] = {
     {Fn::Sqrt, Mode::Accurate, Metric::Ulp, 0.0f, kInfF, "x >= 0", 0.5, "inherited from 1.0 / inversesqrt()", "sqrt: <= 3 ulp"},
     {Fn::Sqrt, Mode::Fast, Metric::Ulp, 0.0f, kInfF, "x >= 0", 0.5, "inherited from 1.0 / inversesqrt()", "sqrt: <= 3 ulp"},
     {Fn::Exp2, Mode::Accurate, Metric::Ulp, -160.0f, 130.0f, "[-160, 130]", 1.0, "exp2: 3 + 2 \\|x\\| ULP", "exp2: <= 3 ulp"},
-    {Fn::Exp2, Mode::Fast, Metric::Ulp, -160.0f, 130.0f, "[-160, 130]", 2.0, "exp2: 3 + 2 \\|x\\| ULP", "exp2: <= 3 ulp"},
+    {Fn::Exp2, Mode::Fast, Metric::Ulp, -160.0f, 130.0f, "[-160, 130]", 1.25, "exp2: 3 + 2 \\|x\\| ULP", "exp2: <= 3 ulp"},
     {Fn::Log2, Mode::Accurate, Metric::Ulp, 0.0f, kInfF, "x > 0", 0.501, "log2: 3 ULP outside [0.5, 2.0]", "log2: <= 3 ulp"},
     {Fn::Log2, Mode::Fast, Metric::Ulp, 0.0f, kInfF, "x > 0", 3.0, "log2: 3 ULP outside [0.5, 2.0]", "log2: <= 3 ulp"},
     {Fn::Log2, Mode::Accurate, Metric::Abs, 0.5f, 2.0f, "[0.5, 2] absolute", 3.0e-8, "log2: absolute error < 2^-21 inside [0.5, 2.0]", "log2: <= 3 ulp"},
     {Fn::Log2, Mode::Fast, Metric::Abs, 0.5f, 2.0f, "[0.5, 2] absolute", 0x1p-22, "log2: absolute error < 2^-21 inside [0.5, 2.0]", "log2: <= 3 ulp"},
     {Fn::Pow, Mode::Accurate, Metric::Ulp, 0, 0, "x, y floats", 0.501, "pow: inherited from exp2(y * log2(x))", "pow: <= 16 ulp"},
-    {Fn::Pow, Mode::Fast, Metric::Ulp, 0, 0, "x, y floats", 512.0, "pow: inherited from exp2(y * log2(x))", "pow: <= 16 ulp"},
+    {Fn::Pow, Mode::Fast, Metric::Ulp, 0, 0, "x, y floats", 256.0, "pow: inherited from exp2(y * log2(x))", "pow: <= 16 ulp"},
     {Fn::Sin, Mode::Accurate, Metric::Ulp, -FLT_MAX, FLT_MAX, "all finite floats", 0.501, "none stated outside [-pi, pi]", "<= 4 ulp"},
     {Fn::Sin, Mode::Accurate, Metric::Abs, -kPi, kPi, "[-pi, pi] absolute", 3.0e-8, "absolute error <= 2^-11 inside [-pi, pi]", "<= 4 ulp"},
     {Fn::Sin, Mode::Fast, Metric::Abs, -kPi, kPi, "[-pi, pi] absolute", 0x1p-22, "absolute error <= 2^-11 inside [-pi, pi]", "<= 4 ulp"},
@@ -187,8 +187,6 @@ double abs_error(float got, mpfr_srcptr e) {
   return mpfr_get_d(d.v, MPFR_RNDU);
 }
 
-float ftz(float x) { return std::fabs(x) < FLT_MIN ? std::copysign(0.0f, x) : x; }
-bool is_denormal(float x) { return x != 0.0f && std::fabs(x) < FLT_MIN; }
 
 // ------------------------------------------------------------------ samples
 std::int64_t ord(float x) {
@@ -298,27 +296,7 @@ void measure_row(std::size_t row, float x, float y, mpfr_srcptr exact_at_x) {
   const float got = evaluate(b.fn, b.mode, x, y);
   if (b.fn == Fn::Rsqrt && x == 0.0f && std::signbit(x)) return;  // normative -inf (MPFR: +inf)
   mpfr_srcptr e = exact_at_x;
-  Mp flushed;
-  if (b.mode == Mode::Fast && (is_denormal(x) || is_denormal(y))) {
-    reference(b.fn, ftz(x), ftz(y), flushed.v);  // fast mode sees the flushed input
-    e = flushed.v;
-  }
-  double err = 0.0;
-  if (b.metric == Metric::Abs) {
-    err = abs_error(got, e);
-  } else {
-    err = ulp_error(got, e);
-    if (b.mode == Mode::Fast) {
-      const bool tiny = mpfr_zero_p(e) || (mpfr_number_p(e) && mpfr_cmpabs_ui(e, 0) > 0 &&
-                                           mpfr_get_exp(e) <= -126);  // |e| < FLT_MIN
-      if (is_denormal(got)) {
-        err = kHuge;  // fast mode must flush results
-      } else if (got == 0.0f) {
-        // Flushed: fine below FLT_MIN; above it, charge the distance to FLT_MIN plus 1.
-        err = tiny ? 0.0 : ulp_error(mpfr_sgn(e) < 0 ? -FLT_MIN : FLT_MIN, e) + 1.0;
-      }
-    }
-  }
+  const double err = b.metric == Metric::Abs ? abs_error(got, e) : ulp_error(got, e);
   record(row, err, x, y, got, e);
 }
 
