@@ -178,9 +178,11 @@ optimizer)
   failed=0
   for level in 0 1; do
     # One cached generator serves both levels (the level is an argument of its run).
-    "$shc" build "${sources[@]}" -o "$work/O$level/shaders" -O$level >"$work/build-O$level.log"
+    # No native code: this test is the optimizer's (the renders below run
+    # the interpreter); both engines on every scene are shc_native's.
+    "$shc" build "${sources[@]}" -o "$work/O$level/shaders" -O$level --no-native >"$work/build-O$level.log"
     "$shc" build "${sources[@]}" -o "$work/O$level/shaders-nonoise" --only noise \
-      --target examples/targets/no-noise.json -O$level >>"$work/build-O$level.log"
+      --target examples/targets/no-noise.json -O$level --no-native >>"$work/build-O$level.log"
     retarget_scenes "$work/O$level" "$work/O$level/scenes" "${scenes[@]}"
     # The modular Phong (5.1.3) has no scene of its own: the Phong panel's,
     # with its exponent compiled in, kd its texture and ks its attribute.
@@ -217,7 +219,7 @@ EOF
     for m in "${modes[@]}"; do
       for level in 0 1; do
         "$shc" render "$work/O$level/scenes/$name.json" --size "$opt_size" --precision "$m" \
-          -o "$work/O$level/$name.$m.exr" --quiet
+          --engine interpreter -o "$work/O$level/$name.$m.exr" --quiet
       done
       pairs+=("$work/O0/$name.$m.exr" "$work/O1/$name.$m.exr")
     done
