@@ -59,7 +59,16 @@ struct Options {
   std::vector<uint32_t> threads = {1, 2};
   std::vector<std::string> scenes = {"phong", "julia", "marble"};
   std::string images;  // folder for the last run's images, or empty
+  // Which rows to measure (--renderers), empty for all: a profile of one
+  // renderer (perf record) then holds no other's samples.
+  std::vector<std::string> renderers;
+  bool wants(const std::string& key) const {
+    return renderers.empty() || std::find(renderers.begin(), renderers.end(), key) != renderers.end();
+  }
 };
+
+const std::vector<std::string> kRendererKeys = {"interpreter", "native",   "native-fast", "interp-fast",
+                                                "softpipe",    "llvmpipe", "loop"};
 
 std::vector<std::string> split(const std::string& s) {
   std::vector<std::string> out;
@@ -809,10 +818,20 @@ bool parse_args(int argc, char** argv, Options& o) {
       o.scenes = split(value());
     } else if (a == "--images") {
       o.images = value();
+    } else if (a == "--renderers") {
+      o.renderers = split(value());
+      for (const std::string& r : o.renderers) {
+        if (std::find(kRendererKeys.begin(), kRendererKeys.end(), r) == kRendererKeys.end()) {
+          std::fprintf(stderr, "bench_peers: unknown renderer %s in --renderers (known: interpreter, native, "
+                       "native-fast, interp-fast, softpipe, llvmpipe, loop)\n", r.c_str());
+          return false;
+        }
+      }
     } else if (a == "-h" || a == "--help") {
       std::printf(
           "bench_peers [--runs N] [--sizes 512,1024] [--threads 1,2] [--scenes phong,julia,marble]\n"
           "            [--softpipe-runs N] [--no-softpipe] [--images DIR]\n"
+          "            [--renderers interpreter,native,native-fast,interp-fast,softpipe,llvmpipe,loop]\n"
           "Medians per frame of our pipeline, Mesa softpipe and llvmpipe (EGL surfaceless, GL 3.3 core)\n"
           "and a plain C++ loop (Julia), our time ratio to each, and PSNR against llvmpipe.\n");
       std::exit(0);
@@ -868,21 +887,27 @@ int main(int argc, char** argv) {
           std::vector<double> t;
         };
         std::vector<Variant> variants;
-        variants.push_back({"ours interpreter", std::make_unique<Ours>(s, threads), {}});
+        if (opt.wants("interpreter")) variants.push_back({"ours interpreter", std::make_unique<Ours>(s, threads), {}});
         try {
-          variants.push_back({"ours native", std::make_unique<Ours>(s, threads, smash::EngineKind::Native), {}});
-          variants.push_back({"ours native fast",
-                              std::make_unique<Ours>(s, threads, smash::EngineKind::Native, smash::Precision::Fast), {}});
+          if (opt.wants("native"))
+            variants.push_back({"ours native", std::make_unique<Ours>(s, threads, smash::EngineKind::Native), {}});
+          if (opt.wants("native-fast"))
+            variants.push_back({"ours native fast",
+                                std::make_unique<Ours>(s, threads, smash::EngineKind::Native, smash::Precision::Fast),
+                                {}});
         } catch (const smash::EngineUnavailable& e) {
           std::printf("no native rows for %s: %s\n", ps.name.c_str(), e.what());
         }
-        variants.push_back({"ours interp fast",
-                            std::make_unique<Ours>(s, threads, smash::EngineKind::Interpreter, smash::Precision::Fast), {}});
+        if (opt.wants("interp-fast"))
+          variants.push_back({"ours interp fast",
+                              std::make_unique<Ours>(s, threads, smash::EngineKind::Interpreter, smash::Precision::Fast),
+                              {}});
         std::optional<JuliaLoop> loop;
-        if (ps.full_screen) loop.emplace(s);
+        if (ps.full_screen && opt.wants("loop")) loop.emplace(s);
         std::vector<double> t_soft, t_llvm, t_loop;
         std::optional<Image> img_soft, img_llvm;
-        [[maybe_unused]] bool do_soft = opt.softpipe && threads == opt.threads.front();
+        [[maybe_unused]] bool do_soft = opt.softpipe && opt.wants("softpipe") && threads == opt.threads.front();
+        [[maybe_unused]] const bool do_llvm = opt.wants("llvmpipe");
         std::string soft_error, llvm_error;
         for (int run = 0; run < opt.runs; ++run) {
           [[maybe_unused]] const bool last = run + 1 == opt.runs;
@@ -898,7 +923,7 @@ int main(int argc, char** argv) {
               soft_error = r.error;
             }
           }
-          if (llvm_error.empty()) {
+          if (do_llvm && llvm_error.empty()) {
             MesaResult r = mesa_frame("llvmpipe", threads, s, ps.vs, ps.fs, last);
             if (r.ok) {
               t_llvm.push_back(r.ms);
@@ -919,9 +944,13 @@ int main(int argc, char** argv) {
         if (!llvm_error.empty()) std::printf("llvmpipe unavailable for %s: %s\n", ps.name.c_str(), llvm_error.c_str());
         // The ratio column compares our default path: native code where it
         // exists (accurate), else the interpreter.
-        const Variant& main_variant = variants.size() > 2 ? variants[1] : variants[0];
-        const double ours_ms = median(main_variant.t);
-        Image img_ours = main_variant.ours->image();
+        const Variant* main_variant = variants.empty() ? nullptr : &variants.front();
+        for (const Variant& v : variants) {
+          if (v.name == "ours native") main_variant = &v;
+        }
+        const double ours_ms = main_variant ? median(main_variant->t) : std::nan("");
+        std::optional<Image> img_ours;
+        if (main_variant) img_ours = main_variant->ours->image();
         auto add = [&](const std::string& name, const std::vector<double>& t, const std::optional<Image>& im) {
           if (t.empty()) return;
           Row r{ps.name, size, threads, name, median(t), ours_ms, std::nan("")};
@@ -934,7 +963,7 @@ int main(int argc, char** argv) {
         if (loop) add("C++ loop", t_loop, loop->out);
         if (!opt.images.empty()) {
           std::string stem = opt.images + "/" + ps.name + "_" + std::to_string(size) + "_t" + std::to_string(threads);
-          save_image(img_ours, stem + "_ours.png");
+          if (img_ours) save_image(*img_ours, stem + "_ours.png");
           if (img_soft) save_image(*img_soft, stem + "_softpipe.png");
           if (img_llvm) save_image(*img_llvm, stem + "_llvmpipe.png");
           if (loop) save_image(loop->out, stem + "_loop.png");
