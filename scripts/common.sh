@@ -54,9 +54,38 @@ sh_build() {
   fi
   local targets=()
   [ -n "${SH_TARGETS:-}" ] && targets=(--target $SH_TARGETS)
-  if ! cmake --build "$dir" "${targets[@]}" >"$log" 2>&1; then
-    grep -v '^\[' "$log" | head -200
-    sh_log "building $dir failed (full log: $log)"
-    return 1
+  # Ninja (1.11) takes an output as up to date when it is newer than its
+  # inputs, so a source changed while its object was being compiled (a merge
+  # or checkout during the build) leaves an object of the old text that no
+  # later build redoes: a fuzz build once ran an interpreter of the
+  # previous fast mode beside the new native code. Such sources get a new
+  # mtime, and the build runs again.
+  local started="$dir/.sh_build_started" round changed
+  for round in 1 2 3; do
+    touch "$started"
+    if ! cmake --build "$dir" "${targets[@]}" >"$log" 2>&1; then
+      grep -v '^\[' "$log" | head -200
+      sh_log "building $dir failed (full log: $log)"
+      return 1
+    fi
+    changed=$(sh_sources_newer_than "$started" "$dir")
+    [ -z "$changed" ] && return 0
+    sh_log "sources changed while $dir was built; building it again: $(tr '\n' ' ' <<<"$changed" | cut -c1-300)"
+    tr '\n' '\0' <<<"$changed" | xargs -0 touch
+  done
+  sh_log "sources keep changing while $dir is built; stop editing the tree and build again"
+  return 1
+}
+
+# sh_sources_newer_than STAMP DIR: the source files of the tree (the
+# current folder; the files git does not ignore when it is a checkout's
+# top) changed after STAMP, one per line; DIR, a build folder, is not
+# searched.
+sh_sources_newer_than() {
+  if [ "$(git rev-parse --show-toplevel 2>/dev/null)" = "$(pwd -P)" ]; then
+    git ls-files -z --cached --others --exclude-standard |
+      xargs -0 -r bash -c 'for f; do [ "$f" -nt "$0" ] && printf "%s\n" "$f"; done; true' "$1"
+  else
+    find . -path "./${2#./}" -prune -o -path ./.git -prune -o -type f -newer "$1" -print
   fi
 }

@@ -9,11 +9,16 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/common.sh
 seconds=${1:-60}
-# At -O2 (RelWithDebInfo). Not -O1: built so, fuzz_native's interpreter
-# gave +0 where the native code kept a subnormal, in fast mode, on the first
-# program it generates, while at -O2 and with GCC both engines agree; not
-# yet explained (undefined behaviour somewhere is the first suspect).
-CC=clang CXX=clang++ sh_build build-fuzz -DSH_FUZZ=ON
+# -O1 and line tables: libFuzzer's usual flags, and a third less compiler
+# time than -O2 -g (the whole fuzz build from scratch: 269 s of CPU at -O1
+# against 396 s at -O2, clang 14, both with the sanitizers). The
+# difference once seen at -O1 (the interpreter gave +0 for a subnormal the
+# native code kept, in fast mode) was a stale object, not the optimization
+# level: interpreter.cpp was being compiled as the merge that redefined
+# fast changed its headers, so ninja kept an interpreter of the old fast
+# mode (which flushed subnormals); sh_build now builds such sources again.
+CC=clang CXX=clang++ sh_build build-fuzz -DSH_FUZZ=ON \
+  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
 
 shopt -s nullglob
 corpus_of() {  # the seed files for one target

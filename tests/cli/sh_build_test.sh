@@ -31,4 +31,37 @@ check "configured again" test "$(configurations)" -eq 2
 check "the option is forgotten, not kept in the cache" grep -qx OFF "$work/b/option.txt"
 check "other options: -DCHECK_OPTION=ON again" sh_build "$work/b" -DCHECK_OPTION=ON
 check "configured a third time, with the option" bash -c "test $(configurations) -eq 3 && grep -qx ON '$work/b/option.txt'"
+
+# A source changed while the build reads it (a merge during a build): the
+# command below copies input.txt, then changes it, then writes its output,
+# as a compiler whose input is edited mid-compile does (once: a marker
+# remembers). Ninja then takes the old copy, newer than the edited input,
+# as up to date; sh_build must build it again. In a git checkout (the
+# files git lists) and in a plain folder.
+race_project() {  # FOLDER
+  mkdir -p "$1" && cd "$1" || return 1
+  cat >CMakeLists.txt <<'CMAKE'
+cmake_minimum_required(VERSION 3.25)
+project(sh_build_race NONE)
+add_custom_command(OUTPUT copy.txt
+  COMMAND ${CMAKE_COMMAND} -DIN=${CMAKE_SOURCE_DIR}/input.txt -DOUT=copy.txt -P ${CMAKE_SOURCE_DIR}/copy.cmake
+  DEPENDS ${CMAKE_SOURCE_DIR}/input.txt)
+add_custom_target(copied ALL DEPENDS copy.txt)
+CMAKE
+  cat >copy.cmake <<'CMAKE'
+file(READ ${IN} text)
+if(NOT EXISTS ${IN}.edited)
+  file(WRITE ${IN}.edited "")
+  file(WRITE ${IN} "edited during the build\n")
+endif()
+file(WRITE ${OUT} "${text}")
+CMAKE
+  echo "before the build" >input.txt
+}
+race_project "$work/race-git" && git init -q . && git add -A
+check "git checkout: an input edited while it is built" sh_build "$work/race-git-b"
+check "git checkout: its output is built again from the edit" grep -qx "edited during the build" "$work/race-git-b/copy.txt"
+race_project "$work/race-plain"
+check "plain folder: an input edited while it is built" sh_build "$work/race-plain-b"
+check "plain folder: its output is built again from the edit" grep -qx "edited during the build" "$work/race-plain-b/copy.txt"
 summary "sh_build"
