@@ -98,7 +98,9 @@ SH_ERRORS = {
         "`host` a `ShProjXform4x4f`",
         "Declare the host matrix as a `ShAttributeMatrix` (the message says so), so the host program can compute "
         "the product."),
-    "texture-coordinate-size": ("record", "`t[c(0)]`: a 2D texture looked up with 1 component",
+    "texture-coordinate-size": ("record", "`t[c(0)]`: a 2D texture looked up with 1 component, where `t` is a "
+        "`ShTexture<T>`, whose target is chosen at run time (with `ShTexture2D` and the other targets in a type "
+        "it does not compile: sh_compile_error_texture_coordinate_size)",
         "Give the texture as many coordinates as its dimensions (one more for a projective lookup)."),
     "discard-in-vertex-shader": ("record", "`discard(p(0))` in a level-0 shader",
         "Discard in the fragment shader (level 1)."),

@@ -52,12 +52,48 @@ class ShTexture {
   std::shared_ptr<detail::TexVar> tex_;
 };
 
+namespace detail {
+// A coordinate of a texture whose target is part of its type (ShTexture2D,
+// ...): a size the target takes no lookup with does not compile, and the
+// first error names the target and the size (docs/language.md,
+// "Compile-time errors"). A texture of type ShTexture<T> chooses its target
+// at run time; its lookups are checked as they are defined (record.cpp's
+// texture_lookup, a DefinitionError at the user's line).
+template <ShTextureTarget kTarget>
+struct TargetTexCoordArg : ShTexCoordArg {
+  template <int K, Semantic S>
+  TargetTexCoordArg(const ShGeneric<K, S>& u, std::source_location l = std::source_location::current())
+      : ShTexCoordArg(u, l) {
+    constexpr int kA = int(kTarget), kB = K;
+#define SH_DETAIL_TEX_SIZE(TARGET, NAME, SIZE, TAKES)                                              \
+  static_assert(!(kA == int(TARGET) && kB == SIZE),                                                \
+                "sh: a " NAME " texture is looked up with a " #SIZE "-component coordinate; it takes " TAKES);
+    SH_DETAIL_TEX_SIZE(SH_TEXTURE_1D, "1D", 3, "1 (or 2, projective)")
+    SH_DETAIL_TEX_SIZE(SH_TEXTURE_1D, "1D", 4, "1 (or 2, projective)")
+    SH_DETAIL_TEX_SIZE(SH_TEXTURE_2D, "2D", 1, "2 (or 3, projective)")
+    SH_DETAIL_TEX_SIZE(SH_TEXTURE_2D, "2D", 4, "2 (or 3, projective)")
+    SH_DETAIL_TEX_SIZE(SH_TEXTURE_3D, "3D", 1, "3 (or 4, projective)")
+    SH_DETAIL_TEX_SIZE(SH_TEXTURE_3D, "3D", 2, "3 (or 4, projective)")
+    SH_DETAIL_TEX_SIZE(SH_TEXTURE_CUBE, "cube", 1, "3 (a direction; cube maps have no projective lookup)")
+    SH_DETAIL_TEX_SIZE(SH_TEXTURE_CUBE, "cube", 2, "3 (a direction; cube maps have no projective lookup)")
+    SH_DETAIL_TEX_SIZE(SH_TEXTURE_CUBE, "cube", 4, "3 (a direction; cube maps have no projective lookup)")
+#undef SH_DETAIL_TEX_SIZE
+  }
+};
+}  // namespace detail
+
+// A lookup with one coordinate more than the target's dimensions is
+// projective (tx[c3] on a 2D texture: the paper's parabolic maps, 5.2.2),
+// so it compiles.
 #define SH_DETAIL_TEXTURE_CLASS(NAME, TARGET)                                                   \
   template <class T>                                                                            \
   class NAME : public ShTexture<T> {                                                            \
    public:                                                                                      \
     explicit NAME(const char* name = nullptr, std::source_location l = std::source_location::current()) \
         : ShTexture<T>(TARGET, name, l) {}                                                      \
+    typename ShTexture<T>::Value operator[](const detail::TargetTexCoordArg<TARGET>& u) const { \
+      return ShTexture<T>::operator[](u);                                                       \
+    }                                                                                           \
   };
 SH_DETAIL_TEXTURE_CLASS(ShTexture1D, SH_TEXTURE_1D)
 SH_DETAIL_TEXTURE_CLASS(ShTexture2D, SH_TEXTURE_2D)

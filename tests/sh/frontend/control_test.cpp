@@ -134,7 +134,7 @@ TEST(Control, Errors) {
 }
 
 TEST(Control, DefinitionErrorsNameTheLine) {
-  ShTexture2DColor3f t("t");
+  ShTextureColor3f t(SH_TEXTURE_2D, "t");  // a target chosen at run time: checked as the lookup is defined
   std::string dims = definition_error([&] {
     ShShader s = SH_BEGIN_SHADER(1) {
       FRAGMENT_IO

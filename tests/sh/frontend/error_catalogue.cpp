@@ -186,7 +186,7 @@ const std::vector<Trigger>& triggers() {
        }},
       {"texture-coordinate-size",
        [] {
-         ShTexture2DColor3f t("t");
+         ShTextureColor3f t(SH_TEXTURE_2D, "t");  // its target chosen at run time (ShTexture2D: a compile error)
          ShShader s = SH_BEGIN_SHADER(1) {
            FRAGMENT_IO
            fc = t[c(0)];
