@@ -3,6 +3,21 @@
 # minimized cases kept forever, tests/fuzz/ fuzz targets.
 include(GoogleTest)
 
+# Every test's caches are under the build folder, not the user's (shc's and
+# the native code's default caches are under ~/.cache, and never pruned):
+# ctest reads this file before it runs a test and sets these variables in
+# its own environment, which each test inherits (also those gtest_discover_tests
+# finds). Set, not defaulted: a cache named in the caller's environment is
+# the user's too.
+set(SH_TEST_CACHE ${CMAKE_BINARY_DIR}/test-cache)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/test_environment.cmake
+     "set(ENV{XDG_CACHE_HOME} \"${SH_TEST_CACHE}/xdg\")\n"
+     "set(ENV{SMASH_NATIVE_CACHE} \"${SH_TEST_CACHE}/native\")\n"
+     "set(ENV{SHC_CACHE_DIR} \"${SH_TEST_CACHE}/shc\")\n")
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_BINARY_DIR}/test_environment.cmake)
+add_test(NAME test_caches_in_build_folder
+  COMMAND bash -c "for v in \"$XDG_CACHE_HOME\" \"$SMASH_NATIVE_CACHE\" \"$SHC_CACHE_DIR\"; do case $v in ${SH_TEST_CACHE}/*) ;; *) echo \"a test cache is outside ${SH_TEST_CACHE}: '$v'\"; exit 1 ;; esac; done")
+
 function(sh_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE formats GTest::gtest_main)
