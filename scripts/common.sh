@@ -68,7 +68,7 @@ sh_build() {
       sh_log "building $dir failed (full log: $log)"
       return 1
     fi
-    changed=$(sh_sources_newer_than "$started" "$dir")
+    changed=$(sh_sources_newer_than "$started" "$dir" || true)
     [ -z "$changed" ] && return 0
     sh_log "sources changed while $dir was built; building it again: $(tr '\n' ' ' <<<"$changed" | cut -c1-300)"
     tr '\n' '\0' <<<"$changed" | xargs -0 touch
