@@ -79,7 +79,11 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "formats/semantics/math.h"
 #include "texture/texture_data.h"
@@ -92,9 +96,11 @@ using formats::TextureTarget;
 
 namespace {
 
+// No member initializers: the arrays of them in a SampleBlock are written
+// before they are read (an initialized Axis is value-initialized: `Axis{}`).
 struct Axis {
-  uint32_t i0 = 0, i1 = 0;
-  float a = 0.0f;  // weight of i1
+  uint32_t i0, i1;
+  float a;  // weight of i1
 };
 
 // Indices inside the level (every tap of a reduced coordinate but the ones
@@ -141,7 +147,7 @@ struct Axis {
 [[gnu::always_inline]] inline Axis axis_taps(double s, uint32_t size, Wrap w, Filter f) {
   const auto n = static_cast<int64_t>(size);
   const double u = s * static_cast<double>(size);
-  Axis ax;
+  Axis ax{};
   if (f == Filter::Nearest) {
     ax.i0 = ax.i1 = wrap_index(static_cast<int64_t>(math::floor_exact(u)), n, w);
     return ax;
@@ -160,7 +166,7 @@ struct Axis {
 template <TexelFormat F>
 void lookup_level(const Level& lv, uint32_t channels, int dims, const float* st, const Wrap* wrap, Filter f,
                   uint32_t face, float* acc) {
-  Axis ax[3];
+  Axis ax[3] = {};
   ax[0] = axis_taps(reduce_coord(st[0], wrap[0]), lv.width, wrap[0], f);
   if (dims >= 2) ax[1] = axis_taps(reduce_coord(st[1], wrap[1]), lv.height, wrap[1], f);
   if (dims >= 3) ax[2] = axis_taps(reduce_coord(st[2], wrap[2]), lv.depth, wrap[2], f);
@@ -284,8 +290,9 @@ struct LevelPick {
   } else if (lam >= static_cast<double>(last)) {
     p.level = last;
   } else {
-    p.level = static_cast<uint32_t>(math::floor_exact(lam));
-    p.blend = static_cast<float>(lam - math::floor_exact(lam));
+    // 0 < lam < last < 32: the conversion truncates, which is floor here.
+    p.level = static_cast<uint32_t>(lam);
+    p.blend = static_cast<float>(lam - static_cast<double>(p.level));
   }
   return p;
 }
@@ -421,24 +428,41 @@ template <Wrap W>
   }
 }
 
-// axis_taps(reduce_coord(x, W), size, W, Fl), the same bits.
+// axis_taps(reduce_coord(x, W), size, W, Fl) for the reduced coordinate
+// S = reduce_fixed<W>(x) >= 0 of x, the same bits.
 template <Wrap W, Filter Fl>
-[[gnu::always_inline]] inline Axis planned_axis_taps(float x, uint32_t size) {
-  const int64_t s = reduce_fixed<W>(x);
-  if (s < 0) return axis_taps(reduce_coord(x, W), size, W, Fl);
+[[gnu::always_inline]] inline Axis fixed_axis_taps(int64_t s, uint32_t size) {
   const auto n = static_cast<int64_t>(size);
   const int64_t u = s * n;
-  Axis ax;
+  Axis ax{};
   if constexpr (Fl == Filter::Nearest) {
     ax.i0 = ax.i1 = wrap_bounded<W>(u >> kFixBits, n);
   } else {
     const int64_t v = u - kFixOne / 2;
     const int64_t i = v >> kFixBits;  // floor: arithmetic shift (C++20)
-    ax.i0 = wrap_bounded<W>(i, n);
-    ax.i1 = wrap_bounded<W>(i + 1, n);
+    if constexpr (W == Wrap::Repeat) {  // i in [-1, n - 1], i + 1 in [0, n]
+      ax.i0 = static_cast<uint32_t>(i < 0 ? i + n : i);
+      ax.i1 = static_cast<uint32_t>(i + 1 == n ? 0 : i + 1);
+    } else {
+      ax.i0 = wrap_bounded<W>(i, n);
+      ax.i1 = wrap_bounded<W>(i + 1, n);
+    }
     ax.a = static_cast<float>(v & (kFixOne - 1)) * 0x1p-38f;
   }
   return ax;
+}
+
+// axis_taps(reduce_coord(x, W), size, W, Fl), the same bits, given
+// s = reduce_fixed<W>(x).
+template <Wrap W, Filter Fl>
+[[gnu::always_inline]] inline Axis planned_axis_taps(float x, int64_t s, uint32_t size) {
+  if (s < 0) return axis_taps(reduce_coord(x, W), size, W, Fl);
+  return fixed_axis_taps<W, Fl>(s, size);
+}
+
+template <Wrap W, Filter Fl>
+[[gnu::always_inline]] inline Axis planned_axis_taps(float x, uint32_t size) {
+  return planned_axis_taps<W, Fl>(x, reduce_fixed<W>(x), size);
 }
 
 // log2(rho) for a positive normal finite rho: rho = m 2^e with m in [1, 2),
@@ -464,12 +488,11 @@ inline const Log2Table& log2_table() {
   return table;
 }
 
-inline double log2_normal(double rho) {
+inline double log2_normal(double rho, const Log2Table& table) {
   const auto b = std::bit_cast<uint64_t>(rho);
   const int e = static_cast<int>(b >> 52) - 1023;
   const double m = std::bit_cast<double>((b & 0x000FFFFFFFFFFFFFull) | 0x3FF0000000000000ull);
   const auto i = static_cast<size_t>((b >> 45) & 127);  // m's top 7 fraction bits
-  const Log2Table& table = log2_table();
   const double r = m * table.inv_centre[i] - 1.0;
   constexpr double kInvLn2 = 1.4426950408889634;  // 1 / ln 2
   double p = r * (1.0 / 5.0) - 0.25;
@@ -485,30 +508,33 @@ struct Lambda {
   double slack = 0.0;
 };
 
-template <int Dims>
-[[gnu::always_inline]] inline Lambda planned_lambda(double bias, const double (*dd)[3], const double* size) {
+// planned_lambda from rho (lod_rho) and the bias.
+[[gnu::always_inline]] inline Lambda planned_lambda_of_rho(double bias, double rho, const Log2Table& table) {
   Lambda lam{bias, 0.0};
-  if (dd) {
-    const double rho = lod_rho<Dims>(dd, size, Dims);
-    const auto b = std::bit_cast<uint64_t>(rho);
-    const uint64_t exponent = (b >> 52) & 0x7FF;
-    if (exponent != 0 && exponent != 0x7FF && (b >> 63) == 0) {
-      if ((b & 0x000FFFFFFFFFFFFFull) == 0) {  // a power of two: its exponent
-        lam.value += static_cast<double>(static_cast<int>(exponent) - 1023);
-      } else {
-        lam.value += log2_normal(rho);
-        lam.slack = 0x1p-43 + std::fabs(lam.value) * 0x1p-48;
-      }
-    } else if (rho == 0.0) {
-      lam.value += -std::numeric_limits<double>::infinity();
-    } else if (exponent == 0x7FF) {
-      lam.value += rho;  // +inf, or NaN
+  const auto b = std::bit_cast<uint64_t>(rho);
+  const uint64_t exponent = (b >> 52) & 0x7FF;
+  if (exponent != 0 && exponent != 0x7FF && (b >> 63) == 0) {
+    if ((b & 0x000FFFFFFFFFFFFFull) == 0) {  // a power of two: its exponent
+      lam.value += static_cast<double>(static_cast<int>(exponent) - 1023);
     } else {
-      lam.value += std::log2(rho);  // subnormal
+      lam.value += log2_normal(rho, table);
+      lam.slack = 0x1p-43 + std::fabs(lam.value) * 0x1p-48;
     }
+  } else if (rho == 0.0) {
+    lam.value += -std::numeric_limits<double>::infinity();
+  } else if (exponent == 0x7FF) {
+    lam.value += rho;  // +inf, or NaN
+  } else {
+    lam.value += std::log2(rho);  // subnormal
   }
   if (std::isnan(lam.value)) lam = {0.0, 0.0};
   return lam;
+}
+
+template <int Dims>
+[[gnu::always_inline]] inline Lambda planned_lambda(double bias, const double (*dd)[3], const double* size) {
+  if (dd) return planned_lambda_of_rho(bias, lod_rho<Dims>(dd, size, Dims), log2_table());
+  return std::isnan(bias) ? Lambda{} : Lambda{bias, 0.0};
 }
 
 // The levels of a lane of lambda `lam` (planned_lambda): pick_levels at both
@@ -590,26 +616,16 @@ template <Wrap W>
   }
 }
 
-// kPlanned: reduce_coord's value from reduce_fixed (S 2^-38, exact in double).
-template <Wrap W, bool kPlanned>
+template <Wrap W>
 void reduce_lanes(const float* coord, uint32_t begin, const uint32_t* lane, uint32_t n, double* s) {
-  for (uint32_t k = 0; k < n; ++k) {
-    const float x = coord[begin + lane[k]];
-    if constexpr (kPlanned) {
-      const int64_t fixed = reduce_fixed<W>(x);
-      s[lane[k]] = fixed >= 0 ? static_cast<double>(fixed) * 0x1p-38 : reduce_coord(x, W);
-    } else {
-      s[lane[k]] = reduce_coord(x, W);
-    }
-  }
+  for (uint32_t k = 0; k < n; ++k) s[lane[k]] = reduce_coord(coord[begin + lane[k]], W);
 }
 
-template <bool kPlanned>
 void reduce_lanes(const float* coord, uint32_t begin, const uint32_t* lane, uint32_t n, Wrap w, double* s) {
   switch (w) {
-    case Wrap::Repeat: reduce_lanes<Wrap::Repeat, kPlanned>(coord, begin, lane, n, s); return;
-    case Wrap::Clamp: reduce_lanes<Wrap::Clamp, kPlanned>(coord, begin, lane, n, s); return;
-    case Wrap::Mirror: reduce_lanes<Wrap::Mirror, kPlanned>(coord, begin, lane, n, s); return;
+    case Wrap::Repeat: reduce_lanes<Wrap::Repeat>(coord, begin, lane, n, s); return;
+    case Wrap::Clamp: reduce_lanes<Wrap::Clamp>(coord, begin, lane, n, s); return;
+    case Wrap::Mirror: reduce_lanes<Wrap::Mirror>(coord, begin, lane, n, s); return;
   }
 }
 
@@ -680,9 +696,7 @@ template <int Dims, uint32_t C>
   }
 }
 
-// kPlanned: the specialized sampler's lambda (planned_lambda, verified_pick)
-// and wrap reduction (reduce_fixed), the same bits.
-template <int Dims, uint32_t C, bool kPlanned>
+template <int Dims, uint32_t C>
 void sample_staged_block(Texture::Data& data, const Sampler& smp, const LookupArgs& args, uint32_t begin,
                          uint32_t end) {
   // The active lanes (offsets from `begin`).
@@ -699,7 +713,6 @@ void sample_staged_block(Texture::Data& data, const Sampler& smp, const LookupAr
   const bool use_lod = have_derivs && smp.mip != MipFilter::None;  // min == mag
   const double size[3] = {static_cast<double>(data.base.width), static_cast<double>(data.base.height), 1.0};
   double lambda[kStageLanes];
-  Lambda planned[kStageLanes];
   for (uint32_t k = 0; k < n; ++k) {
     const uint32_t l = begin + lane[k];
     double dd[2][3] = {};
@@ -707,12 +720,7 @@ void sample_staged_block(Texture::Data& data, const Sampler& smp, const LookupAr
       for (int c = 0; c < Dims; ++c) dd[0][c] = args.ddx[c][l], dd[1][c] = args.ddy[c][l];
     }
     const double bias = args.bias ? static_cast<double>(args.bias[l]) : 0.0;
-    if constexpr (kPlanned) {
-      planned[k] = planned_lambda<Dims>(bias, use_lod ? dd : nullptr, size);
-      lambda[k] = planned[k].value + planned[k].slack;  // the largest it may be, for `minifies`
-    } else {
-      lambda[k] = lod_lambda<Dims>(bias, use_lod ? dd : nullptr, size, Dims);
-    }
+    lambda[k] = lod_lambda<Dims>(bias, use_lod ? dd : nullptr, size, Dims);
   }
   uint32_t last = 0;
   if (smp.mip != MipFilter::None) {
@@ -733,17 +741,7 @@ void sample_staged_block(Texture::Data& data, const Sampler& smp, const LookupAr
   uint32_t blended[kStageLanes];  // the active lanes that read two levels
   uint32_t nb = 0;
   for (uint32_t k = 0; k < n; ++k) {
-    LevelPick p;
-    if constexpr (kPlanned) {
-      p = verified_pick(planned[k], smp.mip, last, [&] {
-        double dd[2][3] = {};
-        const uint32_t l = begin + lane[k];
-        for (int c = 0; c < Dims; ++c) dd[0][c] = args.ddx[c][l], dd[1][c] = args.ddy[c][l];
-        return lod_lambda<Dims>(args.bias ? static_cast<double>(args.bias[l]) : 0.0, dd, size, Dims);
-      });
-    } else {
-      p = pick_levels(lambda[k], smp.mip, last);
-    }
+    const LevelPick p = pick_levels(lambda[k], smp.mip, last);
     const uint32_t l = lane[k];
     level[l] = level2[l] = p.level;
     blend[l] = p.blend;
@@ -756,7 +754,7 @@ void sample_staged_block(Texture::Data& data, const Sampler& smp, const LookupAr
   // Wrap reduction of every coordinate, once for all the levels a lane reads.
   double s[2][kStageLanes] = {};
   for (int d = 0; d < Dims; ++d) {
-    reduce_lanes<kPlanned>(args.coord[d], begin, lane, n, smp.wrap[static_cast<size_t>(d)], s[d]);
+    reduce_lanes(args.coord[d], begin, lane, n, smp.wrap[static_cast<size_t>(d)], s[d]);
   }
 
   // Taps, and the blend of two levels.
@@ -779,10 +777,10 @@ void sample_staged_block(Texture::Data& data, const Sampler& smp, const LookupAr
   }
 }
 
-template <int Dims, uint32_t C, bool kPlanned = false>
+template <int Dims, uint32_t C>
 void sample_staged_impl(Texture::Data& data, const Sampler& smp, const LookupArgs& args) {
   for (uint32_t begin = 0; begin < args.lanes; begin += kStageLanes) {
-    sample_staged_block<Dims, C, kPlanned>(data, smp, args, begin, std::min(args.lanes, begin + kStageLanes));
+    sample_staged_block<Dims, C>(data, smp, args, begin, std::min(args.lanes, begin + kStageLanes));
   }
 }
 
@@ -794,12 +792,6 @@ void sample_staged_dims(Texture::Data& data, const Sampler& smp, const LookupArg
     case 3: sample_staged_impl<Dims, 3>(data, smp, args); return;
     default: sample_staged_impl<Dims, 4>(data, smp, args); return;
   }
-}
-
-// The specialized sampler's run for the staged path's lookups.
-template <int Dims, uint32_t C>
-void planned_staged(Texture::Data& data, const SamplePlan& plan, const LookupArgs& args) {
-  sample_staged_impl<Dims, C, true>(data, plan.sampler, args);
 }
 
 }  // namespace
@@ -839,13 +831,17 @@ void planned_levels(Texture::Data& data, const SamplePlan& plan, SampleBlock& b)
                           static_cast<double>(data.base.depth)};
   Lambda lam[kStageLanes];
   bool minifies = false;
+  const Log2Table& table = log2_table();
   for (uint32_t k = 0; k < b.n; ++k) {
     const uint32_t l = b.begin + b.lane[k];
-    double dd[2][3] = {};
+    const double bias = args.bias ? static_cast<double>(args.bias[l]) : 0.0;
     if (use_lod) {
+      double dd[2][3] = {};
       for (int c = 0; c < Dims; ++c) dd[0][c] = args.ddx[c][l], dd[1][c] = args.ddy[c][l];
+      lam[k] = planned_lambda_of_rho(bias, lod_rho<Dims>(dd, size, Dims), table);
+    } else {
+      lam[k] = planned_lambda<Dims>(bias, nullptr, size);
     }
-    lam[k] = planned_lambda<Dims>(args.bias ? static_cast<double>(args.bias[l]) : 0.0, use_lod ? dd : nullptr, size);
     minifies = minifies || lam[k].value + lam[k].slack > 0.0;
   }
   b.last = 0;
@@ -957,6 +953,112 @@ void planned_run(Texture::Data& data, const SamplePlan& plan, const LookupArgs& 
   }
 }
 
+// Linear (mag and min) 1D and 2D lookups of u8 textures: the levels as
+// above (planned_levels), then lane by lane the taps of each level read
+// (planned_axis_taps) and the texels and their weighted sum as vectors of
+// the four channels: a texel's bytes are widened and converted together and
+// divided by 255 (kUnorm8's values: the same correctly rounded quotient),
+// and weighted and summed in linear_u8_lanes's order, every channel with
+// the same float operations. A vector's channels past C are not used.
+using Channels = float __attribute__((vector_size(16)));
+
+// The C channels of the u8 texel at bytes[o], with 4 bytes readable there
+// (`whole`) or not (the last texel(s) of the level).
+template <uint32_t C, bool whole>
+[[gnu::always_inline]] inline Channels u8_texel(const uint8_t* bytes, size_t o) {
+#if defined(__SSE2__)
+  uint32_t packed = 0;  // little endian (x86): channel c in byte c
+  if constexpr (whole) {
+    std::memcpy(&packed, bytes + o, 4);  // bytes past the texel's C are loaded and not used
+  } else {
+    for (uint32_t c = 0; c < C; ++c) packed |= static_cast<uint32_t>(bytes[o + c]) << (8 * c);
+  }
+  const __m128i zero = _mm_setzero_si128();
+  const __m128i wide = _mm_unpacklo_epi16(_mm_unpacklo_epi8(_mm_cvtsi32_si128(static_cast<int>(packed)), zero), zero);
+  return reinterpret_cast<Channels>(_mm_cvtepi32_ps(wide)) / 255.0f;
+#else
+  Channels t = {0.0f, 0.0f, 0.0f, 0.0f};
+  for (uint32_t c = 0; c < C; ++c) t[c] = texel::kUnorm8[bytes[o + c]];
+  return t;
+#endif
+}
+
+// One lane's linear lookup of level `lv` at coordinates x[0..Dims) whose
+// reductions are s[0..Dims) (reduce_fixed).
+template <int Dims, uint32_t C, Wrap Wx, Wrap Wy>
+[[gnu::always_inline]] inline Channels linear_u8_level(const Level& lv, const float* x, const int64_t* s) {
+  const uint8_t* bytes = lv.bytes.data();
+  const Axis ax = planned_axis_taps<Wx, Filter::Linear>(x[0], s[0], lv.width);
+  const float wx0 = 1.0f - ax.a, wx1 = ax.a;
+  const size_t x_last = std::max(ax.i0, ax.i1);
+  if constexpr (Dims == 1) {
+    const auto sum = [&]<bool whole>() [[gnu::always_inline]] {
+      return wx0 * u8_texel<C, whole>(bytes, size_t{ax.i0} * C) + wx1 * u8_texel<C, whole>(bytes, size_t{ax.i1} * C);
+    };
+    if (x_last * C + 4 <= lv.bytes.size()) return sum.template operator()<true>();
+    return sum.template operator()<false>();
+  } else {
+    const Axis ay = planned_axis_taps<Wy, Filter::Linear>(x[1], s[1], lv.height);
+    const float wy0 = 1.0f - ay.a, wy1 = ay.a;
+    const size_t row0 = size_t{ay.i0} * lv.width, row1 = size_t{ay.i1} * lv.width;
+    // Left to right: ((w00 t00 + w01 t01) + w10 t10) + w11 t11.
+    const auto sum = [&]<bool whole>() [[gnu::always_inline]] {
+      return (wy0 * wx0) * u8_texel<C, whole>(bytes, (row0 + ax.i0) * C) +
+             (wy0 * wx1) * u8_texel<C, whole>(bytes, (row0 + ax.i1) * C) +
+             (wy1 * wx0) * u8_texel<C, whole>(bytes, (row1 + ax.i0) * C) +
+             (wy1 * wx1) * u8_texel<C, whole>(bytes, (row1 + ax.i1) * C);
+    };
+    if ((std::max(row0, row1) + x_last) * C + 4 <= lv.bytes.size()) return sum.template operator()<true>();
+    return sum.template operator()<false>();
+  }
+}
+
+template <int Dims, uint32_t C, Wrap Wx, Wrap Wy>
+void planned_linear_u8(Texture::Data& data, const SamplePlan& plan, const LookupArgs& args) {
+  SampleBlock b;
+  b.args = &args;
+  for (uint32_t begin = 0; begin < args.lanes; begin += kStageLanes) {
+    const uint32_t end = std::min(args.lanes, begin + kStageLanes);
+    b.begin = begin;
+    b.n = 0;
+    for (uint32_t l = begin; l < end; ++l) {
+      if (!args.active || args.active[l] != 0) b.lane[b.n++] = l - begin;
+    }
+    if (b.n == 0) continue;
+    plan.levels(data, plan, b);
+    for (uint32_t k = 0; k < b.n; ++k) {
+      const uint32_t l = begin + b.lane[k];
+      const float x[2] = {args.coord[0][l], Dims >= 2 ? args.coord[1][l] : 0.0f};
+      const int64_t s[2] = {reduce_fixed<Wx>(x[0]), Dims >= 2 ? reduce_fixed<Wy>(x[1]) : 0};  // once for both levels
+      Channels acc = linear_u8_level<Dims, C, Wx, Wy>(*b.views[b.level[k]], x, s);
+      const float f = b.blend[k];
+      if (f != 0.0f) acc = (1.0f - f) * acc + f * linear_u8_level<Dims, C, Wx, Wy>(*b.views[b.level[k] + 1], x, s);
+      for (uint32_t c = 0; c < 4; ++c) args.out[c][l] = c < C ? acc[c] : (c == 3 ? 1.0f : 0.0f);
+    }
+  }
+}
+
+// planned_linear_u8 for the sampler's wraps (1D: the first).
+template <int Dims, uint32_t C>
+auto linear_u8_for(const std::array<Wrap, 3>& wrap) -> void (*)(Texture::Data&, const SamplePlan&, const LookupArgs&) {
+  const auto with_x = [&]<Wrap Wy>() {
+    switch (wrap[0]) {
+      case Wrap::Repeat: return planned_linear_u8<Dims, C, Wrap::Repeat, Wy>;
+      case Wrap::Clamp: return planned_linear_u8<Dims, C, Wrap::Clamp, Wy>;
+      default: return planned_linear_u8<Dims, C, Wrap::Mirror, Wy>;
+    }
+  };
+  if constexpr (Dims == 1) {
+    return with_x.template operator()<Wrap::Repeat>();  // Wy unused
+  } else {
+    switch (wrap[1]) {
+      case Wrap::Repeat: return with_x.template operator()<Wrap::Repeat>();
+      case Wrap::Clamp: return with_x.template operator()<Wrap::Clamp>();
+      default: return with_x.template operator()<Wrap::Mirror>();
+    }
+  }
+}
+
 // Cube maps: the reference's per-lane path (face selection and the quotient
 // rule for the face derivatives, in double).
 void planned_cube(Texture::Data& data, const SamplePlan& plan, const LookupArgs& args) {
@@ -1004,15 +1106,15 @@ void plan_dims(SamplePlan& p, TexelFormat format, uint32_t channels) {
     case TexelFormat::F32: with_channels.template operator()<TexelFormat::F32>(); break;
   }
   for (int d = 0; d < Dims; ++d) p.taps[d] = taps_for(p.sampler.wrap[static_cast<size_t>(d)], p.sampler.mag, p.sampler.min);
-  // Linear 1D and 2D lookups of u8 textures: the staged path's stages (they
-  // vectorize), with the specialized lambda and wrap reduction.
-  if (Dims <= 2 && format == TexelFormat::U8 && p.sampler.mag == Filter::Linear && p.sampler.min == Filter::Linear) {
-    constexpr int kStagedDims = Dims <= 2 ? Dims : 2;
+  // Linear 1D and 2D lookups of u8 textures (the staged path's lookups):
+  // their texels as vectors of channels.
+  if constexpr (Dims <= 2) {
+    if (format != TexelFormat::U8 || p.sampler.mag != Filter::Linear || p.sampler.min != Filter::Linear) return;
     switch (channels) {
-      case 1: p.run = planned_staged<kStagedDims, 1>; break;
-      case 2: p.run = planned_staged<kStagedDims, 2>; break;
-      case 3: p.run = planned_staged<kStagedDims, 3>; break;
-      default: p.run = planned_staged<kStagedDims, 4>; break;
+      case 1: p.run = linear_u8_for<Dims, 1>(p.sampler.wrap); break;
+      case 2: p.run = linear_u8_for<Dims, 2>(p.sampler.wrap); break;
+      case 3: p.run = linear_u8_for<Dims, 3>(p.sampler.wrap); break;
+      default: p.run = linear_u8_for<Dims, 4>(p.sampler.wrap); break;
     }
   }
 }
