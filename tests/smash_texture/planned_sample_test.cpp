@@ -187,6 +187,58 @@ TEST(TexturePlanned, LevelsOfDetailAtAStepMatchTheReference) {
   }
 }
 
+// Cube maps on the specialized sampler: directions on the ties of the major
+// axis (face edges and corners, and an ulp off them), the zero direction and
+// NaN components, with derivatives, for every filter pair and MIP filter,
+// bit for bit with the reference; and the face the tie rule picks (x, then
+// y) read from a texture whose faces are constant.
+TEST(TexturePlanned, CubeMapsMatchTheReferenceAtFaceEdges) {
+  std::mt19937 rng(61);
+  Texture faces = Texture::create(TextureTarget::Cube, TexelFormat::U8, 1, 4, 4, 6);
+  for (uint32_t z = 0; z < 6; ++z)
+    for (uint32_t y = 0; y < 4; ++y)
+      for (uint32_t x = 0; x < 4; ++x) faces.set_texel(x, y, z, {static_cast<float>(z) / 5.0f, 0, 0, 0});
+  const float ties[][3] = {{1, 1, 1}, {-1, 1, 1}, {0, 1, 1}, {0, -1, -1}, {1, 0, -1}, {0, 0, -1}};
+  const float tie_face[] = {0, 1, 2, 3, 0, 5};
+  for (size_t i = 0; i < std::size(ties); ++i) {
+    const auto texel = lookup(faces, sampler(Filter::Nearest, Wrap::Repeat), ties[i][0], ties[i][1], ties[i][2]);
+    EXPECT_EQ(texel[0], tie_face[i] / 5.0f) << "direction " << i;
+  }
+
+  const Filter filters[] = {Filter::Nearest, Filter::Linear};
+  const MipFilter mips[] = {MipFilter::None, MipFilter::Nearest, MipFilter::Linear};
+  for (TexelFormat format : {TexelFormat::U8, TexelFormat::F32}) {
+    Texture t = random_texture(rng, TextureTarget::Cube, format);
+    for (int round = 0; round < 12; ++round) {
+      Sampler s;
+      s.mag = filters[round % 2], s.min = filters[(round / 2) % 2], s.mip = mips[round % 3];
+      Batch planned(64), reference(64);
+      for (uint32_t l = 0; l < 64; ++l) {
+        float r[3];
+        for (float& c : r) c = static_cast<float>(std::uniform_int_distribution<int>(-1, 1)(rng));
+        const int k = std::uniform_int_distribution<int>(0, 5)(rng);
+        if (k == 0) r[l % 3] = std::nextafter(r[l % 3], kInf);      // an ulp off a tie
+        if (k == 1) r[l % 3] = random_coord(rng);                  // any value, specials included
+        if (k == 2) r[l % 3] += std::uniform_real_distribution<float>(-0.5f, 0.5f)(rng);
+        for (int c = 0; c < 3; ++c) {
+          planned.coord[c][l] = r[c];
+          planned.ddx[c][l] = random_derivative(rng);
+          planned.ddy[c][l] = random_derivative(rng);
+        }
+      }
+      reference.coord = planned.coord, reference.ddx = planned.ddx, reference.ddy = planned.ddy;
+      const bool derivs = round % 4 != 3;
+      smash::sample_planned(*t.data, smash::plan_sampler(*t.data, s), planned.args(derivs, false));
+      smash::sample_reference(*t.data, s, reference.args(derivs, false));
+      for (uint32_t l = 0; l < 64; ++l)
+        for (int c = 0; c < 4; ++c)
+          ASSERT_EQ(std::bit_cast<uint32_t>(planned.out[c][l]), std::bit_cast<uint32_t>(reference.out[c][l]))
+              << "round " << round << " lane " << l << " channel " << c << ": direction (" << planned.coord[0][l]
+              << ", " << planned.coord[1][l] << ", " << planned.coord[2][l] << ")";
+    }
+  }
+}
+
 // Texture::sample and bound texture units take the specialized sampler.
 TEST(TexturePlanned, TextureSampleAndBindingsUseIt) {
   std::mt19937 rng(7);

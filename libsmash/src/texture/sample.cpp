@@ -797,8 +797,7 @@ void sample_staged_dims(Texture::Data& data, const Sampler& smp, const LookupArg
 }  // namespace
 
 // ---------------------------------------------------------------------------
-// The specialized sampler's stages (SamplePlan) for every other lookup but
-// cube maps.
+// The specialized sampler's stages (SamplePlan).
 
 // The state of one block of a planned lookup. Per active lane k (0..n): its
 // offset from `begin`, level, blend weight, filter; per lane j of the
@@ -817,9 +816,48 @@ struct SampleBlock {
   Level const* views[32];  // the chain, levels 0..last
   Axis ax[2][3][kStageLanes];
   float acc[2][4][kStageLanes];
+  // Cube maps: per lane offset, the face and the coordinates in it.
+  uint32_t face[kStageLanes];
+  float face_st[2][kStageLanes];
 };
 
 namespace {
+
+// The block's lanes from `begin` whose result is used (b.lane, b.n);
+// false where there are none.
+bool active_lanes(SampleBlock& b, const LookupArgs& args, uint32_t begin) {
+  const uint32_t end = std::min(args.lanes, begin + kStageLanes);
+  b.begin = begin;
+  b.n = 0;
+  for (uint32_t l = begin; l < end; ++l) {
+    if (!args.active || args.active[l] != 0) b.lane[b.n++] = l - begin;
+  }
+  return b.n != 0;
+}
+
+// The levels of the block's lanes from their lambdas (planned_lambda):
+// builds the MIP chain where one may minify, and takes `exact(k)`, the
+// reference's lambda of lane k, where verified_pick needs it.
+template <MipFilter Mip, class Exact>
+[[gnu::always_inline]] inline void pick_block_levels(Texture::Data& data, SampleBlock& b, const Lambda* lam,
+                                                     Exact exact) {
+  bool minifies = false;
+  for (uint32_t k = 0; k < b.n; ++k) minifies = minifies || lam[k].value + lam[k].slack > 0.0;
+  b.last = 0;
+  if (Mip != MipFilter::None && minifies) {
+    data.ensure_mips();
+    b.last = data.built_levels() - 1;
+  }
+  for (uint32_t k = 0; k <= b.last; ++k) b.views[k] = &data.level(k);
+  b.nb = 0;
+  for (uint32_t k = 0; k < b.n; ++k) {
+    const LevelPick p = verified_pick(lam[k], Mip, b.last, [&] { return exact(k); });
+    b.level[k] = p.level;
+    b.blend[k] = p.blend;
+    b.minified[k] = p.minified;
+    if (p.blend != 0.0f) b.blended[b.nb++] = k;
+  }
+}
 
 template <int Dims, MipFilter Mip>
 void planned_levels(Texture::Data& data, const SamplePlan& plan, SampleBlock& b) {
@@ -830,7 +868,6 @@ void planned_levels(Texture::Data& data, const SamplePlan& plan, SampleBlock& b)
   const double size[3] = {static_cast<double>(data.base.width), static_cast<double>(data.base.height),
                           static_cast<double>(data.base.depth)};
   Lambda lam[kStageLanes];
-  bool minifies = false;
   const Log2Table& table = log2_table();
   for (uint32_t k = 0; k < b.n; ++k) {
     const uint32_t l = b.begin + b.lane[k];
@@ -842,26 +879,63 @@ void planned_levels(Texture::Data& data, const SamplePlan& plan, SampleBlock& b)
     } else {
       lam[k] = planned_lambda<Dims>(bias, nullptr, size);
     }
-    minifies = minifies || lam[k].value + lam[k].slack > 0.0;
   }
-  b.last = 0;
-  if (Mip != MipFilter::None && minifies) {
-    data.ensure_mips();
-    b.last = data.built_levels() - 1;
-  }
-  for (uint32_t k = 0; k <= b.last; ++k) b.views[k] = &data.level(k);
-  b.nb = 0;
+  pick_block_levels<Mip>(data, b, lam, [&](uint32_t k) {
+    const uint32_t l = b.begin + b.lane[k];
+    double dd[2][3] = {};
+    for (int c = 0; c < Dims; ++c) dd[0][c] = args.ddx[c][l], dd[1][c] = args.ddy[c][l];
+    return lod_lambda<Dims>(args.bias ? static_cast<double>(args.bias[l]) : 0.0, dd, size, Dims);
+  });
+}
+
+// Cube maps: each lane's face, face coordinates and their derivatives
+// (select_face, as the reference takes them), then the levels of the face
+// coordinates' lambda.
+template <MipFilter Mip>
+void cube_levels(Texture::Data& data, const SamplePlan& plan, SampleBlock& b) {
+  const LookupArgs& args = *b.args;
+  bool have_derivs = true;
+  for (int c = 0; c < 3; ++c) have_derivs = have_derivs && args.ddx[c] && args.ddy[c];
+  const bool use_lod = have_derivs && lod_matters(plan.sampler);
+  const double size[3] = {static_cast<double>(data.base.width), static_cast<double>(data.base.height),
+                          static_cast<double>(data.base.depth)};
+  // The face of lane k, and (face_derivs) the derivatives of its face coordinates.
+  const auto face_of = [&](uint32_t k, double (&dd)[2][3]) [[gnu::always_inline]] {
+    const uint32_t l = b.begin + b.lane[k];
+    const float r[3] = {args.coord[0][l], args.coord[1][l], args.coord[2][l]};
+    float d[2][3] = {};
+    if (have_derivs) {
+      for (int c = 0; c < 3; ++c) d[0][c] = args.ddx[c][l], d[1][c] = args.ddy[c][l];
+    }
+    double ds[2], dt[2];
+    const CubeFace cf = select_face(r, have_derivs ? d : nullptr, ds, dt);
+    for (int k2 = 0; k2 < 2; ++k2) dd[k2][0] = ds[k2], dd[k2][1] = dt[k2], dd[k2][2] = 0.0;
+    return cf;
+  };
+  Lambda lam[kStageLanes];
+  const Log2Table& table = log2_table();
   for (uint32_t k = 0; k < b.n; ++k) {
-    const LevelPick p = verified_pick(lam[k], Mip, b.last, [&] {
-      const uint32_t l = b.begin + b.lane[k];
-      double dd[2][3] = {};
-      for (int c = 0; c < Dims; ++c) dd[0][c] = args.ddx[c][l], dd[1][c] = args.ddy[c][l];
-      return lod_lambda<Dims>(args.bias ? static_cast<double>(args.bias[l]) : 0.0, dd, size, Dims);
-    });
-    b.level[k] = p.level;
-    b.blend[k] = p.blend;
-    b.minified[k] = p.minified;
-    if (p.blend != 0.0f) b.blended[b.nb++] = k;
+    double dd[2][3];
+    const CubeFace cf = face_of(k, dd);
+    const uint32_t o = b.lane[k];
+    b.face[o] = cf.face, b.face_st[0][o] = cf.s, b.face_st[1][o] = cf.t;
+    const double bias = args.bias ? static_cast<double>(args.bias[b.begin + o]) : 0.0;
+    lam[k] = use_lod ? planned_lambda_of_rho(bias, lod_rho<2>(dd, size, 2), table) : planned_lambda<2>(bias, nullptr, size);
+  }
+  pick_block_levels<Mip>(data, b, lam, [&](uint32_t k) {  // only where use_lod: else no slack
+    double dd[2][3];
+    face_of(k, dd);
+    return lod_lambda<2>(args.bias ? static_cast<double>(args.bias[b.begin + b.lane[k]]) : 0.0, dd, size, 2);
+  });
+}
+
+// The face axis of a cube map's lookup: slice b.face, weight 0 on the second.
+void cube_face_taps(SampleBlock& b, int axis, bool second) {
+  const uint32_t count = second ? b.nb : b.n;
+  for (uint32_t j = 0; j < count; ++j) {
+    const uint32_t k = second ? b.blended[j] : j;
+    const uint32_t face = b.face[b.lane[k]];
+    b.ax[second][axis][j] = Axis{face, face, 0.0f};
   }
 }
 
@@ -922,34 +996,52 @@ void planned_fetch(SampleBlock& b, bool second) {
   }
 }
 
+// The taps and texels of the block's lanes at their levels (b.level,
+// b.blend), blended, into out's lanes from `begin`.
+template <int Dims, uint32_t C>
+void filter_block(const SamplePlan& plan, SampleBlock& b, const LookupArgs& out, uint32_t begin) {
+  for (int d = 0; d < Dims; ++d) plan.taps[d](b, d, false);
+  plan.fetch(b, false);
+  if (b.nb != 0) {
+    for (int d = 0; d < Dims; ++d) plan.taps[d](b, d, true);
+    plan.fetch(b, true);
+    for (uint32_t j = 0; j < b.nb; ++j) {
+      const uint32_t k = b.blended[j];
+      const float f = b.blend[k];
+      for (uint32_t c = 0; c < C; ++c) b.acc[0][c][k] = (1.0f - f) * b.acc[0][c][k] + f * b.acc[1][c][j];
+    }
+  }
+  for (uint32_t k = 0; k < b.n; ++k) {
+    const uint32_t l = begin + b.lane[k];
+    for (uint32_t c = 0; c < 4; ++c) out.out[c][l] = c < C ? b.acc[0][c][k] : (c == 3 ? 1.0f : 0.0f);
+  }
+}
+
 template <int Dims, uint32_t C>
 void planned_run(Texture::Data& data, const SamplePlan& plan, const LookupArgs& args) {
   SampleBlock b;
   b.args = &args;
   for (uint32_t begin = 0; begin < args.lanes; begin += kStageLanes) {
-    const uint32_t end = std::min(args.lanes, begin + kStageLanes);
-    b.begin = begin;
-    b.n = 0;
-    for (uint32_t l = begin; l < end; ++l) {
-      if (!args.active || args.active[l] != 0) b.lane[b.n++] = l - begin;
-    }
-    if (b.n == 0) continue;
+    if (!active_lanes(b, args, begin)) continue;
     plan.levels(data, plan, b);
-    for (int d = 0; d < Dims; ++d) plan.taps[d](b, d, false);
-    plan.fetch(b, false);
-    if (b.nb != 0) {
-      for (int d = 0; d < Dims; ++d) plan.taps[d](b, d, true);
-      plan.fetch(b, true);
-      for (uint32_t j = 0; j < b.nb; ++j) {
-        const uint32_t k = b.blended[j];
-        const float f = b.blend[k];
-        for (uint32_t c = 0; c < C; ++c) b.acc[0][c][k] = (1.0f - f) * b.acc[0][c][k] + f * b.acc[1][c][j];
-      }
-    }
-    for (uint32_t k = 0; k < b.n; ++k) {
-      const uint32_t l = begin + b.lane[k];
-      for (uint32_t c = 0; c < 4; ++c) args.out[c][l] = c < C ? b.acc[0][c][k] : (c == 3 ? 1.0f : 0.0f);
-    }
+    filter_block<Dims, C>(plan, b, args, begin);
+  }
+}
+
+// Cube maps: the taps read the face coordinates (b.face_st, by lane offset
+// as the block's coordinates are) with clamp to edge, and the face as a
+// third axis, a 2D lookup in that slice (lookup_level's order).
+template <uint32_t C>
+void planned_cube(Texture::Data& data, const SamplePlan& plan, const LookupArgs& args) {
+  SampleBlock b;
+  LookupArgs faces;
+  faces.coord[0] = b.face_st[0], faces.coord[1] = b.face_st[1];
+  for (uint32_t begin = 0; begin < args.lanes; begin += kStageLanes) {
+    b.args = &args;
+    if (!active_lanes(b, args, begin)) continue;
+    plan.levels(data, plan, b);
+    b.args = &faces, b.begin = 0;
+    filter_block<3, C>(plan, b, args, begin);
   }
 }
 
@@ -1018,13 +1110,7 @@ void planned_linear_u8(Texture::Data& data, const SamplePlan& plan, const Lookup
   SampleBlock b;
   b.args = &args;
   for (uint32_t begin = 0; begin < args.lanes; begin += kStageLanes) {
-    const uint32_t end = std::min(args.lanes, begin + kStageLanes);
-    b.begin = begin;
-    b.n = 0;
-    for (uint32_t l = begin; l < end; ++l) {
-      if (!args.active || args.active[l] != 0) b.lane[b.n++] = l - begin;
-    }
-    if (b.n == 0) continue;
+    if (!active_lanes(b, args, begin)) continue;
     plan.levels(data, plan, b);
     for (uint32_t k = 0; k < b.n; ++k) {
       const uint32_t l = begin + b.lane[k];
@@ -1059,11 +1145,6 @@ auto linear_u8_for(const std::array<Wrap, 3>& wrap) -> void (*)(Texture::Data&, 
   }
 }
 
-// Cube maps: the reference's per-lane path (face selection and the quotient
-// rule for the face derivatives, in double).
-void planned_cube(Texture::Data& data, const SamplePlan& plan, const LookupArgs& args) {
-  sample_per_lane(data, plan.sampler, args);
-}
 
 template <Wrap W>
 auto taps_for(Filter mag, Filter min) -> void (*)(SampleBlock&, int, bool) {
@@ -1119,6 +1200,32 @@ void plan_dims(SamplePlan& p, TexelFormat format, uint32_t channels) {
   }
 }
 
+// Cube maps: 2D taps with clamp to edge (the sampler's wrap is ignored) in
+// the slice of each lane's face.
+void plan_cube(SamplePlan& p, TexelFormat format, uint32_t channels) {
+  switch (p.sampler.mip) {
+    case MipFilter::None: p.levels = cube_levels<MipFilter::None>; break;
+    case MipFilter::Nearest: p.levels = cube_levels<MipFilter::Nearest>; break;
+    case MipFilter::Linear: p.levels = cube_levels<MipFilter::Linear>; break;
+  }
+  const auto with_channels = [&]<TexelFormat F>() {
+    switch (channels) {
+      case 1: p.fetch = planned_fetch<F, 3, 1>, p.run = planned_cube<1>; return;
+      case 2: p.fetch = planned_fetch<F, 3, 2>, p.run = planned_cube<2>; return;
+      case 3: p.fetch = planned_fetch<F, 3, 3>, p.run = planned_cube<3>; return;
+      default: p.fetch = planned_fetch<F, 3, 4>, p.run = planned_cube<4>; return;
+    }
+  };
+  switch (format) {
+    case TexelFormat::U8: with_channels.template operator()<TexelFormat::U8>(); break;
+    case TexelFormat::U16: with_channels.template operator()<TexelFormat::U16>(); break;
+    case TexelFormat::F16: with_channels.template operator()<TexelFormat::F16>(); break;
+    case TexelFormat::F32: with_channels.template operator()<TexelFormat::F32>(); break;
+  }
+  p.taps[0] = p.taps[1] = taps_for(Wrap::Clamp, p.sampler.mag, p.sampler.min);
+  p.taps[2] = cube_face_taps;
+}
+
 }  // namespace
 
 void sample_per_lane(Texture::Data& data, const Sampler& s, const LookupArgs& args) {
@@ -1150,7 +1257,7 @@ SamplePlan plan_sampler(const Texture::Data& data, const Sampler& s) {
     case TextureTarget::Tex1D: plan_dims<1>(p, data.format, data.channels); break;
     case TextureTarget::Tex2D: plan_dims<2>(p, data.format, data.channels); break;
     case TextureTarget::Tex3D: plan_dims<3>(p, data.format, data.channels); break;
-    case TextureTarget::Cube: p.run = planned_cube; break;
+    case TextureTarget::Cube: plan_cube(p, data.format, data.channels); break;
   }
   return p;
 }
