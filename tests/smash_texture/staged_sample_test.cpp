@@ -28,34 +28,6 @@ uint32_t bits(float f) {
   return u;
 }
 
-float random_coord(std::mt19937& rng) {
-  constexpr float kInf = std::numeric_limits<float>::infinity();
-  const float special[] = {0.0f,   -0.0f, 1.0f,  -1.0f,   0.5f, 2.0f,    -1e-30f, 1e-30f,
-                           1e30f, -1e30f, kInf, -kInf, std::numeric_limits<float>::quiet_NaN(), 0.999999f,
-                           1.000001f, -0.5f};
-  std::uniform_int_distribution<int> kind(0, 9);
-  switch (kind(rng)) {
-    case 0: return special[std::uniform_int_distribution<size_t>(0, std::size(special) - 1)(rng)];
-    case 1: return std::uniform_real_distribution<float>(-1e6f, 1e6f)(rng);
-    case 2: {  // texel centres and edges of small sizes, where weights are 0
-      const int n = std::uniform_int_distribution<int>(1, 16)(rng);
-      const int k = std::uniform_int_distribution<int>(-2 * n, 2 * n)(rng);
-      return (static_cast<float>(k) + (kind(rng) < 5 ? 0.5f : 0.0f)) / static_cast<float>(n);
-    }
-    default: return std::uniform_real_distribution<float>(-3.0f, 3.0f)(rng);
-  }
-}
-
-float random_derivative(std::mt19937& rng) {
-  std::uniform_int_distribution<int> kind(0, 19);
-  const int k = kind(rng);
-  if (k == 0) return 0.0f;
-  if (k == 1) return std::numeric_limits<float>::quiet_NaN();
-  if (k == 2) return std::numeric_limits<float>::infinity();
-  const float mag = std::pow(2.0f, std::uniform_real_distribution<float>(-14.0f, 4.0f)(rng));
-  return kind(rng) < 10 ? mag : -mag;
-}
-
 TEST(TextureStaged, MatchesThePerLanePathBitForBit) {
   std::mt19937 rng(20261214);
   const Wrap wraps[] = {Wrap::Repeat, Wrap::Clamp, Wrap::Mirror};

@@ -30,9 +30,6 @@ using smash::TextureBindings;
 using smash::TextureError;
 using smash::Wrap;
 
-constexpr float kInf = std::numeric_limits<float>::infinity();
-constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
-
 // A 1D texture of 4 texels reading 0, 1, 2, 4 in red.
 Texture ramp1d() {
   Texture t = Texture::create(TextureTarget::Tex1D, TexelFormat::F32, 1, 4);
