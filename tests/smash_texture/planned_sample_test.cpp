@@ -141,6 +141,42 @@ TEST(TexturePlanned, LevelsOfDetailAtAStepMatchTheReference) {
   }
 }
 
+// Lanes that need the exact fallback of the specialized LOD (the
+// reference's lod_lambda, with libm's log2): derivatives (1, 2^-q) texels
+// (q = 22 .. 25) give rho = sqrt(1 + 2^-2q), a hair above 1, and lambda
+// about 2^-2q / (2 ln 2): inside the table log2's slack of the step at 0,
+// where the two ends of the slack pick differently (magnification, and
+// level 0 blended with level 1), and finer than that log2's own error, so
+// the blend weight from the table's lambda is not the reference's either.
+// Level 0 is a checkerboard of 0 and 1 texels, sampled at the centres of 0
+// texels, and level 1 is 1/2 everywhere: a lane reads 1/2 times its blend
+// weight, so every wrong pick shows.
+TEST(TexturePlanned, LevelsOfDetailInsideTheSlackTakeTheReferenceLambda) {
+  Texture checker = Texture::create(TextureTarget::Tex2D, TexelFormat::F32, 1, 32, 32);
+  for (uint32_t y = 0; y < 32; ++y)
+    for (uint32_t x = 0; x < 32; ++x) checker.set_texel(x, y, 0, {static_cast<float>((x + y) % 2), 0, 0, 0});
+  const Sampler s = sampler(Filter::Linear, Wrap::Repeat, MipFilter::Linear);
+  Batch planned(64), reference(64);
+  for (uint32_t l = 0; l < 64; ++l) {
+    const int q = 22 + static_cast<int>(l % 4);
+    const uint32_t x = 2 * (l % 16), y = l / 16;  // (x + y) % 2 == 0 where y is even
+    planned.coord[0][l] = (static_cast<float>(x + y % 2) + 0.5f) / 32.0f;
+    planned.coord[1][l] = (static_cast<float>(y) + 0.5f) / 32.0f;
+    const float sign = l % 8 < 4 ? 1.0f : -1.0f;
+    planned.ddx[0][l] = sign / 32.0f, planned.ddx[1][l] = std::ldexp(1.0f / 32.0f, -q);
+    planned.ddy[0][l] = 0.0f, planned.ddy[1][l] = l % 16 < 8 ? 0.0f : std::ldexp(-1.0f / 32.0f, -q - 1);
+  }
+  reference.coord = planned.coord, reference.ddx = planned.ddx, reference.ddy = planned.ddy;
+  smash::sample_planned(*checker.data, smash::plan_sampler(*checker.data, s), planned.args(true, false));
+  smash::sample_reference(*checker.data, s, reference.args(true, false));
+  for (uint32_t l = 0; l < 64; ++l) {
+    EXPECT_GT(reference.out[0][l], 0.0f) << "lane " << l << ": the reference blends in level 1";
+    EXPECT_LT(reference.out[0][l], 1e-12f) << "lane " << l;
+    EXPECT_EQ(std::bit_cast<uint32_t>(planned.out[0][l]), std::bit_cast<uint32_t>(reference.out[0][l]))
+        << "lane " << l << ": " << planned.out[0][l] << " against " << reference.out[0][l];
+  }
+}
+
 // Cube maps on the specialized sampler: directions on the ties of the major
 // axis (face edges and corners, and an ulp off them), the zero direction and
 // NaN components, with derivatives, for every filter pair and MIP filter,
