@@ -508,8 +508,12 @@ struct Lambda {
   double slack = 0.0;
 };
 
-// planned_lambda from rho (lod_rho) and the bias.
+// planned_lambda from rho (lod_rho) and the bias. Magnified lanes take no
+// log2: where rho <= 1 (log2(rho) <= 0, the reference's too: libm's log2 is
+// 0 at 1 and negative below) or NaN, and the bias is <= 0 or NaN, the
+// reference's lambda is <= 0 or NaN (read as 0), which picks as 0 does.
 [[gnu::always_inline]] inline Lambda planned_lambda_of_rho(double bias, double rho, const Log2Table& table) {
+  if (!(rho > 1.0) && !(bias > 0.0)) return {0.0, 0.0};
   Lambda lam{bias, 0.0};
   const auto b = std::bit_cast<uint64_t>(rho);
   const uint64_t exponent = (b >> 52) & 0x7FF;
@@ -835,12 +839,35 @@ bool active_lanes(SampleBlock& b, const LookupArgs& args, uint32_t begin) {
   return b.n != 0;
 }
 
+// Lanes whose bias and rho have the same bits have the same lambda and
+// level picks, the reference's too (both are functions of the two), so a
+// lane takes those of one of the two lanes before it where they match: the
+// lanes of a 2x2 quad share d/dx along a row and d/dy along a column, and
+// rho is the longer of the two, so where one of them is the longer for a
+// quad, lanes of that quad share rho.
+struct LodMemo {
+  uint64_t rho[kStageLanes], bias[kStageLanes];
+  uint32_t same[kStageLanes];  // per lane k: k, or an earlier lane of the same bias and rho
+  // Records lane k's bias and rho; returns same[k].
+  [[gnu::always_inline]] uint32_t record(uint32_t k, double bias_k, double rho_k) {
+    rho[k] = std::bit_cast<uint64_t>(rho_k), bias[k] = std::bit_cast<uint64_t>(bias_k);
+    uint32_t match = k;
+    if (k >= 1 && rho[k - 1] == rho[k] && bias[k - 1] == bias[k]) {
+      match = same[k - 1];
+    } else if (k >= 2 && rho[k - 2] == rho[k] && bias[k - 2] == bias[k]) {
+      match = same[k - 2];
+    }
+    return same[k] = match;
+  }
+};
+
 // The levels of the block's lanes from their lambdas (planned_lambda):
 // builds the MIP chain where one may minify, and takes `exact(k)`, the
-// reference's lambda of lane k, where verified_pick needs it.
+// reference's lambda of lane k, where verified_pick needs it. A lane k with
+// same[k] != k takes that lane's picks (LodMemo).
 template <MipFilter Mip, class Exact>
 [[gnu::always_inline]] inline void pick_block_levels(Texture::Data& data, SampleBlock& b, const Lambda* lam,
-                                                     Exact exact) {
+                                                     const uint32_t* same, Exact exact) {
   bool minifies = false;
   for (uint32_t k = 0; k < b.n; ++k) minifies = minifies || lam[k].value + lam[k].slack > 0.0;
   b.last = 0;
@@ -851,11 +878,14 @@ template <MipFilter Mip, class Exact>
   for (uint32_t k = 0; k <= b.last; ++k) b.views[k] = &data.level(k);
   b.nb = 0;
   for (uint32_t k = 0; k < b.n; ++k) {
-    const LevelPick p = verified_pick(lam[k], Mip, b.last, [&] { return exact(k); });
-    b.level[k] = p.level;
-    b.blend[k] = p.blend;
-    b.minified[k] = p.minified;
-    if (p.blend != 0.0f) b.blended[b.nb++] = k;
+    const uint32_t m = same[k];
+    if (m != k) {
+      b.level[k] = b.level[m], b.blend[k] = b.blend[m], b.minified[k] = b.minified[m];
+    } else {
+      const LevelPick p = verified_pick(lam[k], Mip, b.last, [&] { return exact(k); });
+      b.level[k] = p.level, b.blend[k] = p.blend, b.minified[k] = p.minified;
+    }
+    if (b.blend[k] != 0.0f) b.blended[b.nb++] = k;
   }
 }
 
@@ -868,6 +898,7 @@ void planned_levels(Texture::Data& data, const SamplePlan& plan, SampleBlock& b)
   const double size[3] = {static_cast<double>(data.base.width), static_cast<double>(data.base.height),
                           static_cast<double>(data.base.depth)};
   Lambda lam[kStageLanes];
+  LodMemo memo;
   const Log2Table& table = log2_table();
   for (uint32_t k = 0; k < b.n; ++k) {
     const uint32_t l = b.begin + b.lane[k];
@@ -875,12 +906,15 @@ void planned_levels(Texture::Data& data, const SamplePlan& plan, SampleBlock& b)
     if (use_lod) {
       double dd[2][3] = {};
       for (int c = 0; c < Dims; ++c) dd[0][c] = args.ddx[c][l], dd[1][c] = args.ddy[c][l];
-      lam[k] = planned_lambda_of_rho(bias, lod_rho<Dims>(dd, size, Dims), table);
+      const double rho = lod_rho<Dims>(dd, size, Dims);
+      const uint32_t m = memo.record(k, bias, rho);
+      lam[k] = m != k ? lam[m] : planned_lambda_of_rho(bias, rho, table);
     } else {
+      memo.same[k] = k;
       lam[k] = planned_lambda<Dims>(bias, nullptr, size);
     }
   }
-  pick_block_levels<Mip>(data, b, lam, [&](uint32_t k) {
+  pick_block_levels<Mip>(data, b, lam, memo.same, [&](uint32_t k) {
     const uint32_t l = b.begin + b.lane[k];
     double dd[2][3] = {};
     for (int c = 0; c < Dims; ++c) dd[0][c] = args.ddx[c][l], dd[1][c] = args.ddy[c][l];
@@ -913,6 +947,7 @@ void cube_levels(Texture::Data& data, const SamplePlan& plan, SampleBlock& b) {
     return cf;
   };
   Lambda lam[kStageLanes];
+  LodMemo memo;
   const Log2Table& table = log2_table();
   for (uint32_t k = 0; k < b.n; ++k) {
     double dd[2][3];
@@ -920,9 +955,16 @@ void cube_levels(Texture::Data& data, const SamplePlan& plan, SampleBlock& b) {
     const uint32_t o = b.lane[k];
     b.face[o] = cf.face, b.face_st[0][o] = cf.s, b.face_st[1][o] = cf.t;
     const double bias = args.bias ? static_cast<double>(args.bias[b.begin + o]) : 0.0;
-    lam[k] = use_lod ? planned_lambda_of_rho(bias, lod_rho<2>(dd, size, 2), table) : planned_lambda<2>(bias, nullptr, size);
+    if (use_lod) {
+      const double rho = lod_rho<2>(dd, size, 2);
+      const uint32_t m = memo.record(k, bias, rho);
+      lam[k] = m != k ? lam[m] : planned_lambda_of_rho(bias, rho, table);
+    } else {
+      memo.same[k] = k;
+      lam[k] = planned_lambda<2>(bias, nullptr, size);
+    }
   }
-  pick_block_levels<Mip>(data, b, lam, [&](uint32_t k) {  // only where use_lod: else no slack
+  pick_block_levels<Mip>(data, b, lam, memo.same, [&](uint32_t k) {  // only where use_lod: else no slack
     double dd[2][3];
     face_of(k, dd);
     return lod_lambda<2>(args.bias ? static_cast<double>(args.bias[b.begin + b.lane[k]]) : 0.0, dd, size, 2);
@@ -1063,7 +1105,7 @@ template <uint32_t C, bool whole>
   if constexpr (whole) {
     std::memcpy(&packed, bytes + o, 4);  // bytes past the texel's C are loaded and not used
   } else {
-    for (uint32_t c = 0; c < C; ++c) packed |= static_cast<uint32_t>(bytes[o + c]) << (8 * c);
+    std::memcpy(&packed, bytes + o, C);  // C < 4 here
   }
   const __m128i zero = _mm_setzero_si128();
   const __m128i wide = _mm_unpacklo_epi16(_mm_unpacklo_epi8(_mm_cvtsi32_si128(static_cast<int>(packed)), zero), zero);
@@ -1075,34 +1117,39 @@ template <uint32_t C, bool whole>
 #endif
 }
 
+// The weighted sum of the texels at offsets o[0..kTaps), left to right:
+// ((w0 t0 + w1 t1) + w2 t2) + w3 t3 (linear_u8_lanes' order).
+template <uint32_t C, int kTaps, bool whole>
+[[gnu::always_inline]] inline Channels weighted_u8_sum(const uint8_t* bytes, const size_t* o, const float* w) {
+  Channels sum = w[0] * u8_texel<C, whole>(bytes, o[0]);
+  for (int k = 1; k < kTaps; ++k) sum = sum + w[k] * u8_texel<C, whole>(bytes, o[k]);
+  return sum;
+}
+
 // One lane's linear lookup of level `lv` at coordinates x[0..Dims) whose
 // reductions are s[0..Dims) (reduce_fixed).
 template <int Dims, uint32_t C, Wrap Wx, Wrap Wy>
 [[gnu::always_inline]] inline Channels linear_u8_level(const Level& lv, const float* x, const int64_t* s) {
-  const uint8_t* bytes = lv.bytes.data();
+  constexpr int kTaps = 2 * Dims;
   const Axis ax = planned_axis_taps<Wx, Filter::Linear>(x[0], s[0], lv.width);
   const float wx0 = 1.0f - ax.a, wx1 = ax.a;
-  const size_t x_last = std::max(ax.i0, ax.i1);
+  size_t o[kTaps];
+  float w[kTaps];
+  size_t last_texel;  // the largest of o / C
   if constexpr (Dims == 1) {
-    const auto sum = [&]<bool whole>() [[gnu::always_inline]] {
-      return wx0 * u8_texel<C, whole>(bytes, size_t{ax.i0} * C) + wx1 * u8_texel<C, whole>(bytes, size_t{ax.i1} * C);
-    };
-    if (x_last * C + 4 <= lv.bytes.size()) return sum.template operator()<true>();
-    return sum.template operator()<false>();
+    o[0] = size_t{ax.i0} * C, o[1] = size_t{ax.i1} * C;
+    w[0] = wx0, w[1] = wx1;
+    last_texel = std::max(ax.i0, ax.i1);
   } else {
     const Axis ay = planned_axis_taps<Wy, Filter::Linear>(x[1], s[1], lv.height);
     const float wy0 = 1.0f - ay.a, wy1 = ay.a;
     const size_t row0 = size_t{ay.i0} * lv.width, row1 = size_t{ay.i1} * lv.width;
-    // Left to right: ((w00 t00 + w01 t01) + w10 t10) + w11 t11.
-    const auto sum = [&]<bool whole>() [[gnu::always_inline]] {
-      return (wy0 * wx0) * u8_texel<C, whole>(bytes, (row0 + ax.i0) * C) +
-             (wy0 * wx1) * u8_texel<C, whole>(bytes, (row0 + ax.i1) * C) +
-             (wy1 * wx0) * u8_texel<C, whole>(bytes, (row1 + ax.i0) * C) +
-             (wy1 * wx1) * u8_texel<C, whole>(bytes, (row1 + ax.i1) * C);
-    };
-    if ((std::max(row0, row1) + x_last) * C + 4 <= lv.bytes.size()) return sum.template operator()<true>();
-    return sum.template operator()<false>();
+    o[0] = (row0 + ax.i0) * C, o[1] = (row0 + ax.i1) * C, o[2] = (row1 + ax.i0) * C, o[3] = (row1 + ax.i1) * C;
+    w[0] = wy0 * wx0, w[1] = wy0 * wx1, w[2] = wy1 * wx0, w[3] = wy1 * wx1;
+    last_texel = std::max(row0, row1) + std::max(ax.i0, ax.i1);
   }
+  if (last_texel * C + 4 <= lv.bytes.size()) return weighted_u8_sum<C, kTaps, true>(lv.bytes.data(), o, w);
+  return weighted_u8_sum<C, kTaps, false>(lv.bytes.data(), o, w);
 }
 
 template <int Dims, uint32_t C, Wrap Wx, Wrap Wy>
@@ -1111,7 +1158,13 @@ void planned_linear_u8(Texture::Data& data, const SamplePlan& plan, const Lookup
   b.args = &args;
   for (uint32_t begin = 0; begin < args.lanes; begin += kStageLanes) {
     if (!active_lanes(b, args, begin)) continue;
-    plan.levels(data, plan, b);
+    if (plan.sampler.mip == MipFilter::None) {  // min == mag: level 0 whatever lambda is
+      b.views[0] = &data.base;
+      std::fill(b.level, b.level + b.n, 0u);
+      std::fill(b.blend, b.blend + b.n, 0.0f);
+    } else {
+      plan.levels(data, plan, b);
+    }
     for (uint32_t k = 0; k < b.n; ++k) {
       const uint32_t l = begin + b.lane[k];
       const float x[2] = {args.coord[0][l], Dims >= 2 ? args.coord[1][l] : 0.0f};
