@@ -1105,7 +1105,7 @@ template <uint32_t C, bool whole>
   if constexpr (whole) {
     std::memcpy(&packed, bytes + o, 4);  // bytes past the texel's C are loaded and not used
   } else {
-    std::memcpy(&packed, bytes + o, C);  // C < 4 here
+    for (uint32_t c = 0; c < C; ++c) packed |= static_cast<uint32_t>(bytes[o + c]) << (8 * c);  // in registers
   }
   const __m128i zero = _mm_setzero_si128();
   const __m128i wide = _mm_unpacklo_epi16(_mm_unpacklo_epi8(_mm_cvtsi32_si128(static_cast<int>(packed)), zero), zero);
@@ -1122,6 +1122,7 @@ template <uint32_t C, bool whole>
 template <uint32_t C, int kTaps, bool whole>
 [[gnu::always_inline]] inline Channels weighted_u8_sum(const uint8_t* bytes, const size_t* o, const float* w) {
   Channels sum = w[0] * u8_texel<C, whole>(bytes, o[0]);
+#pragma GCC unroll 4
   for (int k = 1; k < kTaps; ++k) sum = sum + w[k] * u8_texel<C, whole>(bytes, o[k]);
   return sum;
 }
