@@ -365,8 +365,8 @@ void sample_per_lane_impl(Texture::Data& data, const Sampler& smp, const LookupA
 // rules and order of operations, staged over blocks of kStageLanes lanes
 // like the staged path, each stage a function chosen by plan_sampler for the
 // static state (format, target, channels, filters, MIP filter, wrap of each
-// axis; the stages are the last section of this file, and its linear 1D and
-// 2D u8 lookups run the staged path's stages with kPlanned). Two changes of
+// axis; the stages are the last section of this file, where its linear 1D
+// and 2D u8 lookups run lane by lane: planned_linear_u8). Two changes of
 // method, each proven to give the reference's bits:
 //
 // Wrap reduction in fixed point. A float x with 2^-15 <= |x| < 2^24 is a
