@@ -177,6 +177,47 @@ TEST(TexturePlanned, LevelsOfDetailInsideTheSlackTakeTheReferenceLambda) {
   }
 }
 
+// Lanes of a 2x2 quad with the fine derivatives a fragment lookup has (d/dx
+// shared along each row, d/dy along each column), so that neighbouring lanes
+// often have the same rho, and biases that differ between some of them: the
+// specialized sampler's shared LOD (LodMemo) must match a lane only where
+// its bias and rho both match.
+TEST(TexturePlanned, LanesOfEqualRhoShareTheirLevelsOnlyWithTheirBias) {
+  std::mt19937 rng(83);
+  Texture t = random_texture(rng, TextureTarget::Tex2D, TexelFormat::U8);
+  const float biases[] = {0.0f, 0.0f, 1.5f, -0.75f};
+  for (MipFilter mip : {MipFilter::Linear, MipFilter::Nearest}) {
+    const Sampler s = sampler(Filter::Linear, Wrap::Repeat, mip);
+    Batch planned(64), reference(64);
+    for (uint32_t q = 0; q < 64; q += 4) {
+      float row[2][2], column[2][2];  // d/dx of the top and bottom rows, d/dy of the left and right columns
+      for (auto* d : {row, column})
+        for (int k = 0; k < 2; ++k)
+          for (int c = 0; c < 2; ++c) d[k][c] = std::ldexp(random_derivative(rng), -3);
+      if (q % 8 == 0) row[1][0] = row[0][0], row[1][1] = row[0][1];
+      for (uint32_t i = 0; i < 4; ++i) {
+        const uint32_t l = q + i;
+        for (int c = 0; c < 2; ++c) {
+          planned.coord[c][l] = random_coord(rng);
+          planned.ddx[c][l] = row[i / 2][c];
+          planned.ddy[c][l] = column[i % 2][c];
+        }
+        planned.bias[l] = biases[std::uniform_int_distribution<int>(0, 3)(rng)];
+      }
+    }
+    reference.coord = planned.coord, reference.ddx = planned.ddx, reference.ddy = planned.ddy;
+    reference.bias = planned.bias;
+    for (bool with_bias : {false, true}) {
+      smash::sample_planned(*t.data, smash::plan_sampler(*t.data, s), planned.args(true, with_bias));
+      smash::sample_reference(*t.data, s, reference.args(true, with_bias));
+      for (uint32_t l = 0; l < 64; ++l)
+        for (int c = 0; c < 4; ++c)
+          ASSERT_EQ(std::bit_cast<uint32_t>(planned.out[c][l]), std::bit_cast<uint32_t>(reference.out[c][l]))
+              << "lane " << l << " channel " << c << ", mip " << static_cast<int>(mip) << ", bias " << with_bias;
+    }
+  }
+}
+
 // Cube maps on the specialized sampler: directions on the ties of the major
 // axis (face edges and corners, and an ulp off them), the zero direction and
 // NaN components, with derivatives, for every filter pair and MIP filter,
