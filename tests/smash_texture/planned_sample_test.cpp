@@ -26,52 +26,6 @@ using smash::MipFilter;
 using smash::TexelFormat;
 using smash::Wrap;
 
-constexpr float kInf = std::numeric_limits<float>::infinity();
-const float kNaN = std::numeric_limits<float>::quiet_NaN();
-
-float random_coord(std::mt19937& rng) {
-  const float special[] = {0.0f,      -0.0f,     1.0f,         -1.0f,       0.5f,        2.0f,        -1e-30f,
-                           1e-30f,    1e30f,     -1e30f,       kInf,        -kInf,       kNaN,        0.999999f,
-                           1.000001f, -0.5f,     8388607.5f,   8388609.0f,  -8388607.5f, 16777216.0f, 16777218.0f,
-                           0x1p-15f,  -0x1p-15f, 0x1.fffffep-16f, -0x1.fffffep-16f, 1e-40f, -1e-40f, 0x1p24f};
-  std::uniform_int_distribution<int> kind(0, 11);
-  switch (kind(rng)) {
-    case 0: return special[std::uniform_int_distribution<size_t>(0, std::size(special) - 1)(rng)];
-    case 1: return std::uniform_real_distribution<float>(-1e6f, 1e6f)(rng);
-    case 2: {  // texel centres and edges of small sizes, where weights are 0
-      const int n = std::uniform_int_distribution<int>(1, 16)(rng);
-      const int k = std::uniform_int_distribution<int>(-2 * n, 2 * n)(rng);
-      return (static_cast<float>(k) + (kind(rng) < 6 ? 0.5f : 0.0f)) / static_cast<float>(n);
-    }
-    case 3: {  // small magnitudes on both sides of 2^-15, the fixed point's edge
-      const float m = std::ldexp(1.0f, std::uniform_int_distribution<int>(-40, -10)(rng)) *
-                      std::uniform_real_distribution<float>(1.0f, 2.0f)(rng);
-      return kind(rng) < 6 ? m : -m;
-    }
-    case 4: return std::uniform_real_distribution<float>(-2e7f, 2e7f)(rng);
-    default: return std::uniform_real_distribution<float>(-3.0f, 3.0f)(rng);
-  }
-}
-
-float random_derivative(std::mt19937& rng) {
-  std::uniform_int_distribution<int> kind(0, 19);
-  const int k = kind(rng);
-  if (k == 0) return 0.0f;
-  if (k == 1) return kNaN;
-  if (k == 2) return kInf;
-  if (k == 3) return 1e-42f;  // subnormal
-  float mag;
-  if (k < 8) {  // a power of two, or a few ulps from one: lambda at or next to an integer
-    mag = std::ldexp(1.0f, std::uniform_int_distribution<int>(-14, 4)(rng));
-    const int ulps = std::uniform_int_distribution<int>(-2, 2)(rng);
-    for (int u = 0; u < ulps; ++u) mag = std::nextafter(mag, kInf);
-    for (int u = 0; u > ulps; --u) mag = std::nextafter(mag, 0.0f);
-  } else {
-    mag = std::pow(2.0f, std::uniform_real_distribution<float>(-14.0f, 4.0f)(rng));
-  }
-  return kind(rng) < 10 ? mag : -mag;
-}
-
 float random_texel(std::mt19937& rng, TexelFormat f) {
   if (f == TexelFormat::F16 || f == TexelFormat::F32) {
     const int k = std::uniform_int_distribution<int>(0, 49)(rng);
@@ -184,6 +138,135 @@ TEST(TexturePlanned, LevelsOfDetailAtAStepMatchTheReference) {
     for (uint32_t l = 0; l < 64; ++l)
       EXPECT_EQ(std::bit_cast<uint32_t>(planned.out[0][l]), std::bit_cast<uint32_t>(reference.out[0][l]))
           << "lane " << l << ", mip " << static_cast<int>(mip);
+  }
+}
+
+// Lanes that need the exact fallback of the specialized LOD (the
+// reference's lod_lambda, with libm's log2): derivatives (1, 2^-q) texels
+// (q = 22 .. 25) give rho = sqrt(1 + 2^-2q), a hair above 1, and lambda
+// about 2^-2q / (2 ln 2): inside the table log2's slack of the step at 0,
+// where the two ends of the slack pick differently (magnification, and
+// level 0 blended with level 1), and finer than that log2's own error, so
+// the blend weight from the table's lambda is not the reference's either.
+// Level 0 is a checkerboard of 0 and 1 texels, sampled at the centres of 0
+// texels, and level 1 is 1/2 everywhere: a lane reads 1/2 times its blend
+// weight, so every wrong pick shows.
+TEST(TexturePlanned, LevelsOfDetailInsideTheSlackTakeTheReferenceLambda) {
+  Texture checker = Texture::create(TextureTarget::Tex2D, TexelFormat::F32, 1, 32, 32);
+  for (uint32_t y = 0; y < 32; ++y)
+    for (uint32_t x = 0; x < 32; ++x) checker.set_texel(x, y, 0, {static_cast<float>((x + y) % 2), 0, 0, 0});
+  const Sampler s = sampler(Filter::Linear, Wrap::Repeat, MipFilter::Linear);
+  Batch planned(64), reference(64);
+  for (uint32_t l = 0; l < 64; ++l) {
+    const int q = 22 + static_cast<int>(l % 4);
+    const uint32_t x = 2 * (l % 16), y = l / 16;  // (x + y) % 2 == 0 where y is even
+    planned.coord[0][l] = (static_cast<float>(x + y % 2) + 0.5f) / 32.0f;
+    planned.coord[1][l] = (static_cast<float>(y) + 0.5f) / 32.0f;
+    const float sign = l % 8 < 4 ? 1.0f : -1.0f;
+    planned.ddx[0][l] = sign / 32.0f, planned.ddx[1][l] = std::ldexp(1.0f / 32.0f, -q);
+    planned.ddy[0][l] = 0.0f, planned.ddy[1][l] = l % 16 < 8 ? 0.0f : std::ldexp(-1.0f / 32.0f, -q - 1);
+  }
+  reference.coord = planned.coord, reference.ddx = planned.ddx, reference.ddy = planned.ddy;
+  smash::sample_planned(*checker.data, smash::plan_sampler(*checker.data, s), planned.args(true, false));
+  smash::sample_reference(*checker.data, s, reference.args(true, false));
+  for (uint32_t l = 0; l < 64; ++l) {
+    EXPECT_GT(reference.out[0][l], 0.0f) << "lane " << l << ": the reference blends in level 1";
+    EXPECT_LT(reference.out[0][l], 1e-12f) << "lane " << l;
+    EXPECT_EQ(std::bit_cast<uint32_t>(planned.out[0][l]), std::bit_cast<uint32_t>(reference.out[0][l]))
+        << "lane " << l << ": " << planned.out[0][l] << " against " << reference.out[0][l];
+  }
+}
+
+// Lanes of a 2x2 quad with the fine derivatives a fragment lookup has (d/dx
+// shared along each row, d/dy along each column), so that neighbouring lanes
+// often have the same rho, and biases that differ between some of them: the
+// specialized sampler's shared LOD (LodMemo) must match a lane only where
+// its bias and rho both match.
+TEST(TexturePlanned, LanesOfEqualRhoShareTheirLevelsOnlyWithTheirBias) {
+  std::mt19937 rng(83);
+  Texture t = random_texture(rng, TextureTarget::Tex2D, TexelFormat::U8);
+  const float biases[] = {0.0f, 0.0f, 1.5f, -0.75f};
+  for (MipFilter mip : {MipFilter::Linear, MipFilter::Nearest}) {
+    const Sampler s = sampler(Filter::Linear, Wrap::Repeat, mip);
+    Batch planned(64), reference(64);
+    for (uint32_t q = 0; q < 64; q += 4) {
+      float row[2][2], column[2][2];  // d/dx of the top and bottom rows, d/dy of the left and right columns
+      for (auto* d : {row, column})
+        for (int k = 0; k < 2; ++k)
+          for (int c = 0; c < 2; ++c) d[k][c] = std::ldexp(random_derivative(rng), -3);
+      if (q % 8 == 0) row[1][0] = row[0][0], row[1][1] = row[0][1];
+      for (uint32_t i = 0; i < 4; ++i) {
+        const uint32_t l = q + i;
+        for (int c = 0; c < 2; ++c) {
+          planned.coord[c][l] = random_coord(rng);
+          planned.ddx[c][l] = row[i / 2][c];
+          planned.ddy[c][l] = column[i % 2][c];
+        }
+        planned.bias[l] = biases[std::uniform_int_distribution<int>(0, 3)(rng)];
+      }
+    }
+    reference.coord = planned.coord, reference.ddx = planned.ddx, reference.ddy = planned.ddy;
+    reference.bias = planned.bias;
+    for (bool with_bias : {false, true}) {
+      smash::sample_planned(*t.data, smash::plan_sampler(*t.data, s), planned.args(true, with_bias));
+      smash::sample_reference(*t.data, s, reference.args(true, with_bias));
+      for (uint32_t l = 0; l < 64; ++l)
+        for (int c = 0; c < 4; ++c)
+          ASSERT_EQ(std::bit_cast<uint32_t>(planned.out[c][l]), std::bit_cast<uint32_t>(reference.out[c][l]))
+              << "lane " << l << " channel " << c << ", mip " << static_cast<int>(mip) << ", bias " << with_bias;
+    }
+  }
+}
+
+// Cube maps on the specialized sampler: directions on the ties of the major
+// axis (face edges and corners, and an ulp off them), the zero direction and
+// NaN components, with derivatives, for every filter pair and MIP filter,
+// bit for bit with the reference; and the face the tie rule picks (x, then
+// y) read from a texture whose faces are constant.
+TEST(TexturePlanned, CubeMapsMatchTheReferenceAtFaceEdges) {
+  std::mt19937 rng(61);
+  Texture faces = Texture::create(TextureTarget::Cube, TexelFormat::U8, 1, 4, 4, 6);
+  for (uint32_t z = 0; z < 6; ++z)
+    for (uint32_t y = 0; y < 4; ++y)
+      for (uint32_t x = 0; x < 4; ++x) faces.set_texel(x, y, z, {static_cast<float>(z) / 5.0f, 0, 0, 0});
+  const float ties[][3] = {{1, 1, 1}, {-1, 1, 1}, {0, 1, 1}, {0, -1, -1}, {1, 0, -1}, {0, 0, -1}};
+  const float tie_face[] = {0, 1, 2, 3, 0, 5};
+  for (size_t i = 0; i < std::size(ties); ++i) {
+    const auto texel = lookup(faces, sampler(Filter::Nearest, Wrap::Repeat), ties[i][0], ties[i][1], ties[i][2]);
+    EXPECT_EQ(texel[0], tie_face[i] / 5.0f) << "direction " << i;
+  }
+
+  const Filter filters[] = {Filter::Nearest, Filter::Linear};
+  const MipFilter mips[] = {MipFilter::None, MipFilter::Nearest, MipFilter::Linear};
+  for (TexelFormat format : {TexelFormat::U8, TexelFormat::F32}) {
+    Texture t = random_texture(rng, TextureTarget::Cube, format);
+    for (int round = 0; round < 12; ++round) {
+      Sampler s;
+      s.mag = filters[round % 2], s.min = filters[(round / 2) % 2], s.mip = mips[round % 3];
+      Batch planned(64), reference(64);
+      for (uint32_t l = 0; l < 64; ++l) {
+        float r[3];
+        for (float& c : r) c = static_cast<float>(std::uniform_int_distribution<int>(-1, 1)(rng));
+        const int k = std::uniform_int_distribution<int>(0, 5)(rng);
+        if (k == 0) r[l % 3] = std::nextafter(r[l % 3], kInf);      // an ulp off a tie
+        if (k == 1) r[l % 3] = random_coord(rng);                  // any value, specials included
+        if (k == 2) r[l % 3] += std::uniform_real_distribution<float>(-0.5f, 0.5f)(rng);
+        for (int c = 0; c < 3; ++c) {
+          planned.coord[c][l] = r[c];
+          planned.ddx[c][l] = random_derivative(rng);
+          planned.ddy[c][l] = random_derivative(rng);
+        }
+      }
+      reference.coord = planned.coord, reference.ddx = planned.ddx, reference.ddy = planned.ddy;
+      const bool derivs = round % 4 != 3;
+      smash::sample_planned(*t.data, smash::plan_sampler(*t.data, s), planned.args(derivs, false));
+      smash::sample_reference(*t.data, s, reference.args(derivs, false));
+      for (uint32_t l = 0; l < 64; ++l)
+        for (int c = 0; c < 4; ++c)
+          ASSERT_EQ(std::bit_cast<uint32_t>(planned.out[c][l]), std::bit_cast<uint32_t>(reference.out[c][l]))
+              << "round " << round << " lane " << l << " channel " << c << ": direction (" << planned.coord[0][l]
+              << ", " << planned.coord[1][l] << ", " << planned.coord[2][l] << ")";
+    }
   }
 }
 
