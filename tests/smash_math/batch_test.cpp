@@ -12,6 +12,7 @@
 #include <random>
 #include <vector>
 
+#include "formats/semantics/batch_isa.h"
 #include "formats/semantics/math.h"
 
 namespace sm = formats::math;
@@ -124,4 +125,56 @@ TEST(Batch, PowMatchesScalar) {
     }
     EXPECT_EQ(bad, 0u) << "pow n=" << n;
   }
+}
+
+// The AVX2 build of every batch form against the baseline x86-64 build
+// (batch_isa.h), bit for bit, on the inputs above and on noise's random
+// coordinates: the public functions run the AVX2 one where the CPU has
+// AVX2, so it must be the same function. (Above, the public batch forms
+// are also checked against the scalar functions, which are neither.)
+TEST(Batch, Avx2BuildMatchesBaselineBuild) {
+  namespace d = sm::detail;
+  if (d::best_batch_isa() != d::BatchIsa::Avx2) GTEST_SKIP() << "this CPU has no AVX2";
+  const d::AccurateBatches &base = d::accurate_batches(d::BatchIsa::Baseline),
+                           &avx2 = d::accurate_batches(d::BatchIsa::Avx2);
+  ASSERT_NE(base.pow, avx2.pow);
+  const std::vector<float> x = inputs(3, 30000), y = inputs(4, 30000);
+  const std::size_t n = x.size();
+  std::vector<float> a(n), b(n);
+  const auto same = [&](const char* name) {
+    std::size_t bad = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      if (std::bit_cast<std::uint32_t>(a[i]) != std::bit_cast<std::uint32_t>(b[i]) && ++bad <= 5)
+        ADD_FAILURE() << name << " x=0x" << std::hex << std::bit_cast<std::uint32_t>(x[i]) << ": baseline 0x"
+                      << std::bit_cast<std::uint32_t>(a[i]) << ", avx2 0x" << std::bit_cast<std::uint32_t>(b[i]);
+    EXPECT_EQ(bad, 0u) << name;
+  };
+  for (auto f : {&d::AccurateBatches::exp2, &d::AccurateBatches::log2, &d::AccurateBatches::sin,
+                 &d::AccurateBatches::cos}) {
+    (base.*f)(x.data(), a.data(), n);
+    (avx2.*f)(x.data(), b.data(), n);
+    same("exp2/log2/sin/cos");
+  }
+  base.pow(x.data(), y.data(), a.data(), n);
+  avx2.pow(x.data(), y.data(), b.data(), n);
+  same("pow");
+  // Noise: coordinates of every scale (a lattice of moderate values, the
+  // special values, random bits), float and double.
+  std::vector<float> nx(n), ny(n), nz(n);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> coord(-300.0f, 300.0f);
+  for (std::size_t i = 0; i < n; ++i) {
+    nx[i] = i % 3 == 0 ? x[i] : coord(rng);
+    ny[i] = i % 5 == 0 ? y[i] : coord(rng);
+    nz[i] = coord(rng);
+  }
+  d::noise_batches(d::BatchIsa::Baseline).noise_f(nx.data(), ny.data(), nz.data(), a.data(), n);
+  d::noise_batches(d::BatchIsa::Avx2).noise_f(nx.data(), ny.data(), nz.data(), b.data(), n);
+  same("noise (float)");
+  std::vector<double> dx(nx.begin(), nx.end()), dy(ny.begin(), ny.end()), dz(nz.begin(), nz.end()), da(n), db(n);
+  d::noise_batches(d::BatchIsa::Baseline).noise_d(dx.data(), dy.data(), dz.data(), da.data(), n);
+  d::noise_batches(d::BatchIsa::Avx2).noise_d(dx.data(), dy.data(), dz.data(), db.data(), n);
+  std::size_t bad = 0;
+  for (std::size_t i = 0; i < n; ++i) bad += std::bit_cast<std::uint64_t>(da[i]) != std::bit_cast<std::uint64_t>(db[i]);
+  EXPECT_EQ(bad, 0u) << "noise (double)";
 }

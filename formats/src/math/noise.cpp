@@ -19,6 +19,7 @@
 //   * |noise| <= 1 (measured maximum about 0.97 in 3D, see docs/precision.md).
 #include "formats/noise_permutation.h"
 #include "formats/semantics/math.h"
+#include "formats/semantics/batch_isa.h"
 
 #include <array>
 #include <bit>
@@ -218,18 +219,50 @@ NOISE_INLINE void improved_noise(const T* xs, const T* ys, const T* zs, T* out) 
   for (std::size_t i = 0; i < L; ++i) out[i] = std::bit_cast<T>((std::bit_cast<W>(n[i]) & ok[i]) | (kNaN & ~ok[i]));
 }
 
-// Whole blocks of kBlock lanes, then the rest one lane at a time. 4 lanes
-// (one SSE vector of floats) executed fewer instructions per noise than
-// blocks of 2 or 8 (8: 10% more for float, 0.4% fewer for double).
-constexpr std::size_t kBlock = 4;
-
-template <class T> void noise_lanes(const T* x, const T* y, const T* z, T* out, std::size_t n) {
+// Whole blocks of kBlock lanes, then the rest one lane at a time. For
+// baseline x86-64, 4 lanes (one SSE vector of floats) executed fewer
+// instructions per noise than blocks of 2 or 8 (8: 10% more for float, 0.4%
+// fewer for double); for AVX2, 8 (one AVX vector of floats).
+template <class T, std::size_t kBlock>
+NOISE_INLINE void noise_lanes(const T* x, const T* y, const T* z, T* out, std::size_t n) {
   std::size_t i = 0;
   for (; i + kBlock <= n; i += kBlock) improved_noise<T, kBlock>(x + i, y + i, z + i, out + i);
   for (; i < n; ++i) improved_noise<T, 1>(x + i, y + i, z + i, out + i);
 }
 
+// The batch forms compiled for each instruction set (batch_isa.h): the same
+// operations on the same values, so the same bits (no contraction, no
+// instruction of AVX2 rounds otherwise than SSE2's).
+void noise_rows_baseline(const float* x, const float* y, const float* z, float* out, std::size_t n) {
+  noise_lanes<float, 4>(x, y, z, out, n);
+}
+void noise_rows_baseline(const double* x, const double* y, const double* z, double* out, std::size_t n) {
+  noise_lanes<double, 4>(x, y, z, out, n);
+}
+#if SMASH_MATH_HAS_AVX2_BATCHES
+SMASH_MATH_AVX2 void noise_rows_avx2(const float* x, const float* y, const float* z, float* out, std::size_t n) {
+  noise_lanes<float, 8>(x, y, z, out, n);
+}
+SMASH_MATH_AVX2 void noise_rows_avx2(const double* x, const double* y, const double* z, double* out, std::size_t n) {
+  noise_lanes<double, 4>(x, y, z, out, n);
+}
+#endif
+
 }  // namespace
+
+namespace detail {
+const NoiseBatches& noise_batches(BatchIsa isa) {
+  using F = void (*)(const float*, const float*, const float*, float*, std::size_t);
+  using D = void (*)(const double*, const double*, const double*, double*, std::size_t);
+  static const NoiseBatches kBaseline{static_cast<F>(&noise_rows_baseline), static_cast<D>(&noise_rows_baseline)};
+#if SMASH_MATH_HAS_AVX2_BATCHES
+  static const NoiseBatches kAvx2{static_cast<F>(&noise_rows_avx2), static_cast<D>(&noise_rows_avx2)};
+  if (isa == BatchIsa::Avx2) return kAvx2;
+#endif
+  (void)isa;
+  return kBaseline;
+}
+}  // namespace detail
 
 float perlin_noise(float x, float y, float z) {
   float r;
@@ -242,10 +275,12 @@ double perlin_noise(double x, double y, double z) {
   return r;
 }
 void perlin_noise(const float* x, const float* y, const float* z, float* out, std::size_t n) {
-  noise_lanes(x, y, z, out, n);
+  static const detail::NoiseBatches& rows = detail::noise_batches(detail::best_batch_isa());
+  rows.noise_f(x, y, z, out, n);
 }
 void perlin_noise(const double* x, const double* y, const double* z, double* out, std::size_t n) {
-  noise_lanes(x, y, z, out, n);
+  static const detail::NoiseBatches& rows = detail::noise_batches(detail::best_batch_isa());
+  rows.noise_d(x, y, z, out, n);
 }
 
 }  // namespace formats::math

@@ -27,6 +27,7 @@
 // formats/semantics/fast_math.h; sin and cos of |x| > 4096 here). Bounds:
 // docs/precision.md.
 #include "formats/semantics/math.h"
+#include "formats/semantics/batch_isa.h"
 
 #include <bit>
 #include <cmath>  // std::sqrt only: IEEE 754 correctly rounded
@@ -303,7 +304,56 @@ template <class F> TM_INLINE void for_blocks(std::size_t n, F f) {
   for (; i < n; ++i) f(i, std::integral_constant<std::size_t, 1>{});
 }
 
+// The batch forms, each compiled for baseline x86-64 and for AVX2
+// (batch_isa.h): the same source, so the same bits.
+#define SMASH_ACCURATE_BATCHES(SUFFIX, ATTRIBUTE)                                                          \
+  ATTRIBUTE void exp2_rows_##SUFFIX(const float* x, float* out, std::size_t n) {                          \
+    for_blocks(n, [&](std::size_t i, auto len) { exp2_accurate_lanes<decltype(len)::value>(x + i, out + i); }); \
+  }                                                                                                        \
+  ATTRIBUTE void log2_rows_##SUFFIX(const float* x, float* out, std::size_t n) {                          \
+    for_blocks(n, [&](std::size_t i, auto len) { log2_accurate_lanes<decltype(len)::value>(x + i, out + i); }); \
+  }                                                                                                        \
+  ATTRIBUTE void pow_rows_##SUFFIX(const float* x, const float* y, float* out, std::size_t n) {           \
+    for_blocks(n, [&](std::size_t i, auto len) {                                                           \
+      pow_accurate_lanes<decltype(len)::value>(x + i, y + i, out + i);                                     \
+    });                                                                                                    \
+  }                                                                                                        \
+  ATTRIBUTE void sin_rows_##SUFFIX(const float* x, float* out, std::size_t n) {                           \
+    for_blocks(n, [&](std::size_t i, auto len) {                                                           \
+      sin_cos_accurate_lanes<false, decltype(len)::value>(x + i, out + i);                                 \
+    });                                                                                                    \
+  }                                                                                                        \
+  ATTRIBUTE void cos_rows_##SUFFIX(const float* x, float* out, std::size_t n) {                           \
+    for_blocks(n, [&](std::size_t i, auto len) {                                                           \
+      sin_cos_accurate_lanes<true, decltype(len)::value>(x + i, out + i);                                  \
+    });                                                                                                    \
+  }
+SMASH_ACCURATE_BATCHES(baseline, )
+#if SMASH_MATH_HAS_AVX2_BATCHES
+SMASH_ACCURATE_BATCHES(avx2, SMASH_MATH_AVX2)
+#endif
+#undef SMASH_ACCURATE_BATCHES
+
+const detail::AccurateBatches& best_accurate_batches() {
+  static const detail::AccurateBatches& rows = detail::accurate_batches(detail::best_batch_isa());
+  return rows;
+}
+
 }  // namespace
+
+namespace detail {
+const AccurateBatches& accurate_batches(BatchIsa isa) {
+  static const AccurateBatches kBaseline{&exp2_rows_baseline, &log2_rows_baseline, &pow_rows_baseline,
+                                         &sin_rows_baseline, &cos_rows_baseline};
+#if SMASH_MATH_HAS_AVX2_BATCHES
+  static const AccurateBatches kAvx2{&exp2_rows_avx2, &log2_rows_avx2, &pow_rows_avx2, &sin_rows_avx2,
+                                     &cos_rows_avx2};
+  if (isa == BatchIsa::Avx2) return kAvx2;
+#endif
+  (void)isa;
+  return kBaseline;
+}
+}  // namespace detail
 
 // =============================================================== accurate
 float rcp_accurate(float x) { return 1.0f / x; }
@@ -319,18 +369,14 @@ float exp2_accurate(float x) {
   exp2_accurate_lanes<1>(&x, &r);
   return r;
 }
-void exp2_accurate(const float* x, float* out, std::size_t n) {
-  for_blocks(n, [&](std::size_t i, auto len) { exp2_accurate_lanes<decltype(len)::value>(x + i, out + i); });
-}
+void exp2_accurate(const float* x, float* out, std::size_t n) { best_accurate_batches().exp2(x, out, n); }
 
 float log2_accurate(float x) {
   float r;
   log2_accurate_lanes<1>(&x, &r);
   return r;
 }
-void log2_accurate(const float* x, float* out, std::size_t n) {
-  for_blocks(n, [&](std::size_t i, auto len) { log2_accurate_lanes<decltype(len)::value>(x + i, out + i); });
-}
+void log2_accurate(const float* x, float* out, std::size_t n) { best_accurate_batches().log2(x, out, n); }
 
 float pow_accurate(float x, float y) {
   float r;
@@ -338,9 +384,7 @@ float pow_accurate(float x, float y) {
   return r;
 }
 void pow_accurate(const float* x, const float* y, float* out, std::size_t n) {
-  for_blocks(n, [&](std::size_t i, auto len) {
-    pow_accurate_lanes<decltype(len)::value>(x + i, y + i, out + i);
-  });
+  best_accurate_batches().pow(x, y, out, n);
 }
 
 float sin_accurate(float x) {
@@ -348,22 +392,14 @@ float sin_accurate(float x) {
   sin_cos_accurate_lanes<false, 1>(&x, &r);
   return r;
 }
-void sin_accurate(const float* x, float* out, std::size_t n) {
-  for_blocks(n, [&](std::size_t i, auto len) {
-    sin_cos_accurate_lanes<false, decltype(len)::value>(x + i, out + i);
-  });
-}
+void sin_accurate(const float* x, float* out, std::size_t n) { best_accurate_batches().sin(x, out, n); }
 
 float cos_accurate(float x) {
   float r;
   sin_cos_accurate_lanes<true, 1>(&x, &r);
   return r;
 }
-void cos_accurate(const float* x, float* out, std::size_t n) {
-  for_blocks(n, [&](std::size_t i, auto len) {
-    sin_cos_accurate_lanes<true, decltype(len)::value>(x + i, out + i);
-  });
-}
+void cos_accurate(const float* x, float* out, std::size_t n) { best_accurate_batches().cos(x, out, n); }
 
 // =============================================================== fast
 // (rcp_fast, rsqrt_fast, sqrt_fast, exp2_fast, log2_fast and pow_fast are
