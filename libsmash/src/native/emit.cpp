@@ -116,6 +116,10 @@ class LevelEmitter {
     for (size_t pc = 0; pc < code.size();) {
       size_t end = pc;
       while (end < code.size() && fusable(end) && (end == pc || !targets_.count(end))) ++end;
+      // A BRK after the run ends it, in its loop: the lanes leave in the
+      // same pass over the lanes (it changes the mask, so nothing after it
+      // can join).
+      if (end > pc && end < code.size() && is_break(end) && !targets_.count(end)) ++end;
       if (end - pc >= 2) {
         emit_fused(out, pc, end);
         pc = end;
@@ -230,15 +234,25 @@ class LevelEmitter {
     }
   }
 
-  // Instructions [first, end), all fusable, as one loop over the lanes:
-  // each instruction reads its sources into locals, then writes, as in
-  // emit_instruction. The counters advance once for the run: no
-  // instruction in it changes the mask.
+  bool is_break(size_t pc) const { return level_.program.code[pc].info().has(formats::kLoopBreak); }
+
+  // Instructions [first, end), all fusable but for a BRK that may end the
+  // run, as one loop over the lanes: each instruction reads its sources
+  // into locals, then writes, as in emit_instruction; the BRK takes its
+  // lanes out of the mask as emit_instruction's does, and after the loop
+  // the gang's mask state is updated (lane by lane in the same loop: the
+  // lanes still active counted as the loop goes) and an empty gang leaves,
+  // as there.
+  // The counters advance once for the run: no instruction before the BRK
+  // changes the mask, and each instruction counts the lanes active when it
+  // starts.
   void emit_fused(std::ostream& out, size_t first, size_t end) {
     if (targets_.count(first)) out << "  " << label(first) << ":\n";
     out << "    // #" << first << "-#" << end - 1 << ", one loop over the lanes\n"
         << "    executed += " << end - first << ";\n    lane_instructions += uint64_t(" << end - first
-        << ") * g.active;\n    for (uint32_t i = 0; i < N; ++i) {\n";
+        << ") * g.active;\n"
+        << (is_break(end - 1) ? "    {\n    uint32_t still = 0;  // lanes in the mask after the BRK\n" : "")
+        << "    for (uint32_t i = 0; i < N; ++i) {\n";
     for (size_t pc = first; pc < end; ++pc) {
       pc_ = pc;
       const Instruction& in = level_.program.code[pc];
@@ -286,6 +300,15 @@ class LevelEmitter {
           out << "        g.killed[i] |= g.mask[i] & g.live[i] & (formats::ops::kills(" << src(in, ks[0], 0) << ", "
               << src(in, ks[0], 1) << ", " << src(in, ks[0], 2) << ", " << src(in, ks[0], 3) << ") ? 1u : 0u);\n";
           break;
+        case OpClass::Control:
+          if (pc + 1 == end && is_break(pc)) {
+            const std::string f = std::to_string(decoded_.code[pc].frame);
+            out << "        const uint32_t leave = g.mask[i] & (formats::ops::is_true(" << src(in, ks[0], 0)
+                << ") ? 1u : 0u);\n        fc[" << f << "][i] |= leave;\n        g.mask[i] &= ~leave;\n"
+                << "        still += g.lane_update(i);\n";
+            break;
+          }
+          [[fallthrough]];
         default: throw std::logic_error("native emitter: fused an instruction that is not fusable");
       }
       if (info.has_dst())
@@ -300,6 +323,11 @@ class LevelEmitter {
       out << "      }\n";
     }
     out << "    }\n";
+    if (is_break(end - 1)) {
+      out << "    g.active = still;\n    if (!g.active) {\n";
+      emit_skip_empty(out, decoded_.code[end - 1]);
+      out << "    }\n    }\n";
+    }
   }
 
   void emit_instruction(std::ostream& out, size_t pc) {

@@ -73,6 +73,12 @@ template <class M, uint32_t N> struct Gang {
   void write_all_lanes(T* d, const T* r) const {
     for (uint32_t i = 0; i < N; ++i) d[i] = M::store(r[i]);
   }
+  // update() for lane i alone: its blend mask; returns whether it is in
+  // the mask (the caller sums these into active, in a loop of its own).
+  uint32_t lane_update(uint32_t i) {
+    sel[i] = B(0) - B(mask[i]);
+    return mask[i];
+  }
   void assign(const uint32_t* m) {
     for (uint32_t i = 0; i < N; ++i) mask[i] = m[i];
     update();
