@@ -35,6 +35,7 @@ add_executable(smash_pipeline_test
   pipeline/binning_test.cpp
   pipeline/fragment_stage_test.cpp
   pipeline/compositor_test.cpp
+  pipeline/framebuffer_test.cpp
 )
 target_link_libraries(smash_pipeline_test PRIVATE smash formats GTest::gtest_main)
 # The stages are internal to libsmash.

@@ -17,7 +17,15 @@ Framebuffer::Framebuffer(uint32_t width, uint32_t height, bool with_depth)
 }
 
 void Framebuffer::clear(const std::array<float, 4>& color, float depth) {
-  for (size_t i = 0; i < color_.size(); i += 4) std::copy(color.begin(), color.end(), color_.begin() + i);
+  // Four stores a pixel, which the compiler makes one 16-byte store.
+  const float r = color[0], g = color[1], b = color[2], a = color[3];
+  float* p = color_.data();
+  for (size_t i = 0, n = color_.size(); i < n; i += 4) {
+    p[i] = r;
+    p[i + 1] = g;
+    p[i + 2] = b;
+    p[i + 3] = a;
+  }
   std::fill(depth_.begin(), depth_.end(), depth);
 }
 
@@ -31,7 +39,8 @@ std::vector<uint8_t> Framebuffer::rgba8() const {
   for (size_t i = 0; i < color_.size(); ++i) {
     float v = color_[i];
     v = v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f;  // NaN -> 0
-    out[i] = uint8_t(std::floor(v * 255.0f + 0.5f));
+    // v * 255 + 0.5 lies in [0.5, 255.5]: its floor is its truncation.
+    out[i] = uint8_t(int32_t(v * 255.0f + 0.5f));
   }
   return out;
 }

@@ -271,20 +271,26 @@ void Rasterizer::raster_triangle(uint32_t i0, uint32_t i1, uint32_t i2) {
       varying_.push_back(k);
   }
 
-  // Edge functions step exactly in int64 from quad to quad (one pixel is
-  // kOne in fixed point); the lane arithmetic runs as loops over the quad's
-  // four lanes, so the compiler can pair the double operations.
-  const int64_t step[3] = {e0.a * kOne, e1.a * kOne, e2.a * kOne};
+  // Edge functions step from quad to quad (one pixel is kOne in fixed
+  // point). They are integers below 2^50 (see the top), so they are held in
+  // double, where the steps are exact too: the coverage tests compare the
+  // same integers, and the lane arithmetic below needs no conversion. It
+  // runs as loops over the quad's four lanes, so the compiler can pair the
+  // double operations.
+  const double step[3] = {double(e0.a * kOne), double(e1.a * kOne), double(e2.a * kOne)};
+  const double e_min[3] = {double(e0.min), double(e1.min), double(e2.min)};
   const Edge* edges[3] = {&e0, &e1, &e2};
   const int64_t qx_last = px_hi & ~int64_t(1);  // the x of a row's last quad
+  const bool whole = config_.whole_quads;
+  const uint32_t triangle_number = uint32_t(stats_.triangles_in - 1);
   for (int64_t qy = qy_first; qy <= py_hi; qy += 2) {
     if (bands > 1 && (qy = own_row(qy)) > py_hi) break;
     const int64_t qx0 = px_lo & ~int64_t(1);
     // e[k][l]: edge k at lane l's pixel centre, for the quad at qx.
-    int64_t e[3][4];
+    double e[3][4];
     for (int k = 0; k < 3; ++k)
       for (int l = 0; l < 4; ++l)
-        e[k][l] = edges[k]->at((qx0 + (l & 1)) * kOne + kHalf, (qy + (l >> 1)) * kOne + kHalf);
+        e[k][l] = double(edges[k]->at((qx0 + (l & 1)) * kOne + kHalf, (qy + (l >> 1)) * kOne + kHalf));
     Block block = Block::Partial;
     for (int64_t qx = qx0; qx <= px_hi; qx += 2) {
       if (qx != qx0)
@@ -300,11 +306,11 @@ void Rasterizer::raster_triangle(uint32_t i0, uint32_t i1, uint32_t i2) {
         const int64_t last = std::min(qx + 2 * (kBlockQuads - 1), qx_last);
         bool empty = false, full = last + 1 < W && qy + 1 < H;
         for (int k = 0; k < 3; ++k) {
-          const int64_t right = (last - qx) * step[k];
-          const int64_t c[4] = {e[k][0], e[k][2], e[k][1] + right, e[k][3] + right};
-          const int64_t lo = std::min({c[0], c[1], c[2], c[3]}), hi = std::max({c[0], c[1], c[2], c[3]});
-          empty = empty || hi < edges[k]->min;
-          full = full && lo >= edges[k]->min;
+          const double right = double(last - qx) * step[k];
+          const double c[4] = {e[k][0], e[k][2], e[k][1] + right, e[k][3] + right};
+          const double lo = std::min({c[0], c[1], c[2], c[3]}), hi = std::max({c[0], c[1], c[2], c[3]});
+          empty = empty || hi < e_min[k];
+          full = full && lo >= e_min[k];
         }
         block = empty ? Block::Empty : full ? Block::Full : Block::Partial;
         ++(empty ? stats_.blocks_empty : full ? stats_.blocks_full : stats_.blocks_partial);
@@ -316,7 +322,7 @@ void Rasterizer::raster_triangle(uint32_t i0, uint32_t i1, uint32_t i2) {
         ncovered = 0;
         for (int l = 0; l < 4; ++l) {
           const int64_t px = qx + (l & 1), py = qy + (l >> 1);
-          covered[l] = px < W && py < H && e[0][l] >= e0.min && e[1][l] >= e1.min && e[2][l] >= e2.min;
+          covered[l] = px < W && py < H && e[0][l] >= e_min[0] && e[1][l] >= e_min[1] && e[2][l] >= e_min[2];
           ncovered += covered[l] ? 1u : 0u;
         }
       }
@@ -324,44 +330,53 @@ void Rasterizer::raster_triangle(uint32_t i0, uint32_t i1, uint32_t i2) {
 
       // Lane l's depth and perspective-corrected barycentrics, by the
       // configured rule.
-      float depth[4];
-      double r1[4], r2[4];
+      double depth_d[4], r1[4], r2[4];
       if (planes) {
+        double p1[4], p2[4], q[4];
         for (uint32_t l = 0; l < 4; ++l) {
-          const double e0l = double(e[0][l]), e1l = double(e[1][l]), e2l = double(e[2][l]);
-          depth[l] = float(std::clamp(d0 + e1l * kd1 + e2l * kd2, 0.0, 1.0));
-          const double p1 = e1l * k1, p2 = e2l * k2;
-          const double inv_q = 1.0 / std::max(e0l * k0 + p1 + p2, q_floor);
-          r1[l] = p1 * inv_q;
-          r2[l] = p2 * inv_q;
+          depth_d[l] = d0 + e[1][l] * kd1 + e[2][l] * kd2;
+          p1[l] = e[1][l] * k1;
+          p2[l] = e[2][l] * k2;
+          q[l] = std::max(e[0][l] * k0 + p1[l] + p2[l], q_floor);
+        }
+        for (uint32_t l = 0; l < 4; ++l) q[l] = 1.0 / q[l];
+        for (uint32_t l = 0; l < 4; ++l) {
+          r1[l] = p1[l] * q[l];
+          r2[l] = p2[l] * q[l];
         }
       } else {
         for (uint32_t l = 0; l < 4; ++l) {
-          const double b0 = double(e[0][l]) / darea;
-          const double b1 = double(e[1][l]) / darea;
-          const double b2 = double(e[2][l]) / darea;
-          depth[l] = float(std::clamp(d0 + b1 * d01 + b2 * d02, 0.0, 1.0));
+          const double b0 = e[0][l] / darea;
+          const double b1 = e[1][l] / darea;
+          const double b2 = e[2][l] / darea;
+          depth_d[l] = d0 + b1 * d01 + b2 * d02;
           const double p0 = b0 * iw0, p1 = b1 * iw1, p2 = b2 * iw2;
           const double q = std::max(p0 + p1 + p2, q_floor);
           r1[l] = p1 / q;
           r2[l] = p2 / q;
         }
       }
-      const bool whole = config_.whole_quads;
+      float depth[4];
+      for (uint32_t l = 0; l < 4; ++l) depth[l] = float(std::clamp(depth_d[l], 0.0, 1.0));
       if (!whole && batch_.count + 4 > batch_.capacity) deliver();
       const uint32_t cap = batch_.capacity;
       const uint32_t base = batch_.count;
-      const uint32_t triangle_number = uint32_t(stats_.triangles_in - 1);
       if (batch_.starts.empty() || batch_.starts.back().triangle != triangle_number)
         batch_.starts.push_back({base, triangle_number});
-      float* out = batch_.values.data() + base;
+      // The batch's arrays, once: a store through uint8_t (live) could
+      // otherwise alias the vectors' own pointers.
+      float* const out = batch_.values.data() + base;
+      uint16_t* const out_x = batch_.x.data() + base;
+      uint16_t* const out_y = batch_.y.data() + base;
+      uint8_t* const out_live = batch_.live.data() + base;
+      float* const out_depth = batch_.depth.data() + base;
       if (whole) {
         for (uint32_t l = 0; l < 4; ++l) {
           const int64_t px = qx + (l & 1), py = qy + (l >> 1);
-          batch_.x[base + l] = uint16_t(std::min(px, W - 1));
-          batch_.y[base + l] = uint16_t(std::min(py, H - 1));
-          batch_.live[base + l] = covered[l] ? 1 : 0;
-          batch_.depth[base + l] = depth[l];
+          out_x[l] = uint16_t(std::min(px, W - 1));
+          out_y[l] = uint16_t(std::min(py, H - 1));
+          out_live[l] = covered[l] ? 1 : 0;
+          out_depth[l] = depth[l];
         }
         for (uint32_t k : varying_) {
           const double a = va[k], db = dvb_[k], dc = dvc_[k];
@@ -374,10 +389,10 @@ void Rasterizer::raster_triangle(uint32_t i0, uint32_t i1, uint32_t i2) {
         for (uint32_t l = 0, j = 0; l < 4; ++l) {
           if (!covered[l]) continue;
           const int64_t px = qx + (l & 1), py = qy + (l >> 1);
-          batch_.x[base + j] = uint16_t(px);
-          batch_.y[base + j] = uint16_t(py);
-          batch_.live[base + j] = 1;
-          batch_.depth[base + j] = depth[l];
+          out_x[j] = uint16_t(px);
+          out_y[j] = uint16_t(py);
+          out_live[j] = 1;
+          out_depth[j] = depth[l];
           for (uint32_t k : varying_) out[size_t(k) * cap + j] = float(va[k] + r1[l] * dvb_[k] + r2[l] * dvc_[k]);
           for (const Flat& f : flat_) out[size_t(f.component) * cap + j] = f.value;
           ++j;

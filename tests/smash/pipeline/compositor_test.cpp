@@ -118,3 +118,32 @@ TEST(Compositor, ColourAndPositionGoThroughTheirStorage) {
   EXPECT_EQ(px[1], formats::storage_round_trip(0.5f, formats::Storage::U8, true));
   EXPECT_EQ(px[3], 1.0f);
 }
+
+// The pixel of a position that is an integer inside the framebuffer is
+// taken as it is; every other position goes through its storage and the
+// floor. These cases sit at the edges of that shortcut: each would land on
+// another pixel if the shortcut took it.
+TEST(Compositor, PositionsBeyondTheExactIntegersGoThroughStorage) {
+  struct Case {
+    formats::Storage storage;
+    uint8_t components;
+    float x, y;
+    uint32_t px, py;  // where the storage and floor(v + 0.5) put it
+  };
+  const float minus_zero = -0.0f;
+  for (const Case& c : {
+           Case{formats::Storage::U8, 2, 300, 1, 255, 1},    // u8 clamps 300 to 255
+           Case{formats::Storage::U16, 2, 2.5f, 1, 3, 1},    // u16 rounds 2.5 to 3
+           Case{formats::Storage::F32, 2, 2.5f, 1.25f, 3, 1},  // floor(2.5 + 0.5), floor(1.25 + 0.5)
+           Case{formats::Storage::F32, 2, minus_zero, 2, 0, 2},
+           Case{formats::Storage::U16, 1, 4, 3, 4, 0},       // one component: y reads 0
+       }) {
+    SCOPED_TRACE(testing::Message() << int(c.storage) << " x" << int(c.components) << " at " << c.x << ", " << c.y);
+    const formats::PacketLayout outputs{{param(formats::Storage::F32, 4), param(formats::Storage::F32, 1),
+                                         param(c.storage, c.components, false)}};
+    Framebuffer fb(512, 4, false);
+    fb.clear({0, 0, 0, 1}, 1);
+    EXPECT_EQ(Compositor(outputs).composite(lanes({{0.5f, 0, c.x, c.y}}), fb, DepthTest::Off), 1u);
+    EXPECT_EQ(red(fb, c.px, c.py), 0.5f);
+  }
+}
