@@ -1,4 +1,4 @@
-// bench_peers [--runs N] [--sizes 512,1024] [--threads 1,2] [--scenes phong,julia,marble]
+// bench_peers [--runs N] [--sizes 512,1024] [--threads 1,2] [--scenes phong,julia,marble,phong1m]
 //             [--softpipe-runs N] [--no-softpipe] [--images DIR]
 //
 // The peer benchmark of issue 8: the Figure 1 scenes rendered through our
@@ -37,6 +37,7 @@
 
 #include "smash/context.h"
 #include "smash/framebuffer.h"
+#include "smash/geometry.h"
 #include "smash/scene.h"
 
 #if SH_HAVE_MESA
@@ -778,6 +779,9 @@ struct PeerScene {
   const char* vs;
   const char* fs;
   bool full_screen;  // has a plain C++ loop
+  // When set, the scene's first object is replaced by a sphere of this many
+  // slices and slices / 2 stacks (smash::make_sphere), built here.
+  uint32_t sphere_slices = 0;
 };
 
 struct Row {
@@ -829,7 +833,7 @@ bool parse_args(int argc, char** argv, Options& o) {
       }
     } else if (a == "-h" || a == "--help") {
       std::printf(
-          "bench_peers [--runs N] [--sizes 512,1024] [--threads 1,2] [--scenes phong,julia,marble]\n"
+          "bench_peers [--runs N] [--sizes 512,1024] [--threads 1,2] [--scenes phong,julia,marble,phong1m]\n"
           "            [--softpipe-runs N] [--no-softpipe] [--images DIR]\n"
           "            [--renderers interpreter,native,native-fast,interp-fast,softpipe,llvmpipe,loop]\n"
           "Medians per frame of our pipeline, Mesa softpipe and llvmpipe (EGL surfaceless, GL 3.3 core)\n"
@@ -854,6 +858,10 @@ int main(int argc, char** argv) {
       {"phong", src + "/examples/scenes/figure1/phong.json", kPhongVs, kPhongFs, false},
       {"julia", src + "/examples/scenes/figure1/julia.json", kJuliaVs, kJuliaFs, true},
       {"marble", src + "/examples/scenes/figure1/marble_8.json", kMarbleVs, kMarbleFs, false},
+      // Issue 18's 1M-triangle target: the Phong panel's shaders, textures
+      // and view over a sphere of 1024 x 512 (1,046,528 triangles); run it
+      // at --sizes 1024.
+      {"phong1m", src + "/examples/scenes/figure1/phong.json", kPhongVs, kPhongFs, false, 1024},
   };
 #if !SH_HAVE_MESA
   std::printf("bench_peers: built without Mesa (EGL/OpenGL not found at configure time): Mesa rows skipped\n");
@@ -870,6 +878,7 @@ int main(int argc, char** argv) {
     smash::Scene base;
     try {
       base = smash::load_scene(ps.file);
+      if (ps.sphere_slices) base.geometry.at(0).mesh = smash::make_sphere(ps.sphere_slices, ps.sphere_slices / 2);
     } catch (const std::exception& e) {
       std::printf("skipping %s: %s\n  (the scene's artifact is built by ./run.sh)\n", ps.name.c_str(), e.what());
       continue;

@@ -335,4 +335,22 @@ TEST(RasterCoverage, SliverNextToItsComplement) {
 }
 
 }  // namespace
+
+// Snapping rounds half a sub-pixel step away from zero (SPEC section 12):
+// a right edge at 128.5 / 256 of a pixel snaps to 129 / 256, just right of
+// the centres of column 0, which are then inside; rounded down to 128 / 256
+// the edge would pass through them, and a right edge keeps no centre.
+TEST(RasterCoverage, SnappingRoundsHalfASubpixelAwayFromZero) {
+  // 2x2 pixels: x_w = x_ndc + 1, y_w = 1 - y_ndc (exact in float).
+  const float right = float(-1.0 + 128.5 / 256);
+  const Vertex top_left = {-1, 1, 0.5f, 1}, top_right = {right, 1, 0.5f, 1}, bottom_right = {right, -1, 0.5f, 1};
+  const Output o = render(2, 2, 0, {{top_left, top_right, bottom_right}});
+  EXPECT_EQ(o.bad_lanes, 0u);
+  EXPECT_EQ(live_counts(o), (std::vector<int>{1, 0, 1, 0}));
+  // The same edge a hair left of 128.5 / 256 snaps to 128 / 256 and keeps neither.
+  const float left_of_half = std::nextafter(right, -1.0f);
+  const Output o2 = render(2, 2, 0, {{top_left, {left_of_half, 1, 0.5f, 1}, {left_of_half, -1, 0.5f, 1}}});
+  EXPECT_EQ(live_counts(o2), (std::vector<int>{0, 0, 0, 0}));
+}
+
 }  // namespace raster_test

@@ -167,6 +167,14 @@ class Rasterizer {
   // homogeneous clip space): snapped, face-culled and fanned into triangles.
   // Returns whether anything reached scan conversion.
   bool raster_clipped(uint32_t n);
+  // raster_clipped's steps: the divide and snap of the positions of poly_'s
+  // first n vertices (into fx_, fy_, inv_w_, depth_); the snapped polygon's
+  // doubled signed area; whether a polygon of that area is drawn (not zero,
+  // not culled); and the fan of the snapped polygon of that area.
+  void snap(uint32_t n);
+  int64_t snapped_area(uint32_t n) const;
+  bool faces_drawn(int64_t area) const;
+  bool raster_fan(uint32_t n, int64_t area);
   // Hands the batch to the sink and makes it an empty batch of this
   // rasterizer's shape again.
   void deliver();

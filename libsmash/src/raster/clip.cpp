@@ -17,21 +17,6 @@ GuardBand guard_band(uint32_t width, uint32_t height) {
   return g;
 }
 
-double plane_distance(ClipPlane plane, const double* pos, const GuardBand& g) {
-  const double x = pos[0], y = pos[1], z = pos[2], w = pos[3];
-  switch (plane) {
-    case kClipW: return w - kMinW;
-    case kClipNear: return z + w;
-    case kClipFar: return w - z;
-    case kClipRight: return g.gx * w - x;
-    case kClipLeft: return g.gx * w + x;
-    case kClipBottom: return g.gy * w + y;
-    case kClipTop: return g.gy * w - y;
-    case kClipPlaneCount: break;
-  }
-  return 0;
-}
-
 namespace {
 
 // Moves an intersection point exactly onto its plane (rounding leaves it a
@@ -54,13 +39,6 @@ void project_onto(ClipPlane plane, double* pos, const GuardBand& g) {
 }
 
 }  // namespace
-
-uint32_t outcode(const double* pos, const GuardBand& g) {
-  uint32_t code = 0;
-  for (uint32_t p = 0; p < kClipPlaneCount; ++p)
-    if (!(plane_distance(ClipPlane(p), pos, g) >= 0)) code |= 1u << p;
-  return code;
-}
 
 size_t clip_polygon(std::vector<double>& poly, std::vector<double>& scratch, size_t n, size_t stride,
                     uint32_t planes, const GuardBand& g) {

@@ -23,6 +23,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "smash/raster.h"
+
 namespace smash::raster {
 
 enum ClipPlane : uint32_t {
@@ -47,10 +49,29 @@ struct GuardBand {
 GuardBand guard_band(uint32_t width, uint32_t height);
 
 // Signed distance of a clip-space position (x, y, z, w) to a plane.
-double plane_distance(ClipPlane plane, const double* pos, const GuardBand& g);
+// (Inline, as outcode: they run for every vertex of every triangle.)
+inline double plane_distance(ClipPlane plane, const double* pos, const GuardBand& g) {
+  const double x = pos[0], y = pos[1], z = pos[2], w = pos[3];
+  switch (plane) {
+    case kClipW: return w - kMinW;
+    case kClipNear: return z + w;
+    case kClipFar: return w - z;
+    case kClipRight: return g.gx * w - x;
+    case kClipLeft: return g.gx * w + x;
+    case kClipBottom: return g.gy * w + y;
+    case kClipTop: return g.gy * w - y;
+    case kClipPlaneCount: break;
+  }
+  return 0;
+}
 
 // Bit p set where the position is outside plane p (distance < 0).
-uint32_t outcode(const double* pos, const GuardBand& g);
+inline uint32_t outcode(const double* pos, const GuardBand& g) {
+  const auto out = [&](ClipPlane p) { return plane_distance(p, pos, g) >= 0 ? 0u : 1u << p; };
+  static_assert(kClipPlaneCount == 7, "outcode names every plane");
+  return out(kClipW) | out(kClipNear) | out(kClipFar) | out(kClipRight) | out(kClipLeft) | out(kClipBottom) |
+         out(kClipTop);
+}
 
 // Clips the polygon of n vertices in `poly` against the planes whose bits
 // are in `planes`; `scratch` is working space. Both hold at least

@@ -69,6 +69,14 @@ struct Edge {
   int64_t at(int64_t x, int64_t y) const { return a * x + b * y + c; }
 };
 
+// std::llround for |x| < 2^52, without the libm call: x - trunc(x) is exact
+// there, and a fraction of at least one half rounds away from zero.
+int64_t round_half_away(double x) {
+  const int64_t t = int64_t(x);
+  const double fraction = x - double(t);
+  return t + (fraction >= 0.5 ? 1 : 0) - (fraction <= -0.5 ? 1 : 0);
+}
+
 int64_t doubled_area(int64_t x0, int64_t y0, int64_t x1, int64_t y1, int64_t x2, int64_t y2) {
   return (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0);
 }
@@ -145,32 +153,50 @@ void Rasterizer::triangle(std::span<const float> v0, std::span<const float> v1, 
     return;
   }
   const raster::GuardBand g{guard_x_, guard_y_};
+  // The positions first: a triangle culled before scan conversion (outside
+  // a plane, or facing away, about half of a closed mesh) has no use for
+  // its varyings, which are converted to double only for the others.
   uint32_t codes[3];
   for (size_t i = 0; i < 3; ++i) {
     double* out = &poly_[i * stride_];
-    for (size_t k = 0; k < stride_; ++k) out[k] = double(vs[i][k]);
+    for (size_t k = pos; k < stride_; ++k) out[k] = double(vs[i][k]);
     codes[i] = raster::outcode(out + pos, g);
   }
   if (codes[0] & codes[1] & codes[2]) {  // all outside one plane
     ++stats_.triangles_culled;
     return;
   }
-  size_t n = 3;
+  const auto convert_varyings = [&] {
+    for (size_t i = 0; i < 3; ++i)
+      for (size_t k = 0; k < pos; ++k) poly_[i * stride_ + k] = double(vs[i][k]);
+  };
+  bool drawn = false;
   if (const uint32_t planes = codes[0] | codes[1] | codes[2]) {
     ++stats_.triangles_clipped;
-    n = raster::clip_polygon(poly_, scratch_, 3, stride_, planes, g);
-    if (n < 3) {
-      ++stats_.triangles_culled;
-      return;
+    convert_varyings();
+    const size_t n = raster::clip_polygon(poly_, scratch_, 3, stride_, planes, g);
+    drawn = n >= 3 && raster_clipped(uint32_t(n));
+  } else {
+    // raster_clipped(3), with the varyings converted once it is known to draw.
+    snap(3);
+    const int64_t area = snapped_area(3);
+    if (faces_drawn(area)) {
+      convert_varyings();
+      drawn = raster_fan(3, area);
     }
   }
-  if (raster_clipped(uint32_t(n)))
+  if (drawn)
     ++stats_.triangles_drawn;
   else
     ++stats_.triangles_culled;
 }
 
 bool Rasterizer::raster_clipped(uint32_t n) {
+  snap(n);
+  return raster_fan(n, snapped_area(n));
+}
+
+void Rasterizer::snap(uint32_t n) {
   const double width = config_.width, height = config_.height;
   const double scale = double(kOne);
   const size_t pos = stride_ - 4;
@@ -183,20 +209,31 @@ bool Rasterizer::raster_clipped(uint32_t n) {
     // only makes the fixed-point range a guarantee.
     xw = std::clamp(xw, -kGuardBandPixels - 1.0, width + kGuardBandPixels + 1.0);
     yw = std::clamp(yw, -kGuardBandPixels - 1.0, height + kGuardBandPixels + 1.0);
-    fx_[i] = std::llround(xw * scale);
-    fy_[i] = std::llround(yw * scale);
+    fx_[i] = round_half_away(xw * scale);
+    fy_[i] = round_half_away(yw * scale);
     inv_w_[i] = inv_w;
     depth_[i] = p[2] * inv_w * 0.5 + 0.5;
   }
-  // The facing of the whole (convex) polygon decides culling; a fan triangle
-  // whose snapped area disagrees with it (a sliver flipped by snapping) or is
-  // zero is skipped.
+}
+
+int64_t Rasterizer::snapped_area(uint32_t n) const {
   int64_t total = 0;
   for (uint32_t i = 1; i + 1 < n; ++i)
     total += doubled_area(fx_[0], fy_[0], fx_[i], fy_[i], fx_[i + 1], fy_[i + 1]);
-  if (total == 0) return false;
-  const bool front = total < 0;  // counter-clockwise on screen (y down)
-  if ((config_.cull == CullMode::Back && !front) || (config_.cull == CullMode::Front && front)) return false;
+  return total;
+}
+
+bool Rasterizer::faces_drawn(int64_t area) const {
+  // The facing of the whole (convex) polygon decides culling.
+  if (area == 0) return false;
+  const bool front = area < 0;  // counter-clockwise on screen (y down)
+  return !((config_.cull == CullMode::Back && !front) || (config_.cull == CullMode::Front && front));
+}
+
+bool Rasterizer::raster_fan(uint32_t n, int64_t total) {
+  // A fan triangle whose snapped area disagrees with the polygon's (a
+  // sliver flipped by snapping) or is zero is skipped.
+  if (!faces_drawn(total)) return false;
   bool any = false;
   for (uint32_t i = 1; i + 1 < n; ++i) {
     const int64_t a = doubled_area(fx_[0], fy_[0], fx_[i], fy_[i], fx_[i + 1], fy_[i + 1]);
