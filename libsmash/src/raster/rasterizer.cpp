@@ -142,33 +142,31 @@ void Rasterizer::triangle(std::span<const float> v0, std::span<const float> v1, 
       throw std::invalid_argument("Rasterizer::triangle: a vertex has " + std::to_string(v.size()) +
                                   " floats, expected " + std::to_string(stride_) + " ((varyings + 1) x 4)");
   const size_t pos = stride_ - 4;
-  for (const auto& v : vs)
-    for (size_t k = pos; k < stride_; ++k)
-      if (!std::isfinite(v[k])) {
-        ++stats_.triangles_culled;
-        return;
-      }
-  if (config_.width == 0 || config_.height == 0) {
+  // The positions first: a triangle culled before scan conversion (not
+  // finite, outside a plane, or facing away: about half of a closed mesh)
+  // has no use for its varyings, which are converted to double only for
+  // the others. (Loops of four, which the compiler makes vector code.)
+  bool finite = true;
+  for (size_t i = 0; i < 3; ++i) {
+    double* out = &poly_[i * stride_ + pos];
+    for (size_t k = 0; k < 4; ++k) out[k] = double(vs[i][pos + k]);
+    for (size_t k = 0; k < 4; ++k) finite &= std::isfinite(out[k]);
+  }
+  if (!finite || config_.width == 0 || config_.height == 0) {
     ++stats_.triangles_culled;
     return;
   }
   const raster::GuardBand g{guard_x_, guard_y_};
-  // The positions first: a triangle culled before scan conversion (outside
-  // a plane, or facing away, about half of a closed mesh) has no use for
-  // its varyings, which are converted to double only for the others.
   uint32_t codes[3];
-  for (size_t i = 0; i < 3; ++i) {
-    double* out = &poly_[i * stride_];
-    for (size_t k = pos; k < stride_; ++k) out[k] = double(vs[i][k]);
-    codes[i] = raster::outcode(out + pos, g);
-  }
+  for (size_t i = 0; i < 3; ++i) codes[i] = raster::outcode(&poly_[i * stride_ + pos], g);
   if (codes[0] & codes[1] & codes[2]) {  // all outside one plane
     ++stats_.triangles_culled;
     return;
   }
   const auto convert_varyings = [&] {
     for (size_t i = 0; i < 3; ++i)
-      for (size_t k = 0; k < pos; ++k) poly_[i * stride_ + k] = double(vs[i][k]);
+      for (size_t k = 0; k < pos; k += 4)  // pos is a multiple of 4
+        for (size_t c = 0; c < 4; ++c) poly_[i * stride_ + k + c] = double(vs[i][k + c]);
   };
   bool drawn = false;
   if (const uint32_t planes = codes[0] | codes[1] | codes[2]) {
@@ -247,6 +245,10 @@ bool Rasterizer::raster_fan(uint32_t n, int64_t total) {
   return any;
 }
 
+// Compiled twice, for the baseline and for AVX2 (chosen at load time):
+// the lane loops then run four doubles at once. The same IEEE operations
+// in the same order (no FMA: -ffp-contract=off), so the same bits.
+__attribute__((target_clones("avx2", "default")))
 void Rasterizer::raster_triangle(uint32_t i0, uint32_t i1, uint32_t i2) {
   const int64_t x0 = fx_[i0], y0 = fy_[i0], x1 = fx_[i1], y1 = fy_[i1], x2 = fx_[i2], y2 = fy_[i2];
   const int64_t area = doubled_area(x0, y0, x1, y1, x2, y2);  // > 0
@@ -320,14 +322,25 @@ void Rasterizer::raster_triangle(uint32_t i0, uint32_t i1, uint32_t i2) {
   const int64_t qx_last = px_hi & ~int64_t(1);  // the x of a row's last quad
   const bool whole = config_.whole_quads;
   const uint32_t triangle_number = uint32_t(stats_.triangles_in - 1);
+  const int64_t qx0 = px_lo & ~int64_t(1);  // every row's first quad
+  double row_e[3][4];
+  int64_t qy_row = -1;  // the row row_e is for (none yet)
   for (int64_t qy = qy_first; qy <= py_hi; qy += 2) {
     if (bands > 1 && (qy = own_row(qy)) > py_hi) break;
-    const int64_t qx0 = px_lo & ~int64_t(1);
-    // e[k][l]: edge k at lane l's pixel centre, for the quad at qx.
+    // e[k][l]: edge k at lane l's pixel centre, for the quad at qx; the
+    // row's first quad steps exactly from the last row's (by b per row).
+    if (qy_row < 0)
+      for (int k = 0; k < 3; ++k)
+        for (int l = 0; l < 4; ++l)
+          row_e[k][l] = double(edges[k]->at((qx0 + (l & 1)) * kOne + kHalf, (qy + (l >> 1)) * kOne + kHalf));
+    else
+      for (int k = 0; k < 3; ++k) {
+        const double down = double((qy - qy_row) * edges[k]->b * kOne);
+        for (int l = 0; l < 4; ++l) row_e[k][l] += down;
+      }
+    qy_row = qy;
     double e[3][4];
-    for (int k = 0; k < 3; ++k)
-      for (int l = 0; l < 4; ++l)
-        e[k][l] = double(edges[k]->at((qx0 + (l & 1)) * kOne + kHalf, (qy + (l >> 1)) * kOne + kHalf));
+    std::copy(&row_e[0][0], &row_e[0][0] + 12, &e[0][0]);
     Block block = Block::Partial;
     for (int64_t qx = qx0; qx <= px_hi; qx += 2) {
       if (qx != qx0)
@@ -359,7 +372,8 @@ void Rasterizer::raster_triangle(uint32_t i0, uint32_t i1, uint32_t i2) {
         ncovered = 0;
         for (int l = 0; l < 4; ++l) {
           const int64_t px = qx + (l & 1), py = qy + (l >> 1);
-          covered[l] = px < W && py < H && e[0][l] >= e_min[0] && e[1][l] >= e_min[1] && e[2][l] >= e_min[2];
+          // & rather than &&: no branch per test.
+          covered[l] = (px < W) & (py < H) & (e[0][l] >= e_min[0]) & (e[1][l] >= e_min[1]) & (e[2][l] >= e_min[2]);
           ncovered += covered[l] ? 1u : 0u;
         }
       }
