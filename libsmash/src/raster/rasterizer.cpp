@@ -245,10 +245,16 @@ bool Rasterizer::raster_fan(uint32_t n, int64_t total) {
   return any;
 }
 
-// Compiled twice, for the baseline and for AVX2 (chosen at load time):
-// the lane loops then run four doubles at once. The same IEEE operations
-// in the same order (no FMA: -ffp-contract=off), so the same bits.
-__attribute__((target_clones("avx2", "default")))
+// On x86-64 (GCC, Clang) compiled twice, for the baseline and for AVX2
+// (chosen at load time): the lane loops then run four doubles at once. The
+// same IEEE operations in the same order (no FMA: -ffp-contract=off), so
+// the same bits.
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define SMASH_RASTER_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define SMASH_RASTER_CLONES
+#endif
+SMASH_RASTER_CLONES
 void Rasterizer::raster_triangle(uint32_t i0, uint32_t i1, uint32_t i2) {
   const int64_t x0 = fx_[i0], y0 = fy_[i0], x1 = fx_[i1], y1 = fy_[i1], x2 = fx_[i2], y2 = fy_[i2];
   const int64_t area = doubled_area(x0, y0, x1, y1, x2, y2);  // > 0
