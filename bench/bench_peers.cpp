@@ -791,6 +791,9 @@ struct Row {
   double ms = 0;
   double ours_ms = 0;
   double psnr = std::nan("");  // against llvmpipe
+  // The fastest frame of each: on a shared machine noise only adds time, so
+  // the minima's ratio is the steadier one when the medians move between runs.
+  double min_ms = 0, ours_min_ms = 0;
 };
 
 bool parse_args(int argc, char** argv, Options& o) {
@@ -958,11 +961,14 @@ int main(int argc, char** argv) {
           if (v.name == "ours native") main_variant = &v;
         }
         const double ours_ms = main_variant ? median(main_variant->t) : std::nan("");
+        const double ours_min_ms =
+            main_variant ? *std::min_element(main_variant->t.begin(), main_variant->t.end()) : std::nan("");
         std::optional<Image> img_ours;
         if (main_variant) img_ours = main_variant->ours->image();
         auto add = [&](const std::string& name, const std::vector<double>& t, const std::optional<Image>& im) {
           if (t.empty()) return;
-          Row r{ps.name, size, threads, name, median(t), ours_ms, std::nan("")};
+          Row r{ps.name, size, threads, name, median(t), ours_ms, std::nan(""),
+                *std::min_element(t.begin(), t.end()), ours_min_ms};
           if (im && img_llvm && name != "llvmpipe") r.psnr = psnr(*im, *img_llvm);
           rows.push_back(r);
         };
@@ -989,10 +995,10 @@ int main(int argc, char** argv) {
       std::printf("%s: %s\n", k.c_str(), v.c_str());
   }
   std::printf("medians per frame over %d runs (softpipe: %d); ours/it = our time (native code, accurate, where "
-              "the artifact has it; else the interpreter) over its time\n",
+              "the artifact has it; else the interpreter) over its time; min ratio = the same of the fastest frames\n",
               opt.runs, std::min(opt.runs, opt.softpipe_runs));
-  std::printf("%-7s %-9s %-7s %-16s %11s %9s %14s\n", "scene", "size", "threads", "renderer", "median ms", "ours/it",
-              "PSNR vs llvm");
+  std::printf("%-7s %-9s %-7s %-16s %11s %9s %14s %9s %9s\n", "scene", "size", "threads", "renderer", "median ms",
+              "ours/it", "PSNR vs llvm", "min ms", "min ratio");
   for (const Row& r : rows) {
     std::string sz = std::to_string(r.size) + "x" + std::to_string(r.size);
     char ps[32];
@@ -1002,8 +1008,8 @@ int main(int argc, char** argv) {
       std::snprintf(ps, sizeof ps, "identical");
     else
       std::snprintf(ps, sizeof ps, "%.1f dB", r.psnr);
-    std::printf("%-7s %-9s %-7u %-16s %11.2f %8.2fx %14s\n", r.scene.c_str(), sz.c_str(), r.threads,
-                r.renderer.c_str(), r.ms, r.ours_ms / r.ms, ps);
+    std::printf("%-7s %-9s %-7u %-16s %11.2f %8.2fx %14s %9.2f %8.2fx\n", r.scene.c_str(), sz.c_str(), r.threads,
+                r.renderer.c_str(), r.ms, r.ours_ms / r.ms, ps, r.min_ms, r.ours_min_ms / r.min_ms);
   }
   return 0;
 }
