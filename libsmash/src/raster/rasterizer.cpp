@@ -249,7 +249,17 @@ bool Rasterizer::raster_fan(uint32_t n, int64_t total) {
 // (chosen at load time): the lane loops then run four doubles at once. The
 // same IEEE operations in the same order (no FMA: -ffp-contract=off), so
 // the same bits.
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+// Not under ThreadSanitizer: the clones' resolver (an IFUNC) runs while the
+// dynamic loader relocates the program, before TSan's runtime is set up,
+// and crashes every program that links the library.
+#if defined(__SANITIZE_THREAD__)
+#define SMASH_RASTER_UNDER_TSAN 1
+#elif defined(__has_feature)
+#if __has_feature(thread_sanitizer)
+#define SMASH_RASTER_UNDER_TSAN 1
+#endif
+#endif
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(SMASH_RASTER_UNDER_TSAN)
 #define SMASH_RASTER_CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define SMASH_RASTER_CLONES

@@ -241,6 +241,22 @@ CubeFace select_face(const float r[3], const float (*d)[3], double ds[2], double
   return cf;
 }
 
+// The face of lane l of a cube lookup, and in dd[d/dx, d/dy][axis] the
+// derivatives of its face coordinates s and t (0 without derivatives; the
+// third axis 0).
+[[gnu::always_inline]] inline CubeFace lane_face(const LookupArgs& args, uint32_t l, bool have_derivs,
+                                                 double (&dd)[2][3]) {
+  const float r[3] = {args.coord[0][l], args.coord[1][l], args.coord[2][l]};
+  float d[2][3] = {};
+  if (have_derivs) {
+    for (int c = 0; c < 3; ++c) d[0][c] = args.ddx[c][l], d[1][c] = args.ddy[c][l];
+  }
+  double ds[2], dt[2];
+  const CubeFace cf = select_face(r, have_derivs ? d : nullptr, ds, dt);
+  for (int k = 0; k < 2; ++k) dd[k][0] = ds[k], dd[k][1] = dt[k], dd[k][2] = 0.0;
+  return cf;
+}
+
 // lambda from the derivatives dd[d/dx, d/dy][axis] of the `dims` filtered
 // coordinates (header comment, LOD), added to `bias`; NaN reads as 0.
 // rho (header comment, LOD) from the derivatives dd of the `dims` filtered
@@ -325,16 +341,9 @@ void sample_per_lane_impl(Texture::Data& data, const Sampler& smp, const LookupA
     uint32_t face = 0;
     double dd[2][3] = {};  // d/dx, d/dy of the level-filtered coordinates
     if (cube) {
-      const float r[3] = {args.coord[0][l], args.coord[1][l], args.coord[2][l]};
-      float d[2][3] = {};
-      if (have_derivs) {
-        for (int c = 0; c < 3; ++c) d[0][c] = args.ddx[c][l], d[1][c] = args.ddy[c][l];
-      }
-      double ds[2], dt[2];
-      const CubeFace cf = select_face(r, have_derivs ? d : nullptr, ds, dt);
+      const CubeFace cf = lane_face(args, l, have_derivs, dd);
       face = cf.face;
       st[0] = cf.s, st[1] = cf.t;
-      for (int k = 0; k < 2; ++k) dd[k][0] = ds[k], dd[k][1] = dt[k];
     } else if (have_derivs) {
       for (int c = 0; c < dims; ++c) dd[0][c] = args.ddx[c][l], dd[1][c] = args.ddy[c][l];
     }
@@ -935,16 +944,7 @@ void cube_levels(Texture::Data& data, const SamplePlan& plan, SampleBlock& b) {
                           static_cast<double>(data.base.depth)};
   // The face of lane k, and (face_derivs) the derivatives of its face coordinates.
   const auto face_of = [&](uint32_t k, double (&dd)[2][3]) [[gnu::always_inline]] {
-    const uint32_t l = b.begin + b.lane[k];
-    const float r[3] = {args.coord[0][l], args.coord[1][l], args.coord[2][l]};
-    float d[2][3] = {};
-    if (have_derivs) {
-      for (int c = 0; c < 3; ++c) d[0][c] = args.ddx[c][l], d[1][c] = args.ddy[c][l];
-    }
-    double ds[2], dt[2];
-    const CubeFace cf = select_face(r, have_derivs ? d : nullptr, ds, dt);
-    for (int k2 = 0; k2 < 2; ++k2) dd[k2][0] = ds[k2], dd[k2][1] = dt[k2], dd[k2][2] = 0.0;
-    return cf;
+    return lane_face(args, b.begin + b.lane[k], have_derivs, dd);
   };
   Lambda lam[kStageLanes];
   LodMemo memo;
