@@ -245,13 +245,15 @@ bool Rasterizer::raster_fan(uint32_t n, int64_t total) {
   return any;
 }
 
-// On x86-64 (GCC, Clang) compiled twice, for the baseline and for AVX2
+// On x86-64, with GCC, compiled twice, for the baseline and for AVX2
 // (chosen at load time): the lane loops then run four doubles at once. The
 // same IEEE operations in the same order (no FMA: -ffp-contract=off), so
 // the same bits.
 // Not under ThreadSanitizer: the clones' resolver (an IFUNC) runs while the
 // dynamic loader relocates the program, before TSan's runtime is set up,
-// and crashes every program that links the library.
+// and crashes every program that links the library. Not with Clang, which
+// takes the attribute only on a function's first declaration (here the
+// class's, in smash/raster.h).
 #if defined(__SANITIZE_THREAD__)
 #define SMASH_RASTER_UNDER_TSAN 1
 #elif defined(__has_feature)
@@ -259,7 +261,7 @@ bool Rasterizer::raster_fan(uint32_t n, int64_t total) {
 #define SMASH_RASTER_UNDER_TSAN 1
 #endif
 #endif
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(SMASH_RASTER_UNDER_TSAN)
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(SMASH_RASTER_UNDER_TSAN)
 #define SMASH_RASTER_CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define SMASH_RASTER_CLONES
