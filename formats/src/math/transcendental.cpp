@@ -54,7 +54,6 @@ __extension__ typedef unsigned __int128 u128;
 __extension__ typedef __int128 i128;
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
-constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
 inline u32 bits_of(float x) { return std::bit_cast<u32>(x); }
 inline float float_of(u32 b) { return std::bit_cast<float>(b); }
@@ -63,9 +62,7 @@ inline double double_of(u64 b) { return std::bit_cast<double>(b); }
 
 inline bool is_nan(float x) { return (bits_of(x) & 0x7fffffffu) > 0x7f800000u; }
 inline bool is_inf(float x) { return (bits_of(x) & 0x7fffffffu) == 0x7f800000u; }
-inline bool sign_bit(float x) { return (bits_of(x) >> 31) != 0; }
 inline float abs_f(float x) { return float_of(bits_of(x) & 0x7fffffffu); }
-inline float neg_if(bool neg, float v) { return neg ? -v : v; }
 
 // ---------------------------------------------------------------- masks
 // The batch forms compute every lane and choose results with bit masks

@@ -176,6 +176,14 @@ class ShGeneric {
     detail::note_loc(detail::to_loc(l));
   }
   ShGeneric(ShGeneric&&) = default;
+  // A handle does not view a tuple of another size (ShGeneric<3, S> h =
+  // c4): the compile-time message says which sizes disagree, where the
+  // compiler alone would only say that no conversion exists.
+  template <int M, Semantic S2>
+    requires(M != N)
+  ShGeneric(const ShGeneric<M, S2>&) {
+    detail::initialization_sizes<N, M>();
+  }
 
   const detail::Ref& ref() const { return ref_; }
 
