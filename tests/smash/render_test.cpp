@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <functional>
 #include <numbers>
+#include <set>
 #include <thread>
 
 #include "formats/smb.h"
@@ -155,6 +156,79 @@ TEST(Render, MovedFragmentsAreTheSameForEveryThreadCount) {
   const std::vector<uint8_t> one = draw(moved, 1);
   EXPECT_FALSE(one == draw(phong_module(), 1));  // the transposition shows
   for (uint32_t t : {2u, 3u}) EXPECT_TRUE(draw(moved, t) == one) << t << " threads";
+}
+
+// draw_elements packs its vertices in parallel chunks (1024 vertices a
+// chunk) and the tiled draw bins its triangles in parallel ranges (1024 or
+// more a range); a sphere of 4096 triangles spans several of each.
+namespace {
+
+const uint32_t kSlices = 64, kStacks = 33;  // 2 * 64 * 32 = 4096 triangles, 2208 vertices referenced
+
+// The scene's arrays in the order the program declares its inputs (ui, nm,
+// pm); `indexed` false: one vertex per index, as immediate mode sends them.
+struct SphereArrays {
+  std::vector<float> uvs, normals, positions;
+  smash::Context::VertexArrays arrays() const { return {{uvs, normals, positions}, {2, 3, 3}}; }
+};
+SphereArrays sphere_arrays(const smash::Mesh& m, bool indexed) {
+  if (indexed) return {m.uvs, m.normals, m.positions};
+  SphereArrays a;
+  for (uint32_t i : m.indices) {
+    a.uvs.insert(a.uvs.end(), &m.uvs[2 * i], &m.uvs[2 * i + 2]);
+    a.normals.insert(a.normals.end(), &m.normals[3 * i], &m.normals[3 * i + 3]);
+    a.positions.insert(a.positions.end(), &m.positions[3 * i], &m.positions[3 * i + 3]);
+  }
+  return a;
+}
+
+}  // namespace
+
+// The packets draw_arrays packs in parallel are those immediate mode sends
+// vertex by vertex (the host -> vertex trace shows every word decoded).
+TEST(Render, DrawArraysSendsTheImmediateModeStream) {
+  const smash::Mesh sphere = smash::make_sphere(kSlices, kStacks);
+  smash::ContextOptions o;
+  o.threads = 2;
+  o.trace = smash::ContextOptions::TraceStream::HostToVertex;
+  o.trace_limit = 20000;  // all 12288 vertices and the two primitive packets
+  smash::Context immediate(o), arrays(o);
+  immediate.bind_program(phong_module(), "phong.smb");
+  phong_scene::render(immediate, 64, kSlices, kStacks);
+  arrays.bind_program(phong_module(), "phong.smb");
+  phong_scene::setup(arrays, 64);
+  const SphereArrays a = sphere_arrays(sphere, false);
+  arrays.draw_arrays(formats::PrimitiveMode::Triangles, a.arrays(), 0, uint32_t(sphere.indices.size()));
+  ASSERT_GT(immediate.trace().size(), 12288u * 20);
+  EXPECT_TRUE(arrays.trace() == immediate.trace());
+  EXPECT_TRUE(arrays.framebuffer().rgba8() == immediate.framebuffer().rgba8());
+}
+
+TEST(Render, DrawElementsIsBitIdenticalForEveryThreadCount) {
+  const smash::Mesh sphere = smash::make_sphere(kSlices, kStacks);
+  const SphereArrays a = sphere_arrays(sphere, true);
+  auto draw = [&](uint32_t threads, smash::RenderStats& stats) {
+    smash::ContextOptions o;
+    o.threads = threads;
+    o.stats = true;
+    smash::Context ctx(o);
+    ctx.bind_program(phong_module(), "phong.smb");
+    phong_scene::setup(ctx, 96);  // 2 x 2 tiles
+    ctx.draw_elements(formats::PrimitiveMode::Triangles, a.arrays(), sphere.indices);
+    stats = ctx.stats();
+    return ctx.framebuffer().rgba8();
+  };
+  smash::RenderStats one_stats, stats;
+  const std::vector<uint8_t> one = draw(1, one_stats);
+  EXPECT_EQ(one_stats.vertices, std::set<uint32_t>(sphere.indices.begin(), sphere.indices.end()).size());
+  EXPECT_EQ(one_stats.triangles, 4096u);
+  ASSERT_GT(one_stats.fragments_written, 1000u);
+  for (uint32_t t : {2u, 3u, 4u}) {
+    EXPECT_TRUE(draw(t, stats) == one) << t << " threads";
+    EXPECT_EQ(stats.vertices, one_stats.vertices) << t << " threads";
+    EXPECT_EQ(stats.raster.triangles_drawn, one_stats.raster.triangles_drawn) << t << " threads";
+    EXPECT_EQ(stats.fragments_written, one_stats.fragments_written) << t << " threads";
+  }
 }
 
 TEST(Render, PrecisionModesAgreeClosely) {

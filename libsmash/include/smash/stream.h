@@ -22,6 +22,11 @@ class PacketStream {
     words_.clear();
     packets_ = 0;
   }
+  // Appends `count` packets of header `h` and returns their words, count
+  // blocks of 1 + h.length: each block's header written, its payload (the
+  // h.length words after it) zero for the caller to fill. For a draw's
+  // vertices, packed in parallel (Context::draw_elements).
+  std::span<uint32_t> append_packets(const formats::PacketHeader& h, uint64_t count);
   uint64_t packets() const { return packets_; }
   uint64_t words() const { return words_.size(); }
   const std::vector<uint32_t>& data() const { return words_; }

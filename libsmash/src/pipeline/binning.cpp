@@ -9,9 +9,19 @@
 
 namespace smash::detail {
 
-Bins::Bins(TileGrid grid) : grid_(grid), bins_(grid.count()) {
+void Bins::reset(TileGrid grid) {
   if (grid.size == 0 || grid.size % 2 != 0)
     throw std::invalid_argument("Bins: tiles of " + std::to_string(grid.size) + " pixels; the size must be even");
+  grid_ = grid;
+  bins_.resize(grid.count());
+  for (std::vector<uint32_t>& b : bins_) b.clear();
+}
+
+std::span<const uint32_t> gather_tile(std::span<const Bins> parts, uint32_t t, std::vector<uint32_t>& scratch) {
+  if (parts.size() == 1) return parts[0].tile(t);
+  scratch.clear();
+  for (const Bins& p : parts) scratch.insert(scratch.end(), p.tile(t).begin(), p.tile(t).end());
+  return scratch;
 }
 
 void Bins::add(uint32_t triangle, const float* p0, const float* p1, const float* p2) {

@@ -28,7 +28,10 @@ struct TileGrid {
 
 class Bins {
  public:
-  explicit Bins(TileGrid grid);
+  explicit Bins(TileGrid grid) { reset(grid); }
+  // Empties every tile, for `grid` (its lists keep their memory, for the
+  // next draw). Throws std::invalid_argument for an odd tile size.
+  void reset(TileGrid grid);
 
   // Adds triangle `triangle` (its number, in primitive order) to every tile
   // it may cover, from its vertices' clip-space positions (x, y, z, w). The
@@ -47,5 +50,12 @@ class Bins {
   TileGrid grid_;
   std::vector<std::vector<uint32_t>> bins_;
 };
+
+// Binning in parallel: consecutive ranges of the triangles, each added to
+// its own Bins (over one grid), `parts` in range order. Tile t's triangles
+// are then each part's list for t, one after the other: the list one Bins
+// adding every triangle in order would hold. Returns it: the part's own
+// list when there is one part, else gathered into `scratch`.
+std::span<const uint32_t> gather_tile(std::span<const Bins> parts, uint32_t t, std::vector<uint32_t>& scratch);
 
 }  // namespace smash::detail

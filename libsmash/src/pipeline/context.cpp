@@ -57,6 +57,8 @@ namespace {
 constexpr uint32_t kFragmentLanes = 256;  // lanes per fragment batch
 constexpr uint32_t kWindowBatches = 64;   // fragment batches shaded in parallel, then composited
 constexpr uint32_t kTileSize = 64;        // pixels on a side of a tile (as llvmpipe's)
+constexpr uint32_t kPackChunk = 1024;     // draw_elements: vertices packed per work item
+constexpr uint32_t kMinBinRange = 1024;   // fewest triangles binned per work item
 
 // Bytes of a framebuffer: RGBA float, and a float depth.
 uint64_t framebuffer_bytes(uint32_t width, uint32_t height, bool depth) {
@@ -214,10 +216,13 @@ class Context::Impl {
   // The engine of each level, bound from the downloaded program, and one
   // worker of it per thread.
   detail::LevelUnits vertex_units, fragment_units;
-  // Kept from draw to draw so its memory is reused.
+  // Kept from draw to draw so their memory is reused.
   detail::ShadedVertices shaded_vertices;
+  std::vector<std::array<uint32_t, 3>> triangles;  // of the tiled draw
+  std::vector<detail::Bins> bin_parts;             // the tiled draw's, a range of its triangles each
   std::unique_ptr<detail::ThreadPool> pool;
   uint32_t pool_threads = 0;
+  uint32_t units_threads = 0;  // workers per level of the units
   Precision units_precision = Precision::Accurate;
   uint64_t units_budget = 0;
   EngineKind units_engine = EngineKind::Auto;
@@ -321,6 +326,7 @@ class Context::Impl {
     std::unique_ptr<LevelEngine> f;
     if (fragment_module)
       f = make_level_engine(options.engine, *fragment_module, 1, name, options.precision, uo, options.native_object);
+    ensure_pool();
     for (uint32_t t = 0; t < n; ++t) vertex_units.workers.push_back(v->make_worker());
     if (f)
       for (uint32_t t = 0; t < n; ++t) fragment_units.workers.push_back(f->make_worker());
@@ -330,6 +336,13 @@ class Context::Impl {
     units_budget = options.instruction_budget;
     units_engine = options.engine;
     units_native_object = options.native_object;
+    units_threads = n;
+  }
+
+  // The pool of thread_count() threads (draw_elements packs its vertices
+  // on it before the draw makes the units).
+  void ensure_pool() {
+    const uint32_t n = thread_count();
     if (!pool || pool_threads != n) {
       pool = std::make_unique<detail::ThreadPool>(n);
       pool_threads = n;
@@ -356,15 +369,70 @@ class Context::Impl {
       }
     }
     current.resize(in.params.size(), Vec4{0, 0, 0, 1});  // trusted mode: missing values read as (0,0,0,1)
-    if (primitive_held + (host.words() + 1 + vertex_in_plan.words) * 4 > options.memory_budget)
-      require_memory("vertex " + std::to_string(vertices_in_primitive) + ": the host stream of this primitive",
-                     (host.words() + 1 + vertex_in_plan.words) * 4, primitive_held);
+    require_host_stream(host.words() + 1 + vertex_in_plan.words);
     vertex_words.resize(vertex_in_plan.words);
     formats::pack_packet(in, vertex_in_plan, current, vertex_words);
     host.push({PacketType::Vertex, uint8_t(vertex_words.size()), false, 0}, vertex_words);
     current.clear();
     current_semantics.clear();
     ++vertices_in_primitive;
+  }
+
+  // Throws BudgetExceeded (memory_bytes) when a host stream of `words`, the
+  // vertex under way (vertices_in_primitive) its last, does not fit.
+  void require_host_stream(uint64_t words) const {
+    if (primitive_held + words * 4 > options.memory_budget)
+      require_memory("vertex " + std::to_string(vertices_in_primitive) + ": the host stream of this primitive",
+                     words * 4, primitive_held);
+  }
+
+  // draw_elements: the vertices `sent` (indices into `arrays`) after the
+  // first, which went through send_vertex and its checks (the same for every
+  // vertex of the arrays). Packed in parallel chunks straight into the host
+  // stream, into the packets send_vertex makes: each parameter's values, the
+  // missing components and parameters (0, 0, 0, 1), the arrays past level
+  // 0's inputs left out.
+  void send_vertices(const Context::VertexArrays& arrays, std::span<const uint32_t> sent) {
+    const uint64_t n = sent.size(), block = 1 + vertex_in_plan.words;
+    if (primitive_held + (host.words() + n * block) * 4 > options.memory_budget) {
+      // The first vertex that does not fit, as send_vertex would find it.
+      const uint64_t used = primitive_held + host.words() * 4, budget = options.memory_budget;
+      const uint64_t fit = (budget > used ? budget - used : 0) / (block * 4);  // fewer than n
+      vertices_in_primitive += fit;
+      require_host_stream(host.words() + (fit + 1) * block);  // throws
+    }
+    const PacketLayout& in = level(0).inputs;
+    const size_t nin = in.params.size(), given = std::min(nin, arrays.params.size());
+    const std::span<uint32_t> words =
+        host.append_packets({PacketType::Vertex, uint8_t(vertex_in_plan.words), false, 0}, n);
+    // All-f32 inputs (the common case) are the values' bit patterns, which
+    // is what pack_packet makes of them; others go through pack_packet.
+    const bool f32 = detail::all_f32(in, 0, nin);
+    ensure_pool();
+    pool->parallel_for(uint32_t((n + kPackChunk - 1) / kPackChunk), [&](uint32_t chunk, uint32_t) {
+      std::vector<Vec4> values(nin, Vec4{0, 0, 0, 1});
+      const size_t first = size_t(chunk) * kPackChunk, last = std::min<size_t>(n, first + kPackChunk);
+      for (size_t v = first; v < last; ++v) {
+        if (f32) {
+          uint32_t* out = &words[v * block + 1];
+          for (size_t p = 0; p < nin; ++p) {
+            const uint32_t c = p < given ? std::min(arrays.components[p], 4u) : 0;
+            const float* from = p < given ? arrays.params[p].data() + size_t(sent[v]) * arrays.components[p] : nullptr;
+            const uint32_t at = vertex_in_plan.params[p].byte_offset / 4;
+            for (uint32_t k = 0; k < in.params[p].components && k < 4; ++k)
+              out[at + k] = std::bit_cast<uint32_t>(k < c ? from[k] : (k == 3 ? 1.0f : 0.0f));
+          }
+          continue;
+        }
+        for (size_t p = 0; p < given; ++p) {
+          const uint32_t c = arrays.components[p];
+          values[p] = Vec4{0, 0, 0, 1};
+          std::copy_n(arrays.params[p].data() + size_t(sent[v]) * c, std::min(c, 4u), values[p].begin());
+        }
+        formats::pack_packet(in, vertex_in_plan, values, words.subspan(v * block + 1, vertex_in_plan.words));
+      }
+    });
+    vertices_in_primitive += n;
   }
 
   // ----------------------------------------------------------- fragments
@@ -502,7 +570,7 @@ class Context::Impl {
       require_memory("draw: the depth buffer", uint64_t(fb.width()) * fb.height() * 4, held_bytes());
       fb.ensure_depth();
     }
-    if (!vertex_units.engine || units_precision != options.precision || pool_threads != thread_count() ||
+    if (!vertex_units.engine || units_precision != options.precision || units_threads != thread_count() ||
         units_budget != options.instruction_budget || units_engine != options.engine ||
         units_native_object != options.native_object)
       make_units();  // first draw since the bind, or options changed
@@ -576,14 +644,27 @@ class Context::Impl {
       // stage is left to one thread. Per-pixel results do not depend on the
       // tile and each pixel belongs to one tile, so the image is the one a
       // single rasterizer makes.
-      std::vector<std::array<uint32_t, 3>> triangles;
+      triangles.clear();
       detail::assemble(prims, [&](uint32_t a, uint32_t b, uint32_t c) { triangles.push_back({a, b, c}); });
-      detail::Bins bins({rc.width, rc.height, kTileSize});
+      // Binned in parallel, a range of triangles per work item into its own
+      // Bins; a tile's list is the ranges' lists in range order
+      // (detail::gather_tile), so each tile still sees its triangles in
+      // primitive order. Four ranges a thread, for the balance.
+      const detail::TileGrid grid{rc.width, rc.height, kTileSize};
+      const uint32_t triangle_count = uint32_t(triangles.size());
+      const uint32_t range = std::max(kMinBinRange, (triangle_count + 4 * pool->size() - 1) / (4 * pool->size()));
+      const uint32_t ranges = std::max(1u, (triangle_count + range - 1) / range);
+      while (bin_parts.size() < ranges) bin_parts.emplace_back(grid);
+      const std::span<detail::Bins> parts = std::span(bin_parts).first(ranges);
       const uint32_t position = (nout - 1) * 4;
-      for (uint32_t t = 0; t < triangles.size(); ++t)
-        bins.add(t, &vertex(triangles[t][0])[position], &vertex(triangles[t][1])[position],
-                 &vertex(triangles[t][2])[position]);
-      const uint32_t tiles = bins.grid().count();
+      pool->parallel_for(ranges, [&](uint32_t r, uint32_t) {
+        detail::Bins& bins = parts[r];
+        bins.reset(grid);
+        for (uint32_t t = r * range; t < std::min(triangle_count, (r + 1) * range); ++t)
+          bins.add(t, &vertex(triangles[t][0])[position], &vertex(triangles[t][1])[position],
+                   &vertex(triangles[t][2])[position]);
+      });
+      const uint32_t tiles = grid.count();
       // Item 0 classifies every triangle, through an empty scissor, for the
       // statistics' triangle counts (a triangle may lie in several tiles or
       // in none); item 1 + t renders tile t.
@@ -592,6 +673,7 @@ class Context::Impl {
       raster_stats.resize(tiles + 1);
       std::vector<detail::FragmentCounters> item_counted(tiles + 1);
       std::vector<detail::ShadedFragments> shading(pool->size());  // per worker
+      std::vector<std::vector<uint32_t>> gathered(pool->size());   // per worker
       control.set_total(tiles + 1);
       control.report(0);  // the first call, before any fragment
       pool->parallel_for(tiles + 1, [&](uint32_t item, uint32_t worker) {
@@ -601,8 +683,8 @@ class Context::Impl {
         if (item == 0) {
           trc.scissor_x1 = trc.scissor_y1 = 0;
         } else {
-          binned = bins.tile(item - 1);
-          const detail::TileGrid::Rect r = bins.grid().rect(item - 1);
+          binned = detail::gather_tile(parts, item - 1, gathered[worker]);
+          const detail::TileGrid::Rect r = grid.rect(item - 1);
           trc.scissor_x0 = r.x0;
           trc.scissor_y0 = r.y0;
           trc.scissor_x1 = r.x1;
@@ -854,17 +936,23 @@ void Context::draw_elements(formats::PrimitiveMode mode, const VertexArrays& arr
     uint32_t c = arrays.components[p];
     if (c < 1 || c > 4) throw ApiError("draw_elements: array " + std::to_string(p) + " has " + std::to_string(c) + " components per vertex");
   }
-  for (uint32_t i : indices)
+  uint32_t max_index = 0;
+  for (uint32_t i : indices) max_index = std::max(max_index, i);
+  // Every index is within every array when the largest is; else the first
+  // that is not, in index order, is the one reported.
+  bool within = true;
+  for (size_t p = 0; p < arrays.params.size(); ++p)
+    within = within && (indices.empty() || (size_t(max_index) + 1) * arrays.components[p] <= arrays.params[p].size());
+  for (size_t k = 0; !within && k < indices.size(); ++k)
     for (size_t p = 0; p < arrays.params.size(); ++p)
-      if ((size_t(i) + 1) * arrays.components[p] > arrays.params[p].size())
-        throw ApiError("draw_elements: index " + std::to_string(i) + " is past the end of array " + std::to_string(p));
+      if ((size_t(indices[k]) + 1) * arrays.components[p] > arrays.params[p].size())
+        throw ApiError("draw_elements: index " + std::to_string(indices[k]) + " is past the end of array " +
+                       std::to_string(p));
   // Each distinct index is sent, and so shaded, once per draw, in the order
   // of its first reference; the primitive references the sent vertices
   // through its element list (primitive_assembly.h), so the triangles are
   // the ones the indices make.
   constexpr uint32_t kUnsent = ~0u;
-  uint32_t max_index = 0;
-  for (uint32_t i : indices) max_index = std::max(max_index, i);
   std::vector<uint32_t> sent_as(indices.empty() ? 0 : size_t(max_index) + 1, kUnsent);  // index -> vertex sent
   std::vector<uint32_t> sent;  // the indices, in the order sent
   std::vector<uint32_t> elements;
@@ -888,15 +976,18 @@ void Context::draw_elements(formats::PrimitiveMode mode, const VertexArrays& arr
   }
   begin(mode);
   try {
-    for (uint32_t i : sent) {
+    // The first vertex as immediate mode sends it (param, vertex), checked;
+    // the others alike, in parallel (Impl::send_vertices).
+    if (!sent.empty() && !arrays.params.empty()) {
       for (size_t p = 0; p < arrays.params.size(); ++p) {
         uint32_t c = arrays.components[p];
-        auto v = arrays.params[p].subspan(size_t(i) * c, c);
+        auto v = arrays.params[p].subspan(size_t(sent[0]) * c, c);
         if (p + 1 == arrays.params.size())
           vertex(v);
         else
           param(v);
       }
+      s.send_vertices(arrays, std::span(sent).subspan(1));
     }
   } catch (...) {
     s.in_primitive = false;

@@ -15,6 +15,15 @@ void PacketStream::push(const formats::PacketHeader& h, std::span<const uint32_t
   ++packets_;
 }
 
+std::span<uint32_t> PacketStream::append_packets(const formats::PacketHeader& h, uint64_t count) {
+  const uint32_t header = formats::encode_packet_header(h);
+  const size_t at = words_.size(), block = 1 + size_t(h.length);
+  words_.resize(at + count * block);  // the payloads zero
+  for (size_t p = 0; p < count; ++p) words_[at + p * block] = header;
+  packets_ += count;
+  return std::span<uint32_t>(words_).subspan(at);
+}
+
 }  // namespace smash
 
 namespace smash {

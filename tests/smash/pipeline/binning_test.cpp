@@ -3,10 +3,15 @@
 // tile; one off the screen to none; each tile keeps the order of addition.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include "pipeline/binning.h"
+#include "pipeline/thread_pool.h"
 
 using smash::detail::Bins;
 using smash::detail::TileGrid;
@@ -71,4 +76,39 @@ TEST(Binning, UnboundedTrianglesGoEverywhereAndOffscreenOnesNowhere) {
   auto o1 = at(-50, 10, 128, 128), o2 = at(-10, 10, 128, 128), o3 = at(-30, 60, 128, 128);  // left of the screen
   b.add(2, o1.data(), o2.data(), o3.data());
   for (uint32_t t = 0; t < 4; ++t) EXPECT_EQ(bin(b, t), (std::vector<uint32_t>{0, 1})) << "tile " << t;
+}
+
+// Ranges of triangles binned in parallel, each into its own Bins, and
+// gathered per tile in range order give every tile the triangles one Bins
+// adding them all in order holds: in draw order (increasing numbers).
+TEST(Binning, RangesBinnedInParallelGatherInDrawOrder) {
+  const TileGrid grid{256, 128, 64};  // 4 x 2 tiles
+  const uint32_t count = 300;
+  std::vector<std::array<std::array<float, 4>, 3>> tris(count);
+  for (uint32_t i = 0; i < count; ++i) {
+    const double cx = (i * 37) % 256, cy = (i * 53) % 128, r = 4 + (i * 11) % 40;  // many cross a tile edge
+    tris[i] = {at(cx - r, cy, 256, 128), at(cx + r, cy - r, 256, 128), at(cx, cy + r, 256, 128, 1 + i % 3)};
+  }
+  Bins whole(grid);
+  for (uint32_t i = 0; i < count; ++i) whole.add(i, tris[i][0].data(), tris[i][1].data(), tris[i][2].data());
+  smash::detail::ThreadPool pool(3);
+  for (uint32_t range : {1u, 7u, 64u, count}) {
+    SCOPED_TRACE("ranges of " + std::to_string(range));
+    const uint32_t ranges = (count + range - 1) / range;
+    std::vector<Bins> parts(ranges, Bins(grid));
+    pool.parallel_for(ranges, [&](uint32_t r, uint32_t) {
+      for (uint32_t i = r * range; i < std::min(count, (r + 1) * range); ++i)
+        parts[r].add(i, tris[i][0].data(), tris[i][1].data(), tris[i][2].data());
+    });
+    size_t binned = 0;
+    std::vector<uint32_t> scratch;
+    for (uint32_t t = 0; t < grid.count(); ++t) {
+      std::span<const uint32_t> got = smash::detail::gather_tile(parts, t, scratch);
+      EXPECT_EQ(std::vector<uint32_t>(got.begin(), got.end()), bin(whole, t)) << "tile " << t;
+      EXPECT_TRUE(std::is_sorted(got.begin(), got.end()) && std::adjacent_find(got.begin(), got.end()) == got.end())
+          << "tile " << t;
+      binned += got.size();
+    }
+    EXPECT_GT(binned, size_t(count));  // some triangles lie in several tiles
+  }
 }
