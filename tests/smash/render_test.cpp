@@ -185,23 +185,31 @@ SphereArrays sphere_arrays(const smash::Mesh& m, bool indexed) {
 }  // namespace
 
 // The packets draw_arrays packs in parallel are those immediate mode sends
-// vertex by vertex (the host -> vertex trace shows every word decoded).
+// vertex by vertex (the host -> vertex trace shows every word decoded):
+// with f32 inputs, and with the texture coordinates stored as u16.
 TEST(Render, DrawArraysSendsTheImmediateModeStream) {
   const smash::Mesh sphere = smash::make_sphere(kSlices, kStacks);
-  smash::ContextOptions o;
-  o.threads = 2;
-  o.trace = smash::ContextOptions::TraceStream::HostToVertex;
-  o.trace_limit = 20000;  // all 12288 vertices and the two primitive packets
-  smash::Context immediate(o), arrays(o);
-  immediate.bind_program(phong_module(), "phong.smb");
-  phong_scene::render(immediate, 64, kSlices, kStacks);
-  arrays.bind_program(phong_module(), "phong.smb");
-  phong_scene::setup(arrays, 64);
   const SphereArrays a = sphere_arrays(sphere, false);
-  arrays.draw_arrays(formats::PrimitiveMode::Triangles, a.arrays(), 0, uint32_t(sphere.indices.size()));
-  ASSERT_GT(immediate.trace().size(), 12288u * 20);
-  EXPECT_TRUE(arrays.trace() == immediate.trace());
-  EXPECT_TRUE(arrays.framebuffer().rgba8() == immediate.framebuffer().rgba8());
+  std::string u16 = read_text(std::string(SH_SOURCE_DIR) + "/examples/asm/phong.sasm");
+  const std::string f32_ui = ".input \"ui\" texcoord f32x2";
+  ASSERT_NE(u16.find(f32_ui), std::string::npos);
+  u16.replace(u16.find(f32_ui), f32_ui.size(), ".input \"ui\" texcoord u16x2");
+  for (const formats::Module& m : {phong_module(), formats::read_smb(formats::write_smb(formats::assemble(u16)))}) {
+    SCOPED_TRACE(m.levels[0].inputs.params[0].storage == formats::Storage::F32 ? "f32" : "u16");
+    smash::ContextOptions o;
+    o.threads = 2;
+    o.trace = smash::ContextOptions::TraceStream::HostToVertex;
+    o.trace_limit = 20000;  // all 12288 vertices and the two primitive packets
+    smash::Context immediate(o), arrays(o);
+    immediate.bind_program(m, "phong.smb");
+    phong_scene::render(immediate, 64, kSlices, kStacks);
+    arrays.bind_program(m, "phong.smb");
+    phong_scene::setup(arrays, 64);
+    arrays.draw_arrays(formats::PrimitiveMode::Triangles, a.arrays(), 0, uint32_t(sphere.indices.size()));
+    ASSERT_GT(immediate.trace().size(), 12288u * 20);
+    EXPECT_TRUE(arrays.trace() == immediate.trace());
+    EXPECT_TRUE(arrays.framebuffer().rgba8() == immediate.framebuffer().rgba8());
+  }
 }
 
 TEST(Render, DrawElementsIsBitIdenticalForEveryThreadCount) {
