@@ -186,16 +186,24 @@ SphereArrays sphere_arrays(const smash::Mesh& m, bool indexed) {
 
 // The packets draw_arrays packs in parallel are those immediate mode sends
 // vertex by vertex (the host -> vertex trace shows every word decoded):
-// with f32 inputs, and with the texture coordinates stored as u16.
+// with f32 inputs, with the position an f32x4 the arrays give 3 of (w reads
+// 1), and with the texture coordinates stored as u16 (pack_packet's path).
 TEST(Render, DrawArraysSendsTheImmediateModeStream) {
   const smash::Mesh sphere = smash::make_sphere(kSlices, kStacks);
   const SphereArrays a = sphere_arrays(sphere, false);
-  std::string u16 = read_text(std::string(SH_SOURCE_DIR) + "/examples/asm/phong.sasm");
-  const std::string f32_ui = ".input \"ui\" texcoord f32x2";
-  ASSERT_NE(u16.find(f32_ui), std::string::npos);
-  u16.replace(u16.find(f32_ui), f32_ui.size(), ".input \"ui\" texcoord u16x2");
-  for (const formats::Module& m : {phong_module(), formats::read_smb(formats::write_smb(formats::assemble(u16)))}) {
-    SCOPED_TRACE(m.levels[0].inputs.params[0].storage == formats::Storage::F32 ? "f32" : "u16");
+  const std::string phong = read_text(std::string(SH_SOURCE_DIR) + "/examples/asm/phong.sasm");
+  auto with_input = [&](const std::string& from, const std::string& to) {
+    std::string text = phong;
+    EXPECT_NE(text.find(from), std::string::npos) << from;
+    if (text.find(from) != std::string::npos) text.replace(text.find(from), from.size(), to);
+    return formats::read_smb(formats::write_smb(formats::assemble(text)));
+  };
+  const std::pair<const char*, formats::Module> modules[] = {
+      {"f32", phong_module()},
+      {"pm f32x4", with_input(".input \"pm\" point f32x3", ".input \"pm\" point f32x4")},
+      {"ui u16x2", with_input(".input \"ui\" texcoord f32x2", ".input \"ui\" texcoord u16x2")}};
+  for (const auto& [what, m] : modules) {
+    SCOPED_TRACE(what);
     smash::ContextOptions o;
     o.threads = 2;
     o.trace = smash::ContextOptions::TraceStream::HostToVertex;

@@ -406,21 +406,32 @@ class Context::Impl {
     const std::span<uint32_t> words =
         host.append_packets({PacketType::Vertex, uint8_t(vertex_in_plan.words), false, 0}, n);
     // All-f32 inputs (the common case) are the values' bit patterns, which
-    // is what pack_packet makes of them; others go through pack_packet.
+    // is what pack_packet makes of them, copied by a table made here; others
+    // go through pack_packet.
+    struct F32Copy {
+      const float* array;          // the parameter's array; null: none given
+      uint32_t stride, given, at;  // array components; components from it; first payload word
+      bool w_one;                  // the parameter has a w that the array does not give: 1
+    };
+    std::vector<F32Copy> copies;
     const bool f32 = detail::all_f32(in, 0, nin);
+    for (size_t p = 0; f32 && p < nin; ++p) {
+      const uint32_t components = std::min<uint32_t>(in.params[p].components, 4);
+      const uint32_t from_array = p < given ? std::min(arrays.components[p], components) : 0;
+      copies.push_back({p < given ? arrays.params[p].data() : nullptr, p < given ? arrays.components[p] : 0,
+                        from_array, vertex_in_plan.params[p].byte_offset / 4, components == 4 && from_array < 4});
+    }
     ensure_pool();
     pool->parallel_for(uint32_t((n + kPackChunk - 1) / kPackChunk), [&](uint32_t chunk, uint32_t) {
       std::vector<Vec4> values(nin, Vec4{0, 0, 0, 1});
       const size_t first = size_t(chunk) * kPackChunk, last = std::min<size_t>(n, first + kPackChunk);
       for (size_t v = first; v < last; ++v) {
         if (f32) {
-          uint32_t* out = &words[v * block + 1];
-          for (size_t p = 0; p < nin; ++p) {
-            const uint32_t c = p < given ? std::min(arrays.components[p], 4u) : 0;
-            const float* from = p < given ? arrays.params[p].data() + size_t(sent[v]) * arrays.components[p] : nullptr;
-            const uint32_t at = vertex_in_plan.params[p].byte_offset / 4;
-            for (uint32_t k = 0; k < in.params[p].components && k < 4; ++k)
-              out[at + k] = std::bit_cast<uint32_t>(k < c ? from[k] : (k == 3 ? 1.0f : 0.0f));
+          uint32_t* out = &words[v * block + 1];  // zero: the missing x, y, z and the padding
+          for (const F32Copy& c : copies) {
+            const float* from = c.array + size_t(sent[v]) * c.stride;
+            for (uint32_t k = 0; k < c.given; ++k) out[c.at + k] = std::bit_cast<uint32_t>(from[k]);
+            if (c.w_one) out[c.at + 3] = std::bit_cast<uint32_t>(1.0f);
           }
           continue;
         }
