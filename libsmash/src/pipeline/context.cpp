@@ -656,6 +656,7 @@ class Context::Impl {
       // tile and each pixel belongs to one tile, so the image is the one a
       // single rasterizer makes.
       triangles.clear();
+      triangles.reserve(detail::triangle_count(prims));
       detail::assemble(prims, [&](uint32_t a, uint32_t b, uint32_t c) { triangles.push_back({a, b, c}); });
       // Binned in parallel, a range of triangles per work item into its own
       // Bins; a tile's list is the ranges' lists in range order
@@ -726,9 +727,7 @@ class Context::Impl {
         std::swap(window[used++].frags, f);
         if (used == kWindowBatches) drain(window, used, fragment_counted, control);
       });
-      uint64_t triangle_count = 0;
-      detail::assemble(prims, [&](uint32_t, uint32_t, uint32_t) { ++triangle_count; });
-      control.set_total(triangle_count);
+      control.set_total(detail::triangle_count(prims));
       control.report(0);  // the first call, before any fragment
       detail::assemble(prims, [&](uint32_t a, uint32_t b, uint32_t c) {
         raster.triangle(vertex(a), vertex(b), vertex(c));

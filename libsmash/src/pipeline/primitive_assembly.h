@@ -1,7 +1,8 @@
 // Primitive assembly: the primitives of the host stream to triangles (the
 // numbers of their vertices, in primitive order) for binning and the
 // rasterizer, which clips them (raster/clip.h). The triangles of a mode are
-// assemble_triangles' (smash/raster.h). (Internal to libsmash.)
+// assemble_triangles' (smash/raster.h), made one at a time
+// (raster/assembly.h). (Internal to libsmash.)
 #pragma once
 
 #include <cstdint>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "formats/packet.h"
+#include "raster/assembly.h"
 #include "smash/raster.h"
 #include "smash/stream.h"
 
@@ -41,8 +43,16 @@ template <typename Sink>
 void assemble(std::span<const Primitive> primitives, Sink&& sink) {
   for (const Primitive& p : primitives) {
     auto vertex = [&](uint32_t reference) { return p.first + (p.elements.empty() ? reference : p.elements[reference]); };
-    for (const auto& t : assemble_triangles(p.mode, p.references())) sink(vertex(t[0]), vertex(t[1]), vertex(t[2]));
+    raster::for_each_triangle(p.mode, p.references(),
+                              [&](uint32_t a, uint32_t b, uint32_t c) { sink(vertex(a), vertex(b), vertex(c)); });
   }
+}
+
+// How many triangles assemble hands on.
+inline uint64_t triangle_count(std::span<const Primitive> primitives) {
+  uint64_t n = 0;
+  for (const Primitive& p : primitives) n += raster::triangle_count(p.mode, p.references());
+  return n;
 }
 
 }  // namespace smash::detail

@@ -68,3 +68,16 @@ TEST(PrimitiveAssembly, AnElementPastTheVerticesSentIsRefused) {
   }
   EXPECT_THROW(smash::detail::read_primitives(smash::PacketStream{}, {0}), std::invalid_argument);
 }
+
+// The count the draw reports progress against (and reserves for) is the
+// number of triangles assembled, for every mode and vertex count.
+TEST(PrimitiveAssembly, TriangleCountIsTheNumberAssembled) {
+  for (PrimitiveMode mode : {PrimitiveMode::Triangles, PrimitiveMode::TriangleStrip, PrimitiveMode::TriangleFan})
+    for (uint32_t n = 0; n < 8; ++n) {
+      const std::vector<Primitive> prims = {{mode, 0, n, {}}, {mode, n, 4, {0, 1, 2, 3}}};
+      EXPECT_EQ(smash::detail::triangle_count(prims), triangles(prims).size()) << n;
+      EXPECT_EQ(triangles(prims).size(),
+                smash::assemble_triangles(mode, n).size() + smash::assemble_triangles(mode, 4).size())
+          << n;
+    }
+}
