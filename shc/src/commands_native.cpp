@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <thread>
 
@@ -43,14 +44,69 @@ struct Job {
   pid_t pid = -1;
 };
 
-// Starts the compiler for one job; returns its pid.
-pid_t start_compiler(const Job& j, const std::vector<std::string>& includes, bool verbose) {
+// Starts the compiler for one job (reading the precompiled header
+// `precompiled` where not ""); returns its pid.
+pid_t start_compiler(const Job& j, const std::vector<std::string>& includes, const std::string& precompiled,
+                     bool verbose) {
   const smash::native::Toolchain& tc = smash::native::toolchain();
   std::vector<std::string> argv{tc.compiler};
-  for (const std::string& f : tc.flags(j.isa)) argv.push_back(f);
-  for (const std::string& d : includes) argv.push_back("-I" + d);
-  argv.insert(argv.end(), {j.source.string(), "-o", j.object.string()});
+  for (std::string& a : tc.compile_arguments(j.isa, includes, j.source.string(), j.object.string(), precompiled))
+    argv.push_back(std::move(a));
   return start_process(argv, verbose);
+}
+
+// The precompiled header of each instruction set the jobs compile for
+// (smash/native.h, docs/native.md "Build cost"): taken from the cache
+// where it is there and trusted, else built in `work` (the compilers in
+// parallel, before the objects' own) and moved into the cache. "" for an
+// instruction set without one (no trusted cache folder, or its build
+// failed): the object is the same without it, only slower to compile.
+std::map<std::string, std::string> precompiled_headers(const std::vector<Job>& jobs, const fs::path& work,
+                                                       const std::vector<std::string>& includes, bool verbose) {
+  std::map<std::string, std::string> found;
+  const fs::path cache = smash::native::cache_dir();
+  if (!smash::native::untrusted_cache_dir(cache).empty()) return found;
+  struct Build {
+    std::string isa;
+    fs::path header, destination;
+    pid_t pid;
+  };
+  std::vector<Build> builds;
+  const smash::native::Toolchain& tc = smash::native::toolchain();
+  for (const Job& j : jobs) {
+    if (found.count(j.isa)) continue;
+    const fs::path destination = smash::native::precompiled_header_path(cache, j.isa);
+    found[j.isa] = "";
+    if (smash::native::untrusted_precompiled_header(destination).empty()) {
+      found[j.isa] = destination.string();
+      continue;
+    }
+    const fs::path header = work / ("precompiled-" + std::to_string(builds.size()) + ".h");
+    std::ofstream(header) << smash::native::precompiled_header_source();
+    std::vector<std::string> argv{tc.compiler};
+    for (std::string& a : tc.precompile_arguments(j.isa, includes, header.string(), header.string() + ".gch"))
+      argv.push_back(std::move(a));
+    builds.push_back({j.isa, header, destination, start_process(argv, verbose)});
+  }
+  for (const Build& b : builds) {
+    int status = 0;
+    while (::waitpid(b.pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    std::error_code ec;
+    const fs::path compiled = b.header.string() + ".gch", compiled_destination = b.destination.string() + ".gch";
+    // Only its owner may write it (the runtime's rule for objects); the
+    // header first, so that a compiled form is never seen without it.
+    const bool built = exit_status(status) == 0 && ::chmod(b.header.c_str(), 0600) == 0 &&
+                       ::chmod(compiled.c_str(), 0600) == 0;
+    if (built) fs::rename(b.header, b.destination, ec);
+    if (built && !ec) fs::rename(compiled, compiled_destination, ec);
+    if (!built || ec) {
+      if (verbose) std::cerr << "shc native: no precompiled header for " << b.isa << " (compiling without one)\n";
+      continue;
+    }
+    found[b.isa] = b.destination.string();
+  }
+  return found;
 }
 
 struct NativeCli {
@@ -154,11 +210,12 @@ void build_native(const std::vector<std::string>& artifacts, const NativeOptions
   }
   if (jobs.empty()) return;
   const Toolchain tc = find_toolchain(o.verbose);
+  const std::map<std::string, std::string> precompiled = precompiled_headers(jobs, work, tc.includes, o.verbose);
   const size_t parallel = std::max<size_t>(1, std::thread::hardware_concurrency());
   size_t next = 0, running = 0, failed = 0;
   while (next < jobs.size() || running > 0) {
     while (next < jobs.size() && running < parallel) {
-      jobs[next].pid = start_compiler(jobs[next], tc.includes, o.verbose);
+      jobs[next].pid = start_compiler(jobs[next], tc.includes, precompiled.at(jobs[next].isa), o.verbose);
       ++next;
       ++running;
     }

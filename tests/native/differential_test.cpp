@@ -68,28 +68,32 @@ std::vector<std::string> opcode_programs(bool fragment) {
   return out;
 }
 
-// Compiles `texts` (modules) into objects of `per_object` programs each and
-// compares both engines on every module, in the modes `modes_of` gives.
+// Compiles `texts` (modules) into objects of `per_object` programs each
+// (the objects' compilers in parallel) and compares both engines on every
+// module, in the modes `modes_of` gives.
 void check_programs(const std::vector<std::string>& texts, bool fragment, size_t per_object,
                     uint32_t (*modes_of)(size_t), const std::string& what) {
   TempDir dir;
+  std::vector<formats::Module> modules;
+  std::vector<uint32_t> modes;
+  for (size_t k = 0; k < texts.size(); ++k) {
+    modules.push_back(load(fragment ? fragment_module(texts[k], 8) : vertex_module(texts[k], 8)));
+    modes.push_back(modes_of(k));
+  }
+  std::vector<std::pair<std::string, fs::path>> objects;
   for (size_t first = 0; first < texts.size(); first += per_object) {
-    std::vector<formats::Module> modules;
-    std::vector<uint32_t> modes;
-    for (size_t k = first; k < std::min(texts.size(), first + per_object); ++k) {
-      modules.push_back(load(fragment ? fragment_module(texts[k], 8) : vertex_module(texts[k], 8)));
-      modes.push_back(modes_of(k));
-    }
-    const fs::path object = dir.path / ("o" + std::to_string(first) + ".so");
-    compile_many(modules, modes, object);
-    for (size_t j = 0; j < modules.size(); ++j) {
-      const size_t k = first + j;
-      for (int mode = 0; mode < 4; ++mode) {
-        if (!(modes[j] >> mode & 1)) continue;
-        const std::string diff = compare_engines(modules[j], fragment ? 1 : 0, kModes[mode], object,
-                                                 "_" + std::to_string(j), uint32_t(k * 7 + 1));
-        ASSERT_EQ(diff, "") << what << " #" << k << ":\n" << texts[k];
-      }
+    const size_t end = std::min(texts.size(), first + per_object);
+    objects.emplace_back(many_source({modules.begin() + long(first), modules.begin() + long(end)},
+                                     {modes.begin() + long(first), modes.begin() + long(end)}),
+                         dir.path / ("o" + std::to_string(first) + ".so"));
+  }
+  compile_all(objects);
+  for (size_t k = 0; k < texts.size(); ++k) {
+    for (int mode = 0; mode < 4; ++mode) {
+      if (!(modes[k] >> mode & 1)) continue;
+      const std::string diff = compare_engines(modules[k], fragment ? 1 : 0, kModes[mode], objects[k / per_object].second,
+                                               "_" + std::to_string(k % per_object), uint32_t(k * 7 + 1));
+      ASSERT_EQ(diff, "") << what << " #" << k << ":\n" << texts[k];
     }
   }
 }

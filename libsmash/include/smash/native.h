@@ -38,8 +38,38 @@ struct Toolchain {
   std::string compiler;     // the C++ compiler's path
   std::string compiler_id;  // e.g. "GNU 12.2.0"
   std::vector<std::string> flags(std::string_view isa) const;
+  // The compiler's arguments (after its path) that compile the generated
+  // `source` for `isa` into the shared object `object`, with the include
+  // folders `includes`; with `precompiled_header` (a header_path below
+  // whose compiled form the caller has checked with
+  // untrusted_precompiled_header), the compiler reads the generated code's
+  // includes from it instead of parsing them: the same object, compiled
+  // in less time.
+  std::vector<std::string> compile_arguments(std::string_view isa, const std::vector<std::string>& includes,
+                                             const std::string& source, const std::string& object,
+                                             const std::string& precompiled_header = {}) const;
+  // The arguments that compile `header` (precompiled_header_source()) into
+  // `compiled` (the header's path + ".gch") with the flags of `isa`.
+  std::vector<std::string> precompile_arguments(std::string_view isa, const std::vector<std::string>& includes,
+                                                const std::string& header, const std::string& compiled) const;
 };
 const Toolchain& toolchain();
+
+// The precompiled header of what the generated code includes
+// (formats/native/gang.h and, through it, formats/semantics and the C++
+// library), one per instruction set: a one-line header in the cache folder
+// `dir`, named by a key of everything that goes into it (the same inputs
+// as an object's key but the program), and its compiled form beside it
+// (the header's path + ".gch"). It is compiler input, so anyone who may
+// write it may put code into every object compiled with it: it is used
+// only from a trusted cache folder (untrusted_cache_dir) and only where
+// both files are regular files (not symbolic links) that belong to the
+// user and no one else may write (docs/native.md).
+std::filesystem::path precompiled_header_path(const std::filesystem::path& dir, std::string_view isa);
+std::string precompiled_header_source();
+// "" when the precompiled header `header` (a precompiled_header_path) and
+// its compiled form may be given to the compiler, else why not.
+std::string untrusted_precompiled_header(const std::filesystem::path& header);
 
 // The emitter's C++ for `m` (every level, every precision mode), recorded
 // as made for `isa`; `name` is for comments.

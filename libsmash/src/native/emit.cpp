@@ -105,14 +105,15 @@ class LevelEmitter {
            "  for (uint32_t base = 0; base < count; base += N) {\n"
            "    const uint32_t n = count - base < N ? count - base : N;\n"
            "    uint64_t executed = 0;\n"
-           "    for (uint32_t r = 0; r < "
+           "    formats::native::begin_gang<M, N>(R, "
         << 4 * inputs_
-        << "; ++r) formats::native::load_row<M, N>(R[r], run->inputs + size_t(r) * count + base, n);\n"
+        << ", g, run, base, n);\n"
+           // Inline, with constant bounds: out of line, the compiler made
+           // it a call of memset per row, 2.5% more instructions on Julia.
            "    for (uint32_t r = "
         << 4 * inputs_ << "; r < " << rows
         << "; ++r)\n"
-           "      for (uint32_t i = 0; i < N; ++i) R[r][i] = T(0);\n"
-           "    g.begin(n, run->live ? run->live + base : nullptr);\n";
+           "      for (uint32_t i = 0; i < N; ++i) R[r][i] = T(0);\n";
     for (size_t pc = 0; pc < code.size();) {
       size_t end = pc;
       while (end < code.size() && fusable(end) && (end == pc || !targets_.count(end))) ++end;
@@ -130,18 +131,9 @@ class LevelEmitter {
     if (targets_.count(code.size())) out << "  I" << code.size() << ":\n";
     out << "    if (executed > run->budget) {\n      run->fault_pc = " << (code.empty() ? 0 : code.size() - 1)
         << ";\n      return SMASH_NATIVE_BUDGET_EXCEEDED;\n    }\n"
-           "    {\n"
-           "      uint32_t keep[N];\n"
-           "      for (uint32_t i = 0; i < n; ++i) keep[i] = 0u - (g.live[i] & ~g.killed[i] & 1u);\n"
-           "      for (uint32_t r = 0; r < "
-        << 4 * outputs_ << "; ++r)\n        formats::native::store_row<M, N>(run->outputs + size_t(r) * count + base, R["
-        << 4 * inputs_
-        << " + r], keep, n);\n"
-           "      for (uint32_t i = 0; i < n; ++i) {\n"
-           "        run->killed[base + i] = uint8_t(g.killed[i]);\n"
-           "        kills += g.killed[i];\n"
-           "      }\n"
-           "    }\n"
+           "    kills += formats::native::end_gang<M, N>(R + "
+        << 4 * inputs_ << ", " << 4 * outputs_
+        << ", g, run, base, n);\n"
            "    instructions += executed;\n"
            "    ++gangs;\n"
            "  }\n"

@@ -67,6 +67,30 @@ std::vector<std::string> Toolchain::flags(std::string_view isa) const {
   return f;
 }
 
+std::vector<std::string> Toolchain::compile_arguments(std::string_view isa, const std::vector<std::string>& includes,
+                                                      const std::string& source, const std::string& object,
+                                                      const std::string& precompiled_header) const {
+  std::vector<std::string> a = flags(isa);
+  // -include: the compiler takes precompiled_header + ".gch" where it is
+  // valid for these flags (and parses the header, which includes gang.h,
+  // where not); the source's own #include of gang.h is then skipped
+  // (#pragma once).
+  if (!precompiled_header.empty()) a.insert(a.end(), {"-include", precompiled_header});
+  for (const std::string& d : includes) a.push_back("-I" + d);
+  a.insert(a.end(), {source, "-o", object});
+  return a;
+}
+
+std::vector<std::string> Toolchain::precompile_arguments(std::string_view isa, const std::vector<std::string>& includes,
+                                                         const std::string& header, const std::string& compiled) const {
+  // The object's own flags: the compiler uses a precompiled header only
+  // where the flags that change code are the same.
+  std::vector<std::string> a = flags(isa);
+  for (const std::string& d : includes) a.push_back("-I" + d);
+  a.insert(a.end(), {"-x", "c++-header", header, "-o", compiled});
+  return a;
+}
+
 const Toolchain& toolchain() {
   static const Toolchain t{SMASH_NATIVE_CXX_COMPILER, SMASH_NATIVE_CXX_COMPILER_ID};
   return t;
@@ -85,13 +109,20 @@ fs::path cache_dir() {
 
 namespace {
 
-std::string key_for(const std::string& program_sha, std::string_view isa) {
+// What goes into an object or a precompiled header: `what` names which
+// (an object's key names its program); then the ABI, the emitter, the
+// gang, the headers the generated code includes, the instruction set, the
+// compiler and its flags.
+std::string key_for(const std::string& what, std::string_view isa) {
   std::string text = "smash-native key\nabi " + std::to_string(SMASH_NATIVE_ABI_VERSION) + "\nemitter " +
                      std::string(kEmitterVersion) + "\ngang " + std::to_string(kGang) + "\nsemantics " +
-                     SMASH_NATIVE_SEMANTICS_SHA256 + "\nprogram " + program_sha + "\nisa " + std::string(isa) +
+                     SMASH_NATIVE_SEMANTICS_SHA256 + "\n" + what + "\nisa " + std::string(isa) +
                      "\ncompiler " + toolchain().compiler_id + " " + toolchain().compiler + "\n";
   for (const std::string& f : toolchain().flags(isa)) text += "flag " + f + "\n";
   return formats::sha256_hex(std::span(reinterpret_cast<const uint8_t*>(text.data()), text.size()));
+}
+std::string object_key(const std::string& program_sha, std::string_view isa) {
+  return key_for("program " + program_sha, isa);
 }
 
 // Why the file or folder described by `st` may not be trusted, or "".
@@ -110,7 +141,7 @@ std::string ownership_problem(const struct stat& st) {
 
 }  // namespace
 
-std::string cache_key(const formats::Module& m, std::string_view isa) { return key_for(program_sha256(m), isa); }
+std::string cache_key(const formats::Module& m, std::string_view isa) { return object_key(program_sha256(m), isa); }
 
 fs::path cache_path(const formats::Module& m, std::string_view isa) {
   return cache_dir() / (cache_key(m, isa) + ".so");
@@ -139,6 +170,23 @@ void prepare_cache_dir(const fs::path& dir) {
   if (std::string why = untrusted_cache_dir(dir); !why.empty())
     throw std::runtime_error(why + "; the runtime would not load native code from it: make it a folder you own with "
                                    "mode 0700, or set SMASH_NATIVE_CACHE to one");
+}
+
+fs::path precompiled_header_path(const fs::path& dir, std::string_view isa) {
+  return dir / (key_for("precompiled header " + precompiled_header_source(), isa) + ".pch.h");
+}
+
+std::string precompiled_header_source() { return "#include \"formats/native/gang.h\"\n"; }
+
+std::string untrusted_precompiled_header(const fs::path& header) {
+  if (std::string why = untrusted_cache_dir(header.parent_path()); !why.empty()) return why;
+  for (const fs::path& p : {header, fs::path(header.string() + ".gch")}) {
+    struct stat st {};
+    if (::lstat(p.c_str(), &st) != 0) return "there is no " + p.string();
+    if (!S_ISREG(st.st_mode)) return p.string() + " is not a regular file";
+    if (std::string why = ownership_problem(st); !why.empty()) return p.string() + " is not trusted: " + why;
+  }
+  return {};
 }
 
 // ---- loading -------------------------------------------------------------------
@@ -354,7 +402,7 @@ std::shared_ptr<Library> find_object(const std::string& sha, const std::string& 
   for (auto it = order.rbegin(); it != order.rend(); ++it) {
     if (!cpu_supports(*it)) continue;
     std::string why;
-    const fs::path p = dir / (key_for(sha, *it) + ".so");
+    const fs::path p = dir / (object_key(sha, *it) + ".so");
     if (std::shared_ptr<Library> lib = load_object(p, true, &why)) return lib;
     misses += (misses.empty() ? "" : "; ") + why;
   }
