@@ -69,11 +69,13 @@ std::vector<std::string> opcode_programs(bool fragment) {
 }
 
 // Compiles `texts` (modules) into objects of `per_object` programs each
-// (the objects' compilers in parallel) and compares both engines on every
-// module, in the modes `modes_of` gives.
+// (the objects' compilers in parallel; only the level compared, the
+// fragment level of a fragment program) and compares both engines on
+// every module, in the modes `modes_of` gives.
 void check_programs(const std::vector<std::string>& texts, bool fragment, size_t per_object,
                     uint32_t (*modes_of)(size_t), const std::string& what) {
   TempDir dir;
+  const uint32_t level = fragment ? 1 : 0;
   std::vector<formats::Module> modules;
   std::vector<uint32_t> modes;
   for (size_t k = 0; k < texts.size(); ++k) {
@@ -84,14 +86,14 @@ void check_programs(const std::vector<std::string>& texts, bool fragment, size_t
   for (size_t first = 0; first < texts.size(); first += per_object) {
     const size_t end = std::min(texts.size(), first + per_object);
     objects.emplace_back(many_source({modules.begin() + long(first), modules.begin() + long(end)},
-                                     {modes.begin() + long(first), modes.begin() + long(end)}),
+                                     {modes.begin() + long(first), modes.begin() + long(end)}, 1u << level),
                          dir.path / ("o" + std::to_string(first) + ".so"));
   }
   compile_all(objects);
   for (size_t k = 0; k < texts.size(); ++k) {
     for (int mode = 0; mode < 4; ++mode) {
       if (!(modes[k] >> mode & 1)) continue;
-      const std::string diff = compare_engines(modules[k], fragment ? 1 : 0, kModes[mode], objects[k / per_object].second,
+      const std::string diff = compare_engines(modules[k], level, kModes[mode], objects[k / per_object].second,
                                                "_" + std::to_string(k % per_object), uint32_t(k * 7 + 1));
       ASSERT_EQ(diff, "") << what << " #" << k << ":\n" << texts[k];
     }

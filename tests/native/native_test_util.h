@@ -98,12 +98,15 @@ inline void compile(const std::string& source, const fs::path& object, const std
 }
 
 // The source of several modules in one object (entry suffix "_k" for
-// module k), each with the run functions of the modes in modes[k].
-inline std::string many_source(const std::vector<formats::Module>& modules, const std::vector<uint32_t>& modes) {
+// module k), each with the run functions of the modes in modes[k] for the
+// levels in the mask `levels`.
+inline std::string many_source(const std::vector<formats::Module>& modules, const std::vector<uint32_t>& modes,
+                               uint32_t levels = ~0u) {
   std::string src = smash::native::emit_prologue();
   for (size_t k = 0; k < modules.size(); ++k) {
     smash::native::EmitOptions o;
     o.modes = modes[k];
+    o.levels = levels;
     o.entry_suffix = "_" + std::to_string(k);
     src += smash::native::emit_program(modules[k], smash::native::program_sha256(modules[k]), best_isa(),
                                        "program " + std::to_string(k), o);

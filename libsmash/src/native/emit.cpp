@@ -105,9 +105,9 @@ class LevelEmitter {
            "  for (uint32_t base = 0; base < count; base += N) {\n"
            "    const uint32_t n = count - base < N ? count - base : N;\n"
            "    uint64_t executed = 0;\n"
-           "    formats::native::begin_gang<M, N>(R, "
+           "    formats::native::begin_gang<M, N, "
         << 4 * inputs_
-        << ", g, run, base, n);\n"
+        << ">(R, g, run, base, n);\n"
            // Inline, with constant bounds: out of line, the compiler made
            // it a call of memset per row, 2.5% more instructions on Julia.
            "    for (uint32_t r = "
@@ -131,8 +131,8 @@ class LevelEmitter {
     if (targets_.count(code.size())) out << "  I" << code.size() << ":\n";
     out << "    if (executed > run->budget) {\n      run->fault_pc = " << (code.empty() ? 0 : code.size() - 1)
         << ";\n      return SMASH_NATIVE_BUDGET_EXCEEDED;\n    }\n"
-           "    kills += formats::native::end_gang<M, N>(R + "
-        << 4 * inputs_ << ", " << 4 * outputs_
+           "    kills += formats::native::end_gang<M, N, "
+        << 4 * outputs_ << ">(R + " << 4 * inputs_
         << ", g, run, base, n);\n"
            "    instructions += executed;\n"
            "    ++gangs;\n"
@@ -513,6 +513,7 @@ std::string emit_program(const formats::Module& m, std::string_view program_sha2
   std::vector<std::string> functions;
   std::vector<const formats::Level*> levels;
   for (const formats::Level& l : m.levels) {
+    if (l.level >= 32 || !(options.levels >> l.level & 1)) continue;
     LevelEmitter e(m, l, std::string(name));
     e.emit(out);
     functions.push_back(e.function_name());

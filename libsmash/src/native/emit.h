@@ -28,6 +28,10 @@ struct EmitOptions {
   // Bit k: the run functions of formats::modes::Mode k (the others are
   // null in the object). Objects for the runtime have all four.
   uint32_t modes = 0xF;
+  // Bit l: level l's run functions (the others are left out of the
+  // object). Objects for the runtime have every level; a test compiles
+  // only the level it runs.
+  uint32_t levels = ~0u;
   // Appended to the entry point's name: a test's object holds many
   // programs, one entry each (the runtime's objects have one, unsuffixed).
   std::string entry_suffix;

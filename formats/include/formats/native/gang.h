@@ -103,31 +103,32 @@ inline void store_row(float* d, const typename M::T* s, const uint32_t* keep, ui
 }
 
 // The start and the end of a gang in a level's run function, out of line:
-// an object then holds one copy of them per mode, not one per level
-// function, and the compiler's time for the differential tests' objects
-// (many small level functions) fell by about a quarter (docs/native.md,
-// "Build cost"). Each runs once per gang, so the call costs nothing
-// measurable.
+// an object then holds one copy of them per mode and row count, not one
+// per level function, and the compiler's time for the differential tests'
+// objects (many small level functions) fell by about a quarter
+// (docs/native.md, "Build cost"). Each runs once per gang; the row counts
+// are template arguments so that their loops have constant bounds, as
+// inline.
 //
-// begin_gang: rows [0, in_rows) of R (the inputs) loaded from the batch
+// begin_gang: rows [0, InRows) of R (the inputs) loaded from the batch
 // for lanes [0, n), the mask begun (lanes [0, n), live as the batch says).
 // (The generated code zeroes the other rows itself: here the compiler
 // made that a call of memset per row.)
-template <class M, uint32_t N>
-[[gnu::noinline]] void begin_gang(typename M::T (*R)[N], uint32_t in_rows, Gang<M, N>& g, const smash_native_run* run,
-                                  uint32_t base, uint32_t n) {
-  for (uint32_t r = 0; r < in_rows; ++r) load_row<M, N>(R[r], run->inputs + size_t(r) * run->count + base, n);
+template <class M, uint32_t N, uint32_t InRows>
+[[gnu::noinline]] void begin_gang(typename M::T (*R)[N], Gang<M, N>& g, const smash_native_run* run, uint32_t base,
+                                  uint32_t n) {
+  for (uint32_t r = 0; r < InRows; ++r) load_row<M, N>(R[r], run->inputs + size_t(r) * run->count + base, n);
   g.begin(n, run->live ? run->live + base : nullptr);
 }
-// end_gang: the `out_rows` rows from `out` (the outputs) back to the batch
+// end_gang: the OutRows rows from `out` (the outputs) back to the batch
 // for the lanes that are live and not killed, the killed flags written;
 // returns the lanes killed.
-template <class M, uint32_t N>
-[[gnu::noinline]] uint64_t end_gang(const typename M::T (*out)[N], uint32_t out_rows, const Gang<M, N>& g,
-                                    smash_native_run* run, uint32_t base, uint32_t n) {
+template <class M, uint32_t N, uint32_t OutRows>
+[[gnu::noinline]] uint64_t end_gang(const typename M::T (*out)[N], const Gang<M, N>& g, smash_native_run* run,
+                                    uint32_t base, uint32_t n) {
   uint32_t keep[N];
   for (uint32_t i = 0; i < n; ++i) keep[i] = 0u - (g.live[i] & ~g.killed[i] & 1u);
-  for (uint32_t r = 0; r < out_rows; ++r)
+  for (uint32_t r = 0; r < OutRows; ++r)
     store_row<M, N>(run->outputs + size_t(r) * run->count + base, out[r], keep, n);
   uint64_t kills = 0;
   for (uint32_t i = 0; i < n; ++i) {
