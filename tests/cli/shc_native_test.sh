@@ -20,6 +20,10 @@ check "shc build writes native code" "$shc" build "$src"/examples/shaders/{phong
   -o "$work/out/shaders" --native-isa host
 check "the cache folder is private" test "$(stat -c %a "$SMASH_NATIVE_CACHE")" = 700
 check "one object per artifact" test "$(ls "$SMASH_NATIVE_CACHE"/*.so | wc -l)" -ge 3
+# The precompiled header (one per instruction set built), only its owner
+# may write it: it is compiler input (docs/native.md, "Build cost").
+check "one precompiled header" test "$(ls "$SMASH_NATIVE_CACHE"/*.pch.h.gch | wc -l)" -eq 1
+check "the precompiled header is private" test "$(stat -c %a "$SMASH_NATIVE_CACHE"/*.pch.h.gch)" = 600
 # The hand-assembled examples, through shc native.
 for name in julia phong; do
   "$shc" asm "$src/examples/asm/$name.sasm" -o "$work/out/$name.smb" >/dev/null

@@ -152,4 +152,48 @@ TEST_F(NativeTrust, TheKeyChangesWithTheProgramAndTheIsa) {
   EXPECT_EQ(smash::native::cache_key(m_, "x86-64"), smash::native::cache_key(load(kProgram), "x86-64"));
 }
 
+// The precompiled header is compiler input: taken only from a trusted
+// cache folder, as regular files that only their owner may write.
+TEST_F(NativeTrust, APrecompiledHeaderOthersMayWriteIsNotUsed) {
+  const fs::path header = smash::native::precompiled_header_path(cache_, best_isa());
+  const fs::path compiled = header.string() + ".gch";
+  EXPECT_NE(smash::native::untrusted_precompiled_header(header).find("there is no"), std::string::npos);
+  std::ofstream(header) << smash::native::precompiled_header_source();
+  std::ofstream(compiled) << "not really compiled";
+  ::chmod(header.c_str(), 0600);
+  ::chmod(compiled.c_str(), 0600);
+  EXPECT_EQ(smash::native::untrusted_precompiled_header(header), "");
+  ::chmod(compiled.c_str(), 0620);
+  EXPECT_NE(smash::native::untrusted_precompiled_header(header).find("others may write it"), std::string::npos);
+  ::chmod(compiled.c_str(), 0600);
+  const fs::path elsewhere = dir_.path / "elsewhere.gch";
+  fs::rename(compiled, elsewhere);
+  fs::create_symlink(elsewhere, compiled);
+  EXPECT_NE(smash::native::untrusted_precompiled_header(header).find("not a regular file"), std::string::npos);
+  fs::remove(compiled);
+  fs::rename(elsewhere, compiled);
+  ::chmod(cache_.c_str(), 0770);
+  EXPECT_NE(smash::native::untrusted_precompiled_header(header).find("not trusted"), std::string::npos);
+  ::chmod(cache_.c_str(), 0700);
+}
+
+// The precompiled header changes how fast an object compiles, not what it
+// is: the same bytes with and without it (so it needs no key of its own in
+// an object's key, beyond the inputs the object's key already names).
+TEST(NativeBuild, AnObjectIsTheSameWithThePrecompiledHeader) {
+  TempDir dir;
+  const formats::Module m = load(kProgram);
+  const std::string source = smash::native::generate_source(m, best_isa(), "t");
+  ASSERT_NE(precompiled_header(best_isa()), "");
+  // The same paths for both (the object names its source file).
+  compile(source, dir.path / "t.so", best_isa(), true);
+  fs::rename(dir.path / "t.so", dir.path / "with.so");
+  compile(source, dir.path / "t.so", best_isa(), false);
+  fs::rename(dir.path / "t.so", dir.path / "without.so");
+  std::ifstream a(dir.path / "with.so", std::ios::binary), b(dir.path / "without.so", std::ios::binary);
+  const std::string with{std::istreambuf_iterator<char>(a), {}}, without{std::istreambuf_iterator<char>(b), {}};
+  EXPECT_FALSE(with.empty());
+  EXPECT_TRUE(with == without) << "the objects differ (" << with.size() << " and " << without.size() << " bytes)";
+}
+
 }  // namespace
