@@ -19,6 +19,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <set>
 #include <thread>
 
 #include "commands.h"
@@ -64,6 +65,7 @@ pid_t start_compiler(const Job& j, const std::vector<std::string>& includes, con
 std::map<std::string, std::string> precompiled_headers(const std::vector<Job>& jobs, const fs::path& work,
                                                        const std::vector<std::string>& includes, bool verbose) {
   std::map<std::string, std::string> found;
+  for (const Job& j : jobs) found[j.isa] = "";
   const fs::path cache = smash::native::cache_dir();
   if (!smash::native::untrusted_cache_dir(cache).empty()) return found;
   struct Build {
@@ -73,10 +75,10 @@ std::map<std::string, std::string> precompiled_headers(const std::vector<Job>& j
   };
   std::vector<Build> builds;
   const smash::native::Toolchain& tc = smash::native::toolchain();
+  std::set<std::string> seen;
   for (const Job& j : jobs) {
-    if (found.count(j.isa)) continue;
+    if (!seen.insert(j.isa).second) continue;
     const fs::path destination = smash::native::precompiled_header_path(cache, j.isa);
-    found[j.isa] = "";
     if (smash::native::untrusted_precompiled_header(destination).empty()) {
       found[j.isa] = destination.string();
       continue;

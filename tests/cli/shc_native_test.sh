@@ -32,6 +32,10 @@ check "shc native" "$shc" native "$work/out/julia.smb" "$work/out/phong.smb" --i
 check "shc native again is up to date" "$shc" native "$work/out/julia.smb" --isa host -v
 cp "$work/err.txt" "$work/log.txt"
 check "up to date means nothing compiled" grep -q "up to date" "$work/log.txt"
+# -o without a cache folder: compiled without a precompiled header.
+check "shc native -o without a cache" env SMASH_NATIVE_CACHE="$work/no-cache" "$shc" native "$work/out/julia.smb" \
+  --isa host -o "$work/julia-named.so"
+check "the named object is there" test -s "$work/julia-named.so"
 
 scenes=()
 for s in phong marble wood julia; do
