@@ -14,7 +14,7 @@ namespace smash::native {
 // Written into every object and into its cache key: a change to what the
 // emitter writes (or to gang.h) must change it, so that no object made by
 // an older emitter is ever taken for a new one's.
-inline constexpr std::string_view kEmitterVersion = "smash-native-emitter 5";
+inline constexpr std::string_view kEmitterVersion = "smash-native-emitter 6";
 // Lanes per gang: 16 quads, 8 AVX registers of floats per register
 // component. Chosen by measurement (bench_peers, 512x512, one thread, in
 // one run each): against the interpreter, gangs of 8 made the Phong sphere
@@ -28,6 +28,10 @@ struct EmitOptions {
   // Bit k: the run functions of formats::modes::Mode k (the others are
   // null in the object). Objects for the runtime have all four.
   uint32_t modes = 0xF;
+  // Bit l: level l's run functions (the others are left out of the
+  // object). Objects for the runtime have every level; a test compiles
+  // only the level it runs.
+  uint32_t levels = ~0u;
   // Appended to the entry point's name: a test's object holds many
   // programs, one entry each (the runtime's objects have one, unsuffixed).
   std::string entry_suffix;
