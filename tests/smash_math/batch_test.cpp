@@ -8,8 +8,12 @@
 #include <cfloat>
 #include <cstddef>
 #include <cstdint>
+#include <fstream>
 #include <limits>
+#include <optional>
 #include <random>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include "formats/semantics/batch_isa.h"
@@ -177,4 +181,40 @@ TEST(Batch, Avx2BuildMatchesBaselineBuild) {
   std::size_t bad = 0;
   for (std::size_t i = 0; i < n; ++i) bad += std::bit_cast<std::uint64_t>(da[i]) != std::bit_cast<std::uint64_t>(db[i]);
   EXPECT_EQ(bad, 0u) << "noise (double)";
+}
+
+namespace {
+
+// Whether the kernel lists `flag` among the CPU's flags (/proc/cpuinfo's
+// first "flags" line): the features as the kernel saw them, read without
+// the compiler's __builtin_cpu_supports. nullopt where there is no such
+// file or line (not Linux on x86).
+std::optional<bool> cpuinfo_has(const std::string& flag) {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("flags", 0) != 0) continue;
+    std::istringstream words(line.substr(line.find(':') + 1));
+    for (std::string w; words >> w;)
+      if (w == flag) return true;
+    return false;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+// The one test of the CPU's features that every second code path chooses
+// by (the batches here, fma_rows, scan conversion, native objects): AVX2,
+// and AVX2 with FMA, as the kernel reports them.
+TEST(Batch, CpuFeaturesAreTheKernelsFlags) {
+  namespace d = sm::detail;
+  const std::optional<bool> avx2 = cpuinfo_has("avx2"), fma = cpuinfo_has("fma");
+#if !defined(__x86_64__)
+  GTEST_SKIP() << "not x86-64";
+#endif
+  if (!avx2 || !fma) GTEST_SKIP() << "no flags line in /proc/cpuinfo";
+  EXPECT_EQ(d::cpu_has_avx2(false), *avx2);
+  EXPECT_EQ(d::cpu_has_avx2(true), *avx2 && *fma);
+  EXPECT_EQ(d::best_batch_isa() == d::BatchIsa::Avx2, *avx2);
 }

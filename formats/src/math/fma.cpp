@@ -7,6 +7,8 @@
 
 #include <cmath>
 
+#include "formats/semantics/batch_isa.h"
+
 namespace formats::math {
 
 namespace {
@@ -25,8 +27,8 @@ void fma_rows_libm(const float* a, const float* b, const float* c, float* out, s
 using RowsFn = void (*)(const float*, const float*, const float*, float*, std::size_t);
 
 RowsFn choose_fma_rows() {
-#if defined(__x86_64__) && defined(__GNUC__)
-  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return &fma_rows_fma;
+#if defined(__x86_64__) && defined(__GNUC__)  // fma_rows_fma exists
+  if (detail::cpu_has_avx2(true)) return &fma_rows_fma;
 #endif
   return &fma_rows_libm;
 }

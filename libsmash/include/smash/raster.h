@@ -179,8 +179,14 @@ class Rasterizer {
   // rasterizer's shape again.
   void deliver();
   // Scan-converts the triangle of polygon vertices i0, i1, i2 (indices into
-  // poly_ and the snapped arrays), whose snapped area is positive.
+  // poly_ and the snapped arrays), whose snapped area is positive: through
+  // the variant of scan_triangle this CPU runs.
   void raster_triangle(uint32_t i0, uint32_t i1, uint32_t i2);
+  // raster_triangle's body, inlined into a variant compiled for baseline
+  // x86-64 and one compiled for AVX2 (rasterizer.cpp).
+  void scan_triangle(uint32_t i0, uint32_t i1, uint32_t i2);
+  void scan_triangle_baseline(uint32_t i0, uint32_t i1, uint32_t i2);
+  void scan_triangle_avx2(uint32_t i0, uint32_t i1, uint32_t i2);
   RasterConfig config_;
   uint32_t varyings_;
   FragmentBatch batch_;

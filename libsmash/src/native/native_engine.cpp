@@ -20,6 +20,7 @@
 
 #include "formats/manifest.h"
 #include "formats/native/abi.h"
+#include "formats/semantics/batch_isa.h"
 #include "formats/semantics/math.h"
 #include "formats/smb.h"
 #include "formats/text.h"
@@ -43,10 +44,8 @@ std::vector<std::string> isas() { return {"x86-64", "x86-64-avx2"}; }
 
 bool cpu_supports(std::string_view isa) {
   if (isa == "x86-64") return true;
-#if defined(__x86_64__)
   // The AVX2 variant is built with -mfma too (fast mode's fused MAD).
-  if (isa == "x86-64-avx2") return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-#endif
+  if (isa == "x86-64-avx2") return formats::math::detail::cpu_has_avx2(true);
   return false;
 }
 

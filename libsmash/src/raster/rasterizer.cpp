@@ -31,6 +31,7 @@
 #include <string>
 #include <utility>
 
+#include "formats/semantics/batch_isa.h"
 #include "raster/clip.h"
 
 namespace smash {
@@ -245,29 +246,15 @@ bool Rasterizer::raster_fan(uint32_t n, int64_t total) {
   return any;
 }
 
-// On x86-64, with GCC, compiled twice, for the baseline and for AVX2
-// (chosen at load time): the lane loops then run four doubles at once. The
-// same IEEE operations in the same order (no FMA: -ffp-contract=off), so
-// the same bits.
-// Not under ThreadSanitizer: the clones' resolver (an IFUNC) runs while the
-// dynamic loader relocates the program, before TSan's runtime is set up,
-// and crashes every program that links the library. Not with Clang, which
-// takes the attribute only on a function's first declaration (here the
-// class's, in smash/raster.h).
-#if defined(__SANITIZE_THREAD__)
-#define SMASH_RASTER_UNDER_TSAN 1
-#elif defined(__has_feature)
-#if __has_feature(thread_sanitizer)
-#define SMASH_RASTER_UNDER_TSAN 1
-#endif
-#endif
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(SMASH_RASTER_UNDER_TSAN)
-#define SMASH_RASTER_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define SMASH_RASTER_CLONES
-#endif
-SMASH_RASTER_CLONES
-void Rasterizer::raster_triangle(uint32_t i0, uint32_t i1, uint32_t i2) {
+// Scan conversion is compiled twice, for baseline x86-64 and for AVX2
+// (formats/semantics/batch_isa.h), and chosen once by the CPU's features:
+// the lane loops then run four doubles at once. The same IEEE operations in
+// the same order (no FMA: AVX2 alone, and -ffp-contract=off), so the same
+// bits. Explicit variants (below) rather than GCC's target_clones: those
+// need an IFUNC resolver, which runs while the dynamic loader relocates the
+// program (before ThreadSanitizer's runtime is set up), and Clang takes the
+// attribute only on a function's first declaration.
+[[gnu::always_inline]] inline void Rasterizer::scan_triangle(uint32_t i0, uint32_t i1, uint32_t i2) {
   const int64_t x0 = fx_[i0], y0 = fy_[i0], x1 = fx_[i1], y1 = fy_[i1], x2 = fx_[i2], y2 = fy_[i2];
   const int64_t area = doubled_area(x0, y0, x1, y1, x2, y2);  // > 0
   const Edge e0(x1, y1, x2, y2), e1(x2, y2, x0, y0), e2(x0, y0, x1, y1);
@@ -473,6 +460,19 @@ void Rasterizer::raster_triangle(uint32_t i0, uint32_t i1, uint32_t i2) {
       if (whole && batch_.count == batch_.capacity) deliver();
     }
   }
+}
+
+void Rasterizer::raster_triangle(uint32_t i0, uint32_t i1, uint32_t i2) {
+  namespace isa = formats::math::detail;
+  using Variant = void (Rasterizer::*)(uint32_t, uint32_t, uint32_t);
+  static const Variant variant = isa::best_batch_isa() == isa::BatchIsa::Avx2 ? &Rasterizer::scan_triangle_avx2
+                                                                               : &Rasterizer::scan_triangle_baseline;
+  (this->*variant)(i0, i1, i2);
+}
+
+void Rasterizer::scan_triangle_baseline(uint32_t i0, uint32_t i1, uint32_t i2) { scan_triangle(i0, i1, i2); }
+SMASH_MATH_AVX2 void Rasterizer::scan_triangle_avx2(uint32_t i0, uint32_t i1, uint32_t i2) {
+  scan_triangle(i0, i1, i2);
 }
 
 void Rasterizer::deliver() {

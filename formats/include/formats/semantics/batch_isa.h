@@ -8,7 +8,10 @@
 // same bits for every input; only the vector width differs.
 //
 // This header names the variants so that tests can run each and compare
-// them (tests/smash_math/batch_test.cpp); nothing else needs it.
+// them (tests/smash_math/batch_test.cpp), and holds the one test of the
+// CPU's features (cpu_has_avx2) that every second code path of the
+// project chooses by: these batches, fast mode's fused MAD rows
+// (fma_rows), libsmash's scan conversion and its native objects.
 #pragma once
 
 #include <cstddef>
@@ -24,13 +27,26 @@
 
 namespace formats::math::detail {
 
+// Whether this CPU runs code built for AVX2 ([[gnu::target("avx2")]],
+// -mavx2) and, with `and_fma`, for AVX2 and FMA together (-mavx2 -mfma:
+// fast mode's fused MAD as one instruction). False off x86-64 and where
+// the compiler has no __builtin_cpu_supports.
+inline bool cpu_has_avx2(bool and_fma) {
+#if defined(__x86_64__) && defined(__GNUC__)
+  return __builtin_cpu_supports("avx2") && (!and_fma || __builtin_cpu_supports("fma"));
+#else
+  (void)and_fma;
+  return false;
+#endif
+}
+
 enum class BatchIsa { Baseline, Avx2 };
 
 // Avx2 where this CPU has AVX2 (and the library was built with that
 // variant), else Baseline.
 inline BatchIsa best_batch_isa() {
 #if SMASH_MATH_HAS_AVX2_BATCHES
-  if (__builtin_cpu_supports("avx2")) return BatchIsa::Avx2;
+  if (cpu_has_avx2(false)) return BatchIsa::Avx2;
 #endif
   return BatchIsa::Baseline;
 }
