@@ -20,10 +20,12 @@ double line_distance(double ax, double ay, double bx, double by, double px, doub
   return (dx * (py - ay) - dy * (px - ax)) / std::hypot(dx, dy);
 }
 
-// A fan of n triangles around (cx, cy) with its rim on a circle; checks that
-// every pixel clearly inside the rim polygon is covered exactly once, every
-// pixel clearly outside never, and no pixel twice.
-void check_fan(double cx, double cy, double radius, int n, double phase) {
+// A fan of n triangles around (cx, cy) with its rim on a circle, in a
+// framebuffer of kW x kH (or w x h); checks that every pixel clearly inside
+// the rim polygon is covered exactly once, every pixel clearly outside
+// never, no pixel twice, and that more than min_inside pixels are inside.
+void check_fan(double cx, double cy, double radius, int n, double phase, uint32_t w = kW, uint32_t h = kH,
+               int min_inside = 1500) {
   std::vector<std::array<double, 2>> rim;
   for (int k = 0; k < n; ++k) {
     const double a = phase + 2 * std::numbers::pi * k / n;
@@ -34,16 +36,16 @@ void check_fan(double cx, double cy, double radius, int n, double phase) {
   for (int k = 0; k < n; ++k) {
     const auto& p = rim[k];
     const auto& q = rim[(k + 1) % n];
-    tris.push_back({win_vertex(kW, kH, cx, cy), win_vertex(kW, kH, p[0], p[1]), win_vertex(kW, kH, q[0], q[1])});
+    tris.push_back({win_vertex(w, h, cx, cy), win_vertex(w, h, p[0], p[1]), win_vertex(w, h, q[0], q[1])});
   }
-  Output o = render(kW, kH, 0, tris);
+  Output o = render(w, h, 0, tris);
   EXPECT_EQ(o.bad_lanes, 0u);
   EXPECT_EQ(o.stats.triangles_in, uint64_t(n));
   EXPECT_EQ(o.stats.triangles_drawn + o.stats.triangles_culled, uint64_t(n));
   std::vector<int> counts = live_counts(o);
   int wrong = 0, inside = 0;
-  for (uint32_t py = 0; py < kH; ++py)
-    for (uint32_t px = 0; px < kW; ++px) {
+  for (uint32_t py = 0; py < h; ++py)
+    for (uint32_t px = 0; px < w; ++px) {
       const double x = px + 0.5, y = py + 0.5;
       // The rim runs clockwise on screen (angle grows with y down), so the
       // inside is where every edge distance is positive.
@@ -53,7 +55,7 @@ void check_fan(double cx, double cy, double radius, int n, double phase) {
         const auto& q = rim[(k + 1) % n];
         dmin = std::min(dmin, line_distance(p[0], p[1], q[0], q[1], x, y));
       }
-      const int c = counts[py * kW + px];
+      const int c = counts[py * w + px];
       const int expect = dmin > 0.01 ? 1 : dmin < -0.01 ? 0 : -1;
       inside += expect == 1;
       if (c > 1 || (expect >= 0 && c != expect)) {
@@ -61,11 +63,19 @@ void check_fan(double cx, double cy, double radius, int n, double phase) {
       }
     }
   EXPECT_EQ(wrong, 0) << "fan of " << n << " around (" << cx << ", " << cy << ")";
-  EXPECT_GT(inside, 1500);
+  EXPECT_GT(inside, min_inside);
 }
 
 TEST(RasterCoverage, FanOf64AroundAPoint) { check_fan(31.3, 29.7, 25.0, 64, 0.1); }
 TEST(RasterCoverage, FanOf1000AroundAPoint) { check_fan(31.3, 29.7, 25.0, 1000, 0.0); }
+// Around the last pixel of an odd framebuffer, the rim far past its right
+// and bottom edges: the quads of the last column and row hang over the
+// edge, and their lanes outside it must never be live (render counts any
+// as a bad lane), in partly covered blocks (a test per lane) as in full ones.
+TEST(RasterCoverage, FanOverTheLastColumnAndRowOfAnOddFramebuffer) {
+  check_fan(60.6, 44.4, 9.0, 48, 0.2, 61, 45, 60);
+  check_fan(58.2, 43.9, 30.0, 7, 0.1, 61, 45, 400);
+}
 // The centre on a pixel centre; with phase 0 the spokes at 0 and 180 degrees
 // run exactly through pixel centres.
 TEST(RasterCoverage, FanAroundAPixelCentre) {

@@ -36,12 +36,16 @@ std::array<float, 4> Framebuffer::pixel(uint32_t x, uint32_t y) const {
 
 std::vector<uint8_t> Framebuffer::rgba8() const {
   std::vector<uint8_t> out(color_.size());
-  for (size_t i = 0; i < color_.size(); ++i) {
-    float v = color_[i];
-    v = v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f;  // NaN -> 0
-    // v * 255 + 0.5 lies in [0.5, 255.5]: its floor is its truncation.
-    out[i] = uint8_t(int32_t(v * 255.0f + 0.5f));
-  }
+  const float* in = color_.data();
+  uint8_t* o = out.data();
+  // A pixel at a time: a loop of four, which the compiler makes vector code.
+  for (size_t p = 0, n = color_.size(); p < n; p += 4)
+    for (size_t i = p; i < p + 4; ++i) {
+      float v = in[i];
+      v = v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f;  // NaN -> 0
+      // v * 255 + 0.5 lies in [0.5, 255.5]: its floor is its truncation.
+      o[i] = uint8_t(int32_t(v * 255.0f + 0.5f));
+    }
   return out;
 }
 

@@ -27,6 +27,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -77,6 +78,14 @@ int64_t round_half_away(double x) {
   const double fraction = x - double(t);
   return t + (fraction >= 0.5 ? 1 : 0) - (fraction <= -0.5 ? 1 : 0);
 }
+
+// A quad's four lanes as vectors of doubles, floats and the masks of
+// comparisons of doubles (GCC's and Clang's vector types: AVX2 or SSE2
+// instructions, each the IEEE operation per lane, so the scalar code's
+// bits), where the compiler leaves loops of four scalar.
+using Lanes4d = double __attribute__((vector_size(32)));
+using Lanes4f = float __attribute__((vector_size(16)));
+using Lanes4i = int64_t __attribute__((vector_size(32)));
 
 int64_t doubled_area(int64_t x0, int64_t y0, int64_t x1, int64_t y1, int64_t x2, int64_t y2) {
   return (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0);
@@ -318,9 +327,8 @@ bool Rasterizer::raster_fan(uint32_t n, int64_t total) {
   // Edge functions step from quad to quad (one pixel is kOne in fixed
   // point). They are integers below 2^50 (see the top), so they are held in
   // double, where the steps are exact too: the coverage tests compare the
-  // same integers, and the lane arithmetic below needs no conversion. It
-  // runs as loops over the quad's four lanes, so the compiler can pair the
-  // double operations.
+  // same integers, and the lane arithmetic below needs no conversion. They
+  // and the Planes interpolation are vectors of the quad's four lanes.
   const double step[3] = {double(e0.a * kOne), double(e1.a * kOne), double(e2.a * kOne)};
   const double e_min[3] = {double(e0.min), double(e1.min), double(e2.min)};
   const Edge* edges[3] = {&e0, &e1, &e2};
@@ -328,7 +336,7 @@ bool Rasterizer::raster_fan(uint32_t n, int64_t total) {
   const bool whole = config_.whole_quads;
   const uint32_t triangle_number = uint32_t(stats_.triangles_in - 1);
   const int64_t qx0 = px_lo & ~int64_t(1);  // every row's first quad
-  double row_e[3][4];
+  Lanes4d row_e[3];
   int64_t qy_row = -1;  // the row row_e is for (none yet)
   for (int64_t qy = qy_first; qy <= py_hi; qy += 2) {
     if (bands > 1 && (qy = own_row(qy)) > py_hi) break;
@@ -341,16 +349,14 @@ bool Rasterizer::raster_fan(uint32_t n, int64_t total) {
     else
       for (int k = 0; k < 3; ++k) {
         const double down = double((qy - qy_row) * edges[k]->b * kOne);
-        for (int l = 0; l < 4; ++l) row_e[k][l] += down;
+        row_e[k] += down;
       }
     qy_row = qy;
-    double e[3][4];
-    std::copy(&row_e[0][0], &row_e[0][0] + 12, &e[0][0]);
+    Lanes4d e[3] = {row_e[0], row_e[1], row_e[2]};
     Block block = Block::Partial;
     for (int64_t qx = qx0; qx <= px_hi; qx += 2) {
       if (qx != qx0)
-        for (int k = 0; k < 3; ++k)
-          for (int l = 0; l < 4; ++l) e[k][l] += 2 * step[k];
+        for (int k = 0; k < 3; ++k) e[k] += 2 * step[k];
       // Coverage per block of kBlockQuads quads (one quad row): an edge
       // function is linear, so over the block's pixel centres it is least
       // and greatest at the corners. A block outside an edge at all four is
@@ -375,31 +381,24 @@ bool Rasterizer::raster_fan(uint32_t n, int64_t total) {
       uint32_t ncovered = 4;
       if (block == Block::Partial) {
         ncovered = 0;
-        for (int l = 0; l < 4; ++l) {
-          const int64_t px = qx + (l & 1), py = qy + (l >> 1);
-          // & rather than &&: no branch per test.
-          covered[l] = (px < W) & (py < H) & (e[0][l] >= e_min[0]) & (e[1][l] >= e_min[1]) & (e[2][l] >= e_min[2]);
-          ncovered += covered[l] ? 1u : 0u;
-        }
+        // & rather than &&: no branch per test.
+        const Lanes4i inside = (e[0] >= e_min[0]) & (e[1] >= e_min[1]) & (e[2] >= e_min[2]);
+        for (int l = 0; l < 4; ++l) covered[l] = inside[l] != 0;
+        if (qx + 1 >= W || qy + 1 >= H)  // a quad on the framebuffer's last column or row
+          for (int l = 0; l < 4; ++l) covered[l] &= (qx + (l & 1) < W) & (qy + (l >> 1) < H);
+        for (int l = 0; l < 4; ++l) ncovered += covered[l] ? 1u : 0u;
       }
       if (ncovered == 0) continue;
 
       // Lane l's depth and perspective-corrected barycentrics, by the
       // configured rule.
-      double depth_d[4], r1[4], r2[4];
+      Lanes4d depth_d, r1, r2;
       if (planes) {
-        double p1[4], p2[4], q[4];
-        for (uint32_t l = 0; l < 4; ++l) {
-          depth_d[l] = d0 + e[1][l] * kd1 + e[2][l] * kd2;
-          p1[l] = e[1][l] * k1;
-          p2[l] = e[2][l] * k2;
-          q[l] = std::max(e[0][l] * k0 + p1[l] + p2[l], q_floor);
-        }
-        for (uint32_t l = 0; l < 4; ++l) q[l] = 1.0 / q[l];
-        for (uint32_t l = 0; l < 4; ++l) {
-          r1[l] = p1[l] * q[l];
-          r2[l] = p2[l] * q[l];
-        }
+        depth_d = d0 + e[1] * kd1 + e[2] * kd2;
+        const Lanes4d p1 = e[1] * k1, p2 = e[2] * k2, sum = e[0] * k0 + p1 + p2;
+        const Lanes4d q = 1.0 / (sum < q_floor ? q_floor : sum);  // std::max(sum, q_floor)
+        r1 = p1 * q;
+        r2 = p2 * q;
       } else {
         for (uint32_t l = 0; l < 4; ++l) {
           const double b0 = e[0][l] / darea;
@@ -413,7 +412,10 @@ bool Rasterizer::raster_fan(uint32_t n, int64_t total) {
         }
       }
       float depth[4];
-      for (uint32_t l = 0; l < 4; ++l) depth[l] = float(std::clamp(depth_d[l], 0.0, 1.0));
+      for (uint32_t l = 0; l < 4; ++l) {
+        const double d = depth_d[l];
+        depth[l] = float(std::clamp(d, 0.0, 1.0));
+      }
       if (!whole && batch_.count + 4 > batch_.capacity) deliver();
       const uint32_t cap = batch_.capacity;
       const uint32_t base = batch_.count;
@@ -434,9 +436,10 @@ bool Rasterizer::raster_fan(uint32_t n, int64_t total) {
           out_live[l] = covered[l] ? 1 : 0;
           out_depth[l] = depth[l];
         }
+        // The four lanes of a component as one vector.
         for (uint32_t k : varying_) {
-          const double a = va[k], db = dvb_[k], dc = dvc_[k];
-          for (uint32_t l = 0; l < 4; ++l) out[size_t(k) * cap + l] = float(a + r1[l] * db + r2[l] * dc);
+          const Lanes4f v = __builtin_convertvector(va[k] + r1 * dvb_[k] + r2 * dvc_[k], Lanes4f);
+          std::memcpy(out + size_t(k) * cap, &v, sizeof v);
         }
         for (const Flat& f : flat_) std::fill_n(out + size_t(f.component) * cap, 4, f.value);
       } else {
