@@ -1,11 +1,38 @@
 #include "pipeline/fragment_stage.h"
 
-#include <algorithm>
 #include <cstring>
+
+#include "raster/lanes.h"
 
 namespace smash::detail {
 
 using formats::Vec4;
+using lanes::Lanes4f;
+using lanes::Lanes4u16;
+
+namespace {
+
+// row[lane] = v for the lanes [0, n), four at a time.
+void fill_lanes(float* row, uint32_t n, float v) {
+  const Lanes4f four = {v, v, v, v};
+  uint32_t lane = 0;
+  for (; lane + 4 <= n; lane += 4) std::memcpy(row + lane, &four, sizeof four);
+  for (; lane < n; ++lane) row[lane] = v;
+}
+
+// out[lane] = float(in[lane]) for the lanes [0, n), four at a time.
+void float_lanes(const uint16_t* in, float* out, uint32_t n) {
+  uint32_t lane = 0;
+  for (; lane + 4 <= n; lane += 4) {
+    Lanes4u16 ints;
+    std::memcpy(&ints, in + lane, sizeof ints);
+    const Lanes4f floats = __builtin_convertvector(ints, Lanes4f);
+    std::memcpy(out + lane, &floats, sizeof floats);
+  }
+  for (; lane < n; ++lane) out[lane] = float(in[lane]);
+}
+
+}  // namespace
 
 FragmentCounters& FragmentCounters::operator+=(const FragmentCounters& o) {
   shaded += o.shaded;
@@ -70,14 +97,11 @@ void FragmentStage::shade(ShadedFragments& s, LevelWorker& worker, const Program
   static_assert(kMaxFramebufferSize <= 65536);
   if (z_exact && xy_exact) {
     auto row = [&](uint32_t reg, uint32_t c) { return b.inputs.data() + (size_t(reg) * 4 + c) * b.count; };
-    float *z = row(nv, 0), *x = row(nv + 1, 0), *y = row(nv + 1, 1);
-    for (uint32_t lane = 0; lane < f.count; ++lane) {
-      z[lane] = f.depth[lane];
-      x[lane] = float(f.x[lane]);
-      y[lane] = float(f.y[lane]);
-    }
-    for (uint32_t c : {1u, 2u, 3u}) std::fill_n(row(nv, c), f.count, c == 3 ? 1.0f : 0.0f);
-    for (uint32_t c : {2u, 3u}) std::fill_n(row(nv + 1, c), f.count, c == 3 ? 1.0f : 0.0f);
+    std::memcpy(row(nv, 0), f.depth.data(), f.count * sizeof(float));
+    float_lanes(f.x.data(), row(nv + 1, 0), f.count);
+    float_lanes(f.y.data(), row(nv + 1, 1), f.count);
+    for (uint32_t c : {1u, 2u, 3u}) fill_lanes(row(nv, c), f.count, c == 3 ? 1.0f : 0.0f);
+    for (uint32_t c : {2u, 3u}) fill_lanes(row(nv + 1, c), f.count, c == 3 ? 1.0f : 0.0f);
   } else {
     StorageRoundTrip z_through(pz), xy_through(pxy);
     for (uint32_t lane = 0; lane < f.count; ++lane) {

@@ -34,6 +34,7 @@
 
 #include "formats/semantics/batch_isa.h"
 #include "raster/clip.h"
+#include "raster/lanes.h"
 
 namespace smash {
 
@@ -79,13 +80,10 @@ int64_t round_half_away(double x) {
   return t + (fraction >= 0.5 ? 1 : 0) - (fraction <= -0.5 ? 1 : 0);
 }
 
-// A quad's four lanes as vectors of doubles, floats and the masks of
-// comparisons of doubles (GCC's and Clang's vector types: AVX2 or SSE2
-// instructions, each the IEEE operation per lane, so the scalar code's
-// bits), where the compiler leaves loops of four scalar.
-using Lanes4d = double __attribute__((vector_size(32)));
-using Lanes4f = float __attribute__((vector_size(16)));
-using Lanes4i = int64_t __attribute__((vector_size(32)));
+// A quad's four lanes as vectors (raster/lanes.h).
+using lanes::Lanes4d;
+using lanes::Lanes4f;
+using lanes::Lanes4i;
 
 int64_t doubled_area(int64_t x0, int64_t y0, int64_t x1, int64_t y1, int64_t x2, int64_t y2) {
   return (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0);

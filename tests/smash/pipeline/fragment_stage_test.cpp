@@ -72,6 +72,36 @@ TEST(FragmentStage, InputsAreTheVaryingsThenDepthAndPosition) {
   }
 }
 
+// Every component of the depth (z, 0, 0, 1) and position (x, y, 0, 1)
+// inputs, on a batch of 7 live lanes (no quads): the stage writes them
+// four lanes at a time and then the rest, so lanes 4 to 6 are the rest.
+// Pixel indices up to the largest framebuffer's stay exact.
+TEST(FragmentStage, DepthAndPositionOfEveryLaneAlsoPastTheLastFour) {
+  FragmentBatch f;
+  f.reset(2, 8);
+  f.count = 7;
+  const uint16_t xs[7] = {0, 1, 255, 256, 4097, 12345, 16383}, ys[7] = {16383, 9999, 3, 2, 1, 0, 8191};
+  for (uint32_t l = 0; l < 7; ++l) {
+    for (uint32_t v = 0; v < 2; ++v)
+      for (uint32_t c = 0; c < 4; ++c) f.value(v, c, l) = float(l + c);
+    f.depth[l] = 1.0f - float(l) / 16;
+    f.x[l] = xs[l];
+    f.y[l] = ys[l];
+    f.live[l] = 1;
+  }
+  const Shaded r = shade(fragment_text("", kPassThrough), f);
+  const smash::Batch& b = r.s.batch;
+  ASSERT_EQ(b.count, 7u);
+  for (uint32_t l = 0; l < 7; ++l) {
+    SCOPED_TRACE("lane " + std::to_string(l));
+    const float depth[4] = {1.0f - float(l) / 16, 0, 0, 1}, position[4] = {float(xs[l]), float(ys[l]), 0, 1};
+    for (uint32_t c = 0; c < 4; ++c) {
+      EXPECT_EQ(b.out(1, c, l), depth[c]) << "depth component " << c;
+      EXPECT_EQ(b.out(2, c, l), position[c]) << "position component " << c;
+    }
+  }
+}
+
 TEST(FragmentStage, CountsLanesAndTheStreams) {
   const Shaded r = shade(fragment_text("", "  KIL i0.z\n" + kPassThrough), two_quads());
   const smash::detail::FragmentCounters& c = r.s.counters;
