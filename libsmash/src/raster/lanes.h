@@ -1,6 +1,7 @@
 // Four lanes as one vector, for the loops over a quad's lanes (rasterizer)
-// and over a batch's lanes (fragment stage) that GCC 12 at -O2 leaves
-// scalar (its vectorizer there takes no loop that needs a remainder).
+// and over a batch's lanes (fragment stage) that GCC 12 at -O2 left scalar
+// (its vectorizer there takes no loop that needs a remainder, and it did
+// not combine the quads' loops of four either: docs/performance.md).
 // GCC's and Clang's vector types: AVX2 or SSE2 instructions, each the IEEE
 // operation (or conversion) per lane, so the scalar code's bits.
 // (Internal to libsmash.)
