@@ -7,7 +7,7 @@
 include(GoogleTest)
 
 add_executable(smash_texture_test texture_test.cpp image_io_test.cpp oiio_compare_test.cpp staged_sample_test.cpp
-               planned_sample_test.cpp)
+               planned_sample_test.cpp integer_taps_test.cpp)
 target_link_libraries(smash_texture_test PRIVATE smash formats OpenImageIO::OpenImageIO GTest::gtest_main)
 target_include_directories(smash_texture_test PRIVATE ${PROJECT_SOURCE_DIR}/libsmash/src)
 target_compile_definitions(smash_texture_test PRIVATE SH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -86,6 +86,7 @@
 #endif
 
 #include "formats/semantics/math.h"
+#include "texture/taps.h"
 #include "texture/texture_data.h"
 
 namespace smash {
@@ -96,70 +97,8 @@ using formats::TextureTarget;
 
 namespace {
 
-// No member initializers: the arrays of them in a SampleBlock are written
-// before they are read (an initialized Axis is value-initialized: `Axis{}`).
-struct Axis {
-  uint32_t i0, i1;
-  float a;  // weight of i1
-};
+using namespace taps;  // the taps of one axis (taps.h)
 
-// Indices inside the level (every tap of a reduced coordinate but the ones
-// past an edge) take the early return: the modulo is for the rest.
-[[gnu::always_inline]] inline uint32_t wrap_index(int64_t i, int64_t n, Wrap w) {
-  if (i >= 0 && i < n) return static_cast<uint32_t>(i);
-  switch (w) {
-    case Wrap::Repeat:
-      if (i < 0 && i >= -n) return static_cast<uint32_t>(i + n);
-      return static_cast<uint32_t>(((i % n) + n) % n);
-    case Wrap::Clamp: return static_cast<uint32_t>(std::clamp<int64_t>(i, 0, n - 1));
-    case Wrap::Mirror: {
-      const int64_t m = ((i % (2 * n)) + 2 * n) % (2 * n);
-      return static_cast<uint32_t>(m < n ? m : 2 * n - 1 - m);
-    }
-  }
-  return 0;
-}
-
-// Reduces a normalized coordinate by the wrap mode, to [0, 1) (Repeat),
-// [0, 1] (Clamp) or [0, 2) (Mirror). The result does not depend on the
-// level, so a lookup that reads two levels reduces once.
-[[gnu::always_inline]] inline double reduce_coord(float coord, Wrap w) {
-  double s = static_cast<double>(coord);
-  if (std::isnan(s)) s = 0.0;
-  switch (w) {
-    case Wrap::Repeat:
-      if (!std::isfinite(s)) s = 0.0;
-      s -= math::floor_exact(s);
-      if (!(s < 1.0)) s = 0.0;  // s = -tiny rounds to 1
-      break;
-    case Wrap::Clamp: s = std::clamp(s, 0.0, 1.0); break;
-    case Wrap::Mirror:
-      if (!std::isfinite(s)) s = 0.0;
-      s -= 2.0 * math::floor_exact(s * 0.5);
-      if (!(s < 2.0) || s < 0.0) s = 0.0;  // -tiny rounds to 2, which mirrors to 0
-      break;
-  }
-  return s;
-}
-
-// The tap(s) of one axis of `size` texels at a reduced coordinate s (texel
-// space u = s * size is bounded: [0, size] or [0, 2 size]).
-[[gnu::always_inline]] inline Axis axis_taps(double s, uint32_t size, Wrap w, Filter f) {
-  const auto n = static_cast<int64_t>(size);
-  const double u = s * static_cast<double>(size);
-  Axis ax{};
-  if (f == Filter::Nearest) {
-    ax.i0 = ax.i1 = wrap_index(static_cast<int64_t>(math::floor_exact(u)), n, w);
-    return ax;
-  }
-  const double v = u - 0.5;
-  const double fl = math::floor_exact(v);
-  const auto i = static_cast<int64_t>(fl);
-  ax.i0 = wrap_index(i, n, w);
-  ax.i1 = wrap_index(i + 1, n, w);
-  ax.a = static_cast<float>(v - fl);
-  return ax;
-}
 
 // Filtered lookup of one level: dims 1, 2 or 3 axes (cube faces: 2 axes at
 // slice `face`). Adds the weighted texels into acc[0..channels).
@@ -378,18 +317,10 @@ void sample_per_lane_impl(Texture::Data& data, const Sampler& smp, const LookupA
 // and 2D u8 lookups run lane by lane: planned_linear_u8). Two changes of
 // method, each proven to give the reference's bits:
 //
-// Wrap reduction in fixed point. A float x with 2^-15 <= |x| < 2^24 is a
-// multiple of 2^-38 (its last significand bit is worth at least 2^-38), so
-// X = x * 2^38 is an exact int64 (|X| < 2^62), and the reduced coordinate s
-// of every wrap mode is S * 2^-38 with S = X mod 2^38 (Repeat), X mod 2^39
-// (Mirror) or X (Clamp, x in [2^-15, 1]). Every double the reference
-// computes from such an s is exact (S * n < 2^53 for n <= 2^14: u = s n,
-// v = u - 1/2 and v - floor(v) are multiples of 2^-38 below 2^15), so its
-// taps are floor(v) = V >> 38 and a = float(V mod 2^38) * 2^-38 with
-// V = S n - 2^37: one rounding to float of the same exact value. Zero, NaN,
-// infinities and |x| >= 2^24 (even integers) reduce to 0 or the clamp edge
-// without arithmetic. Only 0 < |x| < 2^-15 (Clamp: 0 < x < 2^-15) takes the
-// reference's reduction in double, lane by lane.
+// Taps in integers (taps.h, planned_axis_taps): the wrap reduction in fixed
+// point, then index and weight by shifts and masks, and for tiny
+// coordinates (0 < |x| < 2^-15) the reference's roundings of its doubles
+// reproduced in integers; no double for any coordinate.
 //
 // log2 without libm. lambda = bias + log2(rho) comes from the exponent of
 // rho, a table and a series for the log2 of its significand: within a slack
@@ -402,77 +333,6 @@ void sample_per_lane_impl(Texture::Data& data, const Sampler& smp, const LookupA
 // lane takes the reference's lod_lambda. A power of two rho has an exact
 // log2 (its integer exponent) and no slack.
 
-constexpr int kFixBits = 38;
-constexpr int64_t kFixOne = int64_t(1) << kFixBits;
-
-// The reduced coordinate of x as S (above), or -1 where the lane needs the
-// reference's reduction.
-template <Wrap W>
-[[gnu::always_inline]] inline int64_t reduce_fixed(float x) {
-  if constexpr (W == Wrap::Clamp) {
-    if (!(x > 0.0f)) return 0;  // NaN, -inf, negatives and zeros
-    if (x >= 1.0f) return kFixOne;
-    if (x < 0x1p-15f) return -1;
-    return static_cast<int64_t>(x * 0x1p38f);
-  } else {
-    const float ax = std::fabs(x);
-    if (!(ax < 0x1p24f)) return 0;  // NaN, infinities, even integers
-    if (ax < 0x1p-15f) return ax == 0.0f ? 0 : -1;
-    const int64_t period = W == Wrap::Repeat ? kFixOne : 2 * kFixOne;
-    return static_cast<int64_t>(x * 0x1p38f) & (period - 1);  // two's complement: X mod period
-  }
-}
-
-// An index of a reduced coordinate's taps (in [-1, n] for Repeat and Clamp,
-// [-1, 2n] for Mirror) wrapped into the level: wrap_index for that range.
-template <Wrap W>
-[[gnu::always_inline]] inline uint32_t wrap_bounded(int64_t i, int64_t n) {
-  if constexpr (W == Wrap::Repeat) {
-    return static_cast<uint32_t>(i < 0 ? i + n : (i >= n ? i - n : i));
-  } else if constexpr (W == Wrap::Clamp) {
-    return static_cast<uint32_t>(i < 0 ? 0 : (i >= n ? n - 1 : i));
-  } else {
-    const int64_t m = i < 0 ? i + 2 * n : (i >= 2 * n ? i - 2 * n : i);
-    return static_cast<uint32_t>(m < n ? m : 2 * n - 1 - m);
-  }
-}
-
-// axis_taps(reduce_coord(x, W), size, W, Fl) for the reduced coordinate
-// S = reduce_fixed<W>(x) >= 0 of x, the same bits.
-template <Wrap W, Filter Fl>
-[[gnu::always_inline]] inline Axis fixed_axis_taps(int64_t s, uint32_t size) {
-  const auto n = static_cast<int64_t>(size);
-  const int64_t u = s * n;
-  Axis ax{};
-  if constexpr (Fl == Filter::Nearest) {
-    ax.i0 = ax.i1 = wrap_bounded<W>(u >> kFixBits, n);
-  } else {
-    const int64_t v = u - kFixOne / 2;
-    const int64_t i = v >> kFixBits;  // floor: arithmetic shift (C++20)
-    if constexpr (W == Wrap::Repeat) {  // i in [-1, n - 1], i + 1 in [0, n]
-      ax.i0 = static_cast<uint32_t>(i < 0 ? i + n : i);
-      ax.i1 = static_cast<uint32_t>(i + 1 == n ? 0 : i + 1);
-    } else {
-      ax.i0 = wrap_bounded<W>(i, n);
-      ax.i1 = wrap_bounded<W>(i + 1, n);
-    }
-    ax.a = static_cast<float>(v & (kFixOne - 1)) * 0x1p-38f;
-  }
-  return ax;
-}
-
-// axis_taps(reduce_coord(x, W), size, W, Fl), the same bits, given
-// s = reduce_fixed<W>(x).
-template <Wrap W, Filter Fl>
-[[gnu::always_inline]] inline Axis planned_axis_taps(float x, int64_t s, uint32_t size) {
-  if (s < 0) return axis_taps(reduce_coord(x, W), size, W, Fl);
-  return fixed_axis_taps<W, Fl>(s, size);
-}
-
-template <Wrap W, Filter Fl>
-[[gnu::always_inline]] inline Axis planned_axis_taps(float x, uint32_t size) {
-  return planned_axis_taps<W, Fl>(x, reduce_fixed<W>(x), size);
-}
 
 // log2(rho) for a positive normal finite rho: rho = m 2^e with m in [1, 2),
 // m = c (1 + r) with c the centre of m's 1/128 of [1, 2) (a table of 1/c and
