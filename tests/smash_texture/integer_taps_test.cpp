@@ -196,14 +196,14 @@ TEST(TextureIntegerTaps, TinyCoordinatesRoundAsTheDoublesDo) {
   }
 
   // More such cases, built: u = T 2^-K with T = (2j + 1) 2^(K - 25) + d
-  // (an odd d: bits under a double's last place of u - 1/2, next to a
-  // float's midpoint of 1/2 + u), factored as T = m n with n <= 16384 texels
+  // (an odd d: bits under a double's last place of u - 1/2, within 2^-52 of
+  // a float's midpoint of 1/2 + u), factored as T = m n with n <= 16384 texels
   // and x = m 2^-K a float (m < 2^24). long double (64 bits) holds 1/2 + u
   // exactly (K <= 60), so the single rounding is known.
   int built = 0, differ = 0;
-  for (int k : {55, 56, 57, 60}) {
-    for (int64_t j = 0; j < 40; ++j) {
-      for (int64_t d : {-3, -1, 1, 3}) {
+  for (int k = 55; k <= 60; ++k) {
+    for (int64_t j = 0; j < 60; ++j) {
+      for (int64_t d = -31; d <= 31; d += 2) {
         const int64_t big = (2 * j + 1) * (int64_t{1} << (k - 25)) + d;
         for (int64_t n = big / (int64_t{1} << 24) + 1; n <= 16384; ++n) {
           if (big % n != 0) continue;
@@ -224,6 +224,37 @@ TEST(TextureIntegerTaps, TinyCoordinatesRoundAsTheDoublesDo) {
   }
   EXPECT_GT(built, 100);
   EXPECT_GT(differ, 10);
+
+  // Negative, near a float's midpoint: s = p + x rounds to p - m q (q =
+  // 2^-53 p, p = 1 Repeat, 2 Mirror), u = s n to p n - R 2^b q, and the
+  // weight is 1/2 - R 2^b q, a midpoint where R 2^b q = c 2^-26 (c odd):
+  // x = -m q and -(m + 1/2) q (a tie of the first rounding) for m next to
+  // c 2^-26 / (n q), on every size.
+  int near_midpoint = 0;
+  for (uint32_t n : kSizes) {
+    for (Wrap w : {Wrap::Repeat, Wrap::Mirror}) {
+      const int place = w == Wrap::Repeat ? 53 : 52;  // q = 2^-place
+      for (int64_t c = 1; c < 40; c += 2) {
+        const int64_t m0 = (c << (place - 26)) / n;
+        for (int64_t m = std::max<int64_t>(m0 - 3, 1); m <= m0 + 3; ++m) {
+          for (int64_t twice : {2 * m, 2 * m + 1}) {
+            const float tx = -std::ldexp(static_cast<float>(twice), -place - 1);
+            if (static_cast<int64_t>(-std::ldexp(tx, place + 1)) != twice) continue;  // not a float
+            for (Filter f : kFilters) {
+              const SpecTaps rule = spec_taps(tx, n, w, f);
+              const smash::taps::Axis got = planned(tx, n, w, f);
+              ASSERT_TRUE(got.i0 == rule.i0 && got.i1 == rule.i1 &&
+                          std::bit_cast<uint32_t>(f == Filter::Linear ? got.a : 0.0f) ==
+                              std::bit_cast<uint32_t>(f == Filter::Linear ? rule.a : 0.0f))
+                  << "x = " << std::hexfloat << tx << ", size " << n << ", " << wrap_name(w);
+            }
+            ++near_midpoint;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(near_midpoint, 2000);
 
   // Negative: the ties of s = 1 + x (Repeat) and s = 2 + x (Mirror), and
   // those of u = s n, on sizes of every bit width.
