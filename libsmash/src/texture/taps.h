@@ -222,7 +222,7 @@ inline float pow2f(int k) { return std::bit_cast<float>(static_cast<uint32_t>(k 
 //   (Mirror). Nearest: floor(u) = p n - 1 where m > 0, else 0: texel n - 1
 //   or 0 (Repeat), 0 (Mirror).
 template <Wrap W, Filter Fl>
-inline Axis tiny_axis_taps(float x, uint32_t size) {
+[[gnu::always_inline]] inline Axis tiny_axis_taps(float x, uint32_t size) {
   const auto n = static_cast<uint64_t>(size);
   const FloatParts p = float_parts(x);
   Axis ax{};
