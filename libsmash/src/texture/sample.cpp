@@ -11,7 +11,7 @@
 // Wrap, per axis (s: normalized coordinate, u = s * n in texels; all in
 //   double in the reference sampler, so huge coordinates never reach an
 //   integer conversion unreduced; the specialized sampler computes the same
-//   values exactly in fixed point, huge coordinates reduced first, below):
+//   taps in integers, for every float coordinate: taps.h):
 //   Repeat: s -> s - floor(s); texel indices wrap modulo n.
 //   Clamp:  clamp to edge: s -> clamp(s, 0, 1); texel indices clamp to
 //           [0, n-1] (so filtering never reaches outside the edge texels).
@@ -332,6 +332,17 @@ void sample_per_lane_impl(Texture::Data& data, const Sampler& smp, const LookupA
 // of a level step or of a rounding edge of the float blend weight), the
 // lane takes the reference's lod_lambda. A power of two rho has an exact
 // log2 (its integer exponent) and no slack.
+//
+// What stays double, and why. rho is the rule's double arithmetic (the
+// products of derivatives and sizes are exact, their squares and sum and the
+// square root round), and the blend weight float(lambda - level) carries
+// lambda's bits down to the float's last place (a weight just above 0 has
+// its last place far below 2^-24), so the LOD needs lambda's double bits:
+// rho in double is the rule itself, and the table log2 must be within about
+// 2^-43 of libm's for the check above to decide nearly every lane (a float
+// log2, within 2^-20, would leave most lanes undecided). libm's log2 is not
+// correctly rounded, so no exact method other than that check gives its
+// bits: lanes the check cannot decide call it.
 
 
 // log2(rho) for a positive normal finite rho: rho = m 2^e with m in [1, 2),
