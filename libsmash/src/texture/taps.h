@@ -187,7 +187,8 @@ inline uint64_t shift_round_even(uint64_t v, int shift) {
   return q + ((r > half || (r == half && (q & 1) != 0)) ? 1 : 0);
 }
 
-// m 2^e for an integer m < 2^63 and e >= 0: m 2^e exactly where it is below 2^63.
+// m 2^e rounded to an integer, ties to even (exact for e >= 0, where the
+// product must be below 2^64).
 inline uint64_t scale_round_even(uint64_t m, int e) { return e >= 0 ? m << e : shift_round_even(m, -e); }
 
 // 2^k as a float, for a normal power of two (-126 <= k <= 127).
@@ -214,7 +215,8 @@ inline float pow2f(int k) { return std::bit_cast<float>(static_cast<uint32_t>(k 
 //   round(|x| / q); m = 0 reads as s = 0 (the reference's guard against
 //   s = p), which the formulas below give too. u = s n
 //   = p n - n m q rounds to a double of last place 2^b q with b =
-//   bit_width(n - 1) (u's binade is that of p n, just below it), so
+//   bit_width(n - 1) (u lies in [2^(b-1) p, 2^b p): its last place is
+//   2^(b-53) p = 2^b q), so
 //   u = p n - R 2^b q with R = round(n m / 2^b) (p n / (2^b q) is even, so
 //   the tie goes the same way). v = u - 1/2 is exact, floor(v) = p n - 1 (R
 //   2^b q < 1/2), so a = 1/2 - R 2^b q exactly before its rounding to float;
