@@ -98,6 +98,21 @@ constexpr Filter kFilters[] = {Filter::Nearest, Filter::Linear};
 
 const char* wrap_name(Wrap w) { return w == Wrap::Repeat ? "repeat" : (w == Wrap::Clamp ? "clamp" : "mirror"); }
 
+// The specialized sampler's taps against the rule's, bit for bit (the
+// weight where the filter is linear).
+testing::AssertionResult taps_match_the_rule(float x, uint32_t n, Wrap w, Filter f) {
+  const SpecTaps want = spec_taps(x, n, w, f);
+  const smash::taps::Axis got = planned(x, n, w, f);
+  const bool linear = f == Filter::Linear;
+  if (got.i0 == want.i0 && got.i1 == want.i1 &&
+      (!linear || std::bit_cast<uint32_t>(got.a) == std::bit_cast<uint32_t>(want.a)))
+    return testing::AssertionSuccess();
+  return testing::AssertionFailure() << "x = " << std::hexfloat << x << std::defaultfloat << ", size " << n << ", "
+                                     << wrap_name(w) << (linear ? ", linear" : ", nearest") << ": taps (" << got.i0
+                                     << ", " << got.i1 << ", " << std::hexfloat << got.a << "), the rule's ("
+                                     << want.i0 << ", " << want.i1 << ", " << want.a << ")";
+}
+
 // x and its `k` neighbours (in ulps) on either side.
 void add_with_neighbours(std::vector<float>& xs, float x, int k) {
   xs.push_back(x);
@@ -152,15 +167,9 @@ TEST(TextureIntegerTaps, MatchTheDoubleRuleBitForBit) {
     for (Wrap w : kWraps) {
       for (Filter f : kFilters) {
         for (float x : xs) {
+          ASSERT_TRUE(taps_match_the_rule(x, n, w, f));
           const SpecTaps want = spec_taps(x, n, w, f);
-          const smash::taps::Axis got = planned(x, n, w, f);
           const bool linear = f == Filter::Linear;
-          ASSERT_TRUE(got.i0 == want.i0 && got.i1 == want.i1 &&
-                      (!linear || std::bit_cast<uint32_t>(got.a) == std::bit_cast<uint32_t>(want.a)))
-              << "x = " << std::hexfloat << x << std::defaultfloat << ", size " << n << ", " << wrap_name(w)
-              << (linear ? ", linear" : ", nearest") << ": taps (" << got.i0 << ", " << got.i1 << ", "
-              << std::hexfloat << got.a << "), the rule's (" << want.i0 << ", " << want.i1 << ", " << want.a
-              << ")";
           // The reference sampler's arithmetic is the rule too.
           const smash::taps::Axis ref = smash::taps::axis_taps(smash::taps::reduce_coord(x, w), n, w, f);
           ASSERT_TRUE(ref.i0 == want.i0 && ref.i1 == want.i1 &&
@@ -241,12 +250,7 @@ TEST(TextureIntegerTaps, TinyCoordinatesRoundAsTheDoublesDo) {
             const float tx = -std::ldexp(static_cast<float>(twice), -place - 1);
             if (static_cast<int64_t>(-std::ldexp(tx, place + 1)) != twice) continue;  // not a float
             for (Filter f : kFilters) {
-              const SpecTaps rule = spec_taps(tx, n, w, f);
-              const smash::taps::Axis got = planned(tx, n, w, f);
-              ASSERT_TRUE(got.i0 == rule.i0 && got.i1 == rule.i1 &&
-                          std::bit_cast<uint32_t>(f == Filter::Linear ? got.a : 0.0f) ==
-                              std::bit_cast<uint32_t>(f == Filter::Linear ? rule.a : 0.0f))
-                  << "x = " << std::hexfloat << tx << ", size " << n << ", " << wrap_name(w);
+              ASSERT_TRUE(taps_match_the_rule(tx, n, w, f));
             }
             ++near_midpoint;
           }
@@ -264,12 +268,7 @@ TEST(TextureIntegerTaps, TinyCoordinatesRoundAsTheDoublesDo) {
         const float tx = -std::ldexp(static_cast<float>(odd), -k);
         for (Wrap w : {Wrap::Repeat, Wrap::Mirror}) {
           for (Filter f : kFilters) {
-            const SpecTaps rule = spec_taps(tx, n, w, f);
-            const smash::taps::Axis got = planned(tx, n, w, f);
-            ASSERT_TRUE(got.i0 == rule.i0 && got.i1 == rule.i1 &&
-                        std::bit_cast<uint32_t>(f == Filter::Linear ? got.a : 0.0f) ==
-                            std::bit_cast<uint32_t>(f == Filter::Linear ? rule.a : 0.0f))
-                << "x = " << std::hexfloat << tx << ", size " << n << ", " << wrap_name(w);
+            ASSERT_TRUE(taps_match_the_rule(tx, n, w, f));
           }
         }
       }
