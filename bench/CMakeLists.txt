@@ -42,3 +42,10 @@ add_executable(bench_sampler bench_sampler.cpp)
 target_include_directories(bench_sampler PRIVATE ${PROJECT_SOURCE_DIR}/libsmash/src)
 target_link_libraries(bench_sampler PRIVATE smash formats)
 sh_warnings(bench_sampler)
+
+# The half mode's rounding (round_to_half) in a gang's loop, against the
+# CPU's F16C conversion per lane; `bench_half check` compares all 2^32
+# floats with F16C.
+add_executable(bench_half bench_half.cpp)
+target_link_libraries(bench_half PRIVATE formats)
+sh_warnings(bench_half)

@@ -13,7 +13,6 @@ add_library(formats
   src/math/transcendental.cpp
   src/math/fma.cpp
   src/math/noise.cpp
-  src/math/half.cpp
   src/math/fp_env.cpp
 )
 target_include_directories(formats PUBLIC include)

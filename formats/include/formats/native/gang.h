@@ -170,7 +170,6 @@ void sin_accurate(const float* x, float* out, std::size_t n) { native::rt().sin_
 void cos_accurate(const float* x, float* out, std::size_t n) { native::rt().cos_accurate_n(x, out, n); }
 float sin_fast(float x) { return native::rt().sin_fast(x); }
 float cos_fast(float x) { return native::rt().cos_fast(x); }
-float round_to_half(float x) { return native::rt().round_to_half(x); }
 float perlin_noise(float x, float y, float z) { return native::rt().perlin_noise_f(x, y, z); }
 double perlin_noise(double x, double y, double z) { return native::rt().perlin_noise_d(x, y, z); }
 void perlin_noise(const float* x, const float* y, const float* z, float* out, std::size_t n) {

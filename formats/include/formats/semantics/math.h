@@ -138,9 +138,43 @@ inline float sqrt_fast(float x) { return std::sqrt(x); }
 // out may be one of the inputs.
 void fma_rows(const float* a, const float* b, const float* c, float* out, std::size_t n);
 
-// fp16 storage: round-to-nearest-even to binary16 and back (overflow to
-// +-inf, NaN kept NaN, subnormal halfs kept).
-float round_to_half(float x);
+// fp16 storage: x rounded to IEEE 754 binary16 (to nearest, ties to even)
+// and widened back to float: |x| >= 65520 (the tie above 65504) gives
+// +-inf, binary16 subnormals (multiples of 2^-24) are kept, signed zeros
+// keep their sign, and a NaN stays a quiet NaN of its sign with the top 9
+// bits of its payload (what the conversion instructions, x86's
+// vcvtps2ph/vcvtph2ps, give; the half mode then makes it canonical).
+// Inline and without branches: every case is computed and the answer
+// chosen by bit masks, so the loops of the half mode's loads and stores
+// (one call per lane) vectorize, in the interpreter's batches and in native
+// gangs alike (docs/precision.md). The CPU's conversion (F16C vcvtps2ph,
+// vcvtph2ps) gives the same bits but is not used: GCC 12 does not
+// vectorize it, and one lane at a time it measured slower than this in
+// AVX2 vectors (bench/bench_half.cpp).
+inline float round_to_half(float x) {
+  using detail::top_bit_mask;
+  const std::uint32_t b = std::bit_cast<std::uint32_t>(x);
+  const std::uint32_t sign = b & 0x80000000u;
+  const std::uint32_t mag = b & 0x7fffffffu;
+  // Normal halfs (2^-14 <= |x| < 65520): keep 10 of the 23 fraction bits,
+  // rounding to nearest even; a carry into the exponent is the correct
+  // result (up to 65504).
+  const std::uint32_t normal = (mag + 0x0fffu + ((mag >> 13) & 1u)) & ~0x1fffu;
+  // Below 2^-14: half subnormals, multiples of 2^-24. Adding 0.5 (whose
+  // float ulp is 2^-24) rounds to that grid, ties to even, exactly; the
+  // result is +0 or positive, its bits the magnitude.
+  const std::uint32_t subnormal = std::bit_cast<std::uint32_t>((std::bit_cast<float>(mag) + 0.5f) - 0.5f);
+  const std::uint32_t nan = (mag | 0x00400000u) & ~0x1fffu;
+  // The cases as masks: magnitudes are below 2^31, so mag - c has its top
+  // bit set exactly when mag < c.
+  const std::uint32_t is_subnormal = top_bit_mask(mag - 0x38800000u);  // |x| < 2^-14
+  const std::uint32_t is_finite = top_bit_mask(mag - 0x477ff000u);     // |x| < 65520
+  const std::uint32_t is_number = top_bit_mask(mag - 0x7f800001u);     // not NaN
+  std::uint32_t r = (subnormal & is_subnormal) | (normal & ~is_subnormal);
+  r = (r & is_finite) | (0x7f800000u & ~is_finite);
+  r = (r & is_number) | (nan & ~is_number);
+  return std::bit_cast<float>(sign | r);
+}
 
 // Ken Perlin's improved noise (2002 reference algorithm), deterministic;
 // period 256 in each coordinate (cell = floor(c) mod 256, exact for every
