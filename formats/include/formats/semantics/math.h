@@ -156,22 +156,26 @@ inline float round_to_half(float x) {
   const std::uint32_t b = std::bit_cast<std::uint32_t>(x);
   const std::uint32_t sign = b & 0x80000000u;
   const std::uint32_t mag = b & 0x7fffffffu;
-  // Normal halfs (2^-14 <= |x| < 65520): keep 10 of the 23 fraction bits,
-  // rounding to nearest even; a carry into the exponent is the correct
-  // result (up to 65504).
-  const std::uint32_t normal = (mag + 0x0fffu + ((mag >> 13) & 1u)) & ~0x1fffu;
-  // Below 2^-14: half subnormals, multiples of 2^-24. Adding 0.5 (whose
-  // float ulp is 2^-24) rounds to that grid, ties to even, exactly; the
-  // result is +0 or positive, its bits the magnitude.
-  const std::uint32_t subnormal = std::bit_cast<std::uint32_t>((std::bit_cast<float>(mag) + 0.5f) - 0.5f);
+  // For 2^e <= |x| < 2^(e+1), binary16's spacing is 2^(max(e, -14) - 10)
+  // (below 2^-14 the subnormals' 2^-24). Adding grid = 2^(max(e, -14) + 13)
+  // gives a float sum whose ulp is that spacing, so the addition rounds |x|
+  // to the half grid, to nearest even (grid is an even multiple of the
+  // spacing); subtracting grid again is exact. A carry to 2^(e+1) is the
+  // correct result. The sum is +0 or positive: the sign goes back on as
+  // bits. (Needs the default rounding mode, as all of the semantics.) The
+  // cases are masks from integer compares: magnitudes are below 2^31, so
+  // a - c has its top bit set exactly when a < c.
+  const std::uint32_t exponent = mag & 0x7f800000u;
+  const std::uint32_t below_normal = top_bit_mask(exponent - 0x38800000u);  // |x| < 2^-14
+  const float grid = std::bit_cast<float>(((exponent & ~below_normal) | (0x38800000u & below_normal)) + 0x06800000u);
+  const float magnitude = std::bit_cast<float>(mag);
+  const std::uint32_t rounded = std::bit_cast<std::uint32_t>((magnitude + grid) - grid);
+  // |x| >= 65520 (where grid may overflow) is inf; a NaN, the quiet binary16
+  // NaN with the top 9 bits of its payload, widened.
   const std::uint32_t nan = (mag | 0x00400000u) & ~0x1fffu;
-  // The cases as masks: magnitudes are below 2^31, so mag - c has its top
-  // bit set exactly when mag < c.
-  const std::uint32_t is_subnormal = top_bit_mask(mag - 0x38800000u);  // |x| < 2^-14
-  const std::uint32_t is_finite = top_bit_mask(mag - 0x477ff000u);     // |x| < 65520
-  const std::uint32_t is_number = top_bit_mask(mag - 0x7f800001u);     // not NaN
-  std::uint32_t r = (subnormal & is_subnormal) | (normal & ~is_subnormal);
-  r = (r & is_finite) | (0x7f800000u & ~is_finite);
+  const std::uint32_t is_finite = top_bit_mask(mag - 0x477ff000u);  // |x| < 65520
+  const std::uint32_t is_number = top_bit_mask(mag - 0x7f800001u);  // not NaN
+  std::uint32_t r = (rounded & is_finite) | (0x7f800000u & ~is_finite);
   r = (r & is_number) | (nan & ~is_number);
   return std::bit_cast<float>(sign | r);
 }
