@@ -122,8 +122,13 @@ enforces these numbers is `tests/smash_math/`.
   parameters) and constants as they are loaded, and every result (a texture
   lookup's too) as it is stored, go through `round_to_half` (binary16,
   round to nearest even, subnormal halfs kept, |x| >= 65520 becomes inf,
-  NaN stays NaN), exact; checked on all 65536 halfs and on every midpoint
-  between adjacent halfs. Inside one instruction the arithmetic is binary32
+  NaN stays NaN), exact; checked on all 65536 halfs, on every midpoint
+  between adjacent halfs and its neighbours, on every float exponent and on
+  a strided million floats against a reference in double and the CPU's
+  F16C conversion (`Half.*`), on all 2^32 floats against F16C by
+  `bench_half check`. It is inline and branch-free, so the half mode's
+  loads and stores vectorize (its cost: docs/performance.md, "The half
+  mode's rounding inline"). Inside one instruction the arithmetic is binary32
   with accurate's transcendentals, rounded to binary16 once as it is
   stored. For one correctly rounded operation (add, multiply, divide,
   sqrt) that is exactly what binary16 hardware gives (binary32 then
