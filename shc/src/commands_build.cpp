@@ -49,7 +49,7 @@ struct BuildOptions {
   bool keep_generator = false;
   bool verbose = false;
   bool native = true;
-  std::string native_isa = "all";
+  std::string native_isa = "host";
 };
 
 [[noreturn]] void fail(const std::string& what, int code = 1) {
@@ -456,8 +456,8 @@ void add_build_command(CLI::App& app) {
   cmd->add_flag("!--no-native", o->native,
                 "do not compile the artifacts to native code (by default each is compiled into the per-user cache "
                 "the runtime loads native code from, as `shc native` does)");
-  cmd->add_option("--native-isa", o->native_isa, "the instruction sets of the native code: all (the default), host, "
-                  "x86-64 or x86-64-avx2");
+  cmd->add_option("--native-isa", o->native_isa, "the instruction sets of the native code: host (the default: the best this CPU "
+                  "has), all (for a cache that CPUs of both kinds read), x86-64 or x86-64-avx2");
   cmd->callback([o] { run_build(*o); });
 }
 

@@ -38,21 +38,39 @@ namespace fs = std::filesystem;
   throw Exit{code};
 }
 
+// One object: its source in one or more parts (smash/native.h,
+// generate_sources), each compiled by a compiler of its own, then linked.
 struct Job {
   std::string artifact;
   std::string isa;
-  fs::path source, object, destination;
-  pid_t pid = -1;
+  std::vector<fs::path> sources, parts;  // parts: the relocatable objects, when more than one source
+  fs::path object, destination;
+  size_t parts_left = 0;  // parts not yet compiled
+  bool failed = false;
 };
 
-// Starts the compiler for one job (reading the precompiled header
+// A compiler run: part `part` of job `job`, or its link (part -1).
+struct Step {
+  size_t job;
+  int part;
+};
+
+// Starts the compiler for one step (reading the precompiled header
 // `precompiled` where not ""); returns its pid.
-pid_t start_compiler(const Job& j, const std::vector<std::string>& includes, const std::string& precompiled,
-                     bool verbose) {
+pid_t start_step(const Job& j, int part, const std::vector<std::string>& includes, const std::string& precompiled,
+                 bool verbose) {
   const smash::native::Toolchain& tc = smash::native::toolchain();
-  std::vector<std::string> argv{tc.compiler};
-  for (std::string& a : tc.compile_arguments(j.isa, includes, j.source.string(), j.object.string(), precompiled))
-    argv.push_back(std::move(a));
+  std::vector<std::string> argv{tc.compiler}, args;
+  if (part < 0) {
+    std::vector<std::string> parts;
+    for (const fs::path& p : j.parts) parts.push_back(p.string());
+    args = tc.link_arguments(j.isa, parts, j.object.string());
+  } else if (j.sources.size() == 1) {
+    args = tc.compile_arguments(j.isa, includes, j.sources[0].string(), j.object.string(), precompiled);
+  } else {
+    args = tc.compile_part_arguments(j.isa, includes, j.sources[part].string(), j.parts[part].string(), precompiled);
+  }
+  argv.insert(argv.end(), args.begin(), args.end());
   return start_process(argv, verbose);
 }
 
@@ -114,7 +132,7 @@ std::map<std::string, std::string> precompiled_headers(const std::vector<Job>& j
 struct NativeCli {
   std::vector<std::string> files;
   std::string output;
-  std::string isa = "all";
+  std::string isa = "host";
   bool verbose = false;
 };
 
@@ -180,7 +198,12 @@ void build_native(const std::vector<std::string>& artifacts, const NativeOptions
   }
   if (!o.output.empty() && files.size() != 1)
     fail("-o names one object: give one artifact and one --isa (host, or an instruction set)", 2);
+  // Every core busy: where there are fewer objects than cores, each
+  // object's modes are split over several compilers (1 to 4), which only
+  // adds a link and the headers' parse where cores would idle.
+  const size_t parallel = std::max<size_t>(1, std::thread::hardware_concurrency());
   std::vector<Job> jobs;
+  std::vector<std::pair<formats::Module, size_t>> pending;  // module, index into jobs
   for (const std::string& file : files) {
     formats::ReadOptions ro;
     ro.limits = reader_limits();
@@ -201,25 +224,52 @@ void build_native(const std::vector<std::string>& artifacts, const NativeOptions
         if (o.verbose) std::cerr << "shc native: " << file << " (" << isa << ") up to date: " << j.destination.string() << "\n";
         continue;
       }
-      const std::string stem = std::to_string(jobs.size());
-      j.source = work / (stem + ".cpp");
-      j.object = work / (stem + ".so");
-      std::ofstream out(j.source);
-      out << smash::native::generate_source(m, isa, fs::path(file).filename().string());
-      if (!out) fail("cannot write " + j.source.string());
+      j.object = work / (std::to_string(jobs.size()) + ".so");
+      pending.emplace_back(m, jobs.size());
       jobs.push_back(std::move(j));
     }
   }
   if (jobs.empty()) return;
+  const uint32_t parts = static_cast<uint32_t>(std::clamp<size_t>(parallel / jobs.size(), 1, 4));
+  for (const auto& [m, index] : pending) {
+    Job& j = jobs[index];
+    const std::vector<std::string> sources =
+        smash::native::generate_sources(m, j.isa, fs::path(j.artifact).filename().string(), parts);
+    for (size_t k = 0; k < sources.size(); ++k) {
+      const std::string stem = std::to_string(index) + (sources.size() > 1 ? "-" + std::to_string(k) : "");
+      j.sources.push_back(work / (stem + ".cpp"));
+      if (sources.size() > 1) j.parts.push_back(work / (stem + ".o"));
+      std::ofstream out(j.sources.back());
+      out << sources[k];
+      if (!out) fail("cannot write " + j.sources.back().string());
+    }
+    j.parts_left = sources.size();
+  }
   const Toolchain tc = find_toolchain(o.verbose);
   const std::map<std::string, std::string> precompiled = precompiled_headers(jobs, work, tc.includes, o.verbose);
-  const size_t parallel = std::max<size_t>(1, std::thread::hardware_concurrency());
-  size_t next = 0, running = 0, failed = 0;
-  while (next < jobs.size() || running > 0) {
-    while (next < jobs.size() && running < parallel) {
-      jobs[next].pid = start_compiler(jobs[next], tc.includes, precompiled.at(jobs[next].isa), o.verbose);
-      ++next;
-      ++running;
+  std::vector<Step> ready;
+  for (size_t k = 0; k < jobs.size(); ++k)
+    for (size_t p = 0; p < jobs[k].sources.size(); ++p) ready.push_back({k, static_cast<int>(p)});
+  std::reverse(ready.begin(), ready.end());  // taken from the back: in the order of the jobs
+  std::map<pid_t, Step> running;
+  size_t failed = 0;
+  auto install = [&](Job& j) {
+    // Only its owner may write it: the runtime refuses anything else.
+    ::chmod(j.object.c_str(), 0700);
+    std::error_code ec;
+    fs::rename(j.object, j.destination, ec);
+    if (ec) {
+      std::cerr << "shc native: cannot move the object to " << j.destination.string() << ": " << ec.message() << "\n";
+      ++failed;
+      return;
+    }
+    std::cout << "native " << j.artifact << " (" << j.isa << "): " << j.destination.string() << "\n";
+  };
+  while (!ready.empty() || !running.empty()) {
+    while (!ready.empty() && running.size() < parallel) {
+      const Step s = ready.back();
+      ready.pop_back();
+      running[start_step(jobs[s.job], s.part, tc.includes, precompiled.at(jobs[s.job].isa), o.verbose)] = s;
     }
     int status = 0;
     const pid_t done = ::wait(&status);
@@ -227,27 +277,28 @@ void build_native(const std::vector<std::string>& artifacts, const NativeOptions
       if (errno == EINTR) continue;
       break;
     }
-    for (Job& j : jobs) {
-      if (j.pid != done) continue;
-      --running;
-      j.pid = -1;
-      if (exit_status(status) != 0) {
+    auto it = running.find(done);
+    if (it == running.end()) continue;
+    const Step s = it->second;
+    running.erase(it);
+    Job& j = jobs[s.job];
+    if (exit_status(status) != 0) {
+      if (s.part < 0)
+        std::cerr << "shc native: linking the native code of " << j.artifact << " (" << j.isa << ") failed\n";
+      else
         std::cerr << "shc native: the C++ compiler failed on the native code of " << j.artifact << " (" << j.isa
-                  << "); the generated source was " << j.source.string() << "\n";
-        ++failed;
-        continue;
-      }
-      // Only its owner may write it: the runtime refuses anything else.
-      ::chmod(j.object.c_str(), 0700);
-      std::error_code ec;
-      fs::rename(j.object, j.destination, ec);
-      if (ec) {
-        std::cerr << "shc native: cannot move the object to " << j.destination.string() << ": " << ec.message() << "\n";
-        ++failed;
-        continue;
-      }
-      std::cout << "native " << j.artifact << " (" << j.isa << "): " << j.destination.string() << "\n";
+                  << "); the generated source was " << j.sources[s.part].string() << "\n";
+      if (!j.failed) ++failed;
+      j.failed = true;
+      continue;
     }
+    if (s.part >= 0 && --j.parts_left > 0) continue;
+    if (j.failed) continue;
+    if (s.part >= 0 && !j.parts.empty()) {
+      ready.push_back({s.job, -1});  // every part compiled: link them
+      continue;
+    }
+    install(j);
   }
   if (failed) fail(std::to_string(failed) + " native object(s) not built");
 }
@@ -256,13 +307,15 @@ void add_native_command(CLI::App& app) {
   auto o = std::make_shared<NativeCli>();
   CLI::App* cmd = app.add_subcommand(
       "native",
-      "Compile SMASH artifacts to native code: each level program in every precision mode, for the baseline x86-64 "
-      "and AVX2, into the per-user cache the runtime loads it from (docs/native.md)");
+      "Compile SMASH artifacts to native code: each level program in every precision mode, for this CPU (or, with "
+      "--isa all, for the baseline x86-64 and AVX2), into the per-user cache the runtime loads it from "
+      "(docs/native.md)");
   cmd->add_option("files", o->files, ".smb artifacts, or folders of them")->required()->check(CLI::ExistingPath);
   cmd->add_option("-o,--output", o->output,
                   "write the object to this path instead of the cache (one artifact, one --isa); the runtime loads "
                   "it only when the host names it (shc render --native-object)");
-  cmd->add_option("--isa", o->isa, "all (the default), host (the best this CPU has), x86-64 or x86-64-avx2");
+  cmd->add_option("--isa", o->isa, "host (the default: the best this CPU has, what its runtime loads), all (both, for a cache that "
+                  "CPUs with and without AVX2 share), x86-64 or x86-64-avx2");
   cmd->add_flag("-v,--verbose", o->verbose, "print the compiler commands");
   add_limit_option(cmd);
   cmd->callback([o] {

@@ -8,7 +8,7 @@ namespace shc {
 
 struct NativeOptions {
   std::string output;       // "" for the per-user cache
-  std::string isa = "all";  // all, host, or one of smash::native::isas()
+  std::string isa = "host";  // host, all, or one of smash::native::isas()
   bool verbose = false;
 };
 

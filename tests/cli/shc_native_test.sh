@@ -29,9 +29,16 @@ for name in julia phong; do
   "$shc" asm "$src/examples/asm/$name.sasm" -o "$work/out/$name.smb" >/dev/null
 done
 check "shc native" "$shc" native "$work/out/julia.smb" "$work/out/phong.smb" --isa host
-check "shc native again is up to date" "$shc" native "$work/out/julia.smb" --isa host -v
+# The default is this CPU's instruction set: what --isa host built is there.
+check "shc native again is up to date" "$shc" native "$work/out/julia.smb" -v
 cp "$work/err.txt" "$work/log.txt"
 check "up to date means nothing compiled" grep -q "up to date" "$work/log.txt"
+check "nothing compiled means no compiler ran" bash -c "! grep -q '^+ ' '$work/log.txt'"
+# --isa all adds the instruction set this CPU did not need (the baseline,
+# on a CPU with AVX2), for a cache that other CPUs read.
+check "shc native --isa all" "$shc" native "$work/out/julia.smb" --isa all
+cp "$work/out.txt" "$work/log.txt"
+check "--isa all built the other one" grep -q "julia.smb (x86-64" "$work/log.txt"
 # -o without a cache folder: compiled without a precompiled header.
 check "shc native -o without a cache" env SMASH_NATIVE_CACHE="$work/no-cache" "$shc" native "$work/out/julia.smb" \
   --isa host -o "$work/julia-named.so"

@@ -176,6 +176,29 @@ TEST(NativeDifferential, LanesLeavingALoopThroughAFusedBreakKeepTheirOwnResults)
   }
 }
 
+// shc native splits an object's modes over several compilers where cores
+// would idle (smash/native.h, generate_sources): each mode's run function
+// in a translation unit of its own, the table in the first, linked into
+// one object, runs every mode as the interpreter does. A loop, a lookup
+// and the math the runtime supplies (gang.h), which every unit includes.
+TEST(NativeBuild, AnObjectInPartsRunsEveryModeAsTheInterpreter) {
+  TempDir dir;
+  const formats::Module m = load(fragment_module(
+      "  MOV r0, c2\n  MOV r2.x, c2.x\n  MUL r3.x, |i0.x|, c3.x\n  LOOP\n  ADD r2.x, r2.x, c2.y\n"
+      "  MAD r0, r0, i1, c6\n  SGE r1.x, r2.x, r3.x\n  BRK r1.x\n  SGE r1.y, r2.x, c3.w\n  BRK r1.y\n  ENDLOOP\n"
+      "  SIN r0.x, r0.x\n  EX2 r0.y, i0.y\n  NOISE.3D r0.z, i0\n  TEX.2D r4, r0, t1\n  ADD o0, r0, r4\n"
+      "  MOV o1.x, i2.x\n  MOV o2.xy, i3\n"));
+  const std::vector<std::string> sources = smash::native::generate_sources(m, best_isa(), "parts", 4);
+  ASSERT_EQ(sources.size(), 4u);
+  for (size_t k = 1; k < sources.size(); ++k)
+    EXPECT_EQ(sources[k].find("kLevels"), std::string::npos) << "part " << k << " holds a table";
+  compile_parts(sources, dir.path / "parts.so");
+  for (int mode = 0; mode < 4; ++mode)
+    for (uint32_t level : {0u, 1u})
+      EXPECT_EQ(compare_engines(m, level, kModes[mode], dir.path / "parts.so", {}, 11 + level), "")
+          << smash::precision_name(kModes[mode]) << ", level " << level;
+}
+
 // An instruction budget stops a loop that never ends in both engines.
 TEST(NativeDifferential, ALoopThatNeverEndsExceedsTheBudget) {
   TempDir dir;

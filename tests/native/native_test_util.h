@@ -97,6 +97,35 @@ inline void compile(const std::string& source, const fs::path& object, const std
   if (rc != 0) throw std::runtime_error("compiling " + cpp.string() + " failed (" + std::to_string(rc) + "): " + cmd);
 }
 
+// Compiles the parts of one object (generate_sources) into relocatable
+// objects, in parallel, and links them into `object`, as shc native does.
+inline void compile_parts(const std::vector<std::string>& sources, const fs::path& object,
+                          const std::string& isa = best_isa()) {
+  const smash::native::Toolchain& tc = smash::native::toolchain();
+  const std::string header = precompiled_header(isa);
+  std::vector<std::string> parts, commands;
+  for (size_t k = 0; k < sources.size(); ++k) {
+    const fs::path cpp = object.string() + "-" + std::to_string(k) + ".cpp";
+    std::ofstream(cpp) << sources[k];
+    parts.push_back(object.string() + "-" + std::to_string(k) + ".o");
+    std::string cmd = tc.compiler;
+    for (const std::string& a : tc.compile_part_arguments(isa, {SH_SOURCE_DIR "/formats/include"}, cpp.string(),
+                                                          parts.back(), header))
+      cmd += " " + a;
+    commands.push_back(cmd);
+  }
+  std::vector<int> rc(commands.size());
+  std::vector<std::thread> compilers;
+  for (size_t k = 0; k < commands.size(); ++k)
+    compilers.emplace_back([&, k] { rc[k] = std::system(commands[k].c_str()); });
+  for (std::thread& t : compilers) t.join();
+  for (size_t k = 0; k < commands.size(); ++k)
+    if (rc[k] != 0) throw std::runtime_error("compiling part " + std::to_string(k) + " failed: " + commands[k]);
+  std::string link = tc.compiler;
+  for (const std::string& a : tc.link_arguments(isa, parts, object.string())) link += " " + a;
+  if (std::system(link.c_str()) != 0) throw std::runtime_error("linking failed: " + link);
+}
+
 // The source of several modules in one object (entry suffix "_k" for
 // module k), each with the run functions of the modes in modes[k] for the
 // levels in the mask `levels`.

@@ -15,6 +15,7 @@
 // (engine Native).
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -48,6 +49,14 @@ struct Toolchain {
   std::vector<std::string> compile_arguments(std::string_view isa, const std::vector<std::string>& includes,
                                              const std::string& source, const std::string& object,
                                              const std::string& precompiled_header = {}) const;
+  // An object in parts (generate_sources): the arguments that compile one
+  // part's `source` into the relocatable `part` (the same flags, -c), and
+  // those that link the parts into the shared object `object`.
+  std::vector<std::string> compile_part_arguments(std::string_view isa, const std::vector<std::string>& includes,
+                                                  const std::string& source, const std::string& part,
+                                                  const std::string& precompiled_header = {}) const;
+  std::vector<std::string> link_arguments(std::string_view isa, const std::vector<std::string>& parts,
+                                          const std::string& object) const;
   // The arguments that compile `header` (precompiled_header_source()) into
   // `compiled` (the header's path + ".gch") with the flags of `isa`.
   std::vector<std::string> precompile_arguments(std::string_view isa, const std::vector<std::string>& includes,
@@ -74,6 +83,12 @@ std::string untrusted_precompiled_header(const std::filesystem::path& header);
 // The emitter's C++ for `m` (every level, every precision mode), recorded
 // as made for `isa`; `name` is for comments.
 std::string generate_source(const formats::Module& m, std::string_view isa, std::string_view name);
+// The same object's source in `parts` translation units (1 to 4, each
+// with some of the precision modes' code; the first holds the table the
+// runtime reads), to compile in parallel and link (Toolchain above): the
+// same code, in a fraction of the wall time where cores are idle.
+std::vector<std::string> generate_sources(const formats::Module& m, std::string_view isa, std::string_view name,
+                                          uint32_t parts);
 
 // The per-user cache: $SMASH_NATIVE_CACHE, else $XDG_CACHE_HOME/smash/native,
 // else $HOME/.cache/smash/native.

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "formats/module.h"
 
@@ -35,6 +36,11 @@ struct EmitOptions {
   // Appended to the entry point's name: a test's object holds many
   // programs, one entry each (the runtime's objects have one, unsuffixed).
   std::string entry_suffix;
+  // Bit k: mode k's run functions are defined in another translation unit
+  // of the same object (emit_instantiations) and only declared in this one,
+  // so that an object's modes compile in parallel (shc native, where cores
+  // would otherwise idle). Only modes also in `modes` are meant.
+  uint32_t modes_elsewhere = 0;
 };
 
 // The C++ translation unit of the native object for `m` (a validated
@@ -49,5 +55,17 @@ std::string emit_source(const formats::Module& m, std::string_view program_sha25
 std::string emit_prologue();
 std::string emit_program(const formats::Module& m, std::string_view program_sha256, std::string_view isa,
                          std::string_view name, const EmitOptions& options = {});
+// Another translation unit of an object whose emit_program unit has
+// `modes_elsewhere`: the run functions of the modes in `modes` (the levels
+// in options.levels, in options.entry_suffix's namespace), without the
+// table or the entry point.
+std::string emit_instantiations(const formats::Module& m, std::string_view name, uint32_t modes,
+                                const EmitOptions& options = {});
+// An object's source in `parts` translation units (1 to 4), each with the
+// run functions of some of the modes; the first holds the table and the
+// entry point. Compiled and linked together they are the object of
+// emit_source, in as many compilers as parts.
+std::vector<std::string> emit_sources(const formats::Module& m, std::string_view program_sha256, std::string_view isa,
+                                      std::string_view name, uint32_t parts);
 
 }  // namespace smash::native

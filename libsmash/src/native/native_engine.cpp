@@ -80,6 +80,23 @@ std::vector<std::string> Toolchain::compile_arguments(std::string_view isa, cons
   return a;
 }
 
+std::vector<std::string> Toolchain::compile_part_arguments(std::string_view isa,
+                                                          const std::vector<std::string>& includes,
+                                                          const std::string& source, const std::string& part,
+                                                          const std::string& precompiled_header) const {
+  std::vector<std::string> a = compile_arguments(isa, includes, source, part, precompiled_header);
+  a.insert(a.end() - 3, "-c");  // before the source: -c with -shared compiles and does not link
+  return a;
+}
+
+std::vector<std::string> Toolchain::link_arguments(std::string_view isa, const std::vector<std::string>& parts,
+                                                   const std::string& object) const {
+  std::vector<std::string> a = flags(isa);
+  a.insert(a.end(), parts.begin(), parts.end());
+  a.insert(a.end(), {"-o", object});
+  return a;
+}
+
 std::vector<std::string> Toolchain::precompile_arguments(std::string_view isa, const std::vector<std::string>& includes,
                                                          const std::string& header, const std::string& compiled) const {
   // The object's own flags: the compiler uses a precompiled header only
@@ -97,6 +114,11 @@ const Toolchain& toolchain() {
 
 std::string generate_source(const formats::Module& m, std::string_view isa, std::string_view name) {
   return emit_source(m, program_sha256(m), isa, name);
+}
+
+std::vector<std::string> generate_sources(const formats::Module& m, std::string_view isa, std::string_view name,
+                                          uint32_t parts) {
+  return emit_sources(m, program_sha256(m), isa, name, parts);
 }
 
 fs::path cache_dir() {

@@ -151,32 +151,33 @@ template <uint32_t N> inline bool lanes_remain(const uint32_t* saved, const uint
 // formats/semantics/math.h's out-of-line functions, through the runtime:
 // the machine code that computes them is the runtime's own. (exp2_fast,
 // log2_fast and pow_fast are inline, fast_math.h: the generated code
-// computes them itself, with the same bits.)
+// computes them itself, with the same bits.) Inline, because an object's
+// translation units (smash/native.h, generate_sources) each include them.
 namespace formats::math {
-float rcp_accurate(float x) { return native::rt().rcp_accurate(x); }
-float rsqrt_accurate(float x) { return native::rt().rsqrt_accurate(x); }
-float sqrt_accurate(float x) { return native::rt().sqrt_accurate(x); }
-float exp2_accurate(float x) { return native::rt().exp2_accurate(x); }
-float log2_accurate(float x) { return native::rt().log2_accurate(x); }
-float pow_accurate(float x, float y) { return native::rt().pow_accurate(x, y); }
-float sin_accurate(float x) { return native::rt().sin_accurate(x); }
-float cos_accurate(float x) { return native::rt().cos_accurate(x); }
-void exp2_accurate(const float* x, float* out, std::size_t n) { native::rt().exp2_accurate_n(x, out, n); }
-void log2_accurate(const float* x, float* out, std::size_t n) { native::rt().log2_accurate_n(x, out, n); }
-void pow_accurate(const float* x, const float* y, float* out, std::size_t n) {
+inline float rcp_accurate(float x) { return native::rt().rcp_accurate(x); }
+inline float rsqrt_accurate(float x) { return native::rt().rsqrt_accurate(x); }
+inline float sqrt_accurate(float x) { return native::rt().sqrt_accurate(x); }
+inline float exp2_accurate(float x) { return native::rt().exp2_accurate(x); }
+inline float log2_accurate(float x) { return native::rt().log2_accurate(x); }
+inline float pow_accurate(float x, float y) { return native::rt().pow_accurate(x, y); }
+inline float sin_accurate(float x) { return native::rt().sin_accurate(x); }
+inline float cos_accurate(float x) { return native::rt().cos_accurate(x); }
+inline void exp2_accurate(const float* x, float* out, std::size_t n) { native::rt().exp2_accurate_n(x, out, n); }
+inline void log2_accurate(const float* x, float* out, std::size_t n) { native::rt().log2_accurate_n(x, out, n); }
+inline void pow_accurate(const float* x, const float* y, float* out, std::size_t n) {
   native::rt().pow_accurate_n(x, y, out, n);
 }
-void sin_accurate(const float* x, float* out, std::size_t n) { native::rt().sin_accurate_n(x, out, n); }
-void cos_accurate(const float* x, float* out, std::size_t n) { native::rt().cos_accurate_n(x, out, n); }
-float sin_fast(float x) { return native::rt().sin_fast(x); }
-float cos_fast(float x) { return native::rt().cos_fast(x); }
-float round_to_half(float x) { return native::rt().round_to_half(x); }
-float perlin_noise(float x, float y, float z) { return native::rt().perlin_noise_f(x, y, z); }
-double perlin_noise(double x, double y, double z) { return native::rt().perlin_noise_d(x, y, z); }
-void perlin_noise(const float* x, const float* y, const float* z, float* out, std::size_t n) {
+inline void sin_accurate(const float* x, float* out, std::size_t n) { native::rt().sin_accurate_n(x, out, n); }
+inline void cos_accurate(const float* x, float* out, std::size_t n) { native::rt().cos_accurate_n(x, out, n); }
+inline float sin_fast(float x) { return native::rt().sin_fast(x); }
+inline float cos_fast(float x) { return native::rt().cos_fast(x); }
+inline float round_to_half(float x) { return native::rt().round_to_half(x); }
+inline float perlin_noise(float x, float y, float z) { return native::rt().perlin_noise_f(x, y, z); }
+inline double perlin_noise(double x, double y, double z) { return native::rt().perlin_noise_d(x, y, z); }
+inline void perlin_noise(const float* x, const float* y, const float* z, float* out, std::size_t n) {
   native::rt().perlin_noise_fn(x, y, z, out, n);
 }
-void perlin_noise(const double* x, const double* y, const double* z, double* out, std::size_t n) {
+inline void perlin_noise(const double* x, const double* y, const double* z, double* out, std::size_t n) {
   native::rt().perlin_noise_dn(x, y, z, out, n);
 }
 }  // namespace formats::math
