@@ -1,10 +1,11 @@
 // bench_half [check]: formats::math::round_to_half (the half mode's
-// rounding on every load and store) in the loops the half mode runs it in
-// (16 lanes, as a native gang), for baseline x86-64 (SSE2) and AVX2, against
+// rounding on every load and store) in a fixed-length loop over lanes, as
+// the half mode's loads and stores run it (16 lanes here; a native gang has
+// 64), for baseline x86-64 (SSE2) and AVX2, against
 // the CPU's own conversion one lane at a time (F16C vcvtps2ph/vcvtph2ps,
 // which GCC does not vectorize), measured in the same run. With `check` it
 // also compares round_to_half with the F16C conversion on all 2^32 float
-// bit patterns (tens of seconds; too long for ctest, whose half_test checks
+// bit patterns (about 15 s of CPU; too long for ctest, whose half_test checks
 // a strided million). A benchmark: it asserts nothing, it reports.
 #include <algorithm>
 #include <bit>
