@@ -66,7 +66,9 @@ check "bad values: nothing written" bash -c "! ls '$work/bad'/* 2>/dev/null | gr
 
 # -O0 and -O1. redundant.cpp is full of work the optimizer removes: -O0
 # must keep it (a longer program), and both must render the same pixels,
-# bit for bit, in every precision mode (redundant.json, 64x64, float EXR).
+# bit for bit, in every precision mode but fast (redundant.json, 64x64,
+# float EXR): fast's MAD is fused, so the optimizer's fusing of a MUL into
+# its ADD changes fast's bits, which is what fast trades for speed (SPEC 7.9).
 check "build --help documents -O" bash -c "'$shc' build --help | grep -q -- '-O0 compiles without it'"
 check "-O0" "$shc" build --no-native redundant.cpp -o "$work/o0" -O0 -v
 cp "$work/err.txt" "$work/o0.err"
@@ -83,7 +85,7 @@ check "-O0 keeps the redundant work ($n0 instructions against $n1)" test "$n0" -
 check "-O0 keeps POW x, 1 (and -O1 must too)" bash -c \
   "test \$('$shc' dis '$work/o1/redundant.smb' | grep -c '^ *POW') -eq \$('$shc' dis '$work/o0/redundant.smb' | grep -c '^ *POW')"
 for level in o0 o1; do cp "$inputs/redundant.json" "$work/$level/"; done
-for mode in reference accurate fast half; do
+for mode in reference accurate half; do
   for level in o0 o1; do
     check "render $level $mode" "$shc" render "$work/$level/redundant.json" --precision $mode \
       -o "$work/$level/$mode.exr" --quiet

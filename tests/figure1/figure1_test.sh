@@ -18,8 +18,11 @@
 #           (the most code for the optimizer); renders every Figure 1 scene
 #           in each precision mode at 64x64 from both builds as float EXR;
 #           the two images of each scene and mode must be the same bytes:
-#           the optimizer must change no image in any mode (formats/SPEC.md
-#           7.9). docs/figure1-tests.md.
+#           the optimizer must change no image in reference, accurate and
+#           half (formats/SPEC.md 7.9). Not fast: there the optimizer's
+#           fusing of MUL into ADD (a fused MAD, one rounding) is the change
+#           of bits fast trades for speed; every other pass is checked in
+#           fast too by sh_optimize_test. docs/figure1-tests.md.
 # scripts/regen-figure1-golden.sh runs "render" and copies the panels over the
 # goldens: the only way they change.
 set -euo pipefail
@@ -166,7 +169,7 @@ optimizer)
   cd "$src"
   start=$SECONDS
   opt_size=64x64
-  modes=(reference accurate fast half)
+  modes=(reference accurate half)  # not fast: see the top
   # Every module of the five sources, and the scenes of run.sh's figure
   # (scripts/figure1.sh) that render them.
   modules=(phong phong_class phong_class_dull brdf_unrolled brdf_conditional brdf_analytic noise julia)

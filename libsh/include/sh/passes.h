@@ -3,7 +3,9 @@
 //
 // Every pass preserves what the program computes: the values of all
 // outputs at the end, KIL and BRK decisions, and the lanes that reach
-// each instruction. The pipeline (optimize) is one straight-line function.
+// each instruction, bit for bit in every precision mode, except
+// fuse_multiply_add in fast mode (fast's MAD is fused). The pipeline
+// (optimize) is one straight-line function.
 #pragma once
 
 #include <functional>
@@ -37,6 +39,12 @@ bool eliminate_dead_code(ir::Program& p);
 // of one value into one masked instruction where the sources agree.
 bool merge_swizzles(ir::Program& p);
 
+// Turns a MUL whose only reader is an ADD in the same block into a MAD.
+// Outside fast mode the same bits (SPEC 7.2's MAD stores its product as
+// MUL does); in fast the MAD is fused, one rounding: the one rewrite that
+// changes an image, and only fast's.
+bool fuse_multiply_add(ir::Program& p);
+
 // Removes level-0 outputs that level 1 never reads (and the matching level-1
 // inputs), then whatever code computed them. `vertex` and `fragment` are
 // the two levels of one module. Returns whether anything was removed.
@@ -50,7 +58,8 @@ struct PassEvent {
 };
 using PassObserver = std::function<void(const PassEvent&)>;
 
-// Runs the passes above to a fixed point (bounded rounds).
+// Runs the passes above to a fixed point (bounded rounds), then
+// fuse_multiply_add.
 void optimize(ir::Program& p, const PassObserver& observe = {});
 
 }  // namespace sh::passes

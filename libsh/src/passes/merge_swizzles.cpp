@@ -36,14 +36,10 @@ using ir::ValueId;
 
 class Merge {
  public:
-  explicit Merge(ir::Program& p)
-      : p_(p), pinned_(util::pinned_values(p)), writes_(p.values.size(), 0), reads_(p.values.size(), 0) {
-    ir::for_each_instr(p_.body, [&](const Instr& in) {
-      if (in.has_dst() && in.dst < writes_.size()) ++writes_[in.dst];
-      for (int i = 0; i < in.src_count; ++i)
-        if (in.src[size_t(i)].value < reads_.size()) ++reads_[in.src[size_t(i)].value];
-    });
-    count_conds(p_.body);
+  explicit Merge(ir::Program& p) : p_(p), pinned_(util::pinned_values(p)) {
+    util::UseCounts uses = util::count_uses(p_);
+    writes_ = std::move(uses.writes);
+    reads_ = std::move(uses.reads);
   }
 
   bool run() {
@@ -58,16 +54,6 @@ class Merge {
   std::vector<uint32_t> writes_, reads_;
   bool changed_ = false;
 
-  void count_conds(const Block& b) {
-    for (const ir::Stmt& s : b) {
-      if (s.kind == ir::StmtKind::If && s.cond.value < reads_.size()) ++reads_[s.cond.value];
-      if (s.kind != ir::StmtKind::Instr) {
-        count_conds(s.body);
-        count_conds(s.else_body);
-      }
-    }
-  }
-
   bool forwardable(const Instr& reader) const {
     if (reader.op != Opcode::Mov || !reader.mask) return false;
     const Operand& o = reader.src[0];
@@ -80,38 +66,21 @@ class Merge {
   bool forward(Block& b, size_t j) {
     Instr& reader = b[j].instr;
     const ValueId t = reader.src[0].value;
-    size_t i = j;
-    while (i-- > 0)
-      if (b[i].kind == ir::StmtKind::Instr && b[i].instr.has_dst() && b[i].instr.dst == t) break;
-    if (i == size_t(-1)) return false;  // the write is not in this block
+    const size_t i = util::last_write_before(b, j, t);
+    if (i == b.size()) return false;  // the write is not in this block
     const Instr& def = b[i].instr;
     const bool cw = util::is_componentwise(def.op), rep = util::is_replicating(def.op);
     if (!cw && !rep) return false;
     for (size_t k = 0; k < 4; ++k)
       if ((reader.mask & (1u << k)) && !(def.mask & (1u << (reader.src[0].swizzle[k] & 3)))) return false;
-    std::vector<uint8_t> written(p_.values.size(), 0);
-    for (size_t s = i + 1; s < j; ++s) {
-      if (b[s].kind == ir::StmtKind::Instr) {
-        if (b[s].instr.has_dst() && b[s].instr.dst < written.size()) written[b[s].instr.dst] = 0xF;
-      } else {
-        util::collect_writes(b[s].body, written);
-        util::collect_writes(b[s].else_body, written);
-      }
-    }
-    for (int k = 0; k < def.src_count; ++k)
-      if (written[def.src[size_t(k)].value]) return false;
+    if (!util::sources_unwritten_between(p_, b, i, j, def)) return false;
     Instr merged = def;
     merged.dst = reader.dst;
     merged.mask = reader.mask;
     merged.loc = reader.loc;
-    if (cw) {
-      const auto sw = reader.src[0].swizzle;
-      for (int k = 0; k < def.src_count; ++k) {
-        Operand& o = merged.src[size_t(k)];
-        const auto old = def.src[size_t(k)].swizzle;
-        for (size_t c = 0; c < 4; ++c) o.swizzle[c] = old[sw[c] & 3];
-      }
-    }
+    if (cw)
+      for (int k = 0; k < def.src_count; ++k)
+        merged.src[size_t(k)].swizzle = util::compose_swizzles(def.src[size_t(k)].swizzle, reader.src[0].swizzle);
     reader = merged;
     b.erase(b.begin() + std::ptrdiff_t(i));
     writes_[t] = 0;

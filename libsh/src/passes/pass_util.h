@@ -113,4 +113,66 @@ inline bool is_kind(const ir::Program& p, ir::ValueId v, ir::ValueKind k) {
   return v < p.values.size() && p.values[v].kind == k;
 }
 
+// How many instructions write each value, and how many operands (of
+// instructions and If conditions) read it.
+struct UseCounts {
+  std::vector<uint32_t> writes, reads;
+};
+inline void count_reads_of_conditions(const ir::Block& b, std::vector<uint32_t>& reads) {
+  for (const ir::Stmt& s : b) {
+    if (s.kind == ir::StmtKind::If && s.cond.value < reads.size()) ++reads[s.cond.value];
+    if (s.kind != ir::StmtKind::Instr) {
+      count_reads_of_conditions(s.body, reads);
+      count_reads_of_conditions(s.else_body, reads);
+    }
+  }
+}
+inline UseCounts count_uses(const ir::Program& p) {
+  UseCounts u{std::vector<uint32_t>(p.values.size(), 0), std::vector<uint32_t>(p.values.size(), 0)};
+  ir::for_each_instr(p.body, [&](const ir::Instr& in) {
+    if (in.has_dst() && in.dst < u.writes.size()) ++u.writes[in.dst];
+    for (int i = 0; i < in.src_count; ++i)
+      if (in.src[size_t(i)].value < u.reads.size()) ++u.reads[in.src[size_t(i)].value];
+  });
+  count_reads_of_conditions(p.body, u.reads);
+  return u;
+}
+
+// The instruction of `b` before b[j] that writes `t` last, or b.size() where
+// none in this block does.
+inline size_t last_write_before(const ir::Block& b, size_t j, ir::ValueId t) {
+  for (size_t i = j; i-- > 0;)
+    if (b[i].kind == ir::StmtKind::Instr && b[i].instr.has_dst() && b[i].instr.dst == t) return i;
+  return b.size();
+}
+
+// No statement strictly between b[i] and b[j] (If and Loop bodies included)
+// writes a source value of `def`: def's sources read at b[j] are what they
+// were at b[i].
+inline bool sources_unwritten_between(const ir::Program& p, const ir::Block& b, size_t i, size_t j,
+                                      const ir::Instr& def) {
+  std::vector<uint8_t> written(p.values.size(), 0);
+  for (size_t s = i + 1; s < j; ++s) {
+    if (b[s].kind == ir::StmtKind::Instr) {
+      if (b[s].instr.has_dst() && b[s].instr.dst < written.size()) written[b[s].instr.dst] = 0xF;
+    } else {
+      collect_writes(b[s].body, written);
+      collect_writes(b[s].else_body, written);
+    }
+  }
+  for (int k = 0; k < def.src_count; ++k)
+    if (written[def.src[size_t(k)].value]) return false;
+  return true;
+}
+
+// The swizzle that reads, through `outer`, a value that a component-wise
+// instruction computed from a source read through `inner`: entry k is
+// inner[outer[k]].
+inline std::array<uint8_t, 4> compose_swizzles(const std::array<uint8_t, 4>& inner,
+                                               const std::array<uint8_t, 4>& outer) {
+  std::array<uint8_t, 4> r{};
+  for (size_t k = 0; k < 4; ++k) r[k] = inner[outer[k] & 3];
+  return r;
+}
+
 }  // namespace sh::passes::util

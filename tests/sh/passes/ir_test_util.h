@@ -10,6 +10,7 @@
 #include <cstring>
 #include <functional>
 #include <random>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -239,16 +240,23 @@ inline std::vector<Vec4> random_inputs(std::mt19937& rng, size_t count, bool spe
   return in;
 }
 
+// The modes whose images no pass changes: all but fast, whose MAD is fused
+// (fuse_multiply_add changes its bits, SPEC 7.9).
+inline constexpr formats::modes::Mode kModesFusingKeeps[] = {
+    formats::modes::Mode::Reference, formats::modes::Mode::Accurate, formats::modes::Mode::Half};
+
 // Runs `before` and `after` on `trials` random inputs in every precision
 // mode (the mode is chosen when rendering, so a pass must preserve all
-// four): the kill decision and (where not killed) every output must match
-// bit for bit (NaN == NaN).
+// four; `modes` narrows them for fuse_multiply_add and the pipeline, which
+// runs it): the kill decision and (where not killed) every output must
+// match bit for bit (NaN == NaN).
 inline void expect_same_behaviour(const Program& before, const Program& after, int trials = 300,
-                                  unsigned seed = 1) {
+                                  unsigned seed = 1,
+                                  std::span<const formats::modes::Mode> modes = formats::modes::kAllModes) {
   std::mt19937 rng(seed);
   for (int t = 0; t < trials; ++t) {
     std::vector<Vec4> in = random_inputs(rng, before.inputs.size());
-    for (formats::modes::Mode mode : formats::modes::kAllModes) {
+    for (formats::modes::Mode mode : modes) {
       Result a = interpret(before, in, mode), b = interpret(after, in, mode);
       ASSERT_EQ(a.budget_exceeded, b.budget_exceeded) << "trial " << t << " " << mode_name(mode);
       ASSERT_EQ(a.killed, b.killed) << "trial " << t << " " << mode_name(mode) << "\n"

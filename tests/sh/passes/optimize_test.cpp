@@ -3,7 +3,9 @@
 // (multiply-assigned temps, masked writes, If/Loop nesting, BRK in branches,
 // KIL, modifiers, special values), are run before and after through the
 // single-lane interpreter of ir_test_util.h on random inputs: kill decisions
-// and outputs must match bit for bit (any NaN matches any NaN).
+// and outputs must match bit for bit (any NaN matches any NaN), in every
+// precision mode, but for fuse_multiply_add and the pipeline that runs it
+// only outside fast (fast's MAD is fused: a change of bits, SPEC 7.9).
 #include "ir_test_util.h"
 
 using namespace ir_test;
@@ -202,14 +204,15 @@ TEST(Optimize, HandBuiltProgramKeepsOutputsAndShrinks) {
     EXPECT_EQ(e.program, &after);
     EXPECT_GE(e.seconds, 0.0);
   });
-  ASSERT_GE(seen.size(), 6u);
-  EXPECT_LE(seen.size(), 6u * 8);
+  ASSERT_GE(seen.size(), 7u);
+  EXPECT_LE(seen.size(), 6u * 8 + 1);
   EXPECT_EQ(seen[0], "fold_constants");
   EXPECT_EQ(seen[5], "eliminate_dead_code");
+  EXPECT_EQ(seen.back(), "fuse_multiply_add");  // once, after the rounds
   EXPECT_LT(count_instrs(after), count_instrs(before));
   EXPECT_EQ(count_op(after, Opcode::Dp3), 1u);
   EXPECT_EQ(count_op(after, Opcode::Brk), 2u);
-  expect_same_behaviour(before, after, 2000);
+  expect_same_behaviour(before, after, 2000, 1, kModesFusingKeeps);
   // A second run finds nothing more to do in its first round.
   Program again = after;
   int events = 0;
@@ -217,7 +220,7 @@ TEST(Optimize, HandBuiltProgramKeepsOutputsAndShrinks) {
     ++events;
     EXPECT_FALSE(e.changed) << e.pass;
   });
-  EXPECT_EQ(events, 6);
+  EXPECT_EQ(events, 7);
   EXPECT_EQ(sh::ir::print(again), sh::ir::print(after));
 }
 
@@ -225,7 +228,7 @@ TEST(Optimize, WithoutObserver) {
   Program p = hand_built();
   Program before = p;
   sh::passes::optimize(p);
-  expect_same_behaviour(before, p, 200);
+  expect_same_behaviour(before, p, 200, 1, kModesFusingKeeps);
 }
 
 TEST(Optimize, RandomProgramsEachPassAndPipeline) {
@@ -240,10 +243,17 @@ TEST(Optimize, RandomProgramsEachPassAndPipeline) {
       expect_same_behaviour(before, p, 40, seed);
       if (HasFatalFailure()) return;
     }
+    {
+      SCOPED_TRACE("fuse_multiply_add seed " + std::to_string(seed));
+      Program p = before;
+      sh::passes::fuse_multiply_add(p);
+      expect_same_behaviour(before, p, 40, seed, kModesFusingKeeps);
+      if (HasFatalFailure()) return;
+    }
     SCOPED_TRACE("optimize seed " + std::to_string(seed));
     Program p = before;
     sh::passes::optimize(p);
-    expect_same_behaviour(before, p, 60, seed + 1000);
+    expect_same_behaviour(before, p, 60, seed + 1000, kModesFusingKeeps);
     if (HasFatalFailure()) return;
     shrunk += count_instrs(p) < count_instrs(before);
   }

@@ -128,9 +128,12 @@ struct Fast {
 // the arithmetic between is fp32 with the accurate transcendentals. Because
 // loads round too, where a value lives (an input read directly, or a copy
 // in a temporary) never changes it, so the compiler's register choices
-// cannot change an image.
+// cannot change an image. MAD's product is rounded to binary16 as a MUL's
+// result is stored (kStoreRounds, ops::MadOf), so neither can the
+// compiler's fusing of a MUL into an ADD.
 struct Half : Accurate {
   static constexpr const char* kName = "half";
+  static constexpr bool kStoreRounds = true;
   static T store(T x) { return math::canonical_nan(math::round_to_half(x)); }
   static T load(T x) { return math::canonical_nan(math::round_to_half(x)); }
 };

@@ -67,8 +67,23 @@ struct MadFused {
   }
 };
 template <class M> concept FusesMad = M::kFusedMad;
+// Not fused, in a mode whose store rounds a number (M::kStoreRounds: half):
+// the product is stored as a MUL's result is (M::store, to binary16), then
+// added, so that a MAD gives the bits of the MUL and ADD it stands for and
+// the compiler's fusing of the two (libsh's fuse_multiply_add) changes no
+// image (SPEC 7.2, 7.9). In reference and accurate the store changes only a
+// NaN, which the sum's own store makes canonical anyway, so Mad leaves it
+// out there.
+template <class M> struct MadStoredProduct {
+  template <class T> T operator()(T x, T y, T z) const {
+    const T p = M::store(x * y);
+    return p + z;
+  }
+};
+template <class M> concept StoreRounds = M::kStoreRounds;
 // MAD's definition in mode M.
-template <class M> using MadOf = std::conditional_t<FusesMad<M>, MadFused, Mad>;
+template <class M>
+using MadOf = std::conditional_t<FusesMad<M>, MadFused, std::conditional_t<StoreRounds<M>, MadStoredProduct<M>, Mad>>;
 // Exactly one NaN gives the other operand; min(+-0, -+0) = -0.
 struct Min {
   template <class T> T operator()(T x, T y) const {
