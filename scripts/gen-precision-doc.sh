@@ -110,8 +110,12 @@ enforces these numbers is `tests/smash_math/`.
   sin/cos degree 7/8 on [-pi/4, pi/4] after a float Cody-Waite reduction up
   to |x| = 4096 (the accurate reduction beyond), `pow` as exp2(y * log2 x)
   in float (as GPUs do). A register may hold any NaN; NaNs are made
-  canonical as they leave the machine (SPEC 7.1). Until 2026-12-24 fast
-  flushed denormals to zero on every load and store and did not fuse MAD.
+  canonical as they leave the machine (SPEC 7.1). The compiler turns a MUL
+  whose result one ADD alone reads into a MAD (libsh's
+  `fuse_multiply_add`, SPEC 7.9 "Fusing"), which gives the same bits in
+  the other modes and is fused here: fast is the one mode whose images
+  depend on the compiler's choices. Until 2026-12-24 fast flushed
+  denormals to zero on every load and store and did not fuse MAD.
 - **half**: models a unit that holds half-precision values and computes
   each instruction in single precision (what the `cl_khr_fp16` extension
   allows: "Implementations may perform floating-point operations on half
@@ -125,12 +129,14 @@ enforces these numbers is `tests/smash_math/`.
   NaN stays NaN), exact; checked on all 65536 halfs and on every midpoint
   between adjacent halfs. Inside one instruction the arithmetic is binary32
   with accurate's transcendentals, rounded to binary16 once as it is
-  stored. For one correctly rounded operation (add, multiply, divide,
+  stored; MAD's product is also rounded to binary16, as a MUL's result is
+  stored (SPEC 7.2, since 2026-12-25: before, to binary32 only), so that a
+  MAD gives the bits of the MUL and the ADD it replaces. For one correctly rounded operation (add, multiply, divide,
   sqrt) that is exactly what binary16 hardware gives (binary32 then
-  binary16 rounding is innocuous: 24 >= 2 * 11 + 2). Not modelled: a unit
-  whose arithmetic is binary16 step by step (a MAD, LRP, DP*, XPD or NRM3
-  rounded to half after each product and sum, which can be off by up to one
-  more half rounding per step), half-precision transcendental
+  binary16 rounding is innocuous: 24 >= 2 * 11 + 2), and MAD is binary16
+  step by step. Not modelled: a unit whose arithmetic is binary16 step by
+  step in LRP, DP*, XPD or NRM3 (rounded to half after each product and
+  sum, which can be off by up to one more half rounding per step), half-precision transcendental
   approximations (Vulkan's half column allows 1 + 2\|x\| ULP for exp2, the
   rows below measure 0.5), the rasterizer's interpolation and depth and the
   texture unit's filtering (binary32, the value rounded to half as it is
@@ -152,6 +158,14 @@ per frame at 512x512, one thread:
 | Phong sphere | 310.9 | 296.0 | 231.9 | 205.1 | 1.13x faster |
 | Julia set | 383.0 | 405.6 | 192.9 | 176.2 | 1.09x faster |
 | marble, 8 octaves | 288.5 | 317.8 | 239.3 | 208.9 | 1.15x faster |
+
+Since 2026-12-25 the compiler fuses a MUL into the ADD that alone reads it
+(SPEC 7.9), so Julia's loop has two MADs and marble's noise one. Measured
+the same day (`docs/performance.md`, "fast's MAD from the compiler"): the
+fragment program's instructions in fast against accurate did not move
+(callgrind, 512x512: Julia 0.99 before, 1.01 after; marble 0.88 both),
+because fusing saves accurate about as much as fast; fast is still not
+1.5x faster than accurate on Julia or marble.
 
 ## Folded, host-computed and run-time values
 

@@ -25,7 +25,7 @@
 // lane and component, against that formula evaluated here in the mode's
 // arithmetic (binary64 rounded once in reference, binary32 in accurate,
 // binary32 with MAD fused in fast, binary32 between binary16 loads and
-// stores in half). Scalar and dot results must be the same bits in every
+// stores in half, where MAD's product is rounded to binary16 too). Scalar and dot results must be the same bits in every
 // component. The test fails when a measured error exceeds the row's bound.
 // With SH_OPCODE_TABLE=path it writes the rows as tab-separated values (op,
 // mode, domain, worst, input, bound, samples); scripts/gen-precision-doc.sh
@@ -326,6 +326,11 @@ float formula_in_mode(const std::string& op, const Sample& in, int k, Precision 
   }
   // fast: MAD fused, one rounding (SPEC 7.2).
   if (op == "MAD" && mode == Precision::Fast) return std::fma(in.a[size_t(k)], in.b[size_t(k)], in.c[size_t(k)]);
+  // half: MAD's product rounded to binary16 as a MUL's result is stored (SPEC 7.2).
+  if (op == "MAD" && mode == Precision::Half) {
+    const float p = formats::math::round_to_half(in.a[size_t(k)] * in.b[size_t(k)]);
+    return formats::math::round_to_half(p + in.c[size_t(k)]);
+  }
   const float r = formula<float>(op, in, k);
   if (mode == Precision::Half) return formats::math::round_to_half(r);
   return r;
@@ -448,7 +453,8 @@ std::vector<Row> rows() {
   const char* any3dh = "\\|x\\|,\\|y\\|,\\|z\\| in [2^-6, 2^6), ULP of the terms' sum";
   both("ADD", any, Metric::Ulp, 0.5, 0.501, any2, anyh, any2h);
   both("MUL", any, Metric::Ulp, 0.5, 0.501, any2, anyh, any2h);
-  both("MAD", any3d, Metric::UlpSum, 1.01, 0.51, any3, any3dh, any3h);
+  // half: two binary16 roundings, the product's (as MUL stores it) and the sum's (SPEC 7.2).
+  both("MAD", any3d, Metric::UlpSum, 1.01, 1.01, any3, any3dh, any3h);
   v[v.size() - 2].bound = 0.5;  // fast: fused, one correctly rounded operation (SPEC 7.2)
   both("DP2", any3d, Metric::UlpSum, 1.5, 0.51, any3, any3dh, any3h);
   both("DP3", any3d, Metric::UlpSum, 2.5, 0.51, any3, any3dh, any3h);
