@@ -48,7 +48,8 @@ struct Add {
 struct Mul {
   template <class T> T operator()(T x, T y) const { return x * y; }
 };
-// Not fused: the product is rounded before the add.
+// Not fused (reference, accurate): the product is rounded to the working
+// precision before the add.
 struct Mad {
   template <class T> T operator()(T x, T y, T z) const {
     const T p = x * y;
