@@ -1,9 +1,12 @@
-// bench_sampler [RUNS [FILTER]]: texture lookups per second of the specialized
+// bench_sampler [RUNS [FILTER [MODE]]]: texture lookups per second of the specialized
 // sampler (plan_sampler, libsmash/src/texture/sample.cpp) and of the
 // reference sampler it replaced (sample_reference), measured in the same
 // run, for the samplers the scenes use and a few others. Each lookup is a
 // batch of 64 lanes of one 8x8 pixel block, with the quad derivatives a
 // fragment lookup has. FILTER: only the lookups whose name contains it.
+// MODE: the precision mode of the lookups (accurate unless given), which
+// chooses the LOD rule (SPEC 7.6); the last column is the specialized
+// sampler in reference mode (the exact LOD rule), measured in the same run.
 // A benchmark, not a test: it asserts nothing.
 #include <algorithm>
 #include <chrono>
@@ -57,9 +60,10 @@ struct Lookups {
       }
     }
   }
-  smash::LookupArgs args(uint32_t b) {
+  smash::LookupArgs args(uint32_t b, smash::Precision mode) {
     smash::LookupArgs a;
     a.lanes = kLanes;
+    a.precision = mode;
     for (int c = 0; c < 4; ++c) {
       const int k = c < 3 ? c : 2;
       a.coord[c] = coord[k].data() + size_t(b) * kLanes;
@@ -72,12 +76,13 @@ struct Lookups {
 };
 
 // Million lookups (lanes) per second: the best of `runs` passes over every batch.
-double mlookups_per_s(int runs, Lookups& in, const std::function<void(const smash::LookupArgs&)>& sample) {
+double mlookups_per_s(int runs, Lookups& in, smash::Precision mode,
+                      const std::function<void(const smash::LookupArgs&)>& sample) {
   double best = 1e30;
   for (int r = 0; r < runs; ++r) {
     const auto t0 = std::chrono::steady_clock::now();
     for (int rep = 0; rep < 4; ++rep)
-      for (uint32_t b = 0; b < kBatches; ++b) sample(in.args(b));
+      for (uint32_t b = 0; b < kBatches; ++b) sample(in.args(b, mode));
     best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
   return 4.0 * kBatches * kLanes / best / 1e6;
@@ -101,7 +106,13 @@ Texture make_texture(TextureTarget target, TexelFormat format, uint32_t channels
 int main(int argc, char** argv) {
   const int runs = argc > 1 ? std::max(1, std::atoi(argv[1])) : 7;
   const std::string filter = argc > 2 ? argv[2] : "";
-  std::printf("bench_sampler: %d runs, CPU %s, load average %s\n", runs, bench::cpu_model().c_str(),
+  const auto mode = smash::precision_from_name(argc > 3 ? argv[3] : "accurate");
+  if (!mode) {
+    std::fprintf(stderr, "bench_sampler: MODE must be reference, accurate, fast or half, not '%s'\n", argv[3]);
+    return 2;
+  }
+  std::printf("bench_sampler: %d runs, mode %s, CPU %s, load average %s\n", runs,
+              std::string(smash::precision_name(*mode)).c_str(), bench::cpu_model().c_str(),
               bench::load_average().c_str());
   struct Case {
     const char* name;
@@ -127,7 +138,8 @@ int main(int argc, char** argv) {
        MipFilter::Linear, Wrap::Repeat},
   };
   Lookups in;
-  std::printf("%-46s %14s %14s %8s\n", "lookup", "reference M/s", "planned M/s", "ratio");
+  std::printf("%-46s %14s %14s %8s %18s\n", "lookup", "reference M/s", "planned M/s", "ratio",
+              "planned exact M/s");
   for (const Case& c : cases) {
     if (std::string(c.name).find(filter) == std::string::npos) continue;
     Texture t = make_texture(c.target, c.format, c.channels, c.size);
@@ -136,9 +148,12 @@ int main(int argc, char** argv) {
     s.mip = c.mip;
     s.wrap = {c.wrap, c.wrap, c.wrap};
     const smash::SamplePlan plan = smash::plan_sampler(*t.data, s);
-    const double ref = mlookups_per_s(runs, in, [&](const smash::LookupArgs& a) { smash::sample_reference(*t.data, s, a); });
-    const double fast = mlookups_per_s(runs, in, [&](const smash::LookupArgs& a) { smash::sample_planned(*t.data, plan, a); });
-    std::printf("%-46s %14.1f %14.1f %7.2fx\n", c.name, ref, fast, fast / ref);
+    const auto planned = [&](const smash::LookupArgs& a) { smash::sample_planned(*t.data, plan, a); };
+    const double ref =
+        mlookups_per_s(runs, in, *mode, [&](const smash::LookupArgs& a) { smash::sample_reference(*t.data, s, a); });
+    const double fast = mlookups_per_s(runs, in, *mode, planned);
+    const double exact = mlookups_per_s(runs, in, smash::Precision::Reference, planned);
+    std::printf("%-46s %14.1f %14.1f %7.2fx %18.1f\n", c.name, ref, fast, fast / ref, exact);
   }
   return 0;
 }

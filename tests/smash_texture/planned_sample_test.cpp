@@ -5,7 +5,10 @@
 // float formats), samplers of every filter, MIP filter and per-axis wrap,
 // and coordinates, derivatives, biases, active masks and batch lengths that
 // reach its exact fallbacks (coordinates below 2^-15, levels of detail at a
-// step of the level pick or of the blend weight's rounding).
+// step of the level pick or of the blend weight's rounding), in every
+// precision mode (the mode chooses the LOD rule, SPEC 7.6). The tests of
+// the exact LOD's slack and fallback and of LodMemo concern the exact rule
+// (reference mode): the binary32 rule (lod.h) has neither.
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -23,8 +26,14 @@ using namespace smash_texture_test;
 using formats::TextureTarget;
 using smash::Filter;
 using smash::MipFilter;
+using smash::Precision;
 using smash::TexelFormat;
 using smash::Wrap;
+
+// The modes: reference's exact LOD rule and the binary32 rule of the
+// others (SPEC 7.6); the specialized sampler gives the reference sampler's
+// bits in each.
+constexpr Precision kModes[] = {Precision::Reference, Precision::Accurate, Precision::Fast, Precision::Half};
 
 float random_texel(std::mt19937& rng, TexelFormat f) {
   if (f == TexelFormat::F16 || f == TexelFormat::F32) {
@@ -95,21 +104,23 @@ TEST(TexturePlanned, MatchesTheReferenceSamplerBitForBit) {
     const bool derivs = round % 7 != 6, with_bias = round % 4 == 1, with_active = round % 2 == 0;
 
     const smash::SamplePlan plan = smash::plan_sampler(*t.data, s);
-    smash::sample_planned(*t.data, plan, planned.args(derivs, with_bias, with_active));
-    smash::sample_reference(*t.data, s, reference.args(derivs, with_bias, with_active));
-    for (uint32_t l = 0; l < lanes; ++l) {
-      for (int c = 0; c < 4; ++c) {
-        ASSERT_EQ(std::bit_cast<uint32_t>(planned.out[c][l]), std::bit_cast<uint32_t>(reference.out[c][l]))
-            << "round " << round << " lane " << l << " channel " << c << ": coordinate (" << planned.coord[0][l]
-            << ", " << planned.coord[1][l] << ", " << planned.coord[2][l] << "), target "
-            << formats::texture_target_name(target) << ", " << t.width() << "x" << t.height() << "x" << t.depth()
-            << "x" << t.channels() << ", format " << static_cast<int>(format) << ", mip "
-            << static_cast<int>(s.mip);
+    for (Precision mode : kModes) {
+      smash::sample_planned(*t.data, plan, planned.args(derivs, with_bias, with_active, mode));
+      smash::sample_reference(*t.data, s, reference.args(derivs, with_bias, with_active, mode));
+      for (uint32_t l = 0; l < lanes; ++l) {
+        for (int c = 0; c < 4; ++c) {
+          ASSERT_EQ(std::bit_cast<uint32_t>(planned.out[c][l]), std::bit_cast<uint32_t>(reference.out[c][l]))
+              << "round " << round << " lane " << l << " channel " << c << ": coordinate (" << planned.coord[0][l]
+              << ", " << planned.coord[1][l] << ", " << planned.coord[2][l] << "), target "
+              << formats::texture_target_name(target) << ", " << t.width() << "x" << t.height() << "x"
+              << t.depth() << "x" << t.channels() << ", format " << static_cast<int>(format) << ", mip "
+              << static_cast<int>(s.mip) << ", mode " << smash::precision_name(mode);
+        }
       }
+      compared += lanes;
     }
-    compared += lanes;
   }
-  EXPECT_GT(compared, 30000u);
+  EXPECT_GT(compared, 4 * 30000u);
 }
 
 // Levels of detail at a step of the level pick, where the specialized
@@ -259,13 +270,16 @@ TEST(TexturePlanned, CubeMapsMatchTheReferenceAtFaceEdges) {
       }
       reference.coord = planned.coord, reference.ddx = planned.ddx, reference.ddy = planned.ddy;
       const bool derivs = round % 4 != 3;
-      smash::sample_planned(*t.data, smash::plan_sampler(*t.data, s), planned.args(derivs, false));
-      smash::sample_reference(*t.data, s, reference.args(derivs, false));
-      for (uint32_t l = 0; l < 64; ++l)
-        for (int c = 0; c < 4; ++c)
-          ASSERT_EQ(std::bit_cast<uint32_t>(planned.out[c][l]), std::bit_cast<uint32_t>(reference.out[c][l]))
-              << "round " << round << " lane " << l << " channel " << c << ": direction (" << planned.coord[0][l]
-              << ", " << planned.coord[1][l] << ", " << planned.coord[2][l] << ")";
+      for (Precision mode : kModes) {
+        smash::sample_planned(*t.data, smash::plan_sampler(*t.data, s), planned.args(derivs, false, false, mode));
+        smash::sample_reference(*t.data, s, reference.args(derivs, false, false, mode));
+        for (uint32_t l = 0; l < 64; ++l)
+          for (int c = 0; c < 4; ++c)
+            ASSERT_EQ(std::bit_cast<uint32_t>(planned.out[c][l]), std::bit_cast<uint32_t>(reference.out[c][l]))
+                << "round " << round << " lane " << l << " channel " << c << ": direction (" << planned.coord[0][l]
+                << ", " << planned.coord[1][l] << ", " << planned.coord[2][l] << "), mode "
+                << smash::precision_name(mode);
+      }
     }
   }
 }
@@ -287,16 +301,18 @@ TEST(TexturePlanned, TextureSampleAndBindingsUseIt) {
   bound.coord = reference.coord = direct.coord;
   bound.ddx = reference.ddx = direct.ddx;
   bound.ddy = reference.ddy = direct.ddy;
-  t.sample(s, direct.args(true, false));
   smash::TextureBindings units;
   units.bind(3, t, s);
-  units.sample(3, TextureTarget::Tex2D, bound.args(true, false));
-  smash::sample_reference(*t.data, s, reference.args(true, false));
-  for (uint32_t l = 0; l < 64; ++l)
-    for (int c = 0; c < 4; ++c) {
-      EXPECT_EQ(std::bit_cast<uint32_t>(direct.out[c][l]), std::bit_cast<uint32_t>(reference.out[c][l])) << l;
-      EXPECT_EQ(std::bit_cast<uint32_t>(bound.out[c][l]), std::bit_cast<uint32_t>(reference.out[c][l])) << l;
-    }
+  for (Precision mode : kModes) {
+    t.sample(s, direct.args(true, false, false, mode));
+    units.sample(3, TextureTarget::Tex2D, bound.args(true, false, false, mode));
+    smash::sample_reference(*t.data, s, reference.args(true, false, false, mode));
+    for (uint32_t l = 0; l < 64; ++l)
+      for (int c = 0; c < 4; ++c) {
+        EXPECT_EQ(std::bit_cast<uint32_t>(direct.out[c][l]), std::bit_cast<uint32_t>(reference.out[c][l])) << l;
+        EXPECT_EQ(std::bit_cast<uint32_t>(bound.out[c][l]), std::bit_cast<uint32_t>(reference.out[c][l])) << l;
+      }
+  }
 }
 
 }  // namespace

@@ -64,8 +64,10 @@ TEST(TextureStaged, MatchesThePerLanePathBitForBit) {
     per_lane.bias = staged.bias, per_lane.active = staged.active;
     const bool derivs = round % 5 != 4, with_bias = round % 3 == 1, with_active = round % 2 == 0;
 
-    ASSERT_TRUE(smash::sample_staged(*t.data, s, staged.args(derivs, with_bias, with_active)));
-    smash::sample_per_lane(*t.data, s, per_lane.args(derivs, with_bias, with_active));
+    // The mode chooses the LOD rule (SPEC 7.6): the exact one, or binary32.
+    const auto mode = round % 2 == 0 ? smash::Precision::Reference : smash::Precision::Accurate;
+    ASSERT_TRUE(smash::sample_staged(*t.data, s, staged.args(derivs, with_bias, with_active, mode)));
+    smash::sample_per_lane(*t.data, s, per_lane.args(derivs, with_bias, with_active, mode));
     for (uint32_t l = 0; l < lanes; ++l) {
       for (int c = 0; c < 4; ++c) {
         ASSERT_EQ(bits(staged.out[c][l]), bits(per_lane.out[c][l]))

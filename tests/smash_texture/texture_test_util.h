@@ -36,9 +36,12 @@ struct Batch {
   std::vector<float> bias;
   std::vector<uint32_t> active;
 
-  LookupArgs args(bool derivs, bool with_bias, bool with_active = false) {
+  // precision: the draw's mode, which chooses the LOD rule (SPEC 7.6).
+  LookupArgs args(bool derivs, bool with_bias, bool with_active = false,
+                  smash::Precision precision = smash::Precision::Reference) {
     LookupArgs a;
     a.lanes = lanes;
+    a.precision = precision;
     for (int c = 0; c < 4; ++c) {
       a.coord[c] = coord[c].data();
       a.out[c] = out[c].data();

@@ -8,6 +8,7 @@
 #include <cstdint>
 
 #include "formats/isa.h"
+#include "smash/precision.h"
 
 namespace smash {
 
@@ -28,6 +29,11 @@ struct LookupArgs {
   const float* ddy[4] = {};
   bool explicit_derivatives = false;  // TXD
   const float* bias = nullptr;        // TXB: LOD bias per lane; else nullptr
+  // The draw's precision mode, which chooses the level-of-detail rule
+  // (SPEC 7.6): the exact rule in double for reference, the binary32 rule
+  // for accurate, fast and half. The shader units set it; a lookup made
+  // outside a draw (Texture::sample) takes the exact rule unless told.
+  Precision precision = Precision::Reference;
   // Lanes whose result is used (nonzero); other lanes may be left untouched.
   const uint32_t* active = nullptr;
   // Results: four components per lane (missing channels are (0, 0, 0, 1)).

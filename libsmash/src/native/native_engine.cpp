@@ -290,6 +290,7 @@ std::shared_ptr<Library> load_object(const fs::path& path, bool from_cache, std:
 
 struct SampleContext {
   TextureUnits* textures = nullptr;
+  Precision precision = Precision::Accurate;  // the level's mode: its lookups' LOD rule (SPEC 7.6)
   std::exception_ptr error;
 };
 
@@ -301,6 +302,7 @@ int sample_trampoline(void* context, uint32_t unit, uint32_t target, const smash
     a.explicit_derivatives = l->explicit_derivatives != 0;
     a.bias = l->bias;
     a.active = l->active;
+    a.precision = c->precision;
     for (int k = 0; k < 4; ++k) {
       a.coord[k] = l->coord[k];
       a.ddx[k] = l->ddx[k];
@@ -332,7 +334,7 @@ class NativeWorker final : public LevelWorker {
     for (size_t k = 0; k < shape().constants; ++k)
       for (int c = 0; c < 4; ++c) constants_[4 * k + size_t(c)] = constants[k][size_t(c)];
     b.killed.assign(b.count, 0);
-    SampleContext sc{textures, nullptr};
+    SampleContext sc{textures, shape().precision, nullptr};
     smash_native_run run{};
     run.inputs = b.inputs.data();
     run.outputs = b.outputs.data();

@@ -44,12 +44,16 @@
 //   rho = max(|(du/dx, dv/dx, dw/dx)|, |(du/dy, dv/dy, dw/dy)|) in texels of
 //   level 0 (the GL spec's exact form, not its approximation), for cube maps
 //   from the derivatives of the face coordinates s, t (quotient rule, GL 4.6
-//   section 8.13.4), lambda = log2(rho) + bias (bias: args.bias, TXB). The
-//   reference takes log2 from <cmath>: it only chooses levels and blend
-//   weights, and every host's log2 is exact at the powers of two that tests
-//   and typical renders hit; the specialized sampler computes it without
-//   libm and picks the same levels and weights (below). Without derivatives
-//   (vertex level): lambda = bias (0 without TXB).
+//   section 8.13.4), lambda = log2(rho) + bias (bias: args.bias, TXB). Two
+//   rules (SPEC 7.6), chosen by the draw's mode (args.precision): reference
+//   takes the exact rule, in double with log2 from <cmath> (lod_rho,
+//   lod_lambda: it only chooses levels and blend weights, and every host's
+//   log2 is exact at the powers of two that tests and typical renders hit;
+//   the specialized sampler computes it without libm and picks the same
+//   levels and weights, below); accurate, fast and half take the binary32
+//   rule of lod.h (rho squared and lambda in float, the fast mode's log2,
+//   the level picks in float), which both samplers share. Without
+//   derivatives (vertex level): lambda = bias (0 without TXB).
 //   NaN lambda reads as 0; a NaN in either derivative makes lambda NaN.
 //   lambda <= 0: magnification, the mag filter on level 0.
 //   lambda > 0: minification, the min filter; mip None: level 0; mip Nearest:
@@ -86,6 +90,7 @@
 #endif
 
 #include "formats/semantics/math.h"
+#include "texture/lod.h"
 #include "texture/taps.h"
 #include "texture/texture_data.h"
 
@@ -224,6 +229,21 @@ template <int MaxDims = 3>
   return lambda;
 }
 
+// The binary32 rule's lambda (lod.h) of the reference sampler's lanes,
+// from the derivatives dd as the exact rule takes them (nullptr: none):
+// floats widened, exactly, except a cube map's face derivatives, which the
+// rule rounds to binary32 here.
+template <int MaxDims = 3>
+[[gnu::always_inline]] inline float binary32_lambda(float bias, const double (*dd)[3], const double* size, int dims) {
+  if (!dd) return lod32::lambda(bias);
+  float dd32[2][3] = {}, size32[3] = {};
+  for (int c = 0; c < dims && c < MaxDims; ++c) {
+    size32[c] = static_cast<float>(size[c]);
+    for (int k = 0; k < 2; ++k) dd32[k][c] = static_cast<float>(dd[k][c]);
+  }
+  return lod32::lambda(bias, lod32::rho2<MaxDims>(dd32, size32, dims));
+}
+
 // The level(s) a lane of LOD lambda reads (header comment, LOD).
 struct LevelPick {
   uint32_t level = 0;     // the level read (mip Linear: the finer of two)
@@ -232,22 +252,34 @@ struct LevelPick {
 };
 
 // `last` is the last level of the chain; the chain must be built when
-// lambda > 0 and the sampler has a MIP filter.
-[[gnu::always_inline]] inline LevelPick pick_levels(double lambda, MipFilter mip, uint32_t last) {
+// lambda > 0 and the sampler has a MIP filter. Real: double for the exact
+// rule (reference), float for the binary32 rule (lod.h); lambda is not NaN.
+template <class Real>
+[[gnu::always_inline]] inline LevelPick pick_levels(Real lambda, MipFilter mip, uint32_t last) {
   LevelPick p;
-  if (lambda <= 0.0) return p;
+  if (lambda <= Real(0)) return p;
   p.minified = true;
   if (mip == MipFilter::None) return p;
-  const double lam = std::min(lambda, static_cast<double>(last) + 1.0);  // bounded before int conversion
+  const Real lam = std::min(lambda, static_cast<Real>(last) + Real(1));  // bounded before int conversion
   if (mip == MipFilter::Nearest) {
-    const uint32_t d = lam <= 0.5 ? 0u : static_cast<uint32_t>(std::ceil(lam + 0.5)) - 1u;
+    // ceil(lam + 1/2) - 1 for lam > 1/2, by the truncation (floor here:
+    // 1 < t <= last + 3/2): t's integer part, less 1 where t is an
+    // integer. In float, t = lam + 1/2 is exact for lam < 15.5, and a
+    // larger lam reads the last level (a chain has at most 15) either way.
+    uint32_t d = 0;
+    if (lam > Real(0.5)) {
+      const Real t = lam + Real(0.5);
+      const auto i = static_cast<uint32_t>(t);
+      d = static_cast<Real>(i) == t ? i - 1u : i;
+    }
     p.level = std::min(d, last);
-  } else if (lam >= static_cast<double>(last)) {
+  } else if (lam >= static_cast<Real>(last)) {
     p.level = last;
   } else {
-    // 0 < lam < last < 32: the conversion truncates, which is floor here.
+    // 0 < lam < last < 32: the conversion truncates, which is floor here,
+    // and lam - level is exact (in float too: the fraction of a float).
     p.level = static_cast<uint32_t>(lam);
-    p.blend = static_cast<float>(lam - static_cast<double>(p.level));
+    p.blend = static_cast<float>(lam - static_cast<Real>(p.level));
   }
   return p;
 }
@@ -271,6 +303,7 @@ void sample_per_lane_impl(Texture::Data& data, const Sampler& smp, const LookupA
                           static_cast<double>(data.base.depth)};
   const uint32_t channels = data.channels;
   const bool use_lod = have_derivs && lod_matters(smp);
+  const bool exact_lod = args.precision == Precision::Reference;
   bool mips_ready = false;
   uint32_t last = 0;
 
@@ -287,14 +320,17 @@ void sample_per_lane_impl(Texture::Data& data, const Sampler& smp, const LookupA
       for (int c = 0; c < dims; ++c) dd[0][c] = args.ddx[c][l], dd[1][c] = args.ddy[c][l];
     }
 
-    const double lambda =
-        lod_lambda(args.bias ? static_cast<double>(args.bias[l]) : 0.0, use_lod ? dd : nullptr, size, dims);
+    const float bias = args.bias ? args.bias[l] : 0.0f;
+    // lambda by the mode's rule (SPEC 7.6); a binary32 lambda widens exactly.
+    const double lambda = exact_lod ? lod_lambda(static_cast<double>(bias), use_lod ? dd : nullptr, size, dims)
+                                    : static_cast<double>(binary32_lambda(bias, use_lod ? dd : nullptr, size, dims));
     if (lambda > 0.0 && smp.mip != MipFilter::None && !mips_ready) {  // once per call
       data.ensure_mips();
       mips_ready = true;
       last = data.built_levels() - 1;
     }
-    const LevelPick pick = pick_levels(lambda, smp.mip, last);
+    const LevelPick pick = exact_lod ? pick_levels(lambda, smp.mip, last)
+                                     : pick_levels(static_cast<float>(lambda), smp.mip, last);
     const Filter filter = pick.minified ? smp.min : smp.mag;
     float acc[4] = {0.0f, 0.0f, 0.0f, 0.0f};
     lookup_level<F>(data.level(pick.level), channels, dims, st, wrap, filter, face, acc);
@@ -322,7 +358,8 @@ void sample_per_lane_impl(Texture::Data& data, const Sampler& smp, const LookupA
 // coordinates (0 < |x| < 2^-15) the reference's roundings of its doubles
 // reproduced in integers; no double for any coordinate.
 //
-// log2 without libm. lambda = bias + log2(rho) comes from the exponent of
+// log2 without libm, for the exact rule (reference mode; the binary32
+// rule's lambda, below, is its own). lambda = bias + log2(rho) comes from the exponent of
 // rho, a table and a series for the log2 of its significand: within a slack
 // of 2^-43 + 2^-48 |lambda| of the reference's lambda (both are within a few
 // ulps of bias + the exact log2: libm's log2 is within an ulp). The levels
@@ -333,16 +370,14 @@ void sample_per_lane_impl(Texture::Data& data, const Sampler& smp, const LookupA
 // lane takes the reference's lod_lambda. A power of two rho has an exact
 // log2 (its integer exponent) and no slack.
 //
-// What stays double, and why. rho is the rule's double arithmetic (the
-// products of derivatives and sizes are exact, their squares and sum and the
-// square root round), and the blend weight float(lambda - level) carries
-// lambda's bits down to the float's last place (a weight just above 0 has
-// its last place far below 2^-24), so the LOD needs lambda's double bits:
-// rho in double is the rule itself, and the table log2 must be within about
-// 2^-43 of libm's for the check above to decide nearly every lane (a float
-// log2, within 2^-20, would leave most lanes undecided). libm's log2 is not
-// correctly rounded, so no exact method other than that check gives its
-// bits: lanes the check cannot decide call it.
+// The exact rule stays double (reference mode): rho is its double
+// arithmetic, and the blend weight float(lambda - level) carries lambda's
+// bits down to the float's last place, so the check above needs a log2
+// within about 2^-43 of libm's. Accurate, fast and half take the binary32
+// rule instead (lod.h, SPEC 7.6: its own bits, within a stated bound of the
+// exact rule's lambda): planned_levels_binary32 computes the lambda of
+// every lane of a block in one loop of float operations without branches
+// (vector code), no double, no libm, no slack, no fallback, no memo.
 
 
 // log2(rho) for a positive normal finite rho: rho = m 2^e with m in [1, 2),
@@ -596,15 +631,17 @@ void sample_staged_block(Texture::Data& data, const Sampler& smp, const LookupAr
   for (int c = 0; c < Dims; ++c) have_derivs = have_derivs && args.ddx[c] && args.ddy[c];
   const bool use_lod = have_derivs && smp.mip != MipFilter::None;  // min == mag
   const double size[3] = {static_cast<double>(data.base.width), static_cast<double>(data.base.height), 1.0};
-  double lambda[kStageLanes];
+  const bool exact_lod = args.precision == Precision::Reference;
+  double lambda[kStageLanes];  // by the mode's rule (SPEC 7.6); a binary32 lambda widens exactly
   for (uint32_t k = 0; k < n; ++k) {
     const uint32_t l = begin + lane[k];
     double dd[2][3] = {};
     if (use_lod) {
       for (int c = 0; c < Dims; ++c) dd[0][c] = args.ddx[c][l], dd[1][c] = args.ddy[c][l];
     }
-    const double bias = args.bias ? static_cast<double>(args.bias[l]) : 0.0;
-    lambda[k] = lod_lambda<Dims>(bias, use_lod ? dd : nullptr, size, Dims);
+    const float bias = args.bias ? args.bias[l] : 0.0f;
+    lambda[k] = exact_lod ? lod_lambda<Dims>(static_cast<double>(bias), use_lod ? dd : nullptr, size, Dims)
+                          : static_cast<double>(binary32_lambda<Dims>(bias, use_lod ? dd : nullptr, size, Dims));
   }
   uint32_t last = 0;
   if (smp.mip != MipFilter::None) {
@@ -625,7 +662,8 @@ void sample_staged_block(Texture::Data& data, const Sampler& smp, const LookupAr
   uint32_t blended[kStageLanes];  // the active lanes that read two levels
   uint32_t nb = 0;
   for (uint32_t k = 0; k < n; ++k) {
-    const LevelPick p = pick_levels(lambda[k], smp.mip, last);
+    const LevelPick p = exact_lod ? pick_levels(lambda[k], smp.mip, last)
+                                  : pick_levels(static_cast<float>(lambda[k]), smp.mip, last);
     const uint32_t l = lane[k];
     level[l] = level2[l] = p.level;
     blend[l] = p.blend;
@@ -745,17 +783,24 @@ struct LodMemo {
 // builds the MIP chain where one may minify, and takes `exact(k)`, the
 // reference's lambda of lane k, where verified_pick needs it. A lane k with
 // same[k] != k takes that lane's picks (LodMemo).
-template <MipFilter Mip, class Exact>
-[[gnu::always_inline]] inline void pick_block_levels(Texture::Data& data, SampleBlock& b, const Lambda* lam,
-                                                     const uint32_t* same, Exact exact) {
-  bool minifies = false;
-  for (uint32_t k = 0; k < b.n; ++k) minifies = minifies || lam[k].value + lam[k].slack > 0.0;
+// The block's view of the MIP chain (b.last, b.views), built first where a
+// lane of the block may minify (`minifies`) with a MIP filter.
+template <MipFilter Mip>
+[[gnu::always_inline]] inline void block_chain(Texture::Data& data, SampleBlock& b, bool minifies) {
   b.last = 0;
   if (Mip != MipFilter::None && minifies) {
     data.ensure_mips();
     b.last = data.built_levels() - 1;
   }
   for (uint32_t k = 0; k <= b.last; ++k) b.views[k] = &data.level(k);
+}
+
+template <MipFilter Mip, class Exact>
+[[gnu::always_inline]] inline void pick_block_levels(Texture::Data& data, SampleBlock& b, const Lambda* lam,
+                                                     const uint32_t* same, Exact exact) {
+  bool minifies = false;
+  for (uint32_t k = 0; k < b.n; ++k) minifies = minifies || lam[k].value + lam[k].slack > 0.0;
+  block_chain<Mip>(data, b, minifies);
   b.nb = 0;
   for (uint32_t k = 0; k < b.n; ++k) {
     const uint32_t m = same[k];
@@ -840,6 +885,80 @@ void cube_levels(Texture::Data& data, const SamplePlan& plan, SampleBlock& b) {
     face_of(k, dd);
     return lod_lambda<2>(args.bias ? static_cast<double>(args.bias[b.begin + b.lane[k]]) : 0.0, dd, size, 2);
   });
+}
+
+// The binary32 rule (lod.h): the levels of the block's lanes from their
+// binary32 lambdas lam[k] (k: the active lanes), no slack, no fallback.
+template <MipFilter Mip>
+[[gnu::always_inline]] inline void pick_block_levels(Texture::Data& data, SampleBlock& b, const float* lam) {
+  bool minifies = false;
+  for (uint32_t k = 0; k < b.n; ++k) minifies = minifies || lam[k] > 0.0f;
+  block_chain<Mip>(data, b, minifies);
+  b.nb = 0;
+  for (uint32_t k = 0; k < b.n; ++k) {
+    const LevelPick p = pick_levels(lam[k], Mip, b.last);
+    b.level[k] = p.level, b.blend[k] = p.blend, b.minified[k] = p.minified;
+    if (p.blend != 0.0f) b.blended[b.nb++] = k;
+  }
+}
+
+// The binary32 lambda of every lane of the block from b.begin, active or
+// not (a lane's arrays hold args.lanes values; an inactive lane's lambda is
+// computed and not used): one loop without branches over contiguous
+// lanes, vector code.
+template <int Dims, bool kBias>
+[[gnu::always_inline]] inline void block_lambdas_binary32(const LookupArgs& args, uint32_t begin, uint32_t count,
+                                                          const float* size, float* lambda) {
+  for (uint32_t o = 0; o < count; ++o) {
+    const uint32_t l = begin + o;
+    float dd[2][3] = {};
+    for (int c = 0; c < Dims; ++c) dd[0][c] = args.ddx[c][l], dd[1][c] = args.ddy[c][l];
+    lambda[o] = lod32::lambda(kBias ? args.bias[l] : 0.0f, lod32::rho2<Dims>(dd, size, Dims));
+  }
+}
+
+template <int Dims, MipFilter Mip>
+void planned_levels_binary32(Texture::Data& data, const SamplePlan& plan, SampleBlock& b) {
+  const LookupArgs& args = *b.args;
+  bool have_derivs = true;
+  for (int c = 0; c < Dims; ++c) have_derivs = have_derivs && args.ddx[c] && args.ddy[c];
+  float lam[kStageLanes];
+  if (have_derivs && lod_matters(plan.sampler)) {
+    const float size[3] = {static_cast<float>(data.base.width), static_cast<float>(data.base.height),
+                           static_cast<float>(data.base.depth)};
+    float lambda[kStageLanes];  // by lane offset
+    const uint32_t count = std::min(kStageLanes, args.lanes - b.begin);
+    if (args.bias) {
+      block_lambdas_binary32<Dims, true>(args, b.begin, count, size, lambda);
+    } else {
+      block_lambdas_binary32<Dims, false>(args, b.begin, count, size, lambda);
+    }
+    for (uint32_t k = 0; k < b.n; ++k) lam[k] = lambda[b.lane[k]];
+  } else {
+    for (uint32_t k = 0; k < b.n; ++k) lam[k] = lod32::lambda(args.bias ? args.bias[b.begin + b.lane[k]] : 0.0f);
+  }
+  pick_block_levels<Mip>(data, b, lam);
+}
+
+// Cube maps by the binary32 rule: the face and its coordinates' derivatives
+// as cube_levels takes them, then binary32_lambda (the reference's too).
+template <MipFilter Mip>
+void cube_levels_binary32(Texture::Data& data, const SamplePlan& plan, SampleBlock& b) {
+  const LookupArgs& args = *b.args;
+  bool have_derivs = true;
+  for (int c = 0; c < 3; ++c) have_derivs = have_derivs && args.ddx[c] && args.ddy[c];
+  const bool use_lod = have_derivs && lod_matters(plan.sampler);
+  const double size[3] = {static_cast<double>(data.base.width), static_cast<double>(data.base.height),
+                          static_cast<double>(data.base.depth)};
+  float lam[kStageLanes];
+  for (uint32_t k = 0; k < b.n; ++k) {
+    const uint32_t o = b.lane[k];
+    double dd[2][3];
+    const CubeFace cf = lane_face(args, b.begin + o, have_derivs, dd);
+    b.face[o] = cf.face, b.face_st[0][o] = cf.s, b.face_st[1][o] = cf.t;
+    lam[k] = binary32_lambda<2>(args.bias ? args.bias[b.begin + o] : 0.0f, use_lod ? dd : nullptr, size, 2);
+  }
+  pick_block_levels<Mip>(data, b, lam);
 }
 
 // The face axis of a cube map's lookup: slice b.face, weight 0 on the second.
@@ -936,7 +1055,7 @@ void planned_run(Texture::Data& data, const SamplePlan& plan, const LookupArgs& 
   b.args = &args;
   for (uint32_t begin = 0; begin < args.lanes; begin += kStageLanes) {
     if (!active_lanes(b, args, begin)) continue;
-    plan.levels(data, plan, b);
+    plan.levels[lod_rule(args.precision)](data, plan, b);
     filter_block<Dims, C>(plan, b, args, begin);
   }
 }
@@ -952,7 +1071,7 @@ void planned_cube(Texture::Data& data, const SamplePlan& plan, const LookupArgs&
   for (uint32_t begin = 0; begin < args.lanes; begin += kStageLanes) {
     b.args = &args;
     if (!active_lanes(b, args, begin)) continue;
-    plan.levels(data, plan, b);
+    plan.levels[lod_rule(args.precision)](data, plan, b);
     b.args = &faces, b.begin = 0;
     filter_block<3, C>(plan, b, args, begin);
   }
@@ -1035,7 +1154,7 @@ void planned_linear_u8(Texture::Data& data, const SamplePlan& plan, const Lookup
       std::fill(b.level, b.level + b.n, 0u);
       std::fill(b.blend, b.blend + b.n, 0.0f);
     } else {
-      plan.levels(data, plan, b);
+      plan.levels[lod_rule(args.precision)](data, plan, b);
     }
     for (uint32_t k = 0; k < b.n; ++k) {
       const uint32_t l = begin + b.lane[k];
@@ -1093,9 +1212,18 @@ auto taps_for(Wrap w, Filter mag, Filter min) -> void (*)(SampleBlock&, int, boo
 template <int Dims>
 void plan_dims(SamplePlan& p, TexelFormat format, uint32_t channels) {
   switch (p.sampler.mip) {
-    case MipFilter::None: p.levels = planned_levels<Dims, MipFilter::None>; break;
-    case MipFilter::Nearest: p.levels = planned_levels<Dims, MipFilter::Nearest>; break;
-    case MipFilter::Linear: p.levels = planned_levels<Dims, MipFilter::Linear>; break;
+    case MipFilter::None:
+      p.levels[0] = planned_levels<Dims, MipFilter::None>;
+      p.levels[1] = planned_levels_binary32<Dims, MipFilter::None>;
+      break;
+    case MipFilter::Nearest:
+      p.levels[0] = planned_levels<Dims, MipFilter::Nearest>;
+      p.levels[1] = planned_levels_binary32<Dims, MipFilter::Nearest>;
+      break;
+    case MipFilter::Linear:
+      p.levels[0] = planned_levels<Dims, MipFilter::Linear>;
+      p.levels[1] = planned_levels_binary32<Dims, MipFilter::Linear>;
+      break;
   }
   const auto with_channels = [&]<TexelFormat F>() {
     switch (channels) {
@@ -1129,9 +1257,15 @@ void plan_dims(SamplePlan& p, TexelFormat format, uint32_t channels) {
 // the slice of each lane's face.
 void plan_cube(SamplePlan& p, TexelFormat format, uint32_t channels) {
   switch (p.sampler.mip) {
-    case MipFilter::None: p.levels = cube_levels<MipFilter::None>; break;
-    case MipFilter::Nearest: p.levels = cube_levels<MipFilter::Nearest>; break;
-    case MipFilter::Linear: p.levels = cube_levels<MipFilter::Linear>; break;
+    case MipFilter::None:
+      p.levels[0] = cube_levels<MipFilter::None>, p.levels[1] = cube_levels_binary32<MipFilter::None>;
+      break;
+    case MipFilter::Nearest:
+      p.levels[0] = cube_levels<MipFilter::Nearest>, p.levels[1] = cube_levels_binary32<MipFilter::Nearest>;
+      break;
+    case MipFilter::Linear:
+      p.levels[0] = cube_levels<MipFilter::Linear>, p.levels[1] = cube_levels_binary32<MipFilter::Linear>;
+      break;
   }
   const auto with_channels = [&]<TexelFormat F>() {
     switch (channels) {

@@ -200,12 +200,16 @@ void sample_reference(Texture::Data& data, const Sampler& s, const LookupArgs& a
 // planned_sample_test.cpp). The stage functions work on a block of lanes
 // (SampleBlock, sample.cpp).
 struct SampleBlock;
+// The index of SamplePlan::levels for a lookup's mode.
+inline int lod_rule(Precision p) { return p == Precision::Reference ? 0 : 1; }
 struct SamplePlan {
   Sampler sampler;
   // Runs one lookup of `args.lanes` lanes.
   void (*run)(Texture::Data& data, const SamplePlan& plan, const LookupArgs& args) = nullptr;
-  // Each lane's level of detail and the level(s) it reads.
-  void (*levels)(Texture::Data& data, const SamplePlan& plan, SampleBlock& b) = nullptr;
+  // Each lane's level of detail and the level(s) it reads, by the rule of
+  // the lookup's mode (SPEC 7.6; lod_rule): [0] reference's exact rule,
+  // [1] the binary32 rule of accurate, fast and half (lod.h).
+  void (*levels[2])(Texture::Data& data, const SamplePlan& plan, SampleBlock& b) = {nullptr, nullptr};
   // The taps of axis `axis` (0..2) for the block's lanes at their first
   // level (second == false) or at the second level of the lanes that blend
   // two (second == true).

@@ -5,7 +5,10 @@
 // coordinate where the level of detail comes from the quad), TXB's bias.
 #pragma once
 
+#include <type_traits>
+
 #include "formats/isa.h"
+#include "formats/semantics/modes.h"
 #include "unit/chunk_state.h"
 
 namespace smash::interpreter {
@@ -27,6 +30,16 @@ struct LookupRows {
     }
   }
 };
+
+// The Precision of mode P, which a lookup passes on: the level-of-detail
+// rule depends on it (SPEC 7.6).
+template <class P> constexpr Precision precision_of() {
+  namespace modes = formats::modes;
+  if constexpr (std::is_same_v<P, modes::Reference>) return Precision::Reference;
+  if constexpr (std::is_same_v<P, modes::Fast>) return Precision::Fast;
+  if constexpr (std::is_same_v<P, modes::Half>) return Precision::Half;
+  return Precision::Accurate;
+}
 
 // The coordinate in float; kProjective: the first `dims` components
 // divided by component `dims`.
@@ -58,6 +71,7 @@ size_t lookup(ChunkState<P>& m, const BoundInstruction<P>& I, size_t pc) {
   LookupArgs args;
   args.lanes = W;
   args.active = m.mask.data();
+  args.precision = precision_of<P>();
   for (uint32_t c = 0; c < 4; ++c) {
     args.coord[c] = rows.coord[c];
     args.out[c] = rows.out[c];
