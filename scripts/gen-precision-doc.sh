@@ -141,6 +141,14 @@ Every accurate, fast and half result is the same bits on every host: plain
 IEEE binary32/binary64 arithmetic, no FMA contraction (`-ffp-contract=off`;
 fast's MAD is an explicit, correctly rounded fma), no libm. Reference uses the host's libm and may differ between libms.
 
+Texture lookups choose their level of detail by the mode (formats/SPEC.md
+7.6): reference by the exact rule in binary64 with the host's log2;
+accurate, fast and half by the binary32 rule (rho squared in binary32,
+lambda = bias + log2(rho^2) / 2 with fast's LG2, the MIP level and blend
+weight from that lambda), within 2^-20 (1 + |log2 rho|) + 2^-24 |lambda|
+of the exact rule's lambda for 2^-63 <= rho < 2^63 (measured by
+`tests/smash_texture/lod_binary32_test.cpp`: at most 0.19 of that bound).
+
 What fast buys (measured, not generated: `bench/bench_peers --runs 7
 --sizes 512 --threads 1 --no-softpipe`, 2026-12-24, 2-core VM at load
 average 15.5 to 16.5, so times are about 2.5 times a quiet machine's;

@@ -23,7 +23,7 @@ using smash::Precision;
 inline constexpr Precision kModes[] = {Precision::Reference, Precision::Accurate, Precision::Fast, Precision::Half};
 
 // Lookups answer with a mix of every argument of the lane, so a difference
-// in coordinates, derivatives, bias or activity shows in the outputs.
+// in coordinates, derivatives, bias, activity or mode shows in the outputs.
 class MixTextures : public smash::TextureUnits {
  public:
   uint64_t calls = 0;
@@ -36,6 +36,7 @@ class MixTextures : public smash::TextureUnits {
         if (a.ddx[c]) v += 3.0f * a.ddx[c][l] + 5.0f * a.ddy[c][l];
         if (a.bias) v += 7.0f * a.bias[l];
         if (a.explicit_derivatives) v = -v;
+        v += 11.0f * float(int(a.precision));  // the mode, which chooses the LOD rule (SPEC 7.6)
         // Canonical: which NaN a sum of two NaNs gives depends on operand
         // order, which differs between this loop's vector and scalar paths
         // (the engines call it with different lane counts).

@@ -302,6 +302,7 @@ TEST(Textures, TexPassesCoordinatesAndQuadDerivatives) {
     ASSERT_TRUE(c.has_derivatives);
     EXPECT_FALSE(c.explicit_derivatives);
     EXPECT_FALSE(c.has_bias);
+    EXPECT_EQ(c.precision, p);  // the mode chooses the LOD rule (SPEC 7.6)
     for (int l = 0; l < 4; ++l) {
       EXPECT_EQ(c.ddx[0][size_t(l)], 0.25f);
       EXPECT_EQ(c.ddx[1][size_t(l)], 0.0f);

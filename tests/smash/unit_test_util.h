@@ -83,6 +83,7 @@ class EchoTexture : public smash::TextureUnits {
     std::vector<float> bias;
     bool has_derivatives = false, explicit_derivatives = false, has_bias = false;
     std::vector<uint32_t> active;
+    smash::Precision precision = smash::Precision::Reference;  // the mode the lookup was made in
   };
   std::vector<Call> calls;
 
@@ -93,6 +94,7 @@ class EchoTexture : public smash::TextureUnits {
     c.has_derivatives = a.ddx[0] != nullptr;
     c.explicit_derivatives = a.explicit_derivatives;
     c.has_bias = a.bias != nullptr;
+    c.precision = a.precision;
     c.active.assign(a.active, a.active + a.lanes);
     for (int k = 0; k < 4; ++k) {
       c.coord[k].assign(a.coord[k], a.coord[k] + a.lanes);

@@ -30,7 +30,10 @@ using smash::Wrap;
 // level 0 sizes `size`.
 float lambda32(float bias, const float (&dx)[3], const float (&dy)[3], const float (&size)[3], int dims) {
   const float dd[2][3] = {{dx[0], dx[1], dx[2]}, {dy[0], dy[1], dy[2]}};
-  return smash::lod32::lambda(bias, smash::lod32::rho2(dd, size, dims));
+  const float rho2 = dims == 1   ? smash::lod32::rho2<1>(dd, size)
+                     : dims == 2 ? smash::lod32::rho2<2>(dd, size)
+                                 : smash::lod32::rho2<3>(dd, size);
+  return smash::lod32::lambda(bias, rho2);
 }
 
 // SPEC 7.6's exact rule, lambda = bias + log2(rho), rho the longer of the

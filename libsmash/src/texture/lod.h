@@ -24,21 +24,28 @@
 
 namespace smash::lod32 {
 
-// rho2 (above) from the derivatives dd[d/dx, d/dy][axis] of the `dims`
-// filtered coordinates and the sizes of level 0 on those axes.
-template <int MaxDims = 3>
-[[gnu::always_inline]] inline float rho2(const float (*dd)[3], const float* size, int dims) {
+// rho2 (above) from the derivatives dd[d/dx, d/dy][axis] of the Dims
+// filtered coordinates and the sizes of level 0 on those axes. Dims is a
+// constant so that the loops unroll: a loop of lanes over it is vector code.
+template <int Dims>
+[[gnu::always_inline]] inline float rho2(const float (&dd)[2][3], const float (&size)[3]) {
   float len2[2] = {0.0f, 0.0f};
+#pragma GCC unroll 2
   for (int k = 0; k < 2; ++k) {
-    for (int c = 0; c < dims && c < MaxDims; ++c) {
+#pragma GCC unroll 3
+    for (int c = 0; c < Dims; ++c) {
       const float v = dd[k][c] * size[c];
       len2[k] += v * v;
     }
   }
   // A NaN in either vector makes lambda NaN (read as 0, SPEC 7.6): the
-  // comparison alone would drop a NaN len2[1].
+  // comparison alone would drop a NaN len2[1]. Both comparisons are made
+  // whatever their values (a comparison made only on one arm would keep
+  // GCC from turning the choice into a vector blend).
   const float l0 = len2[0], l1 = len2[1];
-  return l1 != l1 ? l1 : (l0 < l1 ? l1 : l0);
+  const float longer = l0 < l1 ? l1 : l0;
+  const bool nan1 = l1 != l1;
+  return nan1 ? l1 : longer;
 }
 
 // lambda (above) from rho2 and the bias; a NaN lambda reads as 0.

@@ -241,7 +241,10 @@ template <int MaxDims = 3>
     size32[c] = static_cast<float>(size[c]);
     for (int k = 0; k < 2; ++k) dd32[k][c] = static_cast<float>(dd[k][c]);
   }
-  return lod32::lambda(bias, lod32::rho2<MaxDims>(dd32, size32, dims));
+  const float rho2 = dims == 1   ? lod32::rho2<1>(dd32, size32)
+                     : dims == 2 ? lod32::rho2<2>(dd32, size32)
+                                 : lod32::rho2<3>(dd32, size32);
+  return lod32::lambda(bias, rho2);
 }
 
 // The level(s) a lane of LOD lambda reads (header comment, LOD).
@@ -902,19 +905,44 @@ template <MipFilter Mip>
   }
 }
 
-// The binary32 lambda of every lane of the block from b.begin, active or
-// not (a lane's arrays hold args.lanes values; an inactive lane's lambda is
-// computed and not used): one loop without branches over contiguous
-// lanes, vector code.
+// The binary32 lambda of kStageLanes lanes from the derivatives dx[axis],
+// dy[axis] and biases there: one loop without branches of a fixed trip
+// count (GCC -O2 vectorizes only such loops), vector code.
+template <int Dims, bool kBias>
+[[gnu::always_inline]] inline void stage_lambdas_binary32(const float* const* dx, const float* const* dy,
+                                                          const float* __restrict bias, const float (&size)[3],
+                                                          float* __restrict lambda) {
+  const float* __restrict x[3] = {dx[0], dx[Dims >= 2 ? 1 : 0], dx[Dims >= 3 ? 2 : 0]};
+  const float* __restrict y[3] = {dy[0], dy[Dims >= 2 ? 1 : 0], dy[Dims >= 3 ? 2 : 0]};
+  for (uint32_t o = 0; o < kStageLanes; ++o) {
+    float dd[2][3] = {};
+#pragma GCC unroll 3
+    for (int c = 0; c < Dims; ++c) dd[0][c] = x[c][o], dd[1][c] = y[c][o];
+    lambda[o] = lod32::lambda(kBias ? bias[o] : 0.0f, lod32::rho2<Dims>(dd, size));
+  }
+}
+
+// The binary32 lambda of every lane of the block from `begin`, active or
+// not (an inactive lane's lambda is computed and not used): a whole block
+// read in place, a last partial one (count < kStageLanes) copied first.
 template <int Dims, bool kBias>
 [[gnu::always_inline]] inline void block_lambdas_binary32(const LookupArgs& args, uint32_t begin, uint32_t count,
-                                                          const float* size, float* lambda) {
-  for (uint32_t o = 0; o < count; ++o) {
-    const uint32_t l = begin + o;
-    float dd[2][3] = {};
-    for (int c = 0; c < Dims; ++c) dd[0][c] = args.ddx[c][l], dd[1][c] = args.ddy[c][l];
-    lambda[o] = lod32::lambda(kBias ? args.bias[l] : 0.0f, lod32::rho2<Dims>(dd, size, Dims));
+                                                          const float (&size)[3], float* lambda) {
+  const float* dx[3] = {};
+  const float* dy[3] = {};
+  const float* bias = kBias ? args.bias + begin : nullptr;
+  for (int c = 0; c < Dims; ++c) dx[c] = args.ddx[c] + begin, dy[c] = args.ddy[c] + begin;
+  if (count == kStageLanes) {
+    stage_lambdas_binary32<Dims, kBias>(dx, dy, bias, size, lambda);
+    return;
   }
+  float part[2][3][kStageLanes] = {}, part_bias[kStageLanes] = {};
+  for (int c = 0; c < Dims; ++c) {
+    std::copy(dx[c], dx[c] + count, part[0][c]), std::copy(dy[c], dy[c] + count, part[1][c]);
+    dx[c] = part[0][c], dy[c] = part[1][c];
+  }
+  if (kBias) std::copy(bias, bias + count, part_bias);
+  stage_lambdas_binary32<Dims, kBias>(dx, dy, part_bias, size, lambda);
 }
 
 template <int Dims, MipFilter Mip>
