@@ -131,47 +131,81 @@ TEST(NativeDifferential, FiveHundredRandomPrograms) {
   check_programs(vertex, false, 50, one_mode, "random vertex program");
 }
 
-// A BRK after a run of lane-local instructions is fused into the run's loop
-// over the lanes (emit.cpp, emit_fused). Lanes that leave the loop at
-// scattered iterations, in full gangs and a partial one: each lane's
-// results are checked against the same float arithmetic in C++ and against
-// the interpreter, in accurate and fast.
+// Lanes that leave a loop at scattered iterations, in full gangs and a
+// partial one, in the two forms the emitter writes a loop's BRK in: a
+// loop of lane-local instructions only runs by sub-gangs, one pass over
+// the lanes per iteration through the BRK (emit.cpp, emit_lane_loop); in
+// any other loop (here an RCP, a batch call, in the body) a BRK after a
+// run of lane-local instructions is fused into the run's loop over the
+// lanes (emit_fused). Each lane's results are checked against the same
+// float arithmetic in C++ and against the interpreter, in accurate and
+// fast; the instructions the gangs dispatch against the count of a gang
+// that goes round while any of its lanes is in the loop.
 TEST(NativeDifferential, LanesLeavingALoopThroughAFusedBreakKeepTheirOwnResults) {
-  TempDir dir;
-  const formats::Module m = load(vertex_module(
-      "  MOV r2, c2.xxxx\n  MOV r5, c2.xxxx\n  MUL r4.x, |i0.x|, c3.w\n  LOOP\n  SGE r1.x, r2.x, r4.x\n"
-      "  BRK r1.x\n  ADD r2.x, r2.x, c2.y\n  MUL r5.x, r5.x, c2.z\n  ADD r5.x, r5.x, i1.y\n  ENDLOOP\n"
-      "  MOV o0.x, r2.x\n  MOV o0.y, r5.x\n  MOV o0.zw, i0\n  MOV o1, i1\n  MOV o2, i0\n"));
-  const std::string source = smash::native::generate_source(m, best_isa(), "break");
-  ASSERT_NE(source.find("g.mask[i] &= ~leave;\n        still += g.lane_update(i);"), std::string::npos)
-      << "the BRK is not fused into the run before it";
-  compile(source, dir.path / "break.so");
-  for (Precision p : {Precision::Accurate, Precision::Fast}) {
-    auto interp = smash::make_level_engine(smash::EngineKind::Interpreter, m, 0, "test", p, {});
-    auto native = native_engine(m, 0, p, dir.path / "break.so", {}, {});
-    auto wi = interp->make_worker(), wn = native->make_worker();
-    for (uint32_t count : {256u, 150u}) {
-      smash::Batch b(count, interp->shape().inputs, interp->shape().outputs);
-      std::vector<int> trips(count);
-      std::vector<float> y(count);
-      for (uint32_t l = 0; l < count; ++l) {
-        trips[l] = int(l * 37 % 61);  // scattered: neighbours leave far apart
-        y[l] = 1.0f + float(l) * 0.001f;
-        b.inputs[0 * count + l] = float(trips[l]) / 8.0f;  // i0.x: |x| * 8 iterations
-        b.inputs[5 * count + l] = y[l];                    // i1.y
+  struct Form {
+    const char* name;
+    const char* extra;  // in the loop's body, after the BRK
+    const char* marker;
+    bool lane_loop;
+  };
+  const Form forms[] = {
+      {"lane loop", "", "ENDLOOP, by sub-gangs of", true},
+      {"fused break", "  RCP r3.x, c2.y\n", "g.mask[i] &= ~leave;\n            still0 += g.lane_update(i);", false},
+  };
+  for (const Form& form : forms) {
+    SCOPED_TRACE(form.name);
+    TempDir dir;
+    const formats::Module m = load(vertex_module(
+        std::string("  MOV r2, c2.xxxx\n  MOV r5, c2.xxxx\n  MUL r4.x, |i0.x|, c3.w\n  LOOP\n  SGE r1.x, r2.x, r4.x\n"
+                    "  BRK r1.x\n") +
+        form.extra +
+        "  ADD r2.x, r2.x, c2.y\n  MUL r5.x, r5.x, c2.z\n  ADD r5.x, r5.x, i1.y\n  ENDLOOP\n"
+        "  MOV o0.x, r2.x\n  MOV o0.y, r5.x\n  MOV o0.zw, i0\n  MOV o1, i1\n  MOV o2, i0\n"));
+    const std::string source = smash::native::generate_source(m, best_isa(), "break");
+    ASSERT_NE(source.find(form.marker), std::string::npos) << "the loop is not in the form of " << form.name;
+    ASSERT_EQ(source.find("ENDLOOP, by sub-gangs of") != std::string::npos, form.lane_loop);
+    compile(source, dir.path / "break.so");
+    // Per gang of 64 lanes whose lanes go round at most T times: the 3
+    // instructions before the LOOP, the LOOP, T full iterations (SGE, BRK,
+    // the body after it, ENDLOOP), the last SGE, BRK and ENDLOOP, and the 5
+    // MOVs after.
+    const uint64_t after_break = form.lane_loop ? 3 : 4;
+    for (Precision p : {Precision::Accurate, Precision::Fast}) {
+      auto interp = smash::make_level_engine(smash::EngineKind::Interpreter, m, 0, "test", p, {});
+      auto native = native_engine(m, 0, p, dir.path / "break.so", {}, {});
+      auto wi = interp->make_worker(), wn = native->make_worker();
+      for (uint32_t count : {256u, 150u}) {
+        smash::Batch b(count, interp->shape().inputs, interp->shape().outputs);
+        std::vector<int> trips(count);
+        std::vector<float> y(count);
+        uint64_t dispatched = 0;
+        for (uint32_t l = 0; l < count; ++l) {
+          trips[l] = int(l * 37 % 61);  // scattered: neighbours leave far apart
+          y[l] = 1.0f + float(l) * 0.001f;
+          b.inputs[0 * count + l] = float(trips[l]) / 8.0f;  // i0.x: |x| * 8 iterations
+          b.inputs[5 * count + l] = y[l];                    // i1.y
+        }
+        for (uint32_t base = 0; base < count; base += 64) {
+          int most = 0;
+          for (uint32_t l = base; l < std::min(count, base + 64); ++l) most = std::max(most, trips[l]);
+          dispatched += 4 + uint64_t(most) * (3 + after_break) + 3 + 5;
+        }
+        smash::Batch bi = b, bn = b;
+        smash::Stats si, sn;
+        wi->run(bi, m.constants, nullptr, &si);
+        wn->run(bn, m.constants, nullptr, &sn);
+        for (uint32_t l = 0; l < count; ++l) {
+          float acc = 0.0f;
+          for (int k = 0; k < trips[l]; ++k) acc = acc * 0.5f + y[l];
+          ASSERT_EQ(bn.outputs[0 * count + l], float(trips[l])) << "lane " << l << " of " << count;
+          ASSERT_EQ(std::bit_cast<uint32_t>(bn.outputs[1 * count + l]), std::bit_cast<uint32_t>(acc))
+              << "lane " << l << " of " << count;
+        }
+        for (size_t k = 0; k < bn.outputs.size(); ++k)
+          ASSERT_EQ(std::bit_cast<uint32_t>(bn.outputs[k]), std::bit_cast<uint32_t>(bi.outputs[k])) << "row/lane " << k;
+        EXPECT_EQ(sn.lane_instructions, si.lane_instructions) << count << " lanes";
+        EXPECT_EQ(sn.instructions, dispatched) << count << " lanes";
       }
-      smash::Batch bi = b, bn = b;
-      wi->run(bi, m.constants);
-      wn->run(bn, m.constants);
-      for (uint32_t l = 0; l < count; ++l) {
-        float acc = 0.0f;
-        for (int k = 0; k < trips[l]; ++k) acc = acc * 0.5f + y[l];
-        ASSERT_EQ(bn.outputs[0 * count + l], float(trips[l])) << "lane " << l << " of " << count;
-        ASSERT_EQ(std::bit_cast<uint32_t>(bn.outputs[1 * count + l]), std::bit_cast<uint32_t>(acc))
-            << "lane " << l << " of " << count;
-      }
-      for (size_t k = 0; k < bn.outputs.size(); ++k)
-        ASSERT_EQ(std::bit_cast<uint32_t>(bn.outputs[k]), std::bit_cast<uint32_t>(bi.outputs[k])) << "row/lane " << k;
     }
   }
 }

@@ -115,6 +115,11 @@ class LevelEmitter {
         << "; ++r)\n"
            "      for (uint32_t i = 0; i < N; ++i) R[r][i] = T(0);\n";
     for (size_t pc = 0; pc < code.size();) {
+      if (const size_t close = lane_loop_end(pc); close != 0) {
+        emit_lane_loop(out, pc, close);
+        pc = close + 1;
+        continue;
+      }
       size_t end = pc;
       while (end < code.size() && fusable(end) && (end == pc || !targets_.count(end))) ++end;
       // A BRK after the run ends it, in its loop: the lanes leave in the
@@ -161,8 +166,14 @@ class LevelEmitter {
   std::string src(const Instruction& in, int k, int c) const {
     const formats::SrcOperand& o = in.src[size_t(k)];
     const uint32_t sc = uint32_t(formats::swizzle_component(o.swizzle, c));
-    std::string v = o.file == RegFile::Constant ? "K[" + std::to_string(4 * slot_.at(o.index) + sc) + "]"
-                                                : "R[" + std::to_string(row_of(o.file, o.index) + sc) + "][i]";
+    std::string v;
+    if (o.file == RegFile::Constant) {
+      v = "K[" + std::to_string(4 * slot_.at(o.index) + sc) + "]";
+    } else {
+      const uint32_t row = row_of(o.file, o.index) + sc;
+      v = "R[" + std::to_string(row) + "][i]";
+      if (const auto w = raw_.find(row); w != raw_.end()) v = "formats::native::reread<M>(" + w->second + ", " + v + ")";
+    }
     if (o.abs || o.negate)
       v = std::string("formats::ops::modified(") + v + ", " + (o.abs ? "true" : "false") + ", " +
           (o.negate ? "true" : "false") + ")";
@@ -229,12 +240,10 @@ class LevelEmitter {
   bool is_break(size_t pc) const { return level_.program.code[pc].info().has(formats::kLoopBreak); }
 
   // Instructions [first, end), all fusable but for a BRK that may end the
-  // run, as one loop over the lanes: each instruction reads its sources
-  // into locals, then writes, as in emit_instruction; the BRK takes its
-  // lanes out of the mask as emit_instruction's does, and after the loop
-  // the gang's mask state is updated (lane by lane in the same loop: the
-  // lanes still active counted as the loop goes) and an empty gang leaves,
-  // as there.
+  // run, as one loop over the lanes (emit_lane_statements); after the
+  // loop the gang's mask state is updated (lane by lane in the same loop:
+  // the lanes still active counted as the loop goes) and an empty gang
+  // leaves, as emit_instruction's BRK does.
   // The counters advance once for the run: no instruction before the BRK
   // changes the mask, and each instruction counts the lanes active when it
   // starts.
@@ -243,8 +252,137 @@ class LevelEmitter {
     out << "    // #" << first << "-#" << end - 1 << ", one loop over the lanes\n"
         << "    executed += " << end - first << ";\n    lane_instructions += uint64_t(" << end - first
         << ") * g.active;\n"
-        << (is_break(end - 1) ? "    {\n    uint32_t still = 0;  // lanes in the mask after the BRK\n" : "")
+        << (is_break(end - 1) ? "    {\n    uint32_t still0 = 0;  // lanes in the mask after the BRK\n" : "")
         << "    for (uint32_t i = 0; i < N; ++i) {\n";
+    emit_lane_statements(out, first, end, true);
+    out << "    }\n";
+    if (is_break(end - 1)) {
+      out << "    g.active = still0;\n    if (!g.active) {\n";
+      emit_skip_empty(out, decoded_.code[end - 1]);
+      out << "    }\n    }\n";
+    }
+  }
+
+  // A loop whose lanes are independent and whose body only computes and
+  // leaves: LOOP at `open`, a body of fusable instructions and BRKs (no
+  // IF, no inner loop, no lookup, derivative or batch call), and no jump
+  // from outside into it. Returns its ENDLOOP, or 0 where `open` does not
+  // start such a loop.
+  size_t lane_loop_end(size_t open) const {
+    const auto& code = level_.program.code;
+    if (!code[open].info().has(formats::kLoopOpen)) return 0;
+    size_t close = open + 1;
+    for (; close < code.size() && !code[close].info().has(formats::kLoopClose); ++close)
+      if (!fusable(close) && !is_break(close)) return 0;
+    if (close == code.size()) return 0;
+    const auto& d = decoded_.code;
+    auto inside = [&](uint32_t target) {
+      return target != interpreter::kNoInstruction && target > open && target <= close;
+    };
+    for (size_t pc = 0; pc < d.size(); ++pc) {
+      if (pc >= open && pc <= close) continue;
+      const formats::OpInfo& info = code[pc].info();
+      if ((info.has(formats::kIfOpen | formats::kIfElse | formats::kLoopClose) && inside(d[pc].jump)) ||
+          inside(d[pc].if_exit) || inside(d[pc].loop_end))
+        return 0;
+    }
+    return close;
+  }
+
+  // Such a loop (LOOP at `open`, ENDLOOP at `close`) run by sub-gangs of
+  // kLoopLanes lanes, one after the other, each to its own end: a sub-gang
+  // goes round while any of its lanes is in the loop, not while any of the
+  // gang's is, so a lane that needs few iterations waits less for a far
+  // one (Julia at 512x512: gangs of 64 lanes ran 2.70 times the
+  // lane-iterations their lanes need, sub-gangs of 16 lanes 1.98 times).
+  // Each iteration is one pass over the sub-gang's lanes, through the
+  // BRKs: the instructions after a BRK run on every lane, the lanes it
+  // took out of the mask too, which changes nothing they keep (a masked
+  // write leaves them, KIL needs the mask) but what an unmasked write
+  // leaves, which no lane outside the mask reads again (the interpreter's
+  // unmasked_writes). So per lane the same instructions under the same
+  // mask in the same order, and the same bits.
+  // The counters are the gang's: a lane counts each instruction it is
+  // active for, as there, and the gang dispatches each instruction that
+  // some sub-gang dispatches (after a BRK, those a sub-gang with lanes
+  // left would dispatch); lanes only leave, so each sub-gang dispatches a
+  // prefix of the gang's sequence, and the gang's count is the longest.
+  // The budget is checked at each sub-gang's back edge against the count
+  // the gang would have there, so the loop fails where the gang would.
+  void emit_lane_loop(std::ostream& out, size_t open, size_t close) {
+    const interpreter::DecodedInstruction& d = decoded_.code[open];
+    const std::string f = std::to_string(d.frame);
+    const uint32_t groups = kLoopLanes / kLoopGroup;
+    if (targets_.count(open)) out << "  " << label(open) << ":\n";
+    // The body's runs, each ended by a BRK but the last.
+    std::vector<std::pair<size_t, size_t>> runs;
+    for (size_t first = open + 1; first < close;) {
+      size_t end = first;
+      while (end < close && !is_break(end)) ++end;
+      if (end < close) ++end;
+      runs.push_back({first, end});
+      first = end;
+    }
+    out << "    // #" << open << " LOOP ... #" << close << " ENDLOOP, by sub-gangs of " << kLoopLanes
+        << " lanes\n    ++executed;\n    lane_instructions += g.active;\n"
+        << "    for (uint32_t i = 0; i < N; ++i) fs[" << f << "][i] = g.mask[i];\n"
+        << "    {\n    uint64_t longest = 0;  // instructions the gang dispatches in the loop\n"
+        << "    for (uint32_t s = 0; s < N; s += " << kLoopLanes << ") {\n"
+        << "      uint32_t lanes[" << groups << "];  // of each group, in the mask\n      uint32_t active = 0;\n"
+        << "      for (uint32_t v = 0; v < " << groups << "; ++v) {\n        lanes[v] = 0;\n"
+        << "        for (uint32_t j = 0; j < " << kLoopGroup << "; ++j) lanes[v] += g.mask[s + " << kLoopGroup
+        << " * v + j];\n        active += lanes[v];\n      }\n      if (!active) continue;\n"
+        << "      uint64_t ran = 0;\n      for (;;) {\n";
+    size_t breaks = 0;
+    for (const auto& r : runs) breaks += is_break(r.second - 1);
+    for (size_t b = 0; b < breaks; ++b)
+      out << "        uint32_t total" << b << " = 0;  // lanes in the mask after the body's BRK " << b << "\n";
+    out << "        for (uint32_t v = 0; v < " << groups << "; ++v) {\n          if (!lanes[v]) continue;\n";
+    for (size_t b = 0; b < breaks; ++b) out << "          uint32_t still" << b << " = 0;\n";
+    out << "          for (uint32_t j = 0; j < " << kLoopGroup << "; ++j) {\n          const uint32_t i = s + "
+        << kLoopGroup << " * v + j;\n";
+    emit_lane_statements(out, open + 1, close, false);
+    out << "          }\n";
+    for (size_t b = 0; b < breaks; ++b) out << "          total" << b << " += still" << b << ";\n";
+    if (breaks) out << "          lanes[v] = still" << breaks - 1 << ";\n";
+    out << "        }\n";
+    std::string lanes = "active";
+    for (size_t k = 0, b = 0; k < runs.size(); ++k) {
+      const auto [first, end] = runs[k];
+      out << "        ran += " << end - first << ";  // #" << first << "-#" << end - 1
+          << "\n        lane_instructions += uint64_t(" << end - first << ") * " << lanes << ";\n";
+      if (is_break(end - 1)) {
+        lanes = "total" + std::to_string(b++);
+        out << "        if (!" << lanes << ") {\n          ++ran;  // the ENDLOOP\n          break;\n        }\n";
+      }
+    }
+    out << "        active = " << lanes << ";\n        ++ran;  // #" << close
+        << " ENDLOOP, going round\n        lane_instructions += active;\n"
+        << "        if (executed + ran > run->budget) {\n          run->fault_pc = " << close
+        << ";\n          return SMASH_NATIVE_BUDGET_EXCEEDED;\n        }\n      }\n"
+        << "      longest = ran > longest ? ran : longest;\n    }\n    executed += longest;\n    }\n"
+        << "    g.assign(fs[" << f << "]);\n";
+  }
+
+  // The body of a loop over lanes i for instructions [first, end), all
+  // fusable or BRK: each instruction computes its result from its sources,
+  // then writes it, as in emit_instruction; BRK number b of the body takes
+  // its lanes out of the mask and adds the lanes that stay to `still<b>`
+  // (declared by the caller). keep_frame: a BRK also records the lanes
+  // that left in its frame (fc), which only the IF and ENDIF of its loop
+  // read.
+  // A later instruction that reads a register an earlier one wrote without
+  // the mask reads that value before its store (formats::native::reread):
+  // in a mode whose store only makes a NaN canonical, the canonical NaN
+  // select is then left out of the chain of dependent operations, and
+  // where nothing reads the stored value before the next write, out of
+  // the code (Julia: 14 of the 17 selects of its loop). No fusable
+  // instruction's result depends on a NaN's sign or payload, only on
+  // whether it is one (modes.h, Fast), and its own store makes its result
+  // canonical, so the bits are the same.
+  void emit_lane_statements(std::ostream& out, size_t first, size_t end, bool keep_frame) {
+    raw_.clear();
+    size_t breaks = 0;
     for (size_t pc = first; pc < end; ++pc) {
       pc_ = pc;
       const Instruction& in = level_.program.code[pc];
@@ -252,52 +390,59 @@ class LevelEmitter {
       const uint8_t mask = in.dst.mask;
       const uint32_t dst = info.has_dst() ? row_of(in.dst.file, in.dst.index) : 0;
       const std::vector<int> ks = register_sources(in);
-      out << "      {  // #" << pc << " " << comment_text(formats::format_instruction(in)) << "\n";
-      // v<c>: component c of the result, before the write.
+      const std::string p = std::to_string(pc);
+      out << "          // #" << pc << " " << comment_text(formats::format_instruction(in)) << "\n";
+      // Component c of the result, before the write.
       std::vector<std::string> value(4);
       switch (info.cls) {
         case OpClass::PerComponent:
           for (int c = 0; c < 4; ++c) {
             if (!(mask >> c & 1)) continue;
-            out << "        const T v" << c << " = " << per_component_function(in.op) << "{}(";
+            value[size_t(c)] = "v" + p + "_" + std::to_string(c);
+            out << "          const T " << value[size_t(c)] << " = " << per_component_function(in.op) << "{}(";
             for (size_t j = 0; j < ks.size(); ++j) out << (j ? ", " : "") << src(in, ks[j], c);
             out << ");\n";
-            value[size_t(c)] = "v" + std::to_string(c);
           }
           break;
         case OpClass::Dot: {
           const int n0 = std::popcount(unsigned(info.source_reads(0, formats::kFullMask, in.control)));
           const int n1 = std::popcount(unsigned(info.source_reads(1, formats::kFullMask, in.control)));
-          out << "        " << vec(in, ks[0], "a") << "\n        " << vec(in, ks[1], "b")
-              << "\n        const T v = formats::ops::dot<" << info.dot_length() << ", " << (n1 > n0 ? "true" : "false")
-              << ">([&](int c) { return a[c]; }, [&](int c) { return b[c]; });\n";
-          for (int c = 0; c < 4; ++c) value[size_t(c)] = "v";
+          out << "          " << vec(in, ks[0], "a" + p) << "\n          " << vec(in, ks[1], "b" + p)
+              << "\n          const T v" << p << " = formats::ops::dot<" << info.dot_length() << ", "
+              << (n1 > n0 ? "true" : "false") << ">([&](int c) { return a" << p << "[c]; }, [&](int c) { return b" << p
+              << "[c]; });\n";
+          for (int c = 0; c < 4; ++c) value[size_t(c)] = "v" + p;
           break;
         }
         case OpClass::Vec3: {
           const bool cross = in.op == Opcode::Xpd;
-          out << "        " << vec(in, ks[0], "a") << "\n";
-          if (cross) out << "        " << vec(in, ks[1], "b") << "\n";
-          out << "        auto A = [&](int c) { return a[c]; };\n";
-          if (cross) out << "        auto B = [&](int c) { return b[c]; };\n";
+          out << "          " << vec(in, ks[0], "a" + p) << "\n";
+          if (cross) out << "          " << vec(in, ks[1], "b" + p) << "\n";
+          out << "          auto A" << p << " = [&](int c) { return a" << p << "[c]; };\n";
+          if (cross) out << "          auto B" << p << " = [&](int c) { return b" << p << "[c]; };\n";
           for (int c = 0; c < 4; ++c) {
             if (!(mask >> c & 1)) continue;
-            out << "        const T v" << c << " = "
-                << (cross ? "formats::ops::cross(A, B, " : "formats::ops::normalize3<M>(A, ") << c << ");\n";
-            value[size_t(c)] = "v" + std::to_string(c);
+            value[size_t(c)] = "v" + p + "_" + std::to_string(c);
+            out << "          const T " << value[size_t(c)] << " = "
+                << (cross ? "formats::ops::cross(A" + p + ", B" + p + ", "
+                          : "formats::ops::normalize3<M>(A" + p + ", ")
+                << c << ");\n";
           }
           break;
         }
         case OpClass::Effect:
-          out << "        g.killed[i] |= g.mask[i] & g.live[i] & (formats::ops::kills(" << src(in, ks[0], 0) << ", "
-              << src(in, ks[0], 1) << ", " << src(in, ks[0], 2) << ", " << src(in, ks[0], 3) << ") ? 1u : 0u);\n";
+          out << "          g.killed[i] |= g.mask[i] & g.live[i] & (formats::ops::kills(" << src(in, ks[0], 0)
+              << ", " << src(in, ks[0], 1) << ", " << src(in, ks[0], 2) << ", " << src(in, ks[0], 3)
+              << ") ? 1u : 0u);\n";
           break;
         case OpClass::Control:
-          if (pc + 1 == end && is_break(pc)) {
+          if (is_break(pc)) {
             const std::string f = std::to_string(decoded_.code[pc].frame);
-            out << "        const uint32_t leave = g.mask[i] & (formats::ops::is_true(" << src(in, ks[0], 0)
-                << ") ? 1u : 0u);\n        fc[" << f << "][i] |= leave;\n        g.mask[i] &= ~leave;\n"
-                << "        still += g.lane_update(i);\n";
+            out << "          {\n            const uint32_t leave = g.mask[i] & (formats::ops::is_true("
+                << src(in, ks[0], 0) << ") ? 1u : 0u);\n"
+                << (keep_frame ? "            fc[" + f + "][i] |= leave;\n" : std::string())
+                << "            g.mask[i] &= ~leave;\n            still" << breaks++
+                << " += g.lane_update(i);\n          }\n";
             break;
           }
           [[fallthrough]];
@@ -306,20 +451,19 @@ class LevelEmitter {
       if (info.has_dst())
         for (int c = 0; c < 4; ++c) {
           if (!(mask >> c & 1)) continue;
-          const std::string d = "R[" + std::to_string(dst + uint32_t(c)) + "][i]";
-          out << "        " << d << " = "
-              << (decoded_.code[pc].unmasked ? "M::store(" + value[size_t(c)] + ")"
-                                             : "g.put(i, " + value[size_t(c)] + ", " + d + ")")
+          const uint32_t row = dst + uint32_t(c);
+          const std::string d = "R[" + std::to_string(row) + "][i]";
+          const bool unmasked = decoded_.code[pc].unmasked;
+          out << "          " << d << " = "
+              << (unmasked ? "M::store(" + value[size_t(c)] + ")" : "g.put(i, " + value[size_t(c)] + ", " + d + ")")
               << ";\n";
+          if (unmasked)
+            raw_[row] = value[size_t(c)];
+          else
+            raw_.erase(row);
         }
-      out << "      }\n";
     }
-    out << "    }\n";
-    if (is_break(end - 1)) {
-      out << "    g.active = still;\n    if (!g.active) {\n";
-      emit_skip_empty(out, decoded_.code[end - 1]);
-      out << "    }\n    }\n";
-    }
+    raw_.clear();
   }
 
   void emit_instruction(std::ostream& out, size_t pc) {
@@ -495,6 +639,9 @@ class LevelEmitter {
   std::map<uint32_t, uint32_t> slot_;  // constant register -> slot in K
   std::set<size_t> targets_;           // instructions some goto names
   size_t pc_ = 0;                      // the instruction being written
+  // In a loop over lanes (emit_lane_statements): register rows an earlier
+  // instruction of it wrote without the mask -> that value before its store.
+  std::map<uint32_t, std::string> raw_;
 };
 
 }  // namespace

@@ -14,7 +14,7 @@ namespace smash::native {
 // Written into every object and into its cache key: a change to what the
 // emitter writes (or to gang.h) must change it, so that no object made by
 // an older emitter is ever taken for a new one's.
-inline constexpr std::string_view kEmitterVersion = "smash-native-emitter 6";
+inline constexpr std::string_view kEmitterVersion = "smash-native-emitter 7";
 // Lanes per gang: 16 quads, 8 AVX registers of floats per register
 // component. Chosen by measurement (bench_peers, 512x512, one thread, in
 // one run each): against the interpreter, gangs of 8 made the Phong sphere
@@ -22,6 +22,13 @@ inline constexpr std::string_view kEmitterVersion = "smash-native-emitter 6";
 // time) and Julia 1.2x faster; 32 and 64 made all three scenes faster, 64
 // the most on marble (docs/native.md, "Speed").
 inline constexpr uint32_t kGang = 64;
+// Lanes per sub-gang of a loop whose lanes are independent: each sub-gang
+// runs the loop to its own end (emit.cpp, emit_lane_loop). A divisor of
+// kGang.
+inline constexpr uint32_t kLoopLanes = 64;
+// Lanes per group of such a sub-gang: each iteration skips the groups
+// none of whose lanes is still in the loop. A divisor of kLoopLanes.
+inline constexpr uint32_t kLoopGroup = 8;
 
 // What emit_program writes besides the code.
 struct EmitOptions {

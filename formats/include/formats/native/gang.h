@@ -16,6 +16,7 @@
 #include <bit>
 #include <cstdint>
 #include <cstring>
+#include <type_traits>
 
 #include "formats/isa.h"
 #include "formats/native/abi.h"
@@ -84,6 +85,23 @@ template <class M, uint32_t N> struct Gang {
     update();
   }
 };
+
+// What an instruction reads from a register that an earlier instruction
+// of the same loop over lanes wrote without the mask: `raw`, the value
+// before M::store, where M's store only makes a NaN canonical (accurate,
+// reference; fast's is a copy), else `stored`. No fusable opcode's result
+// depends on a NaN's sign or payload, only on whether it is one
+// (modes.h, Fast), and the reader's own store makes its result canonical,
+// so both give the same bits; `raw` keeps the canonical NaN select out of
+// the chain of dependent operations (docs/native.md, "Loops").
+template <class M> inline constexpr bool kStoreOnlyCanonicalizesNaN =
+    std::is_same_v<M, modes::Accurate> || std::is_same_v<M, modes::Reference> || std::is_same_v<M, modes::Fast>;
+template <class M> inline typename M::T reread(typename M::T raw, typename M::T stored) {
+  if constexpr (kStoreOnlyCanonicalizesNaN<M>)
+    return raw;
+  else
+    return stored;
+}
 
 // One input row of a gang: lanes [0, n) loaded (M::load), the rest 0.
 template <class M, uint32_t N> inline void load_row(typename M::T* d, const float* s, uint32_t n) {
