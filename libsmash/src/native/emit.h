@@ -23,12 +23,16 @@ inline constexpr std::string_view kEmitterVersion = "smash-native-emitter 7";
 // time) and Julia 1.2x faster; 32 and 64 made all three scenes faster, 64
 // the most on marble (docs/native.md, "Speed").
 inline constexpr uint32_t kGang = 64;
-// Lanes per sub-gang of a loop whose lanes are independent: each sub-gang
-// runs the loop to its own end (emit.cpp, emit_lane_loop). A divisor of
-// kGang.
+// A loop whose lanes are independent (emit.cpp, emit_lane_loop) runs by
+// sub-gangs of kLoopLanes lanes, each to its own end, one pass over the
+// sub-gang's lanes per iteration in groups of kLoopGroup lanes (one AVX
+// register of floats), skipping the groups with no lane left in the loop.
+// Chosen by measurement on Julia's level function (docs/native.md,
+// "Loops"): sub-gangs of 8, 16 and 32 lanes without groups took 24.2,
+// 17.3 and 14.3 to 17.1 ms, the whole gang in groups of 8 12.1 to 12.3 ms
+// and sub-gangs of 32 in groups of 8 13.0 ms. kLoopGroup divides
+// kLoopLanes, which divides kGang.
 inline constexpr uint32_t kLoopLanes = 64;
-// Lanes per group of such a sub-gang: each iteration skips the groups
-// none of whose lanes is still in the loop. A divisor of kLoopLanes.
 inline constexpr uint32_t kLoopGroup = 8;
 
 // What emit_program writes besides the code.
