@@ -110,8 +110,12 @@ enforces these numbers is `tests/smash_math/`.
   sin/cos degree 7/8 on [-pi/4, pi/4] after a float Cody-Waite reduction up
   to |x| = 4096 (the accurate reduction beyond), `pow` as exp2(y * log2 x)
   in float (as GPUs do). A register may hold any NaN; NaNs are made
-  canonical as they leave the machine (SPEC 7.1). Until 2026-12-24 fast
-  flushed denormals to zero on every load and store and did not fuse MAD.
+  canonical as they leave the machine (SPEC 7.1). The compiler turns a MUL
+  whose result one ADD alone reads into a MAD (libsh's
+  `fuse_multiply_add`, SPEC 7.9 "Fusing"), which gives the same bits in
+  the other modes and is fused here: fast is the one mode whose images
+  depend on the compiler's choices. Until 2026-12-24 fast flushed
+  denormals to zero on every load and store and did not fuse MAD.
 - **half**: models a unit that holds half-precision values and computes
   each instruction in single precision (what the `cl_khr_fp16` extension
   allows: "Implementations may perform floating-point operations on half
@@ -130,12 +134,14 @@ enforces these numbers is `tests/smash_math/`.
   loads and stores vectorize (its cost: docs/performance.md, "The half
   mode's rounding inline"). Inside one instruction the arithmetic is binary32
   with accurate's transcendentals, rounded to binary16 once as it is
-  stored. For one correctly rounded operation (add, multiply, divide,
+  stored; MAD's product is also rounded to binary16, as a MUL's result is
+  stored (SPEC 7.2, since 2026-12-25: before, to binary32 only), so that a
+  MAD gives the bits of the MUL and the ADD it replaces. For one correctly rounded operation (add, multiply, divide,
   sqrt) that is exactly what binary16 hardware gives (binary32 then
-  binary16 rounding is innocuous: 24 >= 2 * 11 + 2). Not modelled: a unit
-  whose arithmetic is binary16 step by step (a MAD, LRP, DP*, XPD or NRM3
-  rounded to half after each product and sum, which can be off by up to one
-  more half rounding per step), half-precision transcendental
+  binary16 rounding is innocuous: 24 >= 2 * 11 + 2), and MAD is binary16
+  step by step. Not modelled: a unit whose arithmetic is binary16 step by
+  step in LRP, DP*, XPD or NRM3 (rounded to half after each product and
+  sum, which can be off by up to one more half rounding per step), half-precision transcendental
   approximations (Vulkan's half column allows 1 + 2\|x\| ULP for exp2, the
   rows below measure 0.5), the rasterizer's interpolation and depth and the
   texture unit's filtering (binary32, the value rounded to half as it is
@@ -145,6 +151,14 @@ enforces these numbers is `tests/smash_math/`.
 Every accurate, fast and half result is the same bits on every host: plain
 IEEE binary32/binary64 arithmetic, no FMA contraction (`-ffp-contract=off`;
 fast's MAD is an explicit, correctly rounded fma), no libm. Reference uses the host's libm and may differ between libms.
+
+Texture lookups choose their level of detail by the mode (formats/SPEC.md
+7.6): reference by the exact rule in binary64 with the host's log2;
+accurate, fast and half by the binary32 rule (rho squared in binary32,
+lambda = bias + log2(rho^2) / 2 with fast's LG2, the MIP level and blend
+weight from that lambda), within 2^-20 (1 + |log2 rho|) + 2^-24 |lambda|
+of the exact rule's lambda for 2^-63 <= rho < 2^63 (measured by
+`tests/smash_texture/lod_binary32_test.cpp`: at most 0.19 of that bound).
 
 What fast buys (measured, not generated: `bench/bench_peers --runs 7
 --sizes 512 --threads 1 --no-softpipe`, 2026-12-24, 2-core VM at load
@@ -157,6 +171,14 @@ per frame at 512x512, one thread:
 | Phong sphere | 310.9 | 296.0 | 231.9 | 205.1 | 1.13x faster |
 | Julia set | 383.0 | 405.6 | 192.9 | 176.2 | 1.09x faster |
 | marble, 8 octaves | 288.5 | 317.8 | 239.3 | 208.9 | 1.15x faster |
+
+Since 2026-12-25 the compiler fuses a MUL into the ADD that alone reads it
+(SPEC 7.9), so Julia's loop has two MADs and marble's noise one. Measured
+the same day (`docs/performance.md`, "fast's MAD from the compiler"): the
+fragment program's instructions in fast against accurate did not move
+(callgrind, 512x512: Julia 0.99 before, 1.01 after; marble 0.88 both),
+because fusing saves accurate about as much as fast; fast is still not
+1.5x faster than accurate on Julia or marble.
 
 ## Folded, host-computed and run-time values
 

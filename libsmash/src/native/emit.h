@@ -15,7 +15,7 @@ namespace smash::native {
 // Written into every object and into its cache key: a change to what the
 // emitter writes (or to gang.h) must change it, so that no object made by
 // an older emitter is ever taken for a new one's.
-inline constexpr std::string_view kEmitterVersion = "smash-native-emitter 6";
+inline constexpr std::string_view kEmitterVersion = "smash-native-emitter 7";
 // Lanes per gang: 16 quads, 8 AVX registers of floats per register
 // component. Chosen by measurement (bench_peers, 512x512, one thread, in
 // one run each): against the interpreter, gangs of 8 made the Phong sphere
@@ -23,6 +23,17 @@ inline constexpr std::string_view kEmitterVersion = "smash-native-emitter 6";
 // time) and Julia 1.2x faster; 32 and 64 made all three scenes faster, 64
 // the most on marble (docs/native.md, "Speed").
 inline constexpr uint32_t kGang = 64;
+// A loop whose lanes are independent (emit.cpp, emit_lane_loop) runs by
+// sub-gangs of kLoopLanes lanes, each to its own end, one pass over the
+// sub-gang's lanes per iteration in groups of kLoopGroup lanes (one AVX
+// register of floats), skipping the groups with no lane left in the loop.
+// Chosen by measurement on Julia's level function (docs/native.md,
+// "Loops"): sub-gangs of 8, 16 and 32 lanes without groups took 24.2,
+// 17.3 and 14.3 to 17.1 ms, the whole gang in groups of 8 12.1 to 12.3 ms
+// and sub-gangs of 32 in groups of 8 13.0 ms. kLoopGroup divides
+// kLoopLanes, which divides kGang.
+inline constexpr uint32_t kLoopLanes = 64;
+inline constexpr uint32_t kLoopGroup = 8;
 
 // What emit_program writes besides the code.
 struct EmitOptions {
