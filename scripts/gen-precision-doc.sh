@@ -211,21 +211,26 @@ wherever it is computed (SPEC 7.9, 7.10):
 A scene may declare the error it accepts against its reference render
 (`"tolerance": {"psnr": 40}`, or `max_abs`, `max_rms`, `max_bad_pixels`;
 docs/scene.md). `shc bench SCENE --pick` renders the reference (reference
-mode) and every variant: each precision mode as written, and each mode with
-the scene's textures stored as u8, f16 or f32 and with the interpolated
-parameters packed as u8, u16 or f32 (one storage change at a time); a
-variant whose levels ran native code is measured with the interpreter too,
-since the engine changes the time but never the bits. It prints the table,
-then the fastest variant (by median time over `--runs`) whose error meets
+mode) and every variant: each precision mode with every combination of the
+scene's textures as written or stored as u8, f16 or f32 and the interpolated
+parameters as written or packed as u8, u16 or f32 (16 variants per mode
+where the scene has both, `half, textures u8, parameters u16` for example);
+a variant whose levels ran native code is measured with the interpreter
+too, since the engine changes the time but never the bits. (Without
+`--pick`, bench changes one storage at a time, in accurate mode.) It prints
+the table, then the fastest variant (by median time over `--runs`) whose error meets
 every bound the tolerance gives; the reference render always does, so there
 is always a pick. The pick is written to shc's per-user cache
 (`$SHC_CACHE_DIR`, else `$XDG_CACHE_HOME/shc`, else `~/.cache/shc`, folder
 `picks/`), keyed by the SHA-256 of the scene file, the artifact, every
 texture's texels and the resolution: any change of these needs a new pick.
 `shc render SCENE --precision auto` (at the same `--size`) renders with the
-cached pick and says so (`picked: fast, textures u8`); without a tolerance,
+cached pick, all of it (mode, texture and parameter storage, engine), and
+says so (`picked: fast, textures u8, parameters u16`); without a tolerance,
 or without a pick for this scene, artifact and resolution, it fails and
-says which `shc bench --pick` command to run.
+says which `shc bench --pick` command to run. (`tests/cli/shc_bench_test.sh`
+checks that an auto render of a pick of half mode, u8 textures and u8
+parameters has the bits of the same scene built that way by hand.)
 
 Why the per-user cache and not a file beside the output: a pick is a
 measurement of this machine (its timings), so it should not travel with an
