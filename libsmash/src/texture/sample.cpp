@@ -850,17 +850,29 @@ void planned_levels(Texture::Data& data, const SamplePlan& plan, SampleBlock& b)
   });
 }
 
+// What both rules' cube_levels read of a lookup: whether it has the three
+// derivatives, whether its level of detail matters, and level 0's size.
+struct CubeLodInputs {
+  bool have_derivs = true;
+  bool use_lod = false;
+  double size[3];
+  CubeLodInputs(const Texture::Data& data, const SamplePlan& plan, const LookupArgs& args)
+      : size{static_cast<double>(data.base.width), static_cast<double>(data.base.height),
+             static_cast<double>(data.base.depth)} {
+    for (int c = 0; c < 3; ++c) have_derivs = have_derivs && args.ddx[c] && args.ddy[c];
+    use_lod = have_derivs && lod_matters(plan.sampler);
+  }
+};
+
 // Cube maps: each lane's face, face coordinates and their derivatives
 // (select_face, as the reference takes them), then the levels of the face
 // coordinates' lambda.
 template <MipFilter Mip>
 void cube_levels(Texture::Data& data, const SamplePlan& plan, SampleBlock& b) {
   const LookupArgs& args = *b.args;
-  bool have_derivs = true;
-  for (int c = 0; c < 3; ++c) have_derivs = have_derivs && args.ddx[c] && args.ddy[c];
-  const bool use_lod = have_derivs && lod_matters(plan.sampler);
-  const double size[3] = {static_cast<double>(data.base.width), static_cast<double>(data.base.height),
-                          static_cast<double>(data.base.depth)};
+  const CubeLodInputs in(data, plan, args);
+  const bool have_derivs = in.have_derivs, use_lod = in.use_lod;
+  const double(&size)[3] = in.size;
   // The face of lane k, and (face_derivs) the derivatives of its face coordinates.
   const auto face_of = [&](uint32_t k, double (&dd)[2][3]) [[gnu::always_inline]] {
     return lane_face(args, b.begin + b.lane[k], have_derivs, dd);
@@ -973,11 +985,9 @@ void planned_levels_binary32(Texture::Data& data, const SamplePlan& plan, Sample
 template <MipFilter Mip>
 void cube_levels_binary32(Texture::Data& data, const SamplePlan& plan, SampleBlock& b) {
   const LookupArgs& args = *b.args;
-  bool have_derivs = true;
-  for (int c = 0; c < 3; ++c) have_derivs = have_derivs && args.ddx[c] && args.ddy[c];
-  const bool use_lod = have_derivs && lod_matters(plan.sampler);
-  const double size[3] = {static_cast<double>(data.base.width), static_cast<double>(data.base.height),
-                          static_cast<double>(data.base.depth)};
+  const CubeLodInputs in(data, plan, args);
+  const bool have_derivs = in.have_derivs, use_lod = in.use_lod;
+  const double(&size)[3] = in.size;
   float lam[kStageLanes];
   for (uint32_t k = 0; k < b.n; ++k) {
     const uint32_t o = b.lane[k];
