@@ -85,7 +85,7 @@ std::vector<std::string> Toolchain::compile_part_arguments(std::string_view isa,
                                                           const std::string& source, const std::string& part,
                                                           const std::string& precompiled_header) const {
   std::vector<std::string> a = compile_arguments(isa, includes, source, part, precompiled_header);
-  a.insert(a.end() - 3, "-c");  // before the source: -c with -shared compiles and does not link
+  a.push_back("-c");  // with -shared too: compiles, does not link
   return a;
 }
 

@@ -16,7 +16,6 @@
 #include <bit>
 #include <cstdint>
 #include <cstring>
-#include <type_traits>
 
 #include "formats/isa.h"
 #include "formats/native/abi.h"
@@ -93,9 +92,9 @@ template <class M, uint32_t N> struct Gang {
 // depends on a NaN's sign or payload, only on whether it is one
 // (modes.h, Fast), and the reader's own store makes its result canonical,
 // so both give the same bits; `raw` keeps the canonical NaN select out of
-// the chain of dependent operations (docs/native.md, "Loops").
-template <class M> inline constexpr bool kStoreOnlyCanonicalizesNaN =
-    std::is_same_v<M, modes::Accurate> || std::is_same_v<M, modes::Reference> || std::is_same_v<M, modes::Fast>;
+// the chain of dependent operations (docs/native.md, "Loops"). Every mode
+// whose store does not round a number (ops::StoreRounds: half's does).
+template <class M> inline constexpr bool kStoreOnlyCanonicalizesNaN = !ops::StoreRounds<M>;
 template <class M> inline typename M::T reread(typename M::T raw, typename M::T stored) {
   if constexpr (kStoreOnlyCanonicalizesNaN<M>)
     return raw;
