@@ -223,6 +223,54 @@ TEST_P(LoopMasks, KilledLanesInAQuadThatReadsItself) {
   }
 }
 
+// ---- lookups helper lanes do not need -------------------------------------------
+
+// A lookup whose result is another lookup's coordinate runs in every lane
+// of the mask, helper and killed lanes included: their results are what
+// the second lookup's quad derivatives read. The second lookup's result
+// goes only to the output, so it is made for the live lanes not killed,
+// and the others' result is 0 (lookups_for_live_lanes).
+TEST_P(LoopMasks, HelperLanesLookUpOnlyWhatTheirNeighboursRead) {
+  formats::Module m = load(fragment_text(kConsts,
+                                         "  KIL i0.y\n"
+                                         "  TEX.2D r1, i1, t1\n"
+                                         "  TEX.2D r2, r1, t1\n"
+                                         "  MOV o0, r2\n",
+                                         4, kTextures));
+  smash::ShaderUnit unit(m, 1, "dependent-lookup", GetParam());
+  std::vector<Regs> lanes;
+  std::vector<uint8_t> live;
+  for (uint32_t l = 0; l < 16; ++l) {
+    const float killed = l % 5 == 3 ? -1.0f : 0.0f;
+    lanes.push_back({{0, killed, 0, 0}, {float(l * l % 7), float(l % 3) * 2.0f, 1, 0}});
+    live.push_back(l % 4 == 1 || l == 10 ? 0 : 1);  // helper lanes
+  }
+  EchoTexture tex;
+  smash::Stats stats;
+  std::vector<uint8_t> killed;
+  const auto out = run(unit, m, lanes, &tex, &stats, live, &killed);
+  ASSERT_EQ(tex.calls.size(), 2u);
+  uint64_t used = 0;
+  for (uint32_t l = 0; l < 16; ++l) {
+    const bool dead = !live[l] || lanes[l][0][1] < 0;
+    EXPECT_EQ(tex.calls[0].active[l], 1u) << "lane " << l;  // every lane: the second lookup's quads read it
+    EXPECT_EQ(tex.calls[1].active[l], dead ? 0u : 1u) << "lane " << l;
+    used += dead ? 0 : 1;
+    if (dead) continue;
+    EXPECT_EQ(killed[l], 0u);
+    // The echo of the echo (unit 1 adds 10 per lookup), and the quad
+    // derivatives of the first echo, helper and killed neighbours included.
+    for (int c = 0; c < 2; ++c) EXPECT_EQ(out[l][0][c], lanes[l][1][c] + 20.0f) << "lane " << l;
+    const uint32_t q = l / 4 * 4, j = l % 4;
+    const auto first = [&](uint32_t k, int c) { return lanes[q + k][1][c] + 10.0f; };
+    for (int c = 0; c < 2; ++c) {
+      EXPECT_EQ(tex.calls[1].ddx[size_t(c)][l], first(j / 2 * 2 + 1, c) - first(j / 2 * 2, c)) << "lane " << l;
+      EXPECT_EQ(tex.calls[1].ddy[size_t(c)][l], first(2 + j % 2, c) - first(j % 2, c)) << "lane " << l;
+    }
+  }
+  EXPECT_EQ(stats.texture_lookups, 16 + used);
+}
+
 INSTANTIATE_TEST_SUITE_P(AllModes, LoopMasks, ::testing::ValuesIn(kAllModes));
 
 // ---- the analysis --------------------------------------------------------------
@@ -282,6 +330,38 @@ TEST(MaskAnalysis, LoopsThatReadQuadsKeepTheirLanesInPlace) {
   EXPECT_TRUE(compact[2]);                 // LOOP
   EXPECT_TRUE(compact[code.size() - 2]);   // ENDLOOP
   EXPECT_FALSE(compact[kR2Write]);
+}
+
+// Lookups whose results reach nothing a helper lane's neighbours or its own
+// control flow read are marked; the others, lookups inside loops and every
+// lookup at level 0 are not.
+TEST(MaskAnalysis, LookupsForLiveLanesAreThoseNoQuadReadOrBranchNeeds) {
+  const std::string code =
+      "  TEX.2D r0, i1, t1\n"    // 0: DDX reads it, through the ADD
+      "  ADD r1, r0, i0\n"       // 1
+      "  DDX r2, r1\n"           // 2
+      "  TEX.2D r3, i1, t1\n"    // 3: the IF reads it
+      "  IF r3.x\n"              // 4
+      "    TEX.2D r4, r2, t1\n"  // 5: only an output reads it: marked
+      "  ENDIF\n"                // 6
+      "  TEX.2D r5.xy, i0, t1\n" // 7: its x is KIL's, through the MUL
+      "  MUL r5.z, r5.x, i0.x\n" // 8
+      "  KIL r5\n"               // 9: reads xyzw
+      "  TEX.2D r5.w, i1, t1\n"  // 10: KIL reads its w
+      "  LOOP\n"                 // 11
+      "    TEX.2D r6, i1, t1\n"  // 12: inside a loop
+      "    BRK c0.x\n"           // 13
+      "  ENDLOOP\n"              // 14
+      "  TEX.2D r7, i1, t1\n"    // 15: marked
+      "  ADD r6, r4, r6\n"
+      "  ADD o0, r6, r7\n";
+  const auto fragment = level_code(load(fragment_text(kConsts, code, 8, kTextures)), 1);
+  const std::vector<bool> marked = smash::interpreter::lookups_for_live_lanes(fragment, true);
+  ASSERT_EQ(marked.size(), fragment.size());
+  for (size_t pc = 0; pc < marked.size(); ++pc) EXPECT_EQ(marked[pc], pc == 5 || pc == 15) << "instruction " << pc;
+  const std::string vertex_code = "  TEX.2D r0, i1, t1\n  MOV o0, r0\n  MOV o1, r0\n  MOV o2, r0\n";
+  const auto vertex = level_code(load(vertex_text(kConsts, vertex_code, 2, kTextures)), 0);
+  for (bool m : smash::interpreter::lookups_for_live_lanes(vertex, false)) EXPECT_FALSE(m);
 }
 
 // What a run clears (SPEC 7.1's zeros where they can be seen) follows the

@@ -11,6 +11,7 @@
 #include <numbers>
 #include <set>
 #include <thread>
+#include <tuple>
 
 #include "formats/smb.h"
 #include "formats/text.h"
@@ -301,7 +302,9 @@ TEST(Render, StatisticsCountWhatHappened) {
   EXPECT_GT(s.raster.triangles_culled, 0u);  // back faces
   EXPECT_GT(s.fragments_written, 0u);
   EXPECT_LE(s.fragments_written, s.fragments_shaded);
-  EXPECT_EQ(s.texture_lookups, 2 * (s.fragments_shaded + s.helper_lanes));  // kd and ks per lane
+  // kd and ks per shaded fragment (helper lanes, where a draw has them,
+  // make none: no lane reads those results; SPEC 7.4).
+  EXPECT_EQ(s.texture_lookups, 2 * s.fragments_shaded);
   EXPECT_EQ(s.instructions[0], uint64_t(26) * s.vertices);
   // Per vertex a header and 8 payload words (ui f32x2, nm f32x3, pm f32x3);
   // BeginPrimitive is 2 words, EndPrimitive 1.
@@ -544,15 +547,20 @@ TEST(Render, HelperLanesAreModeledOnlyWhenLevelOfDetailNeedsThem) {
     smash::Context ctx(o);
     ctx.bind_program(phong_module(), "phong.smb");
     phong_scene::render(ctx, 64, 24, 12, s);
-    return std::pair(ctx.stats().helper_lanes, ctx.stats().fragments_shaded);
+    return std::tuple(ctx.stats().helper_lanes, ctx.stats().fragments_shaded, ctx.stats().texture_lookups);
   };
-  auto [plain_helpers, plain_shaded] = helpers({});  // bilinear, no MIP: no level of detail
+  auto [plain_helpers, plain_shaded, plain_lookups] = helpers({});  // bilinear, no MIP: no level of detail
   smash::Sampler trilinear;
   trilinear.mip = smash::MipFilter::Linear;
-  auto [mip_helpers, mip_shaded] = helpers(trilinear);
+  auto [mip_helpers, mip_shaded, mip_lookups] = helpers(trilinear);
   EXPECT_EQ(plain_shaded, mip_shaded);
   EXPECT_LT(plain_helpers, 4u * 64u);  // only the padding of partly filled quads per batch
   EXPECT_GT(mip_helpers, plain_helpers + mip_shaded / 20);
+  // The helper lanes shade, for their neighbours' derivatives of the
+  // coordinate (an input), but no lane reads what their lookups would
+  // return, so they make none (SPEC 7.4): kd and ks per shaded fragment.
+  EXPECT_EQ(plain_lookups, 2 * plain_shaded);
+  EXPECT_EQ(mip_lookups, 2 * mip_shaded);
 }
 
 TEST(Api, NarrowFormsConvertToTheSameFloats) {

@@ -21,7 +21,9 @@
 // column. Helper lanes (live[l] == 0) execute like the others but never
 // write outputs and are never reported killed. KIL demotes a lane: it goes
 // on computing (so the derivatives of its quad stay defined) but its outputs
-// are never written and killed[l] is set.
+// are never written and killed[l] is set. A lookup outside loops whose
+// result no neighbour's derivative and no control flow needs is made for
+// the live lanes not killed only; the others get 0 (SPEC 7.4).
 //
 // Precision (smash/precision.h): Reference computes in double, Accurate and
 // Fast in float with the machine's own transcendentals, Half in float with

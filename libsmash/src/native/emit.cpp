@@ -605,7 +605,16 @@ class LevelEmitter {
     const bool projective = info.has(formats::kProjective);
     const bool explicit_d = ks.size() == 3, bias = ks.size() == 2;
     out << "      float coord[4][N], dx[4][N], dy[4][N], bias[N], out[4][N] = {};\n      (void)dx;\n      (void)dy;\n"
-           "      (void)bias;\n      lookups += g.active;\n      for (uint32_t i = 0; i < N; ++i) {\n";
+           "      (void)bias;\n";
+    // The lanes looked up (as the interpreter's lookup): the mask, or of it
+    // the live lanes not killed (live_lanes_only), whose result is 0 elsewhere.
+    if (d.live_lanes_only)
+      out << "      uint32_t used[N];\n      uint32_t used_count = 0;\n      for (uint32_t i = 0; i < N; ++i) {\n"
+             "        used[i] = g.mask[i] & g.live[i] & ~g.killed[i] & 1u;\n        used_count += used[i];\n      }\n"
+             "      lookups += used_count;\n";
+    else
+      out << "      lookups += g.active;\n";
+    out << "      for (uint32_t i = 0; i < N; ++i) {\n";
     for (int c = 0; c < 4; ++c) {
       if (projective && c < dims)
         out << "        coord[" << c << "][i] = static_cast<float>(formats::ops::project(" << src(in, ks[0], c) << ", "
@@ -627,10 +636,12 @@ class LevelEmitter {
         << (explicit_d ? 1 : 0) << ";\n      for (int c = 0; c < 4; ++c) {\n        L.coord[c] = coord[c];\n"
         << (derivatives ? "        L.ddx[c] = dx[c];\n        L.ddy[c] = dy[c];\n" : "")
         << "        L.out[c] = out[c];\n      }\n"
-        << (bias ? "      L.bias = bias;\n" : "") << "      L.active = g.mask;\n      if (runtime->sample(run->textures, "
+        << (bias ? "      L.bias = bias;\n" : "") << "      L.active = " << (d.live_lanes_only ? "used" : "g.mask")
+        << ";\n      if (runtime->sample(run->textures, "
         << d.tex_unit << ", " << int(in.control) << ", &L) != 0) return SMASH_NATIVE_SAMPLE_FAILED;\n"
         << "      T res[4][N];\n      for (int c = 0; c < 4; ++c)\n"
-           "        for (uint32_t i = 0; i < N; ++i) res[c][i] = static_cast<T>(out[c][i]);\n";
+           "        for (uint32_t i = 0; i < N; ++i) res[c][i] = "
+        << (d.live_lanes_only ? "used[i] ? static_cast<T>(out[c][i]) : T(0)" : "static_cast<T>(out[c][i])") << ";\n";
     write_all(out, dst, in.dst.mask);
   }
 

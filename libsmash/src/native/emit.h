@@ -15,7 +15,7 @@ namespace smash::native {
 // Written into every object and into its cache key: a change to what the
 // emitter writes (or to gang.h) must change it, so that no object made by
 // an older emitter is ever taken for a new one's.
-inline constexpr std::string_view kEmitterVersion = "smash-native-emitter 7";
+inline constexpr std::string_view kEmitterVersion = "smash-native-emitter 8";
 // Lanes per gang: 16 quads, 8 AVX registers of floats per register
 // component. Chosen by measurement (bench_peers, 512x512, one thread, in
 // one run each): against the interpreter, gangs of 8 made the Phong sphere

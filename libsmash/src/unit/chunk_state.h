@@ -93,6 +93,7 @@ template <class P> struct BoundInstruction {
   bool unmasked = false;
   bool compact = false;
   bool reads_quad = false;
+  bool live_lanes_only = false;
   T* dst[4] = {};
   BoundSource<P> s[3];
   uint8_t nsrc = 0;

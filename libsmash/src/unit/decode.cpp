@@ -154,11 +154,13 @@ DecodedProgram decode(const formats::Module& m, const formats::Level& level, std
 
   const std::vector<bool> unmasked = unmasked_writes(code, p.fragment);
   const std::vector<bool> compact = compacting_loops(code, p.fragment);
+  const std::vector<bool> live_only = lookups_for_live_lanes(code, p.fragment);
   p.code.reserve(code.size());
   for (size_t pc = 0; pc < code.size(); ++pc) {
     DecodedInstruction& d = p.code.emplace_back(decode_operands(code[pc], rows, p.fragment));
     d.unmasked = unmasked[pc];
     d.compact = compact[pc];
+    d.live_lanes_only = live_only[pc];
     p.uses_textures = p.uses_textures || code[pc].info().has(formats::kTexture);
     p.compacts = p.compacts || d.compact;
   }

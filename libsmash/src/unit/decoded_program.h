@@ -55,6 +55,8 @@ struct DecodedInstruction {
   // Reads the neighbouring lanes of its quad (reads_quad): for a lookup,
   // its level of detail comes from the quad derivatives of the coordinate.
   bool reads_quad = false;
+  // A lookup made for the live lanes not killed only (lookups_for_live_lanes).
+  bool live_lanes_only = false;
   uint32_t dst_row = kNoRow;  // row of the destination's x; y, z, w follow
   std::array<DecodedSource, 3> src{};  // register sources, in order
   uint8_t source_count = 0;

@@ -64,6 +64,7 @@ template <class P> class Executor final : public LevelWorker {
     I.unmasked = d.unmasked;
     I.compact = d.compact;
     I.reads_quad = d.reads_quad;
+    I.live_lanes_only = d.live_lanes_only;
     I.tex_unit = d.tex_unit;
     I.jump = d.jump;
     I.frame = d.frame;

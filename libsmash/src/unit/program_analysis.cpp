@@ -18,11 +18,13 @@ bool closes_block(const Instruction& in) { return in.info().has(formats::kIfClos
 // are never written, so they never belong to one).
 class ComponentSet {
  public:
-  void add(RegFile file, uint32_t index, int component) {
-    if (const std::optional<size_t> k = key(file, index, component)) {
-      if (*k >= bits_.size()) bits_.resize(*k + 1, false);
-      bits_[*k] = true;
-    }
+  // Returns whether the component is new to the set.
+  bool add(RegFile file, uint32_t index, int component) {
+    const std::optional<size_t> k = key(file, index, component);
+    if (!k || has(file, index, component)) return false;
+    if (*k >= bits_.size()) bits_.resize(*k + 1, false);
+    bits_[*k] = true;
+    return true;
   }
   bool has(RegFile file, uint32_t index, int component) const {
     const std::optional<size_t> k = key(file, index, component);
@@ -31,14 +33,17 @@ class ComponentSet {
   // Every component, after swizzle, of every register source of `in`
   // (all four, whatever the instruction reads: an over-approximation is
   // always safe here).
-  void add_sources(const Instruction& in, const ComponentSet* unless_in = nullptr) {
+  // Returns whether any is new to the set.
+  bool add_sources(const Instruction& in, const ComponentSet* unless_in = nullptr) {
+    bool grew = false;
     for (int i = 0; i < in.src_count(); ++i) {
       const SrcOperand& o = in.src[size_t(i)];
       for (int c = 0; c < 4; ++c) {
         const int comp = formats::swizzle_component(o.swizzle, c);
-        if (!unless_in || !unless_in->has(o.file, o.index, comp)) add(o.file, o.index, comp);
+        if (!unless_in || !unless_in->has(o.file, o.index, comp)) grew = add(o.file, o.index, comp) || grew;
       }
     }
+    return grew;
   }
 
  private:
@@ -152,6 +157,38 @@ std::vector<bool> compacting_loops(std::span<const Instruction> code, bool fragm
     compact[loop.begin] = compact[loop.end] = true;
   }
   return compact;
+}
+
+std::vector<bool> lookups_for_live_lanes(std::span<const Instruction> code, bool fragment) {
+  std::vector<bool> marked(code.size(), false);
+  if (!fragment) return marked;  // level 0 has no helper lanes
+  // What some helper lane may need: every source of the instructions that
+  // read quads, steer control flow or kill (whatever they write), then
+  // the sources of every instruction writing a needed component, to a
+  // fixed point. Flow-insensitive and over all four components of each
+  // source: an over-approximation only marks fewer lookups.
+  ComponentSet needed;
+  for (const Instruction& in : code)
+    if (reads_quad(in, fragment) || !in.info().has_dst()) needed.add_sources(in);  // no dst: control flow, KIL
+  const auto writes_needed = [&](const Instruction& in) {
+    for (int c = 0; c < 4; ++c)
+      if (in.dst.mask >> c & 1 && needed.has(in.dst.file, in.dst.index, c)) return true;
+    return false;
+  };
+  for (bool grew = true; grew;) {
+    grew = false;
+    for (const Instruction& in : code) {
+      if (in.info().has_dst() && writes_needed(in)) grew = needed.add_sources(in) || grew;
+    }
+  }
+  int loops = 0;
+  for (size_t pc = 0; pc < code.size(); ++pc) {
+    const Instruction& in = code[pc];
+    if (in.info().has(formats::kLoopOpen)) ++loops;
+    if (in.info().has(formats::kLoopClose)) --loops;
+    marked[pc] = loops == 0 && in.info().has(formats::kTexture) && in.info().has_dst() && !writes_needed(in);
+  }
+  return marked;
 }
 
 std::vector<RegisterComponent> components_to_clear(std::span<const Instruction> code, uint32_t outputs,

@@ -41,6 +41,19 @@ std::vector<bool> unmasked_writes(std::span<const formats::Instruction> code, bo
 // may be moved between lane groups at its back edge.
 std::vector<bool> compacting_loops(std::span<const formats::Instruction> code, bool fragment);
 
+// Per instruction: true at a fragment-level lookup whose result no helper
+// lane needs, so the lookup is made for the live lanes that were not
+// killed only, and gives (0, 0, 0, 0) in the others (SPEC 7.4, "Helper
+// lanes"). A helper or killed lane's outputs are never reported, so what
+// it computes matters only where a quad-reading instruction (DDX, DDY, a
+// lookup with implicit derivatives) reads it from a neighbour, or where it
+// steers the lane's control flow or KIL, which decide what the lane
+// computes next: the lookups whose written components none of those read,
+// directly or through the instructions between, are the ones marked. Only
+// lookups outside every loop are marked (a loop's lanes may be regrouped
+// or run in groups; outside, a lane's mask is the whole story).
+std::vector<bool> lookups_for_live_lanes(std::span<const formats::Instruction> code, bool fragment);
+
 // One component of a temporary or output register.
 struct RegisterComponent {
   formats::RegFile file = formats::RegFile::Temp;

@@ -64,13 +64,26 @@ template <class P, bool kProjective, int kSources>
 size_t lookup(ChunkState<P>& m, const BoundInstruction<P>& I, size_t pc) {
   using T = typename P::T;
   constexpr bool kExplicit = kSources == 3, kBias = kSources == 2;
-  if (m.stats) m.stats->texture_lookups += m.active;
+  // The lanes looked up: those in the mask, or of them the live ones not
+  // killed (I.live_lanes_only; the others' result is 0).
+  Mask used{};
+  const uint32_t* looked_up = m.mask.data();
+  uint32_t lookups = m.active;
+  if (I.live_lanes_only) {
+    lookups = 0;
+    for (uint32_t l = 0; l < W; ++l) {
+      used[l] = m.mask[l] & m.live[l] & ~m.killed[l] & 1u;
+      lookups += used[l];
+    }
+    looked_up = used.data();
+  }
+  if (m.stats) m.stats->texture_lookups += lookups;
   const auto target = formats::TextureTarget(I.control);
   const LookupRows rows(m.lookup.data());
   lookup_coordinates<P, kProjective>(I.s[0], uint32_t(formats::texture_target_dims(target)), rows);
   LookupArgs args;
   args.lanes = W;
-  args.active = m.mask.data();
+  args.active = looked_up;
   args.precision = precision_of<P>();
   for (uint32_t c = 0; c < 4; ++c) {
     args.coord[c] = rows.coord[c];
@@ -108,7 +121,8 @@ size_t lookup(ChunkState<P>& m, const BoundInstruction<P>& I, size_t pc) {
     constexpr uint32_t L = decltype(len)::value;
     T res[4][L];
     for (uint32_t c = 0; c < 4; ++c)
-      for (uint32_t i = 0; i < L; ++i) res[c][i] = static_cast<T>(rows.out[c][l0 + i]);
+      for (uint32_t i = 0; i < L; ++i)
+        res[c][i] = !I.live_lanes_only || used[l0 + i] ? static_cast<T>(rows.out[c][l0 + i]) : T(0);
     write_all<L>(m, I, l0, res);
   });
   return pc + 1;
