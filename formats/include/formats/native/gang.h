@@ -16,6 +16,7 @@
 #include <bit>
 #include <cstdint>
 #include <cstring>
+#include <type_traits>
 
 #include "formats/isa.h"
 #include "formats/native/abi.h"
@@ -51,6 +52,15 @@ template <class M, uint32_t N> struct Gang {
   }
   // Lanes [0, n) run; live lanes as the batch says (null: all).
   void begin(uint32_t n, const uint8_t* live_bytes) {
+    if (n == N && live_bytes) {  // a whole gang with live flags: the loop vectorizes
+      for (uint32_t i = 0; i < N; ++i) {
+        mask[i] = 1u;
+        live[i] = live_bytes[i] != 0 ? 1u : 0u;
+        killed[i] = 0;
+      }
+      update();
+      return;
+    }
     for (uint32_t i = 0; i < N; ++i) {
       mask[i] = i < n ? 1u : 0u;
       live[i] = i < n && (!live_bytes || live_bytes[i] != 0) ? 1u : 0u;
@@ -103,15 +113,23 @@ template <class M> inline typename M::T reread(typename M::T raw, typename M::T 
 }
 
 // One input row of a gang: lanes [0, n) loaded (M::load), the rest 0.
-template <class M, uint32_t N> inline void load_row(typename M::T* d, const float* s, uint32_t n) {
+// (A register row and a batch row never overlap: __restrict spares the
+// loops their overlap checks.)
+template <class M, uint32_t N>
+inline void load_row(typename M::T* __restrict d, const float* __restrict s, uint32_t n) {
   using T = typename M::T;
+  if (n == N) {  // a whole gang (all but a batch's last): a loop of constant length, vectorized
+    for (uint32_t i = 0; i < N; ++i) d[i] = M::load(static_cast<T>(s[i]));
+    return;
+  }
   for (uint32_t i = 0; i < N; ++i) d[i] = i < n ? M::load(static_cast<T>(s[i])) : T(0);
 }
 // One output row back to the batch: lanes [0, n) that are live and not
 // killed (as the value leaves the machine, modes::leave); the others keep
 // the batch's value.
 template <class M, uint32_t N>
-inline void store_row(float* d, const typename M::T* s, const uint32_t* keep, uint32_t n) {
+inline void store_row(float* __restrict d, const typename M::T* __restrict s, const uint32_t* __restrict keep,
+                      uint32_t n) {
   for (uint32_t i = 0; i < n; ++i) {
     const uint32_t v = std::bit_cast<uint32_t>(modes::leave(static_cast<float>(s[i]))),
                    old = std::bit_cast<uint32_t>(d[i]);
@@ -143,16 +161,21 @@ template <class M, uint32_t N, uint32_t InRows>
 template <class M, uint32_t N, uint32_t OutRows>
 [[gnu::noinline]] uint64_t end_gang(const typename M::T (*out)[N], const Gang<M, N>& g, smash_native_run* run,
                                     uint32_t base, uint32_t n) {
-  uint32_t keep[N];
-  for (uint32_t i = 0; i < n; ++i) keep[i] = 0u - (g.live[i] & ~g.killed[i] & 1u);
-  for (uint32_t r = 0; r < OutRows; ++r)
-    store_row<M, N>(run->outputs + size_t(r) * run->count + base, out[r], keep, n);
-  uint64_t kills = 0;
-  for (uint32_t i = 0; i < n; ++i) {
-    run->killed[base + i] = uint8_t(g.killed[i]);
-    kills += g.killed[i];
-  }
-  return kills;
+  // `lanes`: n, or N as a constant for a whole gang, so that its loops vectorize.
+  const auto finish = [&](auto lanes) {
+    uint32_t keep[N];
+    for (uint32_t i = 0; i < uint32_t(lanes); ++i) keep[i] = 0u - (g.live[i] & ~g.killed[i] & 1u);
+    for (uint32_t r = 0; r < OutRows; ++r)
+      store_row<M, N>(run->outputs + size_t(r) * run->count + base, out[r], keep, uint32_t(lanes));
+    uint32_t kills = 0;
+    for (uint32_t i = 0; i < uint32_t(lanes); ++i) {
+      run->killed[base + i] = uint8_t(g.killed[i]);
+      kills += g.killed[i];
+    }
+    return uint64_t(kills);
+  };
+  if (n == N) return finish(std::integral_constant<uint32_t, N>{});
+  return finish(n);
 }
 
 // After a BRK or ENDIF inside a loop left no lane active: whether lanes
