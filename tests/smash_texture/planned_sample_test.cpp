@@ -315,4 +315,103 @@ TEST(TexturePlanned, TextureSampleAndBindingsUseIt) {
   }
 }
 
+// The float copy of u8 levels (Level::unorm, read by the linear u8
+// lookups): 4 floats a texel, each channel k / 255 correctly rounded
+// (computed here in double and rounded once: the same quotient as
+// float(k) / 255.0f, not kUnorm8 itself), the channels past the texture's
+// count 0, for level 0 and every level of the chain, every channel count.
+TEST(TextureUnormCopy, EveryLevelHoldsItsBytesOverTwoHundredFiftyFive) {
+  std::mt19937 rng(20261225);
+  for (uint32_t channels = 1; channels <= 4; ++channels) {
+    for (TextureTarget target : {TextureTarget::Tex1D, TextureTarget::Tex2D}) {
+      const uint32_t w = 37, h = target == TextureTarget::Tex2D ? 21 : 1;
+      Texture t = Texture::create(target, TexelFormat::U8, channels, w, h);
+      for (uint8_t& byte : t.data->base.bytes) byte = static_cast<uint8_t>(rng());
+      t.data->ensure_base_unorm();
+      t.build_mips();
+      for (uint32_t level = 0; level < t.levels(); ++level) {
+        const smash::Level& lv = t.data->level(level);
+        const size_t texels = size_t{lv.width} * lv.height * lv.depth;
+        ASSERT_EQ(lv.unorm.size(), 4 * texels) << "level " << level;
+        for (size_t i = 0; i < texels; ++i) {
+          for (uint32_t c = 0; c < 4; ++c) {
+            const float expected =
+                c < channels ? static_cast<float>(static_cast<double>(lv.bytes[i * channels + c]) / 255.0) : 0.0f;
+            ASSERT_EQ(std::bit_cast<uint32_t>(lv.unorm[4 * i + c]), std::bit_cast<uint32_t>(expected))
+                << "level " << level << " texel " << i << " channel " << c << " of " << channels;
+          }
+        }
+      }
+    }
+  }
+}
+
+// Only u8 1D and 2D levels of at most kMaxUnormCopyTexels texels have a
+// copy: other formats and targets, and larger levels, are read from bytes.
+TEST(TextureUnormCopy, OnlySmallU8LevelsOfOneAndTwoDimensionsHaveOne) {
+  const auto copied = [](TextureTarget target, TexelFormat format, uint32_t w, uint32_t h, uint32_t d) {
+    Texture t = Texture::create(target, format, 3, w, h, d);
+    t.data->ensure_base_unorm();
+    return !t.data->base.unorm.empty();
+  };
+  EXPECT_TRUE(copied(TextureTarget::Tex2D, TexelFormat::U8, 256, 256, 1));
+  EXPECT_TRUE(copied(TextureTarget::Tex1D, TexelFormat::U8, 16384, 1, 1));
+  EXPECT_FALSE(copied(TextureTarget::Tex2D, TexelFormat::U8, 257, 256, 1));
+  EXPECT_FALSE(copied(TextureTarget::Tex2D, TexelFormat::U16, 4, 4, 1));
+  EXPECT_FALSE(copied(TextureTarget::Tex2D, TexelFormat::F32, 4, 4, 1));
+  EXPECT_FALSE(copied(TextureTarget::Tex3D, TexelFormat::U8, 4, 4, 4));
+  EXPECT_FALSE(copied(TextureTarget::Cube, TexelFormat::U8, 4, 4, 6));
+}
+
+// A texture whose level 0 is too large for a copy (257 x 257) and whose
+// chain has copies from level 1: trilinear lookups between levels 0 and 1
+// (one level read from bytes, the other from its copy) and within the
+// chain give the reference sampler's bits in every mode and wrap.
+TEST(TextureUnormCopy, LevelsWithAndWithoutACopyMatchTheReference) {
+  std::mt19937 rng(5);
+  for (uint32_t channels : {3u, 4u}) {
+    Texture t = Texture::create(TextureTarget::Tex2D, TexelFormat::U8, channels, 257, 257);
+    for (uint8_t& byte : t.data->base.bytes) byte = static_cast<uint8_t>(rng());
+    for (Wrap wrap : {Wrap::Repeat, Wrap::Clamp, Wrap::Mirror}) {
+      const Sampler s = sampler(Filter::Linear, wrap, MipFilter::Linear);
+      const smash::SamplePlan plan = smash::plan_sampler(*t.data, s);
+      Batch planned(64), reference(64);
+      for (uint32_t l = 0; l < 64; ++l) {
+        for (int c = 0; c < 2; ++c) {
+          planned.coord[c][l] = l % 4 == 0 ? random_coord(rng) : std::uniform_real_distribution<float>(-2, 3)(rng);
+          // lambda from 0 to 3: level 0 blended with 1, and deeper
+          planned.ddx[c][l] = std::exp2(std::uniform_real_distribution<float>(-8.5f, -5.0f)(rng));
+          planned.ddy[c][l] = 0.0f;
+        }
+      }
+      reference.coord = planned.coord, reference.ddx = planned.ddx, reference.ddy = planned.ddy;
+      for (Precision mode : kModes) {
+        smash::sample_planned(*t.data, plan, planned.args(true, false, false, mode));
+        smash::sample_reference(*t.data, s, reference.args(true, false, false, mode));
+        for (uint32_t l = 0; l < 64; ++l)
+          for (int c = 0; c < 4; ++c)
+            ASSERT_EQ(std::bit_cast<uint32_t>(planned.out[c][l]), std::bit_cast<uint32_t>(reference.out[c][l]))
+                << "lane " << l << " channel " << c << " mode " << smash::precision_name(mode);
+      }
+    }
+    ASSERT_TRUE(t.data->base.unorm.empty());
+    ASSERT_GE(t.levels(), 2u);
+    EXPECT_FALSE(t.data->level(1).unorm.empty());
+  }
+}
+
+// set_texel after a lookup drops the copy with the chain: the next lookup
+// reads the new texel, from a copy made again (at the texel's centre, where
+// the one tap of weight 1 reads it alone).
+TEST(TextureUnormCopy, SetTexelAfterALookupIsSeen) {
+  Texture t = Texture::create(TextureTarget::Tex2D, TexelFormat::U8, 3, 1, 1);
+  t.set_texel(0, 0, 0, {0.2f, 0.4f, 0.6f, 1.0f});
+  const Sampler s = sampler(Filter::Linear, Wrap::Repeat);
+  EXPECT_EQ(lookup(t, s, 0.5f, 0.5f)[1], static_cast<float>(102.0 / 255.0));
+  ASSERT_FALSE(t.data->base.unorm.empty());
+  t.set_texel(0, 0, 0, {0.2f, 1.0f, 0.6f, 1.0f});
+  EXPECT_TRUE(t.data->base.unorm.empty());
+  EXPECT_EQ(lookup(t, s, 0.5f, 0.5f)[1], 1.0f);
+}
+
 }  // namespace

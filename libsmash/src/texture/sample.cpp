@@ -1118,10 +1118,12 @@ void planned_cube(Texture::Data& data, const SamplePlan& plan, const LookupArgs&
 // Linear (mag and min) 1D and 2D lookups of u8 textures: the levels as
 // above (planned_levels), then lane by lane the taps of each level read
 // (planned_axis_taps) and the texels and their weighted sum as vectors of
-// the four channels: a texel's bytes are widened and converted together and
-// divided by 255 (kUnorm8's values: the same correctly rounded quotient),
-// and weighted and summed in linear_u8_lanes's order, every channel with
-// the same float operations. A vector's channels past C are not used.
+// the four channels, weighted and summed in linear_u8_lanes's order, every
+// channel with the same float operations. A texel is read from the level's
+// float copy (Level::unorm: 16 bytes, kUnorm8's values) where it has one,
+// else from its bytes, widened and converted together and divided by 255
+// (kUnorm8's values: the same correctly rounded quotient), so both give
+// the same bits. A vector's channels past C are not used.
 using Channels = float __attribute__((vector_size(16)));
 
 // The C channels of the u8 texel at bytes[o], with 4 bytes readable there
@@ -1145,13 +1147,20 @@ template <uint32_t C, bool whole>
 #endif
 }
 
-// The weighted sum of the texels at offsets o[0..kTaps), left to right:
-// ((w0 t0 + w1 t1) + w2 t2) + w3 t3 (linear_u8_lanes' order).
-template <uint32_t C, int kTaps, bool whole>
-[[gnu::always_inline]] inline Channels weighted_u8_sum(const uint8_t* bytes, const size_t* o, const float* w) {
-  Channels sum = w[0] * u8_texel<C, whole>(bytes, o[0]);
+// Texel i of a level's float copy (Level::unorm).
+[[gnu::always_inline]] inline Channels unorm_texel(const float* unorm, size_t i) {
+  Channels t;
+  std::memcpy(&t, unorm + 4 * i, sizeof t);
+  return t;
+}
+
+// The weighted sum of the texels i[0..kTaps) (texel(i[k]): their channels),
+// left to right: ((w0 t0 + w1 t1) + w2 t2) + w3 t3 (linear_u8_lanes' order).
+template <int kTaps, class Texel>
+[[gnu::always_inline]] inline Channels weighted_u8_sum(const size_t* i, const float* w, Texel texel) {
+  Channels sum = w[0] * texel(i[0]);
 #pragma GCC unroll 4
-  for (int k = 1; k < kTaps; ++k) sum = sum + w[k] * u8_texel<C, whole>(bytes, o[k]);
+  for (int k = 1; k < kTaps; ++k) sum = sum + w[k] * texel(i[k]);
   return sum;
 }
 
@@ -1162,27 +1171,35 @@ template <int Dims, uint32_t C, Wrap Wx, Wrap Wy>
   constexpr int kTaps = 2 * Dims;
   const Axis ax = planned_axis_taps<Wx, Filter::Linear>(x[0], s[0], lv.width);
   const float wx0 = 1.0f - ax.a, wx1 = ax.a;
-  size_t o[kTaps];
+  size_t i[kTaps];  // texel indices
   float w[kTaps];
-  size_t last_texel;  // the largest of o / C
+  size_t last_texel;  // the largest of i
   if constexpr (Dims == 1) {
-    o[0] = size_t{ax.i0} * C, o[1] = size_t{ax.i1} * C;
+    i[0] = ax.i0, i[1] = ax.i1;
     w[0] = wx0, w[1] = wx1;
     last_texel = std::max(ax.i0, ax.i1);
   } else {
     const Axis ay = planned_axis_taps<Wy, Filter::Linear>(x[1], s[1], lv.height);
     const float wy0 = 1.0f - ay.a, wy1 = ay.a;
     const size_t row0 = size_t{ay.i0} * lv.width, row1 = size_t{ay.i1} * lv.width;
-    o[0] = (row0 + ax.i0) * C, o[1] = (row0 + ax.i1) * C, o[2] = (row1 + ax.i0) * C, o[3] = (row1 + ax.i1) * C;
+    i[0] = row0 + ax.i0, i[1] = row0 + ax.i1, i[2] = row1 + ax.i0, i[3] = row1 + ax.i1;
     w[0] = wy0 * wx0, w[1] = wy0 * wx1, w[2] = wy1 * wx0, w[3] = wy1 * wx1;
     last_texel = std::max(row0, row1) + std::max(ax.i0, ax.i1);
   }
-  if (last_texel * C + 4 <= lv.bytes.size()) return weighted_u8_sum<C, kTaps, true>(lv.bytes.data(), o, w);
-  return weighted_u8_sum<C, kTaps, false>(lv.bytes.data(), o, w);
+  if (!lv.unorm.empty()) {
+    const float* unorm = lv.unorm.data();
+    return weighted_u8_sum<kTaps>(i, w, [unorm](size_t t) [[gnu::always_inline]] { return unorm_texel(unorm, t); });
+  }
+  const uint8_t* bytes = lv.bytes.data();
+  if (last_texel * C + 4 <= lv.bytes.size()) {
+    return weighted_u8_sum<kTaps>(i, w, [bytes](size_t t) [[gnu::always_inline]] { return u8_texel<C, true>(bytes, t * C); });
+  }
+  return weighted_u8_sum<kTaps>(i, w, [bytes](size_t t) [[gnu::always_inline]] { return u8_texel<C, false>(bytes, t * C); });
 }
 
 template <int Dims, uint32_t C, Wrap Wx, Wrap Wy>
 void planned_linear_u8(Texture::Data& data, const SamplePlan& plan, const LookupArgs& args) {
+  data.ensure_base_unorm();  // the chain's levels get theirs with the chain
   SampleBlock b;
   b.args = &args;
   for (uint32_t begin = 0; begin < args.lanes; begin += kStageLanes) {

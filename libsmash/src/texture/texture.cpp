@@ -142,9 +142,29 @@ void Texture::Data::ensure_mips() {
   const uint32_t n = full_level_count(*this);
   for (uint32_t l = 1; l < n; ++l) {
     chain.push_back(downsample_any(l == 1 ? base : chain.back(), format, channels, true, fy, fz));
+    make_unorm_copy(*this, chain.back());
   }
   mips = std::move(chain);
   mips_built.store(true, std::memory_order_release);
+}
+
+void make_unorm_copy(const Texture::Data& d, Level& lv) {
+  lv.unorm.clear();
+  const size_t texels = static_cast<size_t>(lv.width) * lv.height * lv.depth;
+  const bool wanted = d.format == TexelFormat::U8 &&
+                      (d.target == TextureTarget::Tex1D || d.target == TextureTarget::Tex2D) &&
+                      texels <= kMaxUnormCopyTexels;
+  if (!wanted) return;
+  lv.unorm.assign(texels * 4, 0.0f);
+  for (size_t t = 0; t < texels; ++t)
+    for (uint32_t c = 0; c < d.channels; ++c) lv.unorm[t * 4 + c] = texel::kUnorm8[lv.bytes[t * d.channels + c]];
+}
+
+void Texture::Data::make_base_unorm() {
+  std::lock_guard<std::mutex> lock(mip_mutex);
+  if (base_unorm_made.load(std::memory_order_relaxed)) return;
+  make_unorm_copy(*this, base);
+  base_unorm_made.store(true, std::memory_order_release);
 }
 
 uint64_t texture_bytes_with_mips(TextureTarget target, TexelFormat format, uint32_t channels, uint32_t width,
@@ -218,13 +238,16 @@ uint32_t Texture::depth() const { return data ? data->base.depth : 0; }
 void Texture::set_texel(uint32_t x, uint32_t y, uint32_t z, const std::array<float, 4>& rgba) {
   check_level0(*this, x, y, z);
   Data& d = *data;
-  if (d.mips_built.load(std::memory_order_acquire)) {
-    // The chain is stale now: drop it; the next lookup that minifies builds
-    // it again. (Changing texels while another thread samples is a race the
-    // caller must avoid, as with any image.)
+  if (d.mips_built.load(std::memory_order_acquire) || d.base_unorm_made.load(std::memory_order_acquire)) {
+    // The chain and the float copy of level 0 are stale now: drop them; the
+    // next lookups that need them make them again. (Changing texels while
+    // another thread samples is a race the caller must avoid, as with any
+    // image.)
     std::lock_guard<std::mutex> lock(d.mip_mutex);
     d.mips.clear();
     d.mips_built.store(false, std::memory_order_release);
+    d.base.unorm.clear();
+    d.base_unorm_made.store(false, std::memory_order_release);
   }
   const size_t o = ((static_cast<size_t>(z) * d.base.height + y) * d.base.width + x) * d.channels;
   for (uint32_t c = 0; c < d.channels; ++c) texel::store(d.format, d.base.bytes.data(), o + c, rgba[c]);

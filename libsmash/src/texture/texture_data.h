@@ -142,7 +142,18 @@ inline void store(TexelFormat f, uint8_t* base, size_t i, float v) {
 struct Level {
   uint32_t width = 1, height = 1, depth = 1;
   std::vector<uint8_t> bytes;
+  // The level's texels widened once for the linear u8 lookups
+  // (sample.cpp, linear_u8_level): 4 floats a texel, channel c =
+  // kUnorm8[its byte] (the quotient a lookup computed per tap), channels
+  // past the texture's count 0. Only u8 1D and 2D levels of at most
+  // kMaxUnormCopyTexels texels have one (make_unorm_copy); empty otherwise.
+  std::vector<float> unorm;
 };
+
+// The most texels of a level with a float copy (Level::unorm): 256 x 256,
+// 1 MiB of floats; a texture's copies together are at most twice that (the
+// levels of a chain halve). Larger levels are read from their bytes.
+inline constexpr size_t kMaxUnormCopyTexels = size_t{256} * 256;
 
 struct Texture::Data {
   formats::TextureTarget target = formats::TextureTarget::Tex2D;
@@ -156,16 +167,32 @@ struct Texture::Data {
   std::vector<Level> mips;
   std::atomic<bool> mips_built{false};
   std::mutex mip_mutex;
+  // Whether base.unorm was made (or found not wanted) for the current
+  // texels: written under `mip_mutex`, read with acquire before base.unorm
+  // (ensure_base_unorm); set_texel clears both. The levels of the chain get
+  // theirs as they are made (ensure_mips), published with mips_built.
+  std::atomic<bool> base_unorm_made{false};
 
   size_t texel_count() const { return static_cast<size_t>(base.width) * base.height * base.depth; }
   // Builds the chain once (thread safe); returns with mips_built == true.
   void ensure_mips();
+  // Makes base.unorm once for the current texels (thread safe), where the
+  // texture wants one (make_unorm_copy).
+  void ensure_base_unorm() {
+    if (!base_unorm_made.load(std::memory_order_acquire)) make_base_unorm();
+  }
+  void make_base_unorm();
   // The level (0 = base); `level` must be < level_count() with the chain built.
   const Level& level(uint32_t l) const { return l == 0 ? base : mips[l - 1]; }
   uint32_t built_levels() const {
     return mips_built.load(std::memory_order_acquire) ? static_cast<uint32_t>(mips.size()) + 1 : 1;
   }
 };
+
+// Fills lv.unorm (Level::unorm) where the texture wants a float copy of
+// this level: u8, 1D or 2D, at most kMaxUnormCopyTexels texels; else
+// leaves it empty.
+void make_unorm_copy(const Texture::Data& d, Level& lv);
 
 // The number of levels a full chain of the texture has (down to 1x1x1 on
 // the target's axes).
