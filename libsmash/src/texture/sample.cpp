@@ -488,10 +488,13 @@ struct LevelView {
 
 // math::floor_exact for |v| < 2^31 other than -0 (texel coordinates of a
 // reduced coordinate, v = u - 0.5 >= -0.5), through the int32 conversion
-// SSE2 has for two doubles at once.
+// SSE2 has for two doubles at once. The subtraction is made either way (of
+// 1 or 0, exact): a select of its operand, not of its result, so that a
+// loop of it has no branch and GCC vectorizes it (it does not compute a
+// floating-point operation on only one arm of a choice).
 [[gnu::always_inline]] inline double floor_bounded(double v) {
   const double t = static_cast<double>(static_cast<int32_t>(v));
-  return t > v ? t - 1.0 : t;
+  return t - (t > v ? 1.0 : 0.0);
 }
 
 // Linear taps of one axis for every lane of a block (axis_taps), from the
@@ -754,8 +757,13 @@ bool active_lanes(SampleBlock& b, const LookupArgs& args, uint32_t begin) {
   const uint32_t end = std::min(args.lanes, begin + kStageLanes);
   b.begin = begin;
   b.n = 0;
-  for (uint32_t l = begin; l < end; ++l) {
-    if (!args.active || args.active[l] != 0) b.lane[b.n++] = l - begin;
+  if (!args.active) {
+    for (uint32_t l = begin; l < end; ++l) b.lane[b.n++] = l - begin;
+    return b.n != 0;
+  }
+  for (uint32_t l = begin; l < end; ++l) {  // without a branch: the lane is written, and kept where active
+    b.lane[b.n] = l - begin;
+    b.n += args.active[l] != 0 ? 1 : 0;
   }
   return b.n != 0;
 }
@@ -1164,39 +1172,169 @@ template <int kTaps, class Texel>
   return sum;
 }
 
-// One lane's linear lookup of level `lv` at coordinates x[0..Dims) whose
-// reductions are s[0..Dims) (reduce_fixed).
-template <int Dims, uint32_t C, Wrap Wx, Wrap Wy>
-[[gnu::always_inline]] inline Channels linear_u8_level(const Level& lv, const float* x, const int64_t* s) {
-  constexpr int kTaps = 2 * Dims;
-  const Axis ax = planned_axis_taps<Wx, Filter::Linear>(x[0], s[0], lv.width);
-  const float wx0 = 1.0f - ax.a, wx1 = ax.a;
-  size_t i[kTaps];  // texel indices
-  float w[kTaps];
-  size_t last_texel;  // the largest of i
-  if constexpr (Dims == 1) {
-    i[0] = ax.i0, i[1] = ax.i1;
-    w[0] = wx0, w[1] = wx1;
-    last_texel = std::max(ax.i0, ax.i1);
-  } else {
-    const Axis ay = planned_axis_taps<Wy, Filter::Linear>(x[1], s[1], lv.height);
-    const float wy0 = 1.0f - ay.a, wy1 = ay.a;
-    const size_t row0 = size_t{ay.i0} * lv.width, row1 = size_t{ay.i1} * lv.width;
-    i[0] = row0 + ax.i0, i[1] = row0 + ax.i1, i[2] = row1 + ax.i0, i[3] = row1 + ax.i1;
-    w[0] = wy0 * wx0, w[1] = wy0 * wx1, w[2] = wy1 * wx0, w[3] = wy1 * wx1;
-    last_texel = std::max(row0, row1) + std::max(ax.i0, ax.i1);
-  }
-  if (!lv.unorm.empty()) {
-    const float* unorm = lv.unorm.data();
-    return weighted_u8_sum<kTaps>(i, w, [unorm](size_t t) [[gnu::always_inline]] { return unorm_texel(unorm, t); });
-  }
-  const uint8_t* bytes = lv.bytes.data();
-  if (last_texel * C + 4 <= lv.bytes.size()) {
-    return weighted_u8_sum<kTaps>(i, w, [bytes](size_t t) [[gnu::always_inline]] { return u8_texel<C, true>(bytes, t * C); });
-  }
-  return weighted_u8_sum<kTaps>(i, w, [bytes](size_t t) [[gnu::always_inline]] { return u8_texel<C, false>(bytes, t * C); });
+// The taps of a block's lanes in vectors of two lanes (GCC's vector
+// extension: SSE2 on x86-64), computed by
+// the reference's doubles (reduce_coord, axis_taps): every operation below
+// is exact but the final rounding of a weight to float, so these are its
+// bits, tiny coordinates included. Selects are vector blends: both arms are
+// computed, no branch.
+using Lanes = double __attribute__((vector_size(16)));
+using LaneFloats = float __attribute__((vector_size(8)));
+using LaneInts = int32_t __attribute__((vector_size(8)));
+constexpr uint32_t kVectorLanes = 2;
+
+[[gnu::always_inline]] inline Lanes broadcast(double v) { return Lanes{} + v; }
+
+// `v` where `mask` (a comparison's lanes) is set, else +0: a bitwise and.
+[[gnu::always_inline]] inline Lanes where(decltype(Lanes{} < 0.0) mask, Lanes v) {
+  return std::bit_cast<Lanes>(mask & std::bit_cast<decltype(mask)>(v));
 }
 
+// floor(v) for |v| < 2^51: v + 1.5 2^52 rounds v to the nearest integer
+// (every sum lies in [2^52, 2^53), where a double's last place is 1), and
+// less 1 where that is above v; both exact.
+[[gnu::always_inline]] inline Lanes floor_lanes(Lanes v) {
+  const Lanes magic = broadcast(0x1.8p52);
+  const Lanes nearest = (v + magic) - magic;
+  return nearest - where(nearest > v, broadcast(1.0));
+}
+
+// reduce_coord of kStageLanes coordinates x into s. For |x| below 2^23
+// (Repeat) or 2^24 (Mirror) x - floor(x) and x - 2 floor(x / 2) are exact
+// doubles; larger floats are integers (Mirror: even ones), which reduce to
+// 0 as NaN and the infinities do. A zero may come out -0 where the
+// reference has +0 (x = -0): it scales to a zero u, the same taps.
+template <Wrap W>
+[[gnu::always_inline]] inline void reduce_block(const float* x, double* s) {
+  for (uint32_t k = 0; k < kStageLanes; k += kVectorLanes) {
+    LaneFloats xf;
+    std::memcpy(&xf, x + k, sizeof xf);
+    const Lanes v = __builtin_convertvector(xf, Lanes);
+    const Lanes zero = broadcast(0.0);
+    Lanes r;
+    if constexpr (W == Wrap::Repeat) {
+      const Lanes b = (v < 0x1p23) & (v > -0x1p23) ? v : zero;  // NaN -> 0
+      r = b - floor_lanes(b);
+      r = r < 1.0 ? r : zero;  // -tiny rounds to 1
+    } else if constexpr (W == Wrap::Clamp) {
+      r = v > 0.0 ? (v < 1.0 ? v : broadcast(1.0)) : zero;  // NaN -> 0
+    } else {
+      const Lanes b = (v < 0x1p24) & (v > -0x1p24) ? v : zero;
+      r = b - 2.0 * floor_lanes(b * 0.5);
+      r = (r < 2.0) & (r >= 0.0) ? r : zero;  // -tiny rounds to 2, which mirrors to 0
+    }
+    std::memcpy(s + k, &r, sizeof r);
+  }
+}
+
+// The linear taps of one axis (axis_taps, with linear_taps' bounded wrap)
+// of two lanes at reduced coordinates s on axes of n texels: the wrapped
+// indices j0, j1 as doubles and the weight a of j1.
+template <Wrap W>
+[[gnu::always_inline]] inline void axis_taps_lanes(Lanes s, Lanes n, Lanes& j0, Lanes& j1, LaneFloats& a) {
+  const Lanes v = s * n - 0.5;
+  const Lanes i0 = floor_lanes(v), i1 = i0 + 1.0;
+  a = __builtin_convertvector(v - i0, LaneFloats);
+  if constexpr (W == Wrap::Repeat) {  // adding or subtracting 0 leaves the index as it is
+    j0 = i0 + where(i0 < 0.0, n);
+    j1 = i1 - where(i1 >= n, n);
+  } else if constexpr (W == Wrap::Clamp) {
+    j0 = i0 < 0.0 ? broadcast(0.0) : i0;
+    const Lanes edge = n - 1.0;
+    j1 = i1 > edge ? edge : i1;
+  } else {  // i mod 2n, then reflected
+    const Lanes period = 2.0 * n, top = period - 1.0;
+    const Lanes m0 = i0 < 0.0 ? i0 + period : i0, m1 = i1 >= period ? i1 - period : i1;
+    j0 = m0 < n ? m0 : top - m0;
+    j1 = m1 < n ? m1 : top - m1;
+  }
+}
+
+// The taps of one level read by the compacted lanes k of a block: texel
+// indices and weights in linear_u8_lanes' order (y0 x0, y0 x1, y1 x0,
+// y1 x1), from the reduced coordinates s and each lane's level sizes.
+template <int Dims>
+struct LevelTaps {
+  int32_t texel[2 * Dims][kStageLanes];
+  float w[2 * Dims][kStageLanes];
+};
+
+template <int Dims, Wrap Wx, Wrap Wy>
+[[gnu::always_inline]] inline void level_taps(const double (&s)[2][kStageLanes], const double (&size)[2][kStageLanes],
+                                              LevelTaps<Dims>& t) {
+  const auto load = [](const double* p) [[gnu::always_inline]] {
+    Lanes v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+  };
+  const auto store = [](auto* p, auto v) [[gnu::always_inline]] { std::memcpy(p, &v, sizeof v); };
+  for (uint32_t k = 0; k < kStageLanes; k += kVectorLanes) {
+    const Lanes width = load(size[0] + k);
+    Lanes x0, x1;
+    LaneFloats ax;
+    axis_taps_lanes<Wx>(load(s[0] + k), width, x0, x1, ax);
+    const LaneFloats wx0 = 1.0f - ax, wx1 = ax;
+    if constexpr (Dims == 1) {
+      store(t.texel[0] + k, __builtin_convertvector(x0, LaneInts));
+      store(t.texel[1] + k, __builtin_convertvector(x1, LaneInts));
+      store(t.w[0] + k, wx0), store(t.w[1] + k, wx1);
+    } else {
+      Lanes y0, y1;
+      LaneFloats ay;
+      axis_taps_lanes<Wy>(load(s[1] + k), load(size[1] + k), y0, y1, ay);
+      const LaneFloats wy0 = 1.0f - ay, wy1 = ay;
+      const Lanes row0 = y0 * width, row1 = y1 * width;  // exact: below 2^28
+      store(t.texel[0] + k, __builtin_convertvector(row0 + x0, LaneInts));
+      store(t.texel[1] + k, __builtin_convertvector(row0 + x1, LaneInts));
+      store(t.texel[2] + k, __builtin_convertvector(row1 + x0, LaneInts));
+      store(t.texel[3] + k, __builtin_convertvector(row1 + x1, LaneInts));
+      store(t.w[0] + k, wy0 * wx0), store(t.w[1] + k, wy0 * wx1);
+      store(t.w[2] + k, wy1 * wx0), store(t.w[3] + k, wy1 * wx1);
+    }
+  }
+}
+
+// The weighted sum of compacted lane k's taps t at level `lv`.
+template <int Dims, uint32_t C>
+[[gnu::always_inline]] inline Channels level_sum(const Level& lv, const LevelTaps<Dims>& t, uint32_t k) {
+  constexpr int kTaps = 2 * Dims;
+  size_t i[kTaps];
+  float w[kTaps];
+#pragma GCC unroll 4
+  for (int q = 0; q < kTaps; ++q) i[q] = static_cast<uint32_t>(t.texel[q][k]), w[q] = t.w[q][k];
+  if (!lv.unorm.empty()) {
+    const float* unorm = lv.unorm.data();
+    return weighted_u8_sum<kTaps>(i, w, [unorm](size_t x) [[gnu::always_inline]] { return unorm_texel(unorm, x); });
+  }
+  const uint8_t* bytes = lv.bytes.data();
+  const size_t last_texel = *std::max_element(i, i + kTaps);
+  if (last_texel * C + 4 <= lv.bytes.size()) {
+    return weighted_u8_sum<kTaps>(i, w, [bytes](size_t x) [[gnu::always_inline]] { return u8_texel<C, true>(bytes, x * C); });
+  }
+  return weighted_u8_sum<kTaps>(i, w, [bytes](size_t x) [[gnu::always_inline]] { return u8_texel<C, false>(bytes, x * C); });
+}
+
+// The sizes of each compacted lane's level (level[k] + `second`, the last
+// level at most; lanes past n: level 0) into size[axis][k].
+[[gnu::always_inline]] inline void block_level_sizes(const SampleBlock& b, bool second,
+                                                     double (&size)[2][kStageLanes]) {
+  double width[32], height[32];  // by level
+  for (uint32_t level = 0; level <= b.last; ++level) {
+    width[level] = static_cast<double>(b.views[level]->width);
+    height[level] = static_cast<double>(b.views[level]->height);
+  }
+  for (uint32_t k = 0; k < b.n; ++k) {
+    const uint32_t level = std::min(b.level[k] + (second ? 1u : 0u), b.last);
+    size[0][k] = width[level], size[1][k] = height[level];
+  }
+  std::fill(size[0] + b.n, size[0] + kStageLanes, 1.0);
+  std::fill(size[1] + b.n, size[1] + kStageLanes, 1.0);
+}
+
+// Blocks of lanes in stages over the block's active lanes, compacted (k):
+// their coordinates reduced once for both levels, the taps of each level
+// read in loops over the whole block, then lane by lane the texels'
+// weighted sums, the blend and the results.
 template <int Dims, uint32_t C, Wrap Wx, Wrap Wy>
 void planned_linear_u8(Texture::Data& data, const SamplePlan& plan, const LookupArgs& args) {
   data.ensure_base_unorm();  // the chain's levels get theirs with the chain
@@ -1206,19 +1344,43 @@ void planned_linear_u8(Texture::Data& data, const SamplePlan& plan, const Lookup
     if (!active_lanes(b, args, begin)) continue;
     if (plan.sampler.mip == MipFilter::None) {  // min == mag: level 0 whatever lambda is
       b.views[0] = &data.base;
+      b.last = 0, b.nb = 0;
       std::fill(b.level, b.level + b.n, 0u);
       std::fill(b.blend, b.blend + b.n, 0.0f);
     } else {
       plan.levels[lod_rule(args.precision)](data, plan, b);
     }
+    float x[2][kStageLanes];  // lanes past n read 0
+    for (int d = 0; d < Dims; ++d) {
+      if (b.n == kStageLanes) {  // every lane of a whole block: in place
+        std::memcpy(x[d], args.coord[d] + begin, sizeof x[d]);
+      } else {
+        for (uint32_t k = 0; k < b.n; ++k) x[d][k] = args.coord[d][begin + b.lane[k]];
+        std::fill(x[d] + b.n, x[d] + kStageLanes, 0.0f);
+      }
+    }
+    double s[2][kStageLanes];
+    reduce_block<Wx>(x[0], s[0]);
+    if constexpr (Dims == 2) reduce_block<Wy>(x[1], s[1]);
+
+    double size[2][kStageLanes];
+    LevelTaps<Dims> taps;
+    Channels acc[kStageLanes];
+    block_level_sizes(b, false, size);
+    level_taps<Dims, Wx, Wy>(s, size, taps);
+    for (uint32_t k = 0; k < b.n; ++k) acc[k] = level_sum<Dims, C>(*b.views[b.level[k]], taps, k);
+    if (b.nb != 0) {
+      block_level_sizes(b, true, size);
+      level_taps<Dims, Wx, Wy>(s, size, taps);
+      for (uint32_t j = 0; j < b.nb; ++j) {
+        const uint32_t k = b.blended[j];
+        const float f = b.blend[k];
+        acc[k] = (1.0f - f) * acc[k] + f * level_sum<Dims, C>(*b.views[b.level[k] + 1], taps, k);
+      }
+    }
     for (uint32_t k = 0; k < b.n; ++k) {
       const uint32_t l = begin + b.lane[k];
-      const float x[2] = {args.coord[0][l], Dims >= 2 ? args.coord[1][l] : 0.0f};
-      const int64_t s[2] = {reduce_fixed<Wx>(x[0]), Dims >= 2 ? reduce_fixed<Wy>(x[1]) : 0};  // once for both levels
-      Channels acc = linear_u8_level<Dims, C, Wx, Wy>(*b.views[b.level[k]], x, s);
-      const float f = b.blend[k];
-      if (f != 0.0f) acc = (1.0f - f) * acc + f * linear_u8_level<Dims, C, Wx, Wy>(*b.views[b.level[k] + 1], x, s);
-      for (uint32_t c = 0; c < 4; ++c) args.out[c][l] = c < C ? acc[c] : (c == 3 ? 1.0f : 0.0f);
+      for (uint32_t c = 0; c < 4; ++c) args.out[c][l] = c < C ? acc[k][c] : (c == 3 ? 1.0f : 0.0f);
     }
   }
 }
