@@ -414,4 +414,57 @@ TEST(TextureUnormCopy, SetTexelAfterALookupIsSeen) {
   EXPECT_EQ(lookup(t, s, 0.5f, 0.5f)[1], 1.0f);
 }
 
+// The linear u8 lookups' vector stages in both variants (baseline SSE2,
+// two lanes a vector, and AVX2, four, where the CPU has it) give the
+// reference sampler's bits: u8 1D and 2D textures of every channel count,
+// sizes with and without a float copy, every wrap and MIP filter, the
+// coordinates of the comparisons (tiny ones included) and partial blocks.
+TEST(TexturePlanned, LinearU8VariantsMatchTheReference) {
+  using formats::math::detail::BatchIsa;
+  std::vector<BatchIsa> isas = {BatchIsa::Baseline};
+  if (formats::math::detail::best_batch_isa() == BatchIsa::Avx2) isas.push_back(BatchIsa::Avx2);
+  std::mt19937 rng(20261226);
+  const Wrap wraps[] = {Wrap::Repeat, Wrap::Clamp, Wrap::Mirror};
+  const MipFilter mips[] = {MipFilter::None, MipFilter::Nearest, MipFilter::Linear};
+  for (int round = 0; round < 60; ++round) {
+    const TextureTarget target = round % 2 == 0 ? TextureTarget::Tex1D : TextureTarget::Tex2D;
+    const uint32_t channels = 1 + static_cast<uint32_t>(round / 2) % 4;
+    const uint32_t w = round % 5 == 0 ? 300 : std::uniform_int_distribution<uint32_t>(1, 40)(rng);
+    const uint32_t h = target == TextureTarget::Tex2D ? (round % 5 == 0 ? 260 : std::uniform_int_distribution<uint32_t>(1, 40)(rng)) : 1;
+    Texture t = Texture::create(target, TexelFormat::U8, channels, w, h);
+    for (uint8_t& byte : t.data->base.bytes) byte = static_cast<uint8_t>(rng());
+    const Sampler s = [&] {
+      Sampler r = sampler(Filter::Linear, wraps[round % 3], mips[(round / 3) % 3]);
+      r.wrap[1] = wraps[(round / 9) % 3];
+      return r;
+    }();
+    const uint32_t lanes = round % 4 == 3 ? 37 : 64;
+    Batch planned(lanes), reference(lanes);
+    for (uint32_t l = 0; l < lanes; ++l) {
+      for (int c = 0; c < 2; ++c) {
+        planned.coord[c][l] = random_coord(rng);
+        planned.ddx[c][l] = random_derivative(rng);
+        planned.ddy[c][l] = random_derivative(rng);
+      }
+      planned.active[l] = l % 5 != 4 ? 1u : 0u;
+    }
+    reference.coord = planned.coord, reference.ddx = planned.ddx, reference.ddy = planned.ddy;
+    reference.active = planned.active;
+    const bool with_active = round % 3 == 1;
+    for (BatchIsa isa : isas) {
+      const smash::SamplePlan plan = smash::plan_sampler(*t.data, s, isa);
+      for (Precision mode : kModes) {
+        smash::sample_planned(*t.data, plan, planned.args(true, false, with_active, mode));
+        smash::sample_reference(*t.data, s, reference.args(true, false, with_active, mode));
+        for (uint32_t l = 0; l < lanes; ++l)
+          for (int c = 0; c < 4; ++c)
+            ASSERT_EQ(std::bit_cast<uint32_t>(planned.out[c][l]), std::bit_cast<uint32_t>(reference.out[c][l]))
+                << "round " << round << " isa " << static_cast<int>(isa) << " lane " << l << " channel " << c
+                << ": coordinate (" << planned.coord[0][l] << ", " << planned.coord[1][l] << "), " << w << "x" << h
+                << "x" << channels << ", mode " << smash::precision_name(mode);
+      }
+    }
+  }
+}
+
 }  // namespace

@@ -99,6 +99,7 @@ namespace smash {
 namespace math = formats::math;
 
 using formats::TextureTarget;
+using formats::math::detail::BatchIsa;
 
 namespace {
 
@@ -1172,31 +1173,45 @@ template <int kTaps, class Texel>
   return sum;
 }
 
-// The taps of a block's lanes in vectors of two lanes (GCC's vector
-// extension: SSE2 on x86-64), computed by
-// the reference's doubles (reduce_coord, axis_taps): every operation below
-// is exact but the final rounding of a weight to float, so these are its
-// bits, tiny coordinates included. Selects are vector blends: both arms are
-// computed, no branch.
-using Lanes = double __attribute__((vector_size(16)));
-using LaneFloats = float __attribute__((vector_size(8)));
-using LaneInts = int32_t __attribute__((vector_size(8)));
-constexpr uint32_t kVectorLanes = 2;
+// The taps of a block's lanes in vectors of N lanes (GCC's vector
+// extension: N = 2 in SSE2, the baseline, and N = 4 in the AVX2 variant,
+// planned_linear_u8_avx2), computed by the reference's doubles
+// (reduce_coord, axis_taps): every operation below is exact but the final
+// rounding of a weight to float, so both variants give its bits, tiny
+// coordinates included. Selects are vector blends: both arms are computed,
+// no branch. The helpers are inline (no call of them crosses an ABI), so
+// GCC's -Wpsabi note on returning a 32-byte vector without AVX, which the
+// baseline instantiations of the N = 4 helpers draw, does not apply.
+#pragma GCC diagnostic ignored "-Wpsabi"
+template <uint32_t N>
+struct LaneTypes {
+  typedef double Lanes __attribute__((vector_size(8 * N)));
+  typedef int64_t Mask __attribute__((vector_size(8 * N)));  // a comparison's lanes
+  typedef float Floats __attribute__((vector_size(4 * N)));
+  typedef int32_t Ints __attribute__((vector_size(4 * N)));
+};
+template <uint32_t N>
+using Lanes = typename LaneTypes<N>::Lanes;
 
-[[gnu::always_inline]] inline Lanes broadcast(double v) { return Lanes{} + v; }
+template <uint32_t N>
+[[gnu::always_inline]] inline Lanes<N> broadcast(double v) {
+  return Lanes<N>{} + v;
+}
 
-// `v` where `mask` (a comparison's lanes) is set, else +0: a bitwise and.
-[[gnu::always_inline]] inline Lanes where(decltype(Lanes{} < 0.0) mask, Lanes v) {
-  return std::bit_cast<Lanes>(mask & std::bit_cast<decltype(mask)>(v));
+// `v` where `mask` is set, else +0: a bitwise and.
+template <uint32_t N>
+[[gnu::always_inline]] inline Lanes<N> where(const typename LaneTypes<N>::Mask& mask, const Lanes<N>& v) {
+  return std::bit_cast<Lanes<N>>(mask & std::bit_cast<typename LaneTypes<N>::Mask>(v));
 }
 
 // floor(v) for |v| < 2^51: v + 1.5 2^52 rounds v to the nearest integer
 // (every sum lies in [2^52, 2^53), where a double's last place is 1), and
 // less 1 where that is above v; both exact.
-[[gnu::always_inline]] inline Lanes floor_lanes(Lanes v) {
-  const Lanes magic = broadcast(0x1.8p52);
-  const Lanes nearest = (v + magic) - magic;
-  return nearest - where(nearest > v, broadcast(1.0));
+template <uint32_t N>
+[[gnu::always_inline]] inline Lanes<N> floor_lanes(const Lanes<N>& v) {
+  const Lanes<N> magic = broadcast<N>(0x1.8p52);
+  const Lanes<N> nearest = (v + magic) - magic;
+  return nearest - where<N>(nearest > v, broadcast<N>(1.0));
 }
 
 // reduce_coord of kStageLanes coordinates x into s. For |x| below 2^23
@@ -1204,23 +1219,23 @@ constexpr uint32_t kVectorLanes = 2;
 // doubles; larger floats are integers (Mirror: even ones), which reduce to
 // 0 as NaN and the infinities do. A zero may come out -0 where the
 // reference has +0 (x = -0): it scales to a zero u, the same taps.
-template <Wrap W>
+template <Wrap W, uint32_t N>
 [[gnu::always_inline]] inline void reduce_block(const float* x, double* s) {
-  for (uint32_t k = 0; k < kStageLanes; k += kVectorLanes) {
-    LaneFloats xf;
+  for (uint32_t k = 0; k < kStageLanes; k += N) {
+    typename LaneTypes<N>::Floats xf;
     std::memcpy(&xf, x + k, sizeof xf);
-    const Lanes v = __builtin_convertvector(xf, Lanes);
-    const Lanes zero = broadcast(0.0);
-    Lanes r;
+    const Lanes<N> v = __builtin_convertvector(xf, Lanes<N>);
+    const Lanes<N> zero = broadcast<N>(0.0);
+    Lanes<N> r;
     if constexpr (W == Wrap::Repeat) {
-      const Lanes b = (v < 0x1p23) & (v > -0x1p23) ? v : zero;  // NaN -> 0
-      r = b - floor_lanes(b);
+      const Lanes<N> b = (v < 0x1p23) & (v > -0x1p23) ? v : zero;  // NaN -> 0
+      r = b - floor_lanes<N>(b);
       r = r < 1.0 ? r : zero;  // -tiny rounds to 1
     } else if constexpr (W == Wrap::Clamp) {
-      r = v > 0.0 ? (v < 1.0 ? v : broadcast(1.0)) : zero;  // NaN -> 0
+      r = v > 0.0 ? (v < 1.0 ? v : broadcast<N>(1.0)) : zero;  // NaN -> 0
     } else {
-      const Lanes b = (v < 0x1p24) & (v > -0x1p24) ? v : zero;
-      r = b - 2.0 * floor_lanes(b * 0.5);
+      const Lanes<N> b = (v < 0x1p24) & (v > -0x1p24) ? v : zero;
+      r = b - 2.0 * floor_lanes<N>(b * 0.5);
       r = (r < 2.0) & (r >= 0.0) ? r : zero;  // -tiny rounds to 2, which mirrors to 0
     }
     std::memcpy(s + k, &r, sizeof r);
@@ -1228,23 +1243,24 @@ template <Wrap W>
 }
 
 // The linear taps of one axis (axis_taps, with linear_taps' bounded wrap)
-// of two lanes at reduced coordinates s on axes of n texels: the wrapped
+// of N lanes at reduced coordinates s on axes of n texels: the wrapped
 // indices j0, j1 as doubles and the weight a of j1.
-template <Wrap W>
-[[gnu::always_inline]] inline void axis_taps_lanes(Lanes s, Lanes n, Lanes& j0, Lanes& j1, LaneFloats& a) {
-  const Lanes v = s * n - 0.5;
-  const Lanes i0 = floor_lanes(v), i1 = i0 + 1.0;
-  a = __builtin_convertvector(v - i0, LaneFloats);
+template <Wrap W, uint32_t N>
+[[gnu::always_inline]] inline void axis_taps_lanes(const Lanes<N>& s, const Lanes<N>& n, Lanes<N>& j0, Lanes<N>& j1,
+                                                   typename LaneTypes<N>::Floats& a) {
+  const Lanes<N> v = s * n - 0.5;
+  const Lanes<N> i0 = floor_lanes<N>(v), i1 = i0 + 1.0;
+  a = __builtin_convertvector(v - i0, typename LaneTypes<N>::Floats);
   if constexpr (W == Wrap::Repeat) {  // adding or subtracting 0 leaves the index as it is
-    j0 = i0 + where(i0 < 0.0, n);
-    j1 = i1 - where(i1 >= n, n);
+    j0 = i0 + where<N>(i0 < 0.0, n);
+    j1 = i1 - where<N>(i1 >= n, n);
   } else if constexpr (W == Wrap::Clamp) {
-    j0 = i0 < 0.0 ? broadcast(0.0) : i0;
-    const Lanes edge = n - 1.0;
+    j0 = i0 < 0.0 ? broadcast<N>(0.0) : i0;
+    const Lanes<N> edge = n - 1.0;
     j1 = i1 > edge ? edge : i1;
   } else {  // i mod 2n, then reflected
-    const Lanes period = 2.0 * n, top = period - 1.0;
-    const Lanes m0 = i0 < 0.0 ? i0 + period : i0, m1 = i1 >= period ? i1 - period : i1;
+    const Lanes<N> period = 2.0 * n, top = period - 1.0;
+    const Lanes<N> m0 = i0 < 0.0 ? i0 + period : i0, m1 = i1 >= period ? i1 - period : i1;
     j0 = m0 < n ? m0 : top - m0;
     j1 = m1 < n ? m1 : top - m1;
   }
@@ -1259,35 +1275,37 @@ struct LevelTaps {
   float w[2 * Dims][kStageLanes];
 };
 
-template <int Dims, Wrap Wx, Wrap Wy>
+template <int Dims, Wrap Wx, Wrap Wy, uint32_t N>
 [[gnu::always_inline]] inline void level_taps(const double (&s)[2][kStageLanes], const double (&size)[2][kStageLanes],
                                               LevelTaps<Dims>& t) {
+  using Floats = typename LaneTypes<N>::Floats;
+  using Ints = typename LaneTypes<N>::Ints;
   const auto load = [](const double* p) [[gnu::always_inline]] {
-    Lanes v;
+    Lanes<N> v;
     std::memcpy(&v, p, sizeof v);
     return v;
   };
-  const auto store = [](auto* p, auto v) [[gnu::always_inline]] { std::memcpy(p, &v, sizeof v); };
-  for (uint32_t k = 0; k < kStageLanes; k += kVectorLanes) {
-    const Lanes width = load(size[0] + k);
-    Lanes x0, x1;
-    LaneFloats ax;
-    axis_taps_lanes<Wx>(load(s[0] + k), width, x0, x1, ax);
-    const LaneFloats wx0 = 1.0f - ax, wx1 = ax;
+  const auto store = [](auto* p, const auto& v) [[gnu::always_inline]] { std::memcpy(p, &v, sizeof v); };
+  for (uint32_t k = 0; k < kStageLanes; k += N) {
+    const Lanes<N> width = load(size[0] + k);
+    Lanes<N> x0, x1;
+    Floats ax;
+    axis_taps_lanes<Wx, N>(load(s[0] + k), width, x0, x1, ax);
+    const Floats wx0 = 1.0f - ax, wx1 = ax;
     if constexpr (Dims == 1) {
-      store(t.texel[0] + k, __builtin_convertvector(x0, LaneInts));
-      store(t.texel[1] + k, __builtin_convertvector(x1, LaneInts));
+      store(t.texel[0] + k, __builtin_convertvector(x0, Ints));
+      store(t.texel[1] + k, __builtin_convertvector(x1, Ints));
       store(t.w[0] + k, wx0), store(t.w[1] + k, wx1);
     } else {
-      Lanes y0, y1;
-      LaneFloats ay;
-      axis_taps_lanes<Wy>(load(s[1] + k), load(size[1] + k), y0, y1, ay);
-      const LaneFloats wy0 = 1.0f - ay, wy1 = ay;
-      const Lanes row0 = y0 * width, row1 = y1 * width;  // exact: below 2^28
-      store(t.texel[0] + k, __builtin_convertvector(row0 + x0, LaneInts));
-      store(t.texel[1] + k, __builtin_convertvector(row0 + x1, LaneInts));
-      store(t.texel[2] + k, __builtin_convertvector(row1 + x0, LaneInts));
-      store(t.texel[3] + k, __builtin_convertvector(row1 + x1, LaneInts));
+      Lanes<N> y0, y1;
+      Floats ay;
+      axis_taps_lanes<Wy, N>(load(s[1] + k), load(size[1] + k), y0, y1, ay);
+      const Floats wy0 = 1.0f - ay, wy1 = ay;
+      const Lanes<N> row0 = y0 * width, row1 = y1 * width;  // exact: below 2^28
+      store(t.texel[0] + k, __builtin_convertvector(row0 + x0, Ints));
+      store(t.texel[1] + k, __builtin_convertvector(row0 + x1, Ints));
+      store(t.texel[2] + k, __builtin_convertvector(row1 + x0, Ints));
+      store(t.texel[3] + k, __builtin_convertvector(row1 + x1, Ints));
       store(t.w[0] + k, wy0 * wx0), store(t.w[1] + k, wy0 * wx1);
       store(t.w[2] + k, wy1 * wx0), store(t.w[3] + k, wy1 * wx1);
     }
@@ -1315,28 +1333,27 @@ template <int Dims, uint32_t C>
 }
 
 // The sizes of each compacted lane's level (level[k] + `second`, the last
-// level at most; lanes past n: level 0) into size[axis][k].
-[[gnu::always_inline]] inline void block_level_sizes(const SampleBlock& b, bool second,
-                                                     double (&size)[2][kStageLanes]) {
-  double width[32], height[32];  // by level
-  for (uint32_t level = 0; level <= b.last; ++level) {
-    width[level] = static_cast<double>(b.views[level]->width);
-    height[level] = static_cast<double>(b.views[level]->height);
+// level at most; lanes past n: level 0, which this pads b.level with) into
+// size[axis][k]: max(1, n >> level) for level 0's n on the axis (the chain's
+// rule, texture.cpp), in one loop without branches over the block.
+[[gnu::always_inline]] inline void block_level_sizes(SampleBlock& b, bool second, double (&size)[2][kStageLanes]) {
+  std::fill(b.level + b.n, b.level + kStageLanes, 0u);
+  const uint32_t width = b.views[0]->width, height = b.views[0]->height;
+  const uint32_t step = second ? 1u : 0u;
+  for (uint32_t k = 0; k < kStageLanes; ++k) {
+    const uint32_t level = std::min(b.level[k] + step, b.last);
+    size[0][k] = static_cast<double>(std::max(width >> level, 1u));
+    size[1][k] = static_cast<double>(std::max(height >> level, 1u));
   }
-  for (uint32_t k = 0; k < b.n; ++k) {
-    const uint32_t level = std::min(b.level[k] + (second ? 1u : 0u), b.last);
-    size[0][k] = width[level], size[1][k] = height[level];
-  }
-  std::fill(size[0] + b.n, size[0] + kStageLanes, 1.0);
-  std::fill(size[1] + b.n, size[1] + kStageLanes, 1.0);
 }
 
 // Blocks of lanes in stages over the block's active lanes, compacted (k):
 // their coordinates reduced once for both levels, the taps of each level
 // read in loops over the whole block, then lane by lane the texels'
 // weighted sums, the blend and the results.
-template <int Dims, uint32_t C, Wrap Wx, Wrap Wy>
-void planned_linear_u8(Texture::Data& data, const SamplePlan& plan, const LookupArgs& args) {
+template <int Dims, uint32_t C, Wrap Wx, Wrap Wy, uint32_t N>
+[[gnu::always_inline]] inline void linear_u8_blocks(Texture::Data& data, const SamplePlan& plan,
+                                                    const LookupArgs& args) {
   data.ensure_base_unorm();  // the chain's levels get theirs with the chain
   SampleBlock b;
   b.args = &args;
@@ -1360,18 +1377,18 @@ void planned_linear_u8(Texture::Data& data, const SamplePlan& plan, const Lookup
       }
     }
     double s[2][kStageLanes];
-    reduce_block<Wx>(x[0], s[0]);
-    if constexpr (Dims == 2) reduce_block<Wy>(x[1], s[1]);
+    reduce_block<Wx, N>(x[0], s[0]);
+    if constexpr (Dims == 2) reduce_block<Wy, N>(x[1], s[1]);
 
     double size[2][kStageLanes];
     LevelTaps<Dims> taps;
     Channels acc[kStageLanes];
     block_level_sizes(b, false, size);
-    level_taps<Dims, Wx, Wy>(s, size, taps);
+    level_taps<Dims, Wx, Wy, N>(s, size, taps);
     for (uint32_t k = 0; k < b.n; ++k) acc[k] = level_sum<Dims, C>(*b.views[b.level[k]], taps, k);
     if (b.nb != 0) {
       block_level_sizes(b, true, size);
-      level_taps<Dims, Wx, Wy>(s, size, taps);
+      level_taps<Dims, Wx, Wy, N>(s, size, taps);
       for (uint32_t j = 0; j < b.nb; ++j) {
         const uint32_t k = b.blended[j];
         const float f = b.blend[k];
@@ -1385,14 +1402,29 @@ void planned_linear_u8(Texture::Data& data, const SamplePlan& plan, const Lookup
   }
 }
 
+template <int Dims, uint32_t C, Wrap Wx, Wrap Wy>
+void planned_linear_u8(Texture::Data& data, const SamplePlan& plan, const LookupArgs& args) {
+  linear_u8_blocks<Dims, C, Wx, Wy, 2>(data, plan, args);
+}
+
+// The same, built for AVX2 (four lanes a vector): the same operations, no
+// fused multiply-add (formats/semantics/batch_isa.h), so the same bits.
+// Run only where the CPU has AVX2 (plan_sampler's isa).
+template <int Dims, uint32_t C, Wrap Wx, Wrap Wy>
+SMASH_MATH_AVX2 void planned_linear_u8_avx2(Texture::Data& data, const SamplePlan& plan, const LookupArgs& args) {
+  linear_u8_blocks<Dims, C, Wx, Wy, SMASH_MATH_HAS_AVX2_BATCHES ? 4 : 2>(data, plan, args);
+}
+
 // planned_linear_u8 for the sampler's wraps (1D: the first).
 template <int Dims, uint32_t C>
-auto linear_u8_for(const std::array<Wrap, 3>& wrap) -> void (*)(Texture::Data&, const SamplePlan&, const LookupArgs&) {
+auto linear_u8_for(const std::array<Wrap, 3>& wrap, BatchIsa isa)
+    -> void (*)(Texture::Data&, const SamplePlan&, const LookupArgs&) {
   const auto with_x = [&]<Wrap Wy>() {
+    const bool avx2 = isa == BatchIsa::Avx2;
     switch (wrap[0]) {
-      case Wrap::Repeat: return planned_linear_u8<Dims, C, Wrap::Repeat, Wy>;
-      case Wrap::Clamp: return planned_linear_u8<Dims, C, Wrap::Clamp, Wy>;
-      default: return planned_linear_u8<Dims, C, Wrap::Mirror, Wy>;
+      case Wrap::Repeat: return avx2 ? planned_linear_u8_avx2<Dims, C, Wrap::Repeat, Wy> : planned_linear_u8<Dims, C, Wrap::Repeat, Wy>;
+      case Wrap::Clamp: return avx2 ? planned_linear_u8_avx2<Dims, C, Wrap::Clamp, Wy> : planned_linear_u8<Dims, C, Wrap::Clamp, Wy>;
+      default: return avx2 ? planned_linear_u8_avx2<Dims, C, Wrap::Mirror, Wy> : planned_linear_u8<Dims, C, Wrap::Mirror, Wy>;
     }
   };
   if constexpr (Dims == 1) {
@@ -1427,7 +1459,7 @@ auto taps_for(Wrap w, Filter mag, Filter min) -> void (*)(SampleBlock&, int, boo
 }
 
 template <int Dims>
-void plan_dims(SamplePlan& p, TexelFormat format, uint32_t channels) {
+void plan_dims(SamplePlan& p, TexelFormat format, uint32_t channels, BatchIsa isa) {
   switch (p.sampler.mip) {
     case MipFilter::None:
       p.levels[0] = planned_levels<Dims, MipFilter::None>;
@@ -1462,10 +1494,10 @@ void plan_dims(SamplePlan& p, TexelFormat format, uint32_t channels) {
   if constexpr (Dims <= 2) {
     if (format != TexelFormat::U8 || p.sampler.mag != Filter::Linear || p.sampler.min != Filter::Linear) return;
     switch (channels) {
-      case 1: p.run = linear_u8_for<Dims, 1>(p.sampler.wrap); break;
-      case 2: p.run = linear_u8_for<Dims, 2>(p.sampler.wrap); break;
-      case 3: p.run = linear_u8_for<Dims, 3>(p.sampler.wrap); break;
-      default: p.run = linear_u8_for<Dims, 4>(p.sampler.wrap); break;
+      case 1: p.run = linear_u8_for<Dims, 1>(p.sampler.wrap, isa); break;
+      case 2: p.run = linear_u8_for<Dims, 2>(p.sampler.wrap, isa); break;
+      case 3: p.run = linear_u8_for<Dims, 3>(p.sampler.wrap, isa); break;
+      default: p.run = linear_u8_for<Dims, 4>(p.sampler.wrap, isa); break;
     }
   }
 }
@@ -1526,13 +1558,13 @@ void sample_reference(Texture::Data& data, const Sampler& s, const LookupArgs& a
   if (!sample_staged(data, s, args)) sample_per_lane(data, s, args);
 }
 
-SamplePlan plan_sampler(const Texture::Data& data, const Sampler& s) {
+SamplePlan plan_sampler(const Texture::Data& data, const Sampler& s, BatchIsa isa) {
   SamplePlan p;
   p.sampler = s;
   switch (data.target) {
-    case TextureTarget::Tex1D: plan_dims<1>(p, data.format, data.channels); break;
-    case TextureTarget::Tex2D: plan_dims<2>(p, data.format, data.channels); break;
-    case TextureTarget::Tex3D: plan_dims<3>(p, data.format, data.channels); break;
+    case TextureTarget::Tex1D: plan_dims<1>(p, data.format, data.channels, isa); break;
+    case TextureTarget::Tex2D: plan_dims<2>(p, data.format, data.channels, isa); break;
+    case TextureTarget::Tex3D: plan_dims<3>(p, data.format, data.channels, isa); break;
     case TextureTarget::Cube: plan_cube(p, data.format, data.channels); break;
   }
   return p;

@@ -10,6 +10,7 @@
 #include <mutex>
 #include <vector>
 
+#include "formats/semantics/batch_isa.h"
 #include "smash/texture.h"
 
 namespace smash {
@@ -244,7 +245,10 @@ struct SamplePlan {
   // The weighted sum of the taps' texels of one level.
   void (*fetch)(SampleBlock& b, bool second) = nullptr;
 };
-SamplePlan plan_sampler(const Texture::Data& data, const Sampler& s);
+// isa: the variant of the linear u8 lookups' vector stages (Avx2 only
+// where the CPU has it; both give the same bits, TextureUnormCopy.*).
+SamplePlan plan_sampler(const Texture::Data& data, const Sampler& s,
+                        formats::math::detail::BatchIsa isa = formats::math::detail::best_batch_isa());
 inline void sample_planned(Texture::Data& data, const SamplePlan& plan, const LookupArgs& args) {
   plan.run(data, plan, args);
 }
