@@ -99,7 +99,6 @@ namespace smash {
 namespace math = formats::math;
 
 using formats::TextureTarget;
-using formats::math::detail::BatchIsa;
 
 namespace {
 
@@ -489,13 +488,10 @@ struct LevelView {
 
 // math::floor_exact for |v| < 2^31 other than -0 (texel coordinates of a
 // reduced coordinate, v = u - 0.5 >= -0.5), through the int32 conversion
-// SSE2 has for two doubles at once. The subtraction is made either way (of
-// 1 or 0, exact): a select of its operand, not of its result, so that a
-// loop of it has no branch and GCC vectorizes it (it does not compute a
-// floating-point operation on only one arm of a choice).
+// SSE2 has for two doubles at once.
 [[gnu::always_inline]] inline double floor_bounded(double v) {
   const double t = static_cast<double>(static_cast<int32_t>(v));
-  return t - (t > v ? 1.0 : 0.0);
+  return t > v ? t - 1.0 : t;
 }
 
 // Linear taps of one axis for every lane of a block (axis_taps), from the
@@ -1173,187 +1169,41 @@ template <int kTaps, class Texel>
   return sum;
 }
 
-// The taps of a block's lanes in vectors of N lanes (GCC's vector
-// extension: N = 2 in SSE2, the baseline, and N = 4 in the AVX2 variant,
-// planned_linear_u8_avx2), computed by the reference's doubles
-// (reduce_coord, axis_taps): every operation below is exact but the final
-// rounding of a weight to float, so both variants give its bits, tiny
-// coordinates included. Selects are vector blends: both arms are computed,
-// no branch. The helpers are inline (no call of them crosses an ABI), so
-// GCC's -Wpsabi note on returning a 32-byte vector without AVX, which the
-// baseline instantiations of the N = 4 helpers draw, does not apply.
-#pragma GCC diagnostic ignored "-Wpsabi"
-template <uint32_t N>
-struct LaneTypes {
-  typedef double Lanes __attribute__((vector_size(8 * N)));
-  typedef int64_t Mask __attribute__((vector_size(8 * N)));  // a comparison's lanes
-  typedef float Floats __attribute__((vector_size(4 * N)));
-  typedef int32_t Ints __attribute__((vector_size(4 * N)));
-};
-template <uint32_t N>
-using Lanes = typename LaneTypes<N>::Lanes;
-
-template <uint32_t N>
-[[gnu::always_inline]] inline Lanes<N> broadcast(double v) {
-  return Lanes<N>{} + v;
-}
-
-// `v` where `mask` is set, else +0: a bitwise and.
-template <uint32_t N>
-[[gnu::always_inline]] inline Lanes<N> where(const typename LaneTypes<N>::Mask& mask, const Lanes<N>& v) {
-  return std::bit_cast<Lanes<N>>(mask & std::bit_cast<typename LaneTypes<N>::Mask>(v));
-}
-
-// floor(v) for |v| < 2^51: v + 1.5 2^52 rounds v to the nearest integer
-// (every sum lies in [2^52, 2^53), where a double's last place is 1), and
-// less 1 where that is above v; both exact.
-template <uint32_t N>
-[[gnu::always_inline]] inline Lanes<N> floor_lanes(const Lanes<N>& v) {
-  const Lanes<N> magic = broadcast<N>(0x1.8p52);
-  const Lanes<N> nearest = (v + magic) - magic;
-  return nearest - where<N>(nearest > v, broadcast<N>(1.0));
-}
-
-// reduce_coord of kStageLanes coordinates x into s. For |x| below 2^23
-// (Repeat) or 2^24 (Mirror) x - floor(x) and x - 2 floor(x / 2) are exact
-// doubles; larger floats are integers (Mirror: even ones), which reduce to
-// 0 as NaN and the infinities do. A zero may come out -0 where the
-// reference has +0 (x = -0): it scales to a zero u, the same taps.
-template <Wrap W, uint32_t N>
-[[gnu::always_inline]] inline void reduce_block(const float* x, double* s) {
-  for (uint32_t k = 0; k < kStageLanes; k += N) {
-    typename LaneTypes<N>::Floats xf;
-    std::memcpy(&xf, x + k, sizeof xf);
-    const Lanes<N> v = __builtin_convertvector(xf, Lanes<N>);
-    const Lanes<N> zero = broadcast<N>(0.0);
-    Lanes<N> r;
-    if constexpr (W == Wrap::Repeat) {
-      const Lanes<N> b = (v < 0x1p23) & (v > -0x1p23) ? v : zero;  // NaN -> 0
-      r = b - floor_lanes<N>(b);
-      r = r < 1.0 ? r : zero;  // -tiny rounds to 1
-    } else if constexpr (W == Wrap::Clamp) {
-      r = v > 0.0 ? (v < 1.0 ? v : broadcast<N>(1.0)) : zero;  // NaN -> 0
-    } else {
-      const Lanes<N> b = (v < 0x1p24) & (v > -0x1p24) ? v : zero;
-      r = b - 2.0 * floor_lanes<N>(b * 0.5);
-      r = (r < 2.0) & (r >= 0.0) ? r : zero;  // -tiny rounds to 2, which mirrors to 0
-    }
-    std::memcpy(s + k, &r, sizeof r);
-  }
-}
-
-// The linear taps of one axis (axis_taps, with linear_taps' bounded wrap)
-// of N lanes at reduced coordinates s on axes of n texels: the wrapped
-// indices j0, j1 as doubles and the weight a of j1.
-template <Wrap W, uint32_t N>
-[[gnu::always_inline]] inline void axis_taps_lanes(const Lanes<N>& s, const Lanes<N>& n, Lanes<N>& j0, Lanes<N>& j1,
-                                                   typename LaneTypes<N>::Floats& a) {
-  const Lanes<N> v = s * n - 0.5;
-  const Lanes<N> i0 = floor_lanes<N>(v), i1 = i0 + 1.0;
-  a = __builtin_convertvector(v - i0, typename LaneTypes<N>::Floats);
-  if constexpr (W == Wrap::Repeat) {  // adding or subtracting 0 leaves the index as it is
-    j0 = i0 + where<N>(i0 < 0.0, n);
-    j1 = i1 - where<N>(i1 >= n, n);
-  } else if constexpr (W == Wrap::Clamp) {
-    j0 = i0 < 0.0 ? broadcast<N>(0.0) : i0;
-    const Lanes<N> edge = n - 1.0;
-    j1 = i1 > edge ? edge : i1;
-  } else {  // i mod 2n, then reflected
-    const Lanes<N> period = 2.0 * n, top = period - 1.0;
-    const Lanes<N> m0 = i0 < 0.0 ? i0 + period : i0, m1 = i1 >= period ? i1 - period : i1;
-    j0 = m0 < n ? m0 : top - m0;
-    j1 = m1 < n ? m1 : top - m1;
-  }
-}
-
-// The taps of one level read by the compacted lanes k of a block: texel
-// indices and weights in linear_u8_lanes' order (y0 x0, y0 x1, y1 x0,
-// y1 x1), from the reduced coordinates s and each lane's level sizes.
-template <int Dims>
-struct LevelTaps {
-  int32_t texel[2 * Dims][kStageLanes];
-  float w[2 * Dims][kStageLanes];
-};
-
-template <int Dims, Wrap Wx, Wrap Wy, uint32_t N>
-[[gnu::always_inline]] inline void level_taps(const double (&s)[2][kStageLanes], const double (&size)[2][kStageLanes],
-                                              LevelTaps<Dims>& t) {
-  using Floats = typename LaneTypes<N>::Floats;
-  using Ints = typename LaneTypes<N>::Ints;
-  const auto load = [](const double* p) [[gnu::always_inline]] {
-    Lanes<N> v;
-    std::memcpy(&v, p, sizeof v);
-    return v;
-  };
-  const auto store = [](auto* p, const auto& v) [[gnu::always_inline]] { std::memcpy(p, &v, sizeof v); };
-  for (uint32_t k = 0; k < kStageLanes; k += N) {
-    const Lanes<N> width = load(size[0] + k);
-    Lanes<N> x0, x1;
-    Floats ax;
-    axis_taps_lanes<Wx, N>(load(s[0] + k), width, x0, x1, ax);
-    const Floats wx0 = 1.0f - ax, wx1 = ax;
-    if constexpr (Dims == 1) {
-      store(t.texel[0] + k, __builtin_convertvector(x0, Ints));
-      store(t.texel[1] + k, __builtin_convertvector(x1, Ints));
-      store(t.w[0] + k, wx0), store(t.w[1] + k, wx1);
-    } else {
-      Lanes<N> y0, y1;
-      Floats ay;
-      axis_taps_lanes<Wy, N>(load(s[1] + k), load(size[1] + k), y0, y1, ay);
-      const Floats wy0 = 1.0f - ay, wy1 = ay;
-      const Lanes<N> row0 = y0 * width, row1 = y1 * width;  // exact: below 2^28
-      store(t.texel[0] + k, __builtin_convertvector(row0 + x0, Ints));
-      store(t.texel[1] + k, __builtin_convertvector(row0 + x1, Ints));
-      store(t.texel[2] + k, __builtin_convertvector(row1 + x0, Ints));
-      store(t.texel[3] + k, __builtin_convertvector(row1 + x1, Ints));
-      store(t.w[0] + k, wy0 * wx0), store(t.w[1] + k, wy0 * wx1);
-      store(t.w[2] + k, wy1 * wx0), store(t.w[3] + k, wy1 * wx1);
-    }
-  }
-}
-
-// The weighted sum of compacted lane k's taps t at level `lv`.
-template <int Dims, uint32_t C>
-[[gnu::always_inline]] inline Channels level_sum(const Level& lv, const LevelTaps<Dims>& t, uint32_t k) {
+// One lane's linear lookup of level `lv` at coordinates x[0..Dims) whose
+// reductions are s[0..Dims) (reduce_fixed).
+template <int Dims, uint32_t C, Wrap Wx, Wrap Wy>
+[[gnu::always_inline]] inline Channels linear_u8_level(const Level& lv, const float* x, const int64_t* s) {
   constexpr int kTaps = 2 * Dims;
-  size_t i[kTaps];
+  const Axis ax = planned_axis_taps<Wx, Filter::Linear>(x[0], s[0], lv.width);
+  const float wx0 = 1.0f - ax.a, wx1 = ax.a;
+  size_t i[kTaps];  // texel indices
   float w[kTaps];
-#pragma GCC unroll 4
-  for (int q = 0; q < kTaps; ++q) i[q] = static_cast<uint32_t>(t.texel[q][k]), w[q] = t.w[q][k];
+  size_t last_texel;  // the largest of i
+  if constexpr (Dims == 1) {
+    i[0] = ax.i0, i[1] = ax.i1;
+    w[0] = wx0, w[1] = wx1;
+    last_texel = std::max(ax.i0, ax.i1);
+  } else {
+    const Axis ay = planned_axis_taps<Wy, Filter::Linear>(x[1], s[1], lv.height);
+    const float wy0 = 1.0f - ay.a, wy1 = ay.a;
+    const size_t row0 = size_t{ay.i0} * lv.width, row1 = size_t{ay.i1} * lv.width;
+    i[0] = row0 + ax.i0, i[1] = row0 + ax.i1, i[2] = row1 + ax.i0, i[3] = row1 + ax.i1;
+    w[0] = wy0 * wx0, w[1] = wy0 * wx1, w[2] = wy1 * wx0, w[3] = wy1 * wx1;
+    last_texel = std::max(row0, row1) + std::max(ax.i0, ax.i1);
+  }
   if (!lv.unorm.empty()) {
     const float* unorm = lv.unorm.data();
-    return weighted_u8_sum<kTaps>(i, w, [unorm](size_t x) [[gnu::always_inline]] { return unorm_texel(unorm, x); });
+    return weighted_u8_sum<kTaps>(i, w, [unorm](size_t t) [[gnu::always_inline]] { return unorm_texel(unorm, t); });
   }
   const uint8_t* bytes = lv.bytes.data();
-  const size_t last_texel = *std::max_element(i, i + kTaps);
   if (last_texel * C + 4 <= lv.bytes.size()) {
-    return weighted_u8_sum<kTaps>(i, w, [bytes](size_t x) [[gnu::always_inline]] { return u8_texel<C, true>(bytes, x * C); });
+    return weighted_u8_sum<kTaps>(i, w, [bytes](size_t t) [[gnu::always_inline]] { return u8_texel<C, true>(bytes, t * C); });
   }
-  return weighted_u8_sum<kTaps>(i, w, [bytes](size_t x) [[gnu::always_inline]] { return u8_texel<C, false>(bytes, x * C); });
+  return weighted_u8_sum<kTaps>(i, w, [bytes](size_t t) [[gnu::always_inline]] { return u8_texel<C, false>(bytes, t * C); });
 }
 
-// The sizes of each compacted lane's level (level[k] + `second`, the last
-// level at most; lanes past n: level 0, which this pads b.level with) into
-// size[axis][k]: max(1, n >> level) for level 0's n on the axis (the chain's
-// rule, texture.cpp), in one loop without branches over the block.
-[[gnu::always_inline]] inline void block_level_sizes(SampleBlock& b, bool second, double (&size)[2][kStageLanes]) {
-  std::fill(b.level + b.n, b.level + kStageLanes, 0u);
-  const uint32_t width = b.views[0]->width, height = b.views[0]->height;
-  const uint32_t step = second ? 1u : 0u;
-  for (uint32_t k = 0; k < kStageLanes; ++k) {
-    const uint32_t level = std::min(b.level[k] + step, b.last);
-    size[0][k] = static_cast<double>(std::max(width >> level, 1u));
-    size[1][k] = static_cast<double>(std::max(height >> level, 1u));
-  }
-}
-
-// Blocks of lanes in stages over the block's active lanes, compacted (k):
-// their coordinates reduced once for both levels, the taps of each level
-// read in loops over the whole block, then lane by lane the texels'
-// weighted sums, the blend and the results.
-template <int Dims, uint32_t C, Wrap Wx, Wrap Wy, uint32_t N>
-[[gnu::always_inline]] inline void linear_u8_blocks(Texture::Data& data, const SamplePlan& plan,
-                                                    const LookupArgs& args) {
+template <int Dims, uint32_t C, Wrap Wx, Wrap Wy>
+void planned_linear_u8(Texture::Data& data, const SamplePlan& plan, const LookupArgs& args) {
   data.ensure_base_unorm();  // the chain's levels get theirs with the chain
   SampleBlock b;
   b.args = &args;
@@ -1361,70 +1211,31 @@ template <int Dims, uint32_t C, Wrap Wx, Wrap Wy, uint32_t N>
     if (!active_lanes(b, args, begin)) continue;
     if (plan.sampler.mip == MipFilter::None) {  // min == mag: level 0 whatever lambda is
       b.views[0] = &data.base;
-      b.last = 0, b.nb = 0;
       std::fill(b.level, b.level + b.n, 0u);
       std::fill(b.blend, b.blend + b.n, 0.0f);
     } else {
       plan.levels[lod_rule(args.precision)](data, plan, b);
     }
-    float x[2][kStageLanes];  // lanes past n read 0
-    for (int d = 0; d < Dims; ++d) {
-      if (b.n == kStageLanes) {  // every lane of a whole block: in place
-        std::memcpy(x[d], args.coord[d] + begin, sizeof x[d]);
-      } else {
-        for (uint32_t k = 0; k < b.n; ++k) x[d][k] = args.coord[d][begin + b.lane[k]];
-        std::fill(x[d] + b.n, x[d] + kStageLanes, 0.0f);
-      }
-    }
-    double s[2][kStageLanes];
-    reduce_block<Wx, N>(x[0], s[0]);
-    if constexpr (Dims == 2) reduce_block<Wy, N>(x[1], s[1]);
-
-    double size[2][kStageLanes];
-    LevelTaps<Dims> taps;
-    Channels acc[kStageLanes];
-    block_level_sizes(b, false, size);
-    level_taps<Dims, Wx, Wy, N>(s, size, taps);
-    for (uint32_t k = 0; k < b.n; ++k) acc[k] = level_sum<Dims, C>(*b.views[b.level[k]], taps, k);
-    if (b.nb != 0) {
-      block_level_sizes(b, true, size);
-      level_taps<Dims, Wx, Wy, N>(s, size, taps);
-      for (uint32_t j = 0; j < b.nb; ++j) {
-        const uint32_t k = b.blended[j];
-        const float f = b.blend[k];
-        acc[k] = (1.0f - f) * acc[k] + f * level_sum<Dims, C>(*b.views[b.level[k] + 1], taps, k);
-      }
-    }
     for (uint32_t k = 0; k < b.n; ++k) {
       const uint32_t l = begin + b.lane[k];
-      for (uint32_t c = 0; c < 4; ++c) args.out[c][l] = c < C ? acc[k][c] : (c == 3 ? 1.0f : 0.0f);
+      const float x[2] = {args.coord[0][l], Dims >= 2 ? args.coord[1][l] : 0.0f};
+      const int64_t s[2] = {reduce_fixed<Wx>(x[0]), Dims >= 2 ? reduce_fixed<Wy>(x[1]) : 0};  // once for both levels
+      Channels acc = linear_u8_level<Dims, C, Wx, Wy>(*b.views[b.level[k]], x, s);
+      const float f = b.blend[k];
+      if (f != 0.0f) acc = (1.0f - f) * acc + f * linear_u8_level<Dims, C, Wx, Wy>(*b.views[b.level[k] + 1], x, s);
+      for (uint32_t c = 0; c < 4; ++c) args.out[c][l] = c < C ? acc[c] : (c == 3 ? 1.0f : 0.0f);
     }
   }
 }
 
-template <int Dims, uint32_t C, Wrap Wx, Wrap Wy>
-void planned_linear_u8(Texture::Data& data, const SamplePlan& plan, const LookupArgs& args) {
-  linear_u8_blocks<Dims, C, Wx, Wy, 2>(data, plan, args);
-}
-
-// The same, built for AVX2 (four lanes a vector): the same operations, no
-// fused multiply-add (formats/semantics/batch_isa.h), so the same bits.
-// Run only where the CPU has AVX2 (plan_sampler's isa).
-template <int Dims, uint32_t C, Wrap Wx, Wrap Wy>
-SMASH_MATH_AVX2 void planned_linear_u8_avx2(Texture::Data& data, const SamplePlan& plan, const LookupArgs& args) {
-  linear_u8_blocks<Dims, C, Wx, Wy, SMASH_MATH_HAS_AVX2_BATCHES ? 4 : 2>(data, plan, args);
-}
-
 // planned_linear_u8 for the sampler's wraps (1D: the first).
 template <int Dims, uint32_t C>
-auto linear_u8_for(const std::array<Wrap, 3>& wrap, BatchIsa isa)
-    -> void (*)(Texture::Data&, const SamplePlan&, const LookupArgs&) {
+auto linear_u8_for(const std::array<Wrap, 3>& wrap) -> void (*)(Texture::Data&, const SamplePlan&, const LookupArgs&) {
   const auto with_x = [&]<Wrap Wy>() {
-    const bool avx2 = isa == BatchIsa::Avx2;
     switch (wrap[0]) {
-      case Wrap::Repeat: return avx2 ? planned_linear_u8_avx2<Dims, C, Wrap::Repeat, Wy> : planned_linear_u8<Dims, C, Wrap::Repeat, Wy>;
-      case Wrap::Clamp: return avx2 ? planned_linear_u8_avx2<Dims, C, Wrap::Clamp, Wy> : planned_linear_u8<Dims, C, Wrap::Clamp, Wy>;
-      default: return avx2 ? planned_linear_u8_avx2<Dims, C, Wrap::Mirror, Wy> : planned_linear_u8<Dims, C, Wrap::Mirror, Wy>;
+      case Wrap::Repeat: return planned_linear_u8<Dims, C, Wrap::Repeat, Wy>;
+      case Wrap::Clamp: return planned_linear_u8<Dims, C, Wrap::Clamp, Wy>;
+      default: return planned_linear_u8<Dims, C, Wrap::Mirror, Wy>;
     }
   };
   if constexpr (Dims == 1) {
@@ -1459,7 +1270,7 @@ auto taps_for(Wrap w, Filter mag, Filter min) -> void (*)(SampleBlock&, int, boo
 }
 
 template <int Dims>
-void plan_dims(SamplePlan& p, TexelFormat format, uint32_t channels, BatchIsa isa) {
+void plan_dims(SamplePlan& p, TexelFormat format, uint32_t channels) {
   switch (p.sampler.mip) {
     case MipFilter::None:
       p.levels[0] = planned_levels<Dims, MipFilter::None>;
@@ -1494,10 +1305,10 @@ void plan_dims(SamplePlan& p, TexelFormat format, uint32_t channels, BatchIsa is
   if constexpr (Dims <= 2) {
     if (format != TexelFormat::U8 || p.sampler.mag != Filter::Linear || p.sampler.min != Filter::Linear) return;
     switch (channels) {
-      case 1: p.run = linear_u8_for<Dims, 1>(p.sampler.wrap, isa); break;
-      case 2: p.run = linear_u8_for<Dims, 2>(p.sampler.wrap, isa); break;
-      case 3: p.run = linear_u8_for<Dims, 3>(p.sampler.wrap, isa); break;
-      default: p.run = linear_u8_for<Dims, 4>(p.sampler.wrap, isa); break;
+      case 1: p.run = linear_u8_for<Dims, 1>(p.sampler.wrap); break;
+      case 2: p.run = linear_u8_for<Dims, 2>(p.sampler.wrap); break;
+      case 3: p.run = linear_u8_for<Dims, 3>(p.sampler.wrap); break;
+      default: p.run = linear_u8_for<Dims, 4>(p.sampler.wrap); break;
     }
   }
 }
@@ -1558,13 +1369,13 @@ void sample_reference(Texture::Data& data, const Sampler& s, const LookupArgs& a
   if (!sample_staged(data, s, args)) sample_per_lane(data, s, args);
 }
 
-SamplePlan plan_sampler(const Texture::Data& data, const Sampler& s, BatchIsa isa) {
+SamplePlan plan_sampler(const Texture::Data& data, const Sampler& s) {
   SamplePlan p;
   p.sampler = s;
   switch (data.target) {
-    case TextureTarget::Tex1D: plan_dims<1>(p, data.format, data.channels, isa); break;
-    case TextureTarget::Tex2D: plan_dims<2>(p, data.format, data.channels, isa); break;
-    case TextureTarget::Tex3D: plan_dims<3>(p, data.format, data.channels, isa); break;
+    case TextureTarget::Tex1D: plan_dims<1>(p, data.format, data.channels); break;
+    case TextureTarget::Tex2D: plan_dims<2>(p, data.format, data.channels); break;
+    case TextureTarget::Tex3D: plan_dims<3>(p, data.format, data.channels); break;
     case TextureTarget::Cube: plan_cube(p, data.format, data.channels); break;
   }
   return p;

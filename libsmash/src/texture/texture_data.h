@@ -10,7 +10,6 @@
 #include <mutex>
 #include <vector>
 
-#include "formats/semantics/batch_isa.h"
 #include "smash/texture.h"
 
 namespace smash {
@@ -245,10 +244,7 @@ struct SamplePlan {
   // The weighted sum of the taps' texels of one level.
   void (*fetch)(SampleBlock& b, bool second) = nullptr;
 };
-// isa: the variant of the linear u8 lookups' vector stages (Avx2 only
-// where the CPU has it; both give the same bits, TextureUnormCopy.*).
-SamplePlan plan_sampler(const Texture::Data& data, const Sampler& s,
-                        formats::math::detail::BatchIsa isa = formats::math::detail::best_batch_isa());
+SamplePlan plan_sampler(const Texture::Data& data, const Sampler& s);
 inline void sample_planned(Texture::Data& data, const SamplePlan& plan, const LookupArgs& args) {
   plan.run(data, plan, args);
 }
