@@ -16,8 +16,13 @@
 // rho2 is a power of two, no libm), so a lane's lambda is a few binary32
 // operations, branch free, and a loop over lanes is vector code. The MIP
 // level and blend weight come from this lambda in binary32 (pick_levels).
+//
+// Cube maps (below): the face selection both rules share (cube_project),
+// and the binary32 rule's face coordinates and their derivatives
+// (lod32::cube_lane), whose lambda is the rule above of the face's 2 axes.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 
 #include "formats/semantics/math.h"
@@ -56,5 +61,113 @@ template <int Dims>
 
 // lambda without derivatives: the bias (NaN reads as 0).
 [[gnu::always_inline]] inline float lambda(float bias) { return bias != bias ? 0.0f : bias; }
+
+}  // namespace smash::lod32
+
+// ---------------------------------------------------------------------------
+// Cube maps (formats/SPEC.md 7.6, "Cube maps"; the table in sample.cpp's
+// header comment). Face selection and the projection on the face are
+// comparisons, selections and sign changes of floats, all exact: both
+// rules take them from cube_project, so they pick the same face for every
+// direction (ties, signed zeros, NaN and inf included). The rules differ
+// only in the arithmetic that follows: the exact rule's in double
+// (sample.cpp's select_face, reference), the binary32 rule's below
+// (accurate, fast, half).
+namespace smash {
+
+// A direction r and its derivatives d[d/dx, d/dy][component] on the face
+// they select: the face, sc and tc (the face axes' components with the
+// table's signs), ma = |r[major]|, and their derivatives (dma: of |ma|).
+struct CubeProjection {
+  uint32_t face = 0;
+  float sc = 0.0f, tc = 0.0f, ma = 0.0f;
+  float dsc[2] = {0.0f, 0.0f}, dtc[2] = {0.0f, 0.0f}, dma[2] = {0.0f, 0.0f};
+};
+
+// The major axis: x where |x| >= |y| and |x| >= |z|, else y where |y| >=
+// |z|, else z (so ties go to x, then y; a comparison with a NaN is false).
+// Written as selections, not branches, so that a loop of lanes over it is
+// vector code; the signs are multiplications by +-1 (exact).
+template <bool kDerivs>
+[[gnu::always_inline]] inline CubeProjection cube_project(const float (&r)[3], const float (&d)[2][3]) {
+  const float ax = std::fabs(r[0]), ay = std::fabs(r[1]), az = std::fabs(r[2]);
+  const bool x_major = ax >= ay && ax >= az;
+  const bool y_major = !x_major && ay >= az;
+  const float rm = x_major ? r[0] : (y_major ? r[1] : r[2]);
+  const bool neg = rm < 0.0f;  // -0 and NaN read as positive
+  // sc: +x -rz, -x +rz, +-y +rx, +z +rx, -z -rx; tc: +-x -ry, +y +rz, -y -rz, +-z -ry.
+  const int is = x_major ? 2 : 0, it = y_major ? 2 : 1;
+  const float ss = x_major ? (neg ? 1.0f : -1.0f) : (y_major ? 1.0f : (neg ? -1.0f : 1.0f));
+  const float st = y_major ? (neg ? -1.0f : 1.0f) : -1.0f;
+  const float sm = neg ? -1.0f : 1.0f;  // d|ma| = sm * d ma
+  CubeProjection p;
+  p.face = (x_major ? 0u : (y_major ? 2u : 4u)) + (neg ? 1u : 0u);
+  const auto pick = [&](const float (&v)[3], int i) [[gnu::always_inline]] {
+    return i == 0 ? v[0] : (i == 1 ? v[1] : v[2]);
+  };
+  p.sc = ss * pick(r, is), p.tc = st * pick(r, it), p.ma = std::fabs(rm);
+  if constexpr (kDerivs) {
+#pragma GCC unroll 2
+    for (int k = 0; k < 2; ++k) {
+      p.dsc[k] = ss * pick(d[k], is), p.dtc[k] = st * pick(d[k], it);
+      p.dma[k] = sm * (x_major ? d[k][0] : (y_major ? d[k][1] : d[k][2]));
+    }
+  }
+  return p;
+}
+
+}  // namespace smash
+
+namespace smash::lod32 {
+
+// The binary32 cube rule: a lane's face, face coordinates s, t and lambda.
+//
+//   qs = sc / ma, qt = tc / ma, s = 0.5 * (qs + 1), t = 0.5 * (qt + 1)
+//   ds[k] = 0.5 * ((dsc[k] - qs * dma[k]) / ma)     (dt[k] alike)
+//
+// each operation one binary32 rounding, as written (the quotient rule,
+// d(sc / ma) = (dsc - (sc / ma) dma) / ma, in a form with no ma * ma to
+// overflow); ma == 0 (a zero direction) reads s = t = 1/2 with zero
+// derivatives, as the exact rule. lambda is rho2<2> and lambda above of
+// (ds, dt) and the face's size.
+struct CubeLane {
+  uint32_t face = 0;
+  float s = 0.5f, t = 0.5f;
+  float lambda = 0.0f;
+};
+
+// The face derivatives dd[d/dx, d/dy][s, t] by the rule above (dd[k][2] = 0).
+[[gnu::always_inline]] inline void cube_derivatives(const CubeProjection& p, float (&dd)[2][3]) {
+  const float qs = p.sc / p.ma, qt = p.tc / p.ma;
+  const bool zero = p.ma == 0.0f;
+#pragma GCC unroll 2
+  for (int k = 0; k < 2; ++k) {
+    const float ds = 0.5f * ((p.dsc[k] - qs * p.dma[k]) / p.ma);
+    const float dt = 0.5f * ((p.dtc[k] - qt * p.dma[k]) / p.ma);
+    dd[k][0] = zero ? 0.0f : ds, dd[k][1] = zero ? 0.0f : dt, dd[k][2] = 0.0f;
+  }
+}
+
+// Lane r, d (derivatives read only where kLod: the level of detail
+// matters), bias, size: level 0's width and height (size[2] unused).
+template <bool kLod>
+[[gnu::always_inline]] inline CubeLane cube_lane(const float (&r)[3], const float (&d)[2][3], float bias,
+                                                 const float (&size)[3]) {
+  const CubeProjection p = cube_project<kLod>(r, d);
+  const float qs = p.sc / p.ma, qt = p.tc / p.ma;
+  const bool zero = p.ma == 0.0f;
+  CubeLane lane;
+  lane.face = p.face;
+  lane.s = zero ? 0.5f : 0.5f * (qs + 1.0f);
+  lane.t = zero ? 0.5f : 0.5f * (qt + 1.0f);
+  if constexpr (kLod) {
+    float dd[2][3];
+    cube_derivatives(p, dd);
+    lane.lambda = lambda(bias, rho2<2>(dd, size));
+  } else {
+    lane.lambda = lambda(bias);
+  }
+  return lane;
+}
 
 }  // namespace smash::lod32

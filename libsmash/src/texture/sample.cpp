@@ -39,12 +39,16 @@
 //   Ties of the major axis go to x, then y (|x| >= |y|, |x| >= |z| picks x;
 //   else |y| >= |z| picks y; else z), so the diagonal (1, 1, 1) reads +x. A
 //   zero direction reads the centre of +x; a NaN component reads as above.
+//   The selection is comparisons and sign changes of floats (lod.h's
+//   cube_project), the same in every mode; s, t and their derivatives
+//   (below) are double in reference (select_face) and binary32 in accurate,
+//   fast and half (lod32::cube_lane; SPEC 7.6, "Cube maps").
 //
 // LOD. With derivatives (args.ddx / args.ddy, implicit or TXD):
 //   rho = max(|(du/dx, dv/dx, dw/dx)|, |(du/dy, dv/dy, dw/dy)|) in texels of
 //   level 0 (the GL spec's exact form, not its approximation), for cube maps
 //   from the derivatives of the face coordinates s, t (quotient rule, GL 4.6
-//   section 8.13.4), lambda = log2(rho) + bias (bias: args.bias, TXB). Two
+//   section 8.13.4; in double or binary32 by the mode's rule), lambda = log2(rho) + bias (bias: args.bias, TXB). Two
 //   rules (SPEC 7.6), chosen by the draw's mode (args.precision): reference
 //   takes the exact rule, in double with log2 from <cmath> (lod_rho,
 //   lod_lambda: it only chooses levels and blend weights, and every host's
@@ -138,46 +142,30 @@ void lookup_level(const Level& lv, uint32_t channels, int dims, const float* st,
   }
 }
 
-// Cube face selection (table in the header comment). Writes the face and the
-// face coordinates, and when `d` is given (derivatives of the direction,
-// d[axis][component]) the derivatives of s and t into ds[axis], dt[axis].
+// The exact cube rule (reference; SPEC 7.6, "Cube maps"): the face and the
+// face coordinates of direction r from cube_project (lod.h: the selection
+// both rules share), and where kDerivs (d: derivatives of the direction,
+// d[d/dx, d/dy][component]) the derivatives of s and t into ds[k], dt[k]
+// (0 otherwise), all in double.
 struct CubeFace {
   uint32_t face = 0;
   float s = 0.5f, t = 0.5f;
 };
 
-CubeFace select_face(const float r[3], const float (*d)[3], double ds[2], double dt[2]) {
-  const float ax = std::fabs(r[0]), ay = std::fabs(r[1]), az = std::fabs(r[2]);
-  int im, is, it;
-  float ss, st;  // signs of sc and tc
-  uint32_t face;
-  if (ax >= ay && ax >= az) {
-    im = 0, is = 2, it = 1;
-    const bool pos = !(r[0] < 0.0f);
-    face = pos ? 0 : 1, ss = pos ? -1.0f : 1.0f, st = -1.0f;
-  } else if (ay >= az) {
-    im = 1, is = 0, it = 2;
-    const bool pos = !(r[1] < 0.0f);
-    face = pos ? 2 : 3, ss = 1.0f, st = pos ? 1.0f : -1.0f;
-  } else {
-    im = 2, is = 0, it = 1;
-    const bool pos = !(r[2] < 0.0f);
-    face = pos ? 4 : 5, ss = pos ? 1.0f : -1.0f, st = -1.0f;
-  }
+template <bool kDerivs>
+CubeFace select_face(const float (&r)[3], const float (&d)[2][3], double (&ds)[2], double (&dt)[2]) {
+  const CubeProjection p = cube_project<kDerivs>(r, d);
   CubeFace cf;
-  cf.face = face;
-  const double ma = std::fabs(static_cast<double>(r[im]));
-  if (ds) ds[0] = ds[1] = dt[0] = dt[1] = 0.0;
-  if (ma == 0.0) return cf;  // zero direction: centre of +x
-  const double sc = ss * static_cast<double>(r[is]), tc = st * static_cast<double>(r[it]);
+  cf.face = p.face;
+  ds[0] = ds[1] = dt[0] = dt[1] = 0.0;
+  const double ma = p.ma;
+  if (ma == 0.0) return cf;  // zero direction: the centre of the face
+  const double sc = p.sc, tc = p.tc;
   cf.s = static_cast<float>(0.5 * (sc / ma + 1.0));
   cf.t = static_cast<float>(0.5 * (tc / ma + 1.0));
-  if (d) {
-    const double sgn = r[im] < 0.0f ? -1.0 : 1.0;  // d|ma| = sgn * d ma
+  if constexpr (kDerivs) {
     for (int k = 0; k < 2; ++k) {
-      const double dsc = ss * static_cast<double>(d[k][is]);
-      const double dtc = st * static_cast<double>(d[k][it]);
-      const double dma = sgn * static_cast<double>(d[k][im]);
+      const double dsc = p.dsc[k], dtc = p.dtc[k], dma = p.dma[k];
       ds[k] = 0.5 * (dsc * ma - sc * dma) / (ma * ma);
       dt[k] = 0.5 * (dtc * ma - tc * dma) / (ma * ma);
     }
@@ -185,20 +173,35 @@ CubeFace select_face(const float r[3], const float (*d)[3], double ds[2], double
   return cf;
 }
 
-// The face of lane l of a cube lookup, and in dd[d/dx, d/dy][axis] the
-// derivatives of its face coordinates s and t (0 without derivatives; the
-// third axis 0).
+// Lane l's direction and (where `derivs`) its derivatives, d[d/dx, d/dy][component].
+[[gnu::always_inline]] inline void lane_direction(const LookupArgs& args, uint32_t l, bool derivs, float (&r)[3],
+                                                  float (&d)[2][3]) {
+  for (int c = 0; c < 3; ++c) {
+    r[c] = args.coord[c][l];
+    d[0][c] = derivs ? args.ddx[c][l] : 0.0f, d[1][c] = derivs ? args.ddy[c][l] : 0.0f;
+  }
+}
+
+// The face of lane l of a cube lookup by the exact rule, and in
+// dd[d/dx, d/dy][axis] the derivatives of its face coordinates s and t (0
+// without derivatives; the third axis 0).
 [[gnu::always_inline]] inline CubeFace lane_face(const LookupArgs& args, uint32_t l, bool have_derivs,
                                                  double (&dd)[2][3]) {
-  const float r[3] = {args.coord[0][l], args.coord[1][l], args.coord[2][l]};
-  float d[2][3] = {};
-  if (have_derivs) {
-    for (int c = 0; c < 3; ++c) d[0][c] = args.ddx[c][l], d[1][c] = args.ddy[c][l];
-  }
+  float r[3], d[2][3];
+  lane_direction(args, l, have_derivs, r, d);
   double ds[2], dt[2];
-  const CubeFace cf = select_face(r, have_derivs ? d : nullptr, ds, dt);
+  const CubeFace cf = have_derivs ? select_face<true>(r, d, ds, dt) : select_face<false>(r, d, ds, dt);
   for (int k = 0; k < 2; ++k) dd[k][0] = ds[k], dd[k][1] = dt[k], dd[k][2] = 0.0;
   return cf;
+}
+
+// Lane l of a cube lookup by the binary32 rule (lod32::cube_lane; the
+// derivatives read where `lod`: the level of detail matters).
+[[gnu::always_inline]] inline lod32::CubeLane lane_face_binary32(const LookupArgs& args, uint32_t l, bool lod,
+                                                                 float bias, const float (&size)[3]) {
+  float r[3], d[2][3];
+  lane_direction(args, l, lod, r, d);
+  return lod ? lod32::cube_lane<true>(r, d, bias, size) : lod32::cube_lane<false>(r, d, bias, size);
 }
 
 // lambda from the derivatives dd[d/dx, d/dy][axis] of the `dims` filtered
@@ -229,10 +232,9 @@ template <int MaxDims = 3>
   return lambda;
 }
 
-// The binary32 rule's lambda (lod.h) of the reference sampler's lanes,
-// from the derivatives dd as the exact rule takes them (nullptr: none):
-// floats widened, exactly, except a cube map's face derivatives, which the
-// rule rounds to binary32 here.
+// The binary32 rule's lambda (lod.h) of the reference sampler's 1D, 2D and
+// 3D lanes, from the derivatives dd as the exact rule takes them (nullptr:
+// none): floats widened, exactly. Cube maps take lane_face_binary32.
 template <int MaxDims = 3>
 [[gnu::always_inline]] inline float binary32_lambda(float bias, const double (*dd)[3], const double* size, int dims) {
   if (!dd) return lod32::lambda(bias);
@@ -304,6 +306,7 @@ void sample_per_lane_impl(Texture::Data& data, const Sampler& smp, const LookupA
   const Wrap* wrap = cube ? clamp2 : smp.wrap.data();
   const double size[3] = {static_cast<double>(data.base.width), static_cast<double>(data.base.height),
                           static_cast<double>(data.base.depth)};
+  const float size32[3] = {static_cast<float>(size[0]), static_cast<float>(size[1]), static_cast<float>(size[2])};
   const uint32_t channels = data.channels;
   const bool use_lod = have_derivs && lod_matters(smp);
   const bool exact_lod = args.precision == Precision::Reference;
@@ -314,19 +317,25 @@ void sample_per_lane_impl(Texture::Data& data, const Sampler& smp, const LookupA
     if (args.active && args.active[l] == 0) continue;
     float st[3] = {args.coord[0][l], dims >= 2 ? args.coord[1][l] : 0.0f, dims >= 3 ? args.coord[2][l] : 0.0f};
     uint32_t face = 0;
-    double dd[2][3] = {};  // d/dx, d/dy of the level-filtered coordinates
-    if (cube) {
-      const CubeFace cf = lane_face(args, l, have_derivs, dd);
-      face = cf.face;
-      st[0] = cf.s, st[1] = cf.t;
-    } else if (have_derivs) {
-      for (int c = 0; c < dims; ++c) dd[0][c] = args.ddx[c][l], dd[1][c] = args.ddy[c][l];
-    }
-
     const float bias = args.bias ? args.bias[l] : 0.0f;
     // lambda by the mode's rule (SPEC 7.6); a binary32 lambda widens exactly.
-    const double lambda = exact_lod ? lod_lambda(static_cast<double>(bias), use_lod ? dd : nullptr, size, dims)
-                                    : static_cast<double>(binary32_lambda(bias, use_lod ? dd : nullptr, size, dims));
+    double lambda;
+    if (cube && !exact_lod) {  // the binary32 cube rule: face, s, t and lambda in float
+      const lod32::CubeLane cl = lane_face_binary32(args, l, use_lod, bias, size32);
+      face = cl.face, st[0] = cl.s, st[1] = cl.t;
+      lambda = static_cast<double>(cl.lambda);
+    } else {
+      double dd[2][3] = {};  // d/dx, d/dy of the level-filtered coordinates
+      if (cube) {
+        const CubeFace cf = lane_face(args, l, have_derivs, dd);
+        face = cf.face;
+        st[0] = cf.s, st[1] = cf.t;
+      } else if (have_derivs) {
+        for (int c = 0; c < dims; ++c) dd[0][c] = args.ddx[c][l], dd[1][c] = args.ddy[c][l];
+      }
+      lambda = exact_lod ? lod_lambda(static_cast<double>(bias), use_lod ? dd : nullptr, size, dims)
+                         : static_cast<double>(binary32_lambda(bias, use_lod ? dd : nullptr, size, dims));
+    }
     if (lambda > 0.0 && smp.mip != MipFilter::None && !mips_ready) {  // once per call
       data.ensure_mips();
       mips_ready = true;
@@ -934,27 +943,32 @@ template <int Dims, bool kBias>
   }
 }
 
+// The kStageLanes values of a block of lanes from `begin` of `values`,
+// which has `count` of them from there: in place for a whole block, a last
+// partial one (count < kStageLanes) copied into `part` (zeros after), so
+// that a stage reads every lane of a block, active or not.
+[[gnu::always_inline]] inline const float* block_values(const float* values, uint32_t begin, uint32_t count,
+                                                        float (&part)[kStageLanes]) {
+  if (count == kStageLanes) return values + begin;
+  std::copy(values + begin, values + begin + count, part);
+  std::fill(part + count, part + kStageLanes, 0.0f);
+  return part;
+}
+
 // The binary32 lambda of every lane of the block from `begin`, active or
-// not (an inactive lane's lambda is computed and not used): a whole block
-// read in place, a last partial one (count < kStageLanes) copied first.
+// not (an inactive lane's lambda is computed and not used).
 template <int Dims, bool kBias>
 [[gnu::always_inline]] inline void block_lambdas_binary32(const LookupArgs& args, uint32_t begin, uint32_t count,
                                                           const float (&size)[3], float* lambda) {
   const float* dx[3] = {};
   const float* dy[3] = {};
-  const float* bias = kBias ? args.bias + begin : nullptr;
-  for (int c = 0; c < Dims; ++c) dx[c] = args.ddx[c] + begin, dy[c] = args.ddy[c] + begin;
-  if (count == kStageLanes) {
-    stage_lambdas_binary32<Dims, kBias>(dx, dy, bias, size, lambda);
-    return;
-  }
-  float part[2][3][kStageLanes] = {}, part_bias[kStageLanes] = {};
+  float part[2][3][kStageLanes], part_bias[kStageLanes];
   for (int c = 0; c < Dims; ++c) {
-    std::copy(dx[c], dx[c] + count, part[0][c]), std::copy(dy[c], dy[c] + count, part[1][c]);
-    dx[c] = part[0][c], dy[c] = part[1][c];
+    dx[c] = block_values(args.ddx[c], begin, count, part[0][c]);
+    dy[c] = block_values(args.ddy[c], begin, count, part[1][c]);
   }
-  if (kBias) std::copy(bias, bias + count, part_bias);
-  stage_lambdas_binary32<Dims, kBias>(dx, dy, part_bias, size, lambda);
+  const float* bias = kBias ? block_values(args.bias, begin, count, part_bias) : nullptr;
+  stage_lambdas_binary32<Dims, kBias>(dx, dy, bias, size, lambda);
 }
 
 template <int Dims, MipFilter Mip>
@@ -980,22 +994,66 @@ void planned_levels_binary32(Texture::Data& data, const SamplePlan& plan, Sample
   pick_block_levels<Mip>(data, b, lam);
 }
 
-// Cube maps by the binary32 rule: the face and its coordinates' derivatives
-// as cube_levels takes them, then binary32_lambda (the reference's too).
+// The binary32 cube rule (lod32::cube_lane, the reference sampler's too)
+// for the kStageLanes lanes of a block: directions r[component], their
+// derivatives dx, dy (read where kLod) and biases (where kBias), into each
+// lane's face, face coordinates s, t and lambda. One loop without branches
+// of a fixed trip count over float operations: vector code, no double.
+template <bool kLod, bool kBias>
+[[gnu::always_inline]] inline void stage_cube_binary32(const float* const* r, const float* const* dx,
+                                                       const float* const* dy, const float* __restrict bias,
+                                                       const float (&size)[3], uint32_t* __restrict face,
+                                                       float* __restrict s, float* __restrict t,
+                                                       float* __restrict lambda) {
+  const float* __restrict rs[3] = {r[0], r[1], r[2]};
+  const float* __restrict x[3] = {dx[0], dx[1], dx[2]};
+  const float* __restrict y[3] = {dy[0], dy[1], dy[2]};
+  for (uint32_t o = 0; o < kStageLanes; ++o) {
+    const float dir[3] = {rs[0][o], rs[1][o], rs[2][o]};
+    float d[2][3] = {};
+    if constexpr (kLod) {
+#pragma GCC unroll 3
+      for (int c = 0; c < 3; ++c) d[0][c] = x[c][o], d[1][c] = y[c][o];
+    }
+    const lod32::CubeLane lane = lod32::cube_lane<kLod>(dir, d, kBias ? bias[o] : 0.0f, size);
+    face[o] = lane.face, s[o] = lane.s, t[o] = lane.t, lambda[o] = lane.lambda;
+  }
+}
+
+// Cube maps by the binary32 rule: every lane of the block, active or not
+// (block_values), then the levels of the active ones.
+template <bool kLod, bool kBias>
+[[gnu::always_inline]] inline void block_cube_binary32(SampleBlock& b, const float (&size)[3], float* lambda) {
+  const LookupArgs& args = *b.args;
+  const uint32_t count = std::min(kStageLanes, args.lanes - b.begin);
+  float part[3][3][kStageLanes], part_bias[kStageLanes];  // [r, d/dx, d/dy][component]
+  const float* r[3];
+  const float* dx[3] = {};
+  const float* dy[3] = {};
+  for (int c = 0; c < 3; ++c) {
+    r[c] = block_values(args.coord[c], b.begin, count, part[0][c]);
+    if (kLod) {
+      dx[c] = block_values(args.ddx[c], b.begin, count, part[1][c]);
+      dy[c] = block_values(args.ddy[c], b.begin, count, part[2][c]);
+    }
+  }
+  const float* bias = kBias ? block_values(args.bias, b.begin, count, part_bias) : nullptr;
+  stage_cube_binary32<kLod, kBias>(r, dx, dy, bias, size, b.face, b.face_st[0], b.face_st[1], lambda);
+}
+
 template <MipFilter Mip>
 void cube_levels_binary32(Texture::Data& data, const SamplePlan& plan, SampleBlock& b) {
-  const LookupArgs& args = *b.args;
-  const CubeLodInputs in(data, plan, args);
-  const bool have_derivs = in.have_derivs, use_lod = in.use_lod;
-  const double(&size)[3] = in.size;
-  float lam[kStageLanes];
-  for (uint32_t k = 0; k < b.n; ++k) {
-    const uint32_t o = b.lane[k];
-    double dd[2][3];
-    const CubeFace cf = lane_face(args, b.begin + o, have_derivs, dd);
-    b.face[o] = cf.face, b.face_st[0][o] = cf.s, b.face_st[1][o] = cf.t;
-    lam[k] = binary32_lambda<2>(args.bias ? args.bias[b.begin + o] : 0.0f, use_lod ? dd : nullptr, size, 2);
+  const CubeLodInputs in(data, plan, *b.args);
+  const float size[3] = {static_cast<float>(in.size[0]), static_cast<float>(in.size[1]), 1.0f};
+  float lambda[kStageLanes];  // by lane offset
+  const bool bias = b.args->bias != nullptr;
+  if (in.use_lod) {
+    bias ? block_cube_binary32<true, true>(b, size, lambda) : block_cube_binary32<true, false>(b, size, lambda);
+  } else {
+    bias ? block_cube_binary32<false, true>(b, size, lambda) : block_cube_binary32<false, false>(b, size, lambda);
   }
+  float lam[kStageLanes];
+  for (uint32_t k = 0; k < b.n; ++k) lam[k] = lambda[b.lane[k]];
   pick_block_levels<Mip>(data, b, lam);
 }
 
