@@ -136,6 +136,10 @@ int main(int argc, char** argv) {
        MipFilter::Linear, Wrap::Repeat},
       {"3D u8 rgba 32, trilinear, repeat", TextureTarget::Tex3D, TexelFormat::U8, 4, 32, Filter::Linear,
        MipFilter::Linear, Wrap::Repeat},
+      {"cube f32 rgb 16, linear (BRDF)", TextureTarget::Cube, TexelFormat::F32, 3, 16, Filter::Linear,
+       MipFilter::None, Wrap::Clamp},
+      {"cube u8 rgba 64, trilinear", TextureTarget::Cube, TexelFormat::U8, 4, 64, Filter::Linear, MipFilter::Linear,
+       Wrap::Clamp},
   };
   Lookups in;
   std::printf("%-46s %14s %14s %8s %18s\n", "lookup", "reference M/s", "planned M/s", "ratio",

@@ -22,6 +22,7 @@
 // (lod32::cube_lane), whose lambda is the rule above of the face's 2 axes.
 #pragma once
 
+#include <bit>
 #include <cmath>
 #include <cstdint>
 
@@ -84,33 +85,48 @@ struct CubeProjection {
   float dsc[2] = {0.0f, 0.0f}, dtc[2] = {0.0f, 0.0f}, dma[2] = {0.0f, 0.0f};
 };
 
+// a where `take_a`, else b, by bit masks: GCC if-converts chains of ?: on
+// one condition only sometimes, and a branch in a loop of lanes keeps it
+// from being vector code; masks are vector code always.
+[[gnu::always_inline]] inline float select_bits(bool take_a, float a, float b) {
+  const uint32_t m = 0u - static_cast<uint32_t>(take_a);
+  return std::bit_cast<float>((std::bit_cast<uint32_t>(a) & m) | (std::bit_cast<uint32_t>(b) & ~m));
+}
+
 // The major axis: x where |x| >= |y| and |x| >= |z|, else y where |y| >=
 // |z|, else z (so ties go to x, then y; a comparison with a NaN is false).
-// Written as selections, not branches, so that a loop of lanes over it is
-// vector code; the signs are multiplications by +-1 (exact).
+// Selections (select_bits) on those two conditions, no branches; the signs
+// are multiplications by +-1 (exact).
 template <bool kDerivs>
 [[gnu::always_inline]] inline CubeProjection cube_project(const float (&r)[3], const float (&d)[2][3]) {
-  const float ax = std::fabs(r[0]), ay = std::fabs(r[1]), az = std::fabs(r[2]);
-  const bool x_major = ax >= ay && ax >= az;
-  const bool y_major = !x_major && ay >= az;
-  const float rm = x_major ? r[0] : (y_major ? r[1] : r[2]);
-  const bool neg = rm < 0.0f;  // -0 and NaN read as positive
-  // sc: +x -rz, -x +rz, +-y +rx, +z +rx, -z -rx; tc: +-x -ry, +y +rz, -y -rz, +-z -ry.
-  const int is = x_major ? 2 : 0, it = y_major ? 2 : 1;
-  const float ss = x_major ? (neg ? 1.0f : -1.0f) : (y_major ? 1.0f : (neg ? -1.0f : 1.0f));
-  const float st = y_major ? (neg ? -1.0f : 1.0f) : -1.0f;
-  const float sm = neg ? -1.0f : 1.0f;  // d|ma| = sm * d ma
-  CubeProjection p;
-  p.face = (x_major ? 0u : (y_major ? 2u : 4u)) + (neg ? 1u : 0u);
-  const auto pick = [&](const float (&v)[3], int i) [[gnu::always_inline]] {
-    return i == 0 ? v[0] : (i == 1 ? v[1] : v[2]);
+  const float rx = r[0], ry = r[1], rz = r[2];
+  const float ax = std::fabs(rx), ay = std::fabs(ry), az = std::fabs(rz);
+  const bool x_major = (ax >= ay) & (ax >= az);
+  const bool y_over_z = ay >= az;  // y is the major axis where x is not
+  // The major component, and the components of sc's axis (z on the x faces,
+  // else x) and of tc's (z on the y faces, else y), of r or of a derivative.
+  const auto major = [&](float vx, float vy, float vz) [[gnu::always_inline]] {
+    return select_bits(x_major, vx, select_bits(y_over_z, vy, vz));
   };
-  p.sc = ss * pick(r, is), p.tc = st * pick(r, it), p.ma = std::fabs(rm);
+  const auto s_axis = [&](float vx, float vz) [[gnu::always_inline]] { return select_bits(x_major, vz, vx); };
+  const auto t_axis = [&](float vy, float vz) [[gnu::always_inline]] {
+    return select_bits(x_major, vy, select_bits(y_over_z, vz, vy));
+  };
+  const float rm = major(rx, ry, rz);
+  const bool neg = rm < 0.0f;  // -0 and NaN read as positive
+  const float sm = select_bits(neg, -1.0f, 1.0f);  // d|ma| = sm * d ma
+  // The table's signs: sc = +x -rz, -x +rz, +-y +rx, +z +rx, -z -rx;
+  // tc = +-x -ry, +y +rz, -y -rz, +-z -ry.
+  const float ss = select_bits(x_major, -sm, select_bits(y_over_z, 1.0f, sm));
+  const float st = select_bits(x_major, -1.0f, select_bits(y_over_z, sm, -1.0f));
+  CubeProjection p;
+  p.face = (x_major ? 0u : (y_over_z ? 2u : 4u)) + (neg ? 1u : 0u);
+  p.sc = ss * s_axis(rx, rz), p.tc = st * t_axis(ry, rz), p.ma = std::fabs(rm);
   if constexpr (kDerivs) {
 #pragma GCC unroll 2
     for (int k = 0; k < 2; ++k) {
-      p.dsc[k] = ss * pick(d[k], is), p.dtc[k] = st * pick(d[k], it);
-      p.dma[k] = sm * (x_major ? d[k][0] : (y_major ? d[k][1] : d[k][2]));
+      p.dsc[k] = ss * s_axis(d[k][0], d[k][2]), p.dtc[k] = st * t_axis(d[k][1], d[k][2]);
+      p.dma[k] = sm * major(d[k][0], d[k][1], d[k][2]);
     }
   }
   return p;
@@ -144,7 +160,7 @@ struct CubeLane {
   for (int k = 0; k < 2; ++k) {
     const float ds = 0.5f * ((p.dsc[k] - qs * p.dma[k]) / p.ma);
     const float dt = 0.5f * ((p.dtc[k] - qt * p.dma[k]) / p.ma);
-    dd[k][0] = zero ? 0.0f : ds, dd[k][1] = zero ? 0.0f : dt, dd[k][2] = 0.0f;
+    dd[k][0] = select_bits(zero, 0.0f, ds), dd[k][1] = select_bits(zero, 0.0f, dt), dd[k][2] = 0.0f;
   }
 }
 
@@ -158,8 +174,8 @@ template <bool kLod>
   const bool zero = p.ma == 0.0f;
   CubeLane lane;
   lane.face = p.face;
-  lane.s = zero ? 0.5f : 0.5f * (qs + 1.0f);
-  lane.t = zero ? 0.5f : 0.5f * (qt + 1.0f);
+  lane.s = select_bits(zero, 0.5f, 0.5f * (qs + 1.0f));
+  lane.t = select_bits(zero, 0.5f, 0.5f * (qt + 1.0f));
   if constexpr (kLod) {
     float dd[2][3];
     cube_derivatives(p, dd);
