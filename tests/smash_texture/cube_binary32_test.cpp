@@ -188,6 +188,7 @@ TEST(TextureCubeBinary32, WithinTheStatedBoundsOfTheExactRule) {
         if (bound > 0) worst_d = std::max(worst_d, err / bound);
       }
     }
+    ++compared;
     // lambda, where rho is in the LOD rule's range and kappa keeps delta < 1/2.
     double rho = 0, longest_radial = 0;
     for (int k = 0; k < 2; ++k) {
@@ -205,12 +206,12 @@ TEST(TextureCubeBinary32, WithinTheStatedBoundsOfTheExactRule) {
                           << lane.lambda << " against " << lambda;
     worst_lambda = std::max(worst_lambda, err / bound);
     ++lambdas;
-    ++compared;
   }
   EXPECT_GT(lambdas, 150000);
   for (uint32_t f : faces) EXPECT_GT(f, 20000u);
-  std::printf("binary32 cube rule: largest error / stated bound: s, t %.3f, derivatives %.3f, lambda %.3f (%ld lanes)\n",
-              worst_s, worst_d, worst_lambda, compared);
+  std::printf("binary32 cube rule: largest error / stated bound: s, t %.3f, derivatives %.3f (%ld lanes), lambda "
+              "%.3f (%ld lanes)\n",
+              worst_s, worst_d, compared, worst_lambda, lambdas);
 }
 
 // A zero direction reads the centre with zero derivatives (lambda -inf:

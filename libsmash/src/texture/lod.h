@@ -85,19 +85,22 @@ struct CubeProjection {
   float dsc[2] = {0.0f, 0.0f}, dtc[2] = {0.0f, 0.0f}, dma[2] = {0.0f, 0.0f};
 };
 
-// a where `take_a`, else b, by bit masks: GCC if-converts chains of ?: on
-// one condition only sometimes, and a branch in a loop of lanes keeps it
-// from being vector code; masks are vector code always.
-[[gnu::always_inline]] inline float select_bits(bool take_a, float a, float b) {
+// a where `take_a`, else b. kLanes (code in a loop of lanes, to be vector
+// code): by bit masks, as GCC if-converts chains of ?: on one condition
+// only sometimes, and a branch keeps the loop scalar; else (one lane at a
+// time) by ?:, which scalar code does in fewer instructions.
+template <bool kLanes>
+[[gnu::always_inline]] inline float lane_select(bool take_a, float a, float b) {
+  if constexpr (!kLanes) return take_a ? a : b;
   const uint32_t m = 0u - static_cast<uint32_t>(take_a);
   return std::bit_cast<float>((std::bit_cast<uint32_t>(a) & m) | (std::bit_cast<uint32_t>(b) & ~m));
 }
 
 // The major axis: x where |x| >= |y| and |x| >= |z|, else y where |y| >=
 // |z|, else z (so ties go to x, then y; a comparison with a NaN is false).
-// Selections (select_bits) on those two conditions, no branches; the signs
-// are multiplications by +-1 (exact).
-template <bool kDerivs>
+// Selections (lane_select) on those two conditions, no branches where
+// kLanes; the signs are multiplications by +-1 (exact).
+template <bool kDerivs, bool kLanes = false>
 [[gnu::always_inline]] inline CubeProjection cube_project(const float (&r)[3], const float (&d)[2][3]) {
   const float rx = r[0], ry = r[1], rz = r[2];
   const float ax = std::fabs(rx), ay = std::fabs(ry), az = std::fabs(rz);
@@ -106,19 +109,19 @@ template <bool kDerivs>
   // The major component, and the components of sc's axis (z on the x faces,
   // else x) and of tc's (z on the y faces, else y), of r or of a derivative.
   const auto major = [&](float vx, float vy, float vz) [[gnu::always_inline]] {
-    return select_bits(x_major, vx, select_bits(y_over_z, vy, vz));
+    return lane_select<kLanes>(x_major, vx, lane_select<kLanes>(y_over_z, vy, vz));
   };
-  const auto s_axis = [&](float vx, float vz) [[gnu::always_inline]] { return select_bits(x_major, vz, vx); };
+  const auto s_axis = [&](float vx, float vz) [[gnu::always_inline]] { return lane_select<kLanes>(x_major, vz, vx); };
   const auto t_axis = [&](float vy, float vz) [[gnu::always_inline]] {
-    return select_bits(x_major, vy, select_bits(y_over_z, vz, vy));
+    return lane_select<kLanes>(x_major, vy, lane_select<kLanes>(y_over_z, vz, vy));
   };
   const float rm = major(rx, ry, rz);
   const bool neg = rm < 0.0f;  // -0 and NaN read as positive
-  const float sm = select_bits(neg, -1.0f, 1.0f);  // d|ma| = sm * d ma
+  const float sm = lane_select<kLanes>(neg, -1.0f, 1.0f);  // d|ma| = sm * d ma
   // The table's signs: sc = +x -rz, -x +rz, +-y +rx, +z +rx, -z -rx;
   // tc = +-x -ry, +y +rz, -y -rz, +-z -ry.
-  const float ss = select_bits(x_major, -sm, select_bits(y_over_z, 1.0f, sm));
-  const float st = select_bits(x_major, -1.0f, select_bits(y_over_z, sm, -1.0f));
+  const float ss = lane_select<kLanes>(x_major, -sm, lane_select<kLanes>(y_over_z, 1.0f, sm));
+  const float st = lane_select<kLanes>(x_major, -1.0f, lane_select<kLanes>(y_over_z, sm, -1.0f));
   CubeProjection p;
   p.face = (x_major ? 0u : (y_over_z ? 2u : 4u)) + (neg ? 1u : 0u);
   p.sc = ss * s_axis(rx, rz), p.tc = st * t_axis(ry, rz), p.ma = std::fabs(rm);
@@ -153,6 +156,7 @@ struct CubeLane {
 };
 
 // The face derivatives dd[d/dx, d/dy][s, t] by the rule above (dd[k][2] = 0).
+template <bool kLanes = false>
 [[gnu::always_inline]] inline void cube_derivatives(const CubeProjection& p, float (&dd)[2][3]) {
   const float qs = p.sc / p.ma, qt = p.tc / p.ma;
   const bool zero = p.ma == 0.0f;
@@ -160,25 +164,26 @@ struct CubeLane {
   for (int k = 0; k < 2; ++k) {
     const float ds = 0.5f * ((p.dsc[k] - qs * p.dma[k]) / p.ma);
     const float dt = 0.5f * ((p.dtc[k] - qt * p.dma[k]) / p.ma);
-    dd[k][0] = select_bits(zero, 0.0f, ds), dd[k][1] = select_bits(zero, 0.0f, dt), dd[k][2] = 0.0f;
+    dd[k][0] = lane_select<kLanes>(zero, 0.0f, ds), dd[k][1] = lane_select<kLanes>(zero, 0.0f, dt), dd[k][2] = 0.0f;
   }
 }
 
 // Lane r, d (derivatives read only where kLod: the level of detail
 // matters), bias, size: level 0's width and height (size[2] unused).
-template <bool kLod>
+// kLanes: in a loop of lanes (lane_select); the same values either way.
+template <bool kLod, bool kLanes = false>
 [[gnu::always_inline]] inline CubeLane cube_lane(const float (&r)[3], const float (&d)[2][3], float bias,
                                                  const float (&size)[3]) {
-  const CubeProjection p = cube_project<kLod>(r, d);
+  const CubeProjection p = cube_project<kLod, kLanes>(r, d);
   const float qs = p.sc / p.ma, qt = p.tc / p.ma;
   const bool zero = p.ma == 0.0f;
   CubeLane lane;
   lane.face = p.face;
-  lane.s = select_bits(zero, 0.5f, 0.5f * (qs + 1.0f));
-  lane.t = select_bits(zero, 0.5f, 0.5f * (qt + 1.0f));
+  lane.s = lane_select<kLanes>(zero, 0.5f, 0.5f * (qs + 1.0f));
+  lane.t = lane_select<kLanes>(zero, 0.5f, 0.5f * (qt + 1.0f));
   if constexpr (kLod) {
     float dd[2][3];
-    cube_derivatives(p, dd);
+    cube_derivatives<kLanes>(p, dd);
     lane.lambda = lambda(bias, rho2<2>(dd, size));
   } else {
     lane.lambda = lambda(bias);

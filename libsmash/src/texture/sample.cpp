@@ -1015,7 +1015,7 @@ template <bool kLod, bool kBias>
 #pragma GCC unroll 3
       for (int c = 0; c < 3; ++c) d[0][c] = x[c][o], d[1][c] = y[c][o];
     }
-    const lod32::CubeLane lane = lod32::cube_lane<kLod>(dir, d, kBias ? bias[o] : 0.0f, size);
+    const lod32::CubeLane lane = lod32::cube_lane<kLod, true>(dir, d, kBias ? bias[o] : 0.0f, size);
     face[o] = lane.face, s[o] = lane.s, t[o] = lane.t, lambda[o] = lane.lambda;
   }
 }
