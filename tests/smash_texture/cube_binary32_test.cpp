@@ -126,6 +126,35 @@ TEST(TextureCubeBinary32, FaceSelectionIsTheExactRules) {
                            {nz, 0, 0}, {0, nz, 0}, {nan, 0, 0}, {nan, nan, 1}, {inf, inf, -inf}, {0, -inf, inf}};
   const uint32_t tie_face[] = {0, 1, 2, 3, 0, 5, 0, 0, 2, 4, 0, 3};
   for (size_t i = 0; i < std::size(ties); ++i) EXPECT_EQ(smash::cube_project<false>(ties[i], d).face, tie_face[i]) << i;
+
+  // Through both samplers in every mode (the exact rule's select_face in
+  // reference, cube_project in the others): a texture whose faces are
+  // constant reads the face the table picks for each of those directions.
+  Texture constant = Texture::create(TextureTarget::Cube, TexelFormat::U8, 1, 4, 4, 6);
+  for (uint32_t f = 0; f < 6; ++f)
+    for (uint32_t y = 0; y < 4; ++y)
+      for (uint32_t x = 0; x < 4; ++x) constant.set_texel(x, y, f, {static_cast<float>(f) / 5.0f, 0, 0, 0});
+  Batch want(12 * 12 * 12);
+  uint32_t l = 0;
+  for (float x : special)
+    for (float y : special)
+      for (float w : special) want.coord[0][l] = x, want.coord[1][l] = y, want.coord[2][l] = w, ++l;
+  const Sampler s = sampler(Filter::Linear, Wrap::Repeat);
+  const smash::SamplePlan plan = smash::plan_sampler(*constant.data, s);
+  for (Precision mode : {Precision::Reference, Precision::Accurate, Precision::Fast, Precision::Half}) {
+    Batch planned(want.lanes), reference(want.lanes);
+    planned.coord = reference.coord = want.coord;
+    smash::sample_planned(*constant.data, plan, planned.args(false, false, false, mode));
+    smash::sample_reference(*constant.data, s, reference.args(false, false, false, mode));
+    for (uint32_t k = 0; k < want.lanes; ++k) {
+      const float r[3] = {want.coord[0][k], want.coord[1][k], want.coord[2][k]};
+      const float face = static_cast<float>(exact_face(r).face) / 5.0f;
+      ASSERT_EQ(planned.out[0][k], face) << "direction (" << r[0] << ", " << r[1] << ", " << r[2] << "), mode "
+                                         << smash::precision_name(mode);
+      ASSERT_EQ(reference.out[0][k], face) << "direction (" << r[0] << ", " << r[1] << ", " << r[2] << "), mode "
+                                           << smash::precision_name(mode);
+    }
+  }
 }
 
 // SPEC 7.6: |s_32 - s| <= 2^-24 (|q| / 2 + s_32), q = sc / ma, s the real

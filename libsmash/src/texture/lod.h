@@ -68,12 +68,13 @@ template <int Dims>
 // ---------------------------------------------------------------------------
 // Cube maps (formats/SPEC.md 7.6, "Cube maps"; the table in sample.cpp's
 // header comment). Face selection and the projection on the face are
-// comparisons, selections and sign changes of floats, all exact: both
-// rules take them from cube_project, so they pick the same face for every
-// direction (ties, signed zeros, NaN and inf included). The rules differ
-// only in the arithmetic that follows: the exact rule's in double
-// (sample.cpp's select_face, reference), the binary32 rule's below
-// (accurate, fast, half).
+// comparisons, selections and sign changes of floats, all exact; the exact
+// rule (reference: sample.cpp's select_face, which goes on in double) and
+// the binary32 rule (accurate, fast, half: cube_project and cube_lane
+// below) make the same comparisons, so they pick the same face and the
+// same sc, tc, ma for every direction (ties, signed zeros, NaN and inf
+// included; tests/smash_texture/cube_binary32_test.cpp checks it against
+// both samplers). The rules differ only in the arithmetic that follows.
 namespace smash {
 
 // A direction r and its derivatives d[d/dx, d/dy][component] on the face

@@ -39,25 +39,27 @@
 //   Ties of the major axis go to x, then y (|x| >= |y|, |x| >= |z| picks x;
 //   else |y| >= |z| picks y; else z), so the diagonal (1, 1, 1) reads +x. A
 //   zero direction reads the centre of +x; a NaN component reads as above.
-//   The selection is comparisons and sign changes of floats (lod.h's
-//   cube_project), the same in every mode; s, t and their derivatives
-//   (below) are double in reference (select_face) and binary32 in accurate,
-//   fast and half (lod32::cube_lane; SPEC 7.6, "Cube maps").
+//   The selection is comparisons and sign changes of floats, the same in
+//   every mode (select_face here, lod.h's cube_project for the binary32
+//   rule: the same comparisons); s, t and their derivatives (below) are
+//   double in reference (select_face) and binary32 in accurate, fast and
+//   half (lod32::cube_lane; SPEC 7.6, "Cube maps").
 //
 // LOD. With derivatives (args.ddx / args.ddy, implicit or TXD):
 //   rho = max(|(du/dx, dv/dx, dw/dx)|, |(du/dy, dv/dy, dw/dy)|) in texels of
 //   level 0 (the GL spec's exact form, not its approximation), for cube maps
 //   from the derivatives of the face coordinates s, t (quotient rule, GL 4.6
-//   section 8.13.4; in double or binary32 by the mode's rule), lambda = log2(rho) + bias (bias: args.bias, TXB). Two
-//   rules (SPEC 7.6), chosen by the draw's mode (args.precision): reference
-//   takes the exact rule, in double with log2 from <cmath> (lod_rho,
-//   lod_lambda: it only chooses levels and blend weights, and every host's
-//   log2 is exact at the powers of two that tests and typical renders hit;
-//   the specialized sampler computes it without libm and picks the same
-//   levels and weights, below); accurate, fast and half take the binary32
-//   rule of lod.h (rho squared and lambda in float, the fast mode's log2,
-//   the level picks in float), which both samplers share. Without
-//   derivatives (vertex level): lambda = bias (0 without TXB).
+//   section 8.13.4; in double or binary32 by the mode's rule), lambda =
+//   log2(rho) + bias (bias: args.bias, TXB). Two rules (SPEC 7.6), chosen by
+//   the draw's mode (args.precision): reference takes the exact rule, in
+//   double with log2 from <cmath> (lod_rho, lod_lambda: it only chooses
+//   levels and blend weights, and every host's log2 is exact at the powers of
+//   two that tests and typical renders hit; the specialized sampler computes
+//   it without libm and picks the same levels and weights, below); accurate,
+//   fast and half take the binary32 rule of lod.h (rho squared and lambda in
+//   float, the fast mode's log2, the level picks in float), which both
+//   samplers share. Without derivatives (vertex level): lambda = bias (0
+//   without TXB).
 //   NaN lambda reads as 0; a NaN in either derivative makes lambda NaN.
 //   lambda <= 0: magnification, the mag filter on level 0.
 //   lambda > 0: minification, the min filter; mip None: level 0; mip Nearest:
@@ -142,30 +144,49 @@ void lookup_level(const Level& lv, uint32_t channels, int dims, const float* st,
   }
 }
 
-// The exact cube rule (reference; SPEC 7.6, "Cube maps"): the face and the
-// face coordinates of direction r from cube_project (lod.h: the selection
-// both rules share), and where kDerivs (d: derivatives of the direction,
-// d[d/dx, d/dy][component]) the derivatives of s and t into ds[k], dt[k]
-// (0 otherwise), all in double.
+// Cube face selection (table in the header comment) and the exact rule
+// (reference; SPEC 7.6, "Cube maps"). Writes the face and the face
+// coordinates, and when `d` is given (derivatives of the direction,
+// d[axis][component]) the derivatives of s and t into ds[axis], dt[axis].
+// The binary32 rule's cube_project (lod.h) selects the same face for every
+// direction (tests/smash_texture/cube_binary32_test.cpp).
 struct CubeFace {
   uint32_t face = 0;
   float s = 0.5f, t = 0.5f;
 };
 
-template <bool kDerivs>
-CubeFace select_face(const float (&r)[3], const float (&d)[2][3], double (&ds)[2], double (&dt)[2]) {
-  const CubeProjection p = cube_project<kDerivs>(r, d);
+CubeFace select_face(const float r[3], const float (*d)[3], double ds[2], double dt[2]) {
+  const float ax = std::fabs(r[0]), ay = std::fabs(r[1]), az = std::fabs(r[2]);
+  int im, is, it;
+  float ss, st;  // signs of sc and tc
+  uint32_t face;
+  if (ax >= ay && ax >= az) {
+    im = 0, is = 2, it = 1;
+    const bool pos = !(r[0] < 0.0f);
+    face = pos ? 0 : 1, ss = pos ? -1.0f : 1.0f, st = -1.0f;
+  } else if (ay >= az) {
+    im = 1, is = 0, it = 2;
+    const bool pos = !(r[1] < 0.0f);
+    face = pos ? 2 : 3, ss = 1.0f, st = pos ? 1.0f : -1.0f;
+  } else {
+    im = 2, is = 0, it = 1;
+    const bool pos = !(r[2] < 0.0f);
+    face = pos ? 4 : 5, ss = pos ? 1.0f : -1.0f, st = -1.0f;
+  }
   CubeFace cf;
-  cf.face = p.face;
-  ds[0] = ds[1] = dt[0] = dt[1] = 0.0;
-  const double ma = p.ma;
-  if (ma == 0.0) return cf;  // zero direction: the centre of the face
-  const double sc = p.sc, tc = p.tc;
+  cf.face = face;
+  const double ma = std::fabs(static_cast<double>(r[im]));
+  if (ds) ds[0] = ds[1] = dt[0] = dt[1] = 0.0;
+  if (ma == 0.0) return cf;  // zero direction: centre of +x
+  const double sc = ss * static_cast<double>(r[is]), tc = st * static_cast<double>(r[it]);
   cf.s = static_cast<float>(0.5 * (sc / ma + 1.0));
   cf.t = static_cast<float>(0.5 * (tc / ma + 1.0));
-  if constexpr (kDerivs) {
+  if (d) {
+    const double sgn = r[im] < 0.0f ? -1.0 : 1.0;  // d|ma| = sgn * d ma
     for (int k = 0; k < 2; ++k) {
-      const double dsc = p.dsc[k], dtc = p.dtc[k], dma = p.dma[k];
+      const double dsc = ss * static_cast<double>(d[k][is]);
+      const double dtc = st * static_cast<double>(d[k][it]);
+      const double dma = sgn * static_cast<double>(d[k][im]);
       ds[k] = 0.5 * (dsc * ma - sc * dma) / (ma * ma);
       dt[k] = 0.5 * (dtc * ma - tc * dma) / (ma * ma);
     }
@@ -173,24 +194,18 @@ CubeFace select_face(const float (&r)[3], const float (&d)[2][3], double (&ds)[2
   return cf;
 }
 
-// Lane l's direction and (where `derivs`) its derivatives, d[d/dx, d/dy][component].
-[[gnu::always_inline]] inline void lane_direction(const LookupArgs& args, uint32_t l, bool derivs, float (&r)[3],
-                                                  float (&d)[2][3]) {
-  for (int c = 0; c < 3; ++c) {
-    r[c] = args.coord[c][l];
-    d[0][c] = derivs ? args.ddx[c][l] : 0.0f, d[1][c] = derivs ? args.ddy[c][l] : 0.0f;
-  }
-}
-
-// The face of lane l of a cube lookup by the exact rule, and in
-// dd[d/dx, d/dy][axis] the derivatives of its face coordinates s and t (0
-// without derivatives; the third axis 0).
+// The face of lane l of a cube lookup, and in dd[d/dx, d/dy][axis] the
+// derivatives of its face coordinates s and t (0 without derivatives; the
+// third axis 0).
 [[gnu::always_inline]] inline CubeFace lane_face(const LookupArgs& args, uint32_t l, bool have_derivs,
                                                  double (&dd)[2][3]) {
-  float r[3], d[2][3];
-  lane_direction(args, l, have_derivs, r, d);
+  const float r[3] = {args.coord[0][l], args.coord[1][l], args.coord[2][l]};
+  float d[2][3] = {};
+  if (have_derivs) {
+    for (int c = 0; c < 3; ++c) d[0][c] = args.ddx[c][l], d[1][c] = args.ddy[c][l];
+  }
   double ds[2], dt[2];
-  const CubeFace cf = have_derivs ? select_face<true>(r, d, ds, dt) : select_face<false>(r, d, ds, dt);
+  const CubeFace cf = select_face(r, have_derivs ? d : nullptr, ds, dt);
   for (int k = 0; k < 2; ++k) dd[k][0] = ds[k], dd[k][1] = dt[k], dd[k][2] = 0.0;
   return cf;
 }
@@ -199,9 +214,11 @@ CubeFace select_face(const float (&r)[3], const float (&d)[2][3], double (&ds)[2
 // derivatives read where `lod`: the level of detail matters).
 [[gnu::always_inline]] inline lod32::CubeLane lane_face_binary32(const LookupArgs& args, uint32_t l, bool lod,
                                                                  float bias, const float (&size)[3]) {
-  float r[3], d[2][3];
-  lane_direction(args, l, lod, r, d);
-  return lod ? lod32::cube_lane<true>(r, d, bias, size) : lod32::cube_lane<false>(r, d, bias, size);
+  const float r[3] = {args.coord[0][l], args.coord[1][l], args.coord[2][l]};
+  float d[2][3] = {};
+  if (!lod) return lod32::cube_lane<false>(r, d, bias, size);
+  for (int c = 0; c < 3; ++c) d[0][c] = args.ddx[c][l], d[1][c] = args.ddy[c][l];
+  return lod32::cube_lane<true>(r, d, bias, size);
 }
 
 // lambda from the derivatives dd[d/dx, d/dy][axis] of the `dims` filtered
