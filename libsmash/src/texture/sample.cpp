@@ -960,32 +960,27 @@ template <int Dims, bool kBias>
   }
 }
 
-// The kStageLanes values of a block of lanes from `begin` of `values`,
-// which has `count` of them from there: in place for a whole block, a last
-// partial one (count < kStageLanes) copied into `part` (zeros after), so
-// that a stage reads every lane of a block, active or not.
-[[gnu::always_inline]] inline const float* block_values(const float* values, uint32_t begin, uint32_t count,
-                                                        float (&part)[kStageLanes]) {
-  if (count == kStageLanes) return values + begin;
-  std::copy(values + begin, values + begin + count, part);
-  std::fill(part + count, part + kStageLanes, 0.0f);
-  return part;
-}
-
 // The binary32 lambda of every lane of the block from `begin`, active or
-// not (an inactive lane's lambda is computed and not used).
+// not (an inactive lane's lambda is computed and not used): a whole block
+// read in place, a last partial one (count < kStageLanes) copied first.
 template <int Dims, bool kBias>
 [[gnu::always_inline]] inline void block_lambdas_binary32(const LookupArgs& args, uint32_t begin, uint32_t count,
                                                           const float (&size)[3], float* lambda) {
   const float* dx[3] = {};
   const float* dy[3] = {};
-  float part[2][3][kStageLanes], part_bias[kStageLanes];
-  for (int c = 0; c < Dims; ++c) {
-    dx[c] = block_values(args.ddx[c], begin, count, part[0][c]);
-    dy[c] = block_values(args.ddy[c], begin, count, part[1][c]);
+  const float* bias = kBias ? args.bias + begin : nullptr;
+  for (int c = 0; c < Dims; ++c) dx[c] = args.ddx[c] + begin, dy[c] = args.ddy[c] + begin;
+  if (count == kStageLanes) {
+    stage_lambdas_binary32<Dims, kBias>(dx, dy, bias, size, lambda);
+    return;
   }
-  const float* bias = kBias ? block_values(args.bias, begin, count, part_bias) : nullptr;
-  stage_lambdas_binary32<Dims, kBias>(dx, dy, bias, size, lambda);
+  float part[2][3][kStageLanes] = {}, part_bias[kStageLanes] = {};
+  for (int c = 0; c < Dims; ++c) {
+    std::copy(dx[c], dx[c] + count, part[0][c]), std::copy(dy[c], dy[c] + count, part[1][c]);
+    dx[c] = part[0][c], dy[c] = part[1][c];
+  }
+  if (kBias) std::copy(bias, bias + count, part_bias);
+  stage_lambdas_binary32<Dims, kBias>(dx, dy, part_bias, size, lambda);
 }
 
 template <int Dims, MipFilter Mip>
@@ -1009,6 +1004,19 @@ void planned_levels_binary32(Texture::Data& data, const SamplePlan& plan, Sample
     for (uint32_t k = 0; k < b.n; ++k) lam[k] = lod32::lambda(args.bias ? args.bias[b.begin + b.lane[k]] : 0.0f);
   }
   pick_block_levels<Mip>(data, b, lam);
+}
+
+// The kStageLanes values of a block of lanes from `begin` of `values`,
+// which has `count` of them from there: in place for a whole block, a last
+// partial one (count < kStageLanes) copied into `part` (zeros after), so
+// that a stage reads every lane of a block, active or not (the cube
+// stage's inputs; block_lambdas_binary32 copies its own in one test).
+[[gnu::always_inline]] inline const float* block_values(const float* values, uint32_t begin, uint32_t count,
+                                                        float (&part)[kStageLanes]) {
+  if (count == kStageLanes) return values + begin;
+  std::copy(values + begin, values + begin + count, part);
+  std::fill(part + count, part + kStageLanes, 0.0f);
+  return part;
 }
 
 // The binary32 cube rule (lod32::cube_lane, the reference sampler's too)
