@@ -232,8 +232,10 @@ TEST(TexturePlanned, LanesOfEqualRhoShareTheirLevelsOnlyWithTheirBias) {
 // Cube maps on the specialized sampler: directions on the ties of the major
 // axis (face edges and corners, and an ulp off them), the zero direction and
 // NaN components, with derivatives, for every filter pair and MIP filter,
-// bit for bit with the reference; and the face the tie rule picks (x, then
-// y) read from a texture whose faces are constant.
+// in every mode (the binary32 cube rule's block stage, with and without a
+// bias and an active mask, and a last partial block of 6 lanes), bit for
+// bit with the reference; and the face the tie rule picks (x, then y) read
+// from a texture whose faces are constant.
 TEST(TexturePlanned, CubeMapsMatchTheReferenceAtFaceEdges) {
   std::mt19937 rng(61);
   Texture faces = Texture::create(TextureTarget::Cube, TexelFormat::U8, 1, 4, 4, 6);
@@ -254,8 +256,8 @@ TEST(TexturePlanned, CubeMapsMatchTheReferenceAtFaceEdges) {
     for (int round = 0; round < 12; ++round) {
       Sampler s;
       s.mag = filters[round % 2], s.min = filters[(round / 2) % 2], s.mip = mips[round % 3];
-      Batch planned(64), reference(64);
-      for (uint32_t l = 0; l < 64; ++l) {
+      Batch planned(70), reference(70);
+      for (uint32_t l = 0; l < planned.lanes; ++l) {
         float r[3];
         for (float& c : r) c = static_cast<float>(std::uniform_int_distribution<int>(-1, 1)(rng));
         const int k = std::uniform_int_distribution<int>(0, 5)(rng);
@@ -267,13 +269,17 @@ TEST(TexturePlanned, CubeMapsMatchTheReferenceAtFaceEdges) {
           planned.ddx[c][l] = random_derivative(rng);
           planned.ddy[c][l] = random_derivative(rng);
         }
+        planned.bias[l] = std::uniform_real_distribution<float>(-2.0f, 3.0f)(rng);
+        planned.active[l] = std::uniform_int_distribution<int>(0, 3)(rng) != 0 ? 1u : 0u;
       }
       reference.coord = planned.coord, reference.ddx = planned.ddx, reference.ddy = planned.ddy;
-      const bool derivs = round % 4 != 3;
+      reference.bias = planned.bias, reference.active = planned.active;
+      const bool derivs = round % 4 != 3, with_bias = round % 3 == 1, with_active = round % 2 == 1;
       for (Precision mode : kModes) {
-        smash::sample_planned(*t.data, smash::plan_sampler(*t.data, s), planned.args(derivs, false, false, mode));
-        smash::sample_reference(*t.data, s, reference.args(derivs, false, false, mode));
-        for (uint32_t l = 0; l < 64; ++l)
+        smash::sample_planned(*t.data, smash::plan_sampler(*t.data, s),
+                              planned.args(derivs, with_bias, with_active, mode));
+        smash::sample_reference(*t.data, s, reference.args(derivs, with_bias, with_active, mode));
+        for (uint32_t l = 0; l < planned.lanes; ++l)
           for (int c = 0; c < 4; ++c)
             ASSERT_EQ(std::bit_cast<uint32_t>(planned.out[c][l]), std::bit_cast<uint32_t>(reference.out[c][l]))
                 << "round " << round << " lane " << l << " channel " << c << ": direction (" << planned.coord[0][l]

@@ -1010,7 +1010,8 @@ void planned_levels_binary32(Texture::Data& data, const SamplePlan& plan, Sample
 // which has `count` of them from there: in place for a whole block, a last
 // partial one (count < kStageLanes) copied into `part` (zeros after), so
 // that a stage reads every lane of a block, active or not (the cube
-// stage's inputs; block_lambdas_binary32 copies its own in one test).
+// stage's inputs; block_lambdas_binary32 tests the count once for all its
+// arrays).
 [[gnu::always_inline]] inline const float* block_values(const float* values, uint32_t begin, uint32_t count,
                                                         float (&part)[kStageLanes]) {
   if (count == kStageLanes) return values + begin;
