@@ -39,21 +39,27 @@
 //   Ties of the major axis go to x, then y (|x| >= |y|, |x| >= |z| picks x;
 //   else |y| >= |z| picks y; else z), so the diagonal (1, 1, 1) reads +x. A
 //   zero direction reads the centre of +x; a NaN component reads as above.
+//   The selection is comparisons and sign changes of floats, the same in
+//   every mode (select_face here, lod.h's cube_project for the binary32
+//   rule: the same comparisons); s, t and their derivatives (below) are
+//   double in reference (select_face) and binary32 in accurate, fast and
+//   half (lod32::cube_lane; SPEC 7.6, "Cube maps").
 //
 // LOD. With derivatives (args.ddx / args.ddy, implicit or TXD):
 //   rho = max(|(du/dx, dv/dx, dw/dx)|, |(du/dy, dv/dy, dw/dy)|) in texels of
 //   level 0 (the GL spec's exact form, not its approximation), for cube maps
 //   from the derivatives of the face coordinates s, t (quotient rule, GL 4.6
-//   section 8.13.4), lambda = log2(rho) + bias (bias: args.bias, TXB). Two
-//   rules (SPEC 7.6), chosen by the draw's mode (args.precision): reference
-//   takes the exact rule, in double with log2 from <cmath> (lod_rho,
-//   lod_lambda: it only chooses levels and blend weights, and every host's
-//   log2 is exact at the powers of two that tests and typical renders hit;
-//   the specialized sampler computes it without libm and picks the same
-//   levels and weights, below); accurate, fast and half take the binary32
-//   rule of lod.h (rho squared and lambda in float, the fast mode's log2,
-//   the level picks in float), which both samplers share. Without
-//   derivatives (vertex level): lambda = bias (0 without TXB).
+//   section 8.13.4; in double or binary32 by the mode's rule), lambda =
+//   log2(rho) + bias (bias: args.bias, TXB). Two rules (SPEC 7.6), chosen by
+//   the draw's mode (args.precision): reference takes the exact rule, in
+//   double with log2 from <cmath> (lod_rho, lod_lambda: it only chooses
+//   levels and blend weights, and every host's log2 is exact at the powers of
+//   two that tests and typical renders hit; the specialized sampler computes
+//   it without libm and picks the same levels and weights, below); accurate,
+//   fast and half take the binary32 rule of lod.h (rho squared and lambda in
+//   float, the fast mode's log2, the level picks in float), which both
+//   samplers share. Without derivatives (vertex level): lambda = bias (0
+//   without TXB).
 //   NaN lambda reads as 0; a NaN in either derivative makes lambda NaN.
 //   lambda <= 0: magnification, the mag filter on level 0.
 //   lambda > 0: minification, the min filter; mip None: level 0; mip Nearest:
@@ -138,9 +144,12 @@ void lookup_level(const Level& lv, uint32_t channels, int dims, const float* st,
   }
 }
 
-// Cube face selection (table in the header comment). Writes the face and the
-// face coordinates, and when `d` is given (derivatives of the direction,
+// Cube face selection (table in the header comment) and the exact rule
+// (reference; SPEC 7.6, "Cube maps"). Writes the face and the face
+// coordinates, and when `d` is given (derivatives of the direction,
 // d[axis][component]) the derivatives of s and t into ds[axis], dt[axis].
+// The binary32 rule's cube_project (lod.h) selects the same face for every
+// direction (tests/smash_texture/cube_binary32_test.cpp).
 struct CubeFace {
   uint32_t face = 0;
   float s = 0.5f, t = 0.5f;
@@ -201,6 +210,17 @@ CubeFace select_face(const float r[3], const float (*d)[3], double ds[2], double
   return cf;
 }
 
+// Lane l of a cube lookup by the binary32 rule (lod32::cube_lane; the
+// derivatives read where `lod`: the level of detail matters).
+[[gnu::always_inline]] inline lod32::CubeLane lane_face_binary32(const LookupArgs& args, uint32_t l, bool lod,
+                                                                 float bias, const float (&size)[3]) {
+  const float r[3] = {args.coord[0][l], args.coord[1][l], args.coord[2][l]};
+  float d[2][3] = {};
+  if (!lod) return lod32::cube_lane<false>(r, d, bias, size);
+  for (int c = 0; c < 3; ++c) d[0][c] = args.ddx[c][l], d[1][c] = args.ddy[c][l];
+  return lod32::cube_lane<true>(r, d, bias, size);
+}
+
 // lambda from the derivatives dd[d/dx, d/dy][axis] of the `dims` filtered
 // coordinates (header comment, LOD), added to `bias`; NaN reads as 0.
 // rho (header comment, LOD) from the derivatives dd of the `dims` filtered
@@ -229,10 +249,9 @@ template <int MaxDims = 3>
   return lambda;
 }
 
-// The binary32 rule's lambda (lod.h) of the reference sampler's lanes,
-// from the derivatives dd as the exact rule takes them (nullptr: none):
-// floats widened, exactly, except a cube map's face derivatives, which the
-// rule rounds to binary32 here.
+// The binary32 rule's lambda (lod.h) of the reference sampler's 1D, 2D and
+// 3D lanes, from the derivatives dd as the exact rule takes them (nullptr:
+// none): floats widened, exactly. Cube maps take lane_face_binary32.
 template <int MaxDims = 3>
 [[gnu::always_inline]] inline float binary32_lambda(float bias, const double (*dd)[3], const double* size, int dims) {
   if (!dd) return lod32::lambda(bias);
@@ -304,6 +323,7 @@ void sample_per_lane_impl(Texture::Data& data, const Sampler& smp, const LookupA
   const Wrap* wrap = cube ? clamp2 : smp.wrap.data();
   const double size[3] = {static_cast<double>(data.base.width), static_cast<double>(data.base.height),
                           static_cast<double>(data.base.depth)};
+  const float size32[3] = {static_cast<float>(size[0]), static_cast<float>(size[1]), static_cast<float>(size[2])};
   const uint32_t channels = data.channels;
   const bool use_lod = have_derivs && lod_matters(smp);
   const bool exact_lod = args.precision == Precision::Reference;
@@ -314,19 +334,25 @@ void sample_per_lane_impl(Texture::Data& data, const Sampler& smp, const LookupA
     if (args.active && args.active[l] == 0) continue;
     float st[3] = {args.coord[0][l], dims >= 2 ? args.coord[1][l] : 0.0f, dims >= 3 ? args.coord[2][l] : 0.0f};
     uint32_t face = 0;
-    double dd[2][3] = {};  // d/dx, d/dy of the level-filtered coordinates
-    if (cube) {
-      const CubeFace cf = lane_face(args, l, have_derivs, dd);
-      face = cf.face;
-      st[0] = cf.s, st[1] = cf.t;
-    } else if (have_derivs) {
-      for (int c = 0; c < dims; ++c) dd[0][c] = args.ddx[c][l], dd[1][c] = args.ddy[c][l];
-    }
-
     const float bias = args.bias ? args.bias[l] : 0.0f;
     // lambda by the mode's rule (SPEC 7.6); a binary32 lambda widens exactly.
-    const double lambda = exact_lod ? lod_lambda(static_cast<double>(bias), use_lod ? dd : nullptr, size, dims)
-                                    : static_cast<double>(binary32_lambda(bias, use_lod ? dd : nullptr, size, dims));
+    double lambda;
+    if (cube && !exact_lod) {  // the binary32 cube rule: face, s, t and lambda in float
+      const lod32::CubeLane cl = lane_face_binary32(args, l, use_lod, bias, size32);
+      face = cl.face, st[0] = cl.s, st[1] = cl.t;
+      lambda = static_cast<double>(cl.lambda);
+    } else {
+      double dd[2][3] = {};  // d/dx, d/dy of the level-filtered coordinates
+      if (cube) {
+        const CubeFace cf = lane_face(args, l, have_derivs, dd);
+        face = cf.face;
+        st[0] = cf.s, st[1] = cf.t;
+      } else if (have_derivs) {
+        for (int c = 0; c < dims; ++c) dd[0][c] = args.ddx[c][l], dd[1][c] = args.ddy[c][l];
+      }
+      lambda = exact_lod ? lod_lambda(static_cast<double>(bias), use_lod ? dd : nullptr, size, dims)
+                         : static_cast<double>(binary32_lambda(bias, use_lod ? dd : nullptr, size, dims));
+    }
     if (lambda > 0.0 && smp.mip != MipFilter::None && !mips_ready) {  // once per call
       data.ensure_mips();
       mips_ready = true;
@@ -985,22 +1011,80 @@ void planned_levels_binary32(Texture::Data& data, const SamplePlan& plan, Sample
   pick_block_levels<Mip>(data, b, lam);
 }
 
-// Cube maps by the binary32 rule: the face and its coordinates' derivatives
-// as cube_levels takes them, then binary32_lambda (the reference's too).
+// The kStageLanes values of a block of lanes from `begin` of `values`,
+// which has `count` of them from there: in place for a whole block, a last
+// partial one (count < kStageLanes) copied into `part` (zeros after), so
+// that a stage reads every lane of a block, active or not (the cube
+// stage's inputs; block_lambdas_binary32 tests the count once for all its
+// arrays).
+[[gnu::always_inline]] inline const float* block_values(const float* values, uint32_t begin, uint32_t count,
+                                                        float (&part)[kStageLanes]) {
+  if (count == kStageLanes) return values + begin;
+  std::copy(values + begin, values + begin + count, part);
+  std::fill(part + count, part + kStageLanes, 0.0f);
+  return part;
+}
+
+// The binary32 cube rule (lod32::cube_lane, the reference sampler's too)
+// for the kStageLanes lanes of a block: directions r[component], their
+// derivatives dx, dy (read where kLod) and biases (where kBias), into each
+// lane's face, face coordinates s, t and lambda. One loop without branches
+// of a fixed trip count over float operations: vector code, no double.
+template <bool kLod, bool kBias>
+[[gnu::always_inline]] inline void stage_cube_binary32(const float* const* r, const float* const* dx,
+                                                       const float* const* dy, const float* __restrict bias,
+                                                       const float (&size)[3], uint32_t* __restrict face,
+                                                       float* __restrict s, float* __restrict t,
+                                                       float* __restrict lambda) {
+  const float* __restrict rs[3] = {r[0], r[1], r[2]};
+  const float* __restrict x[3] = {dx[0], dx[1], dx[2]};
+  const float* __restrict y[3] = {dy[0], dy[1], dy[2]};
+  for (uint32_t o = 0; o < kStageLanes; ++o) {
+    const float dir[3] = {rs[0][o], rs[1][o], rs[2][o]};
+    float d[2][3] = {};
+    if constexpr (kLod) {
+#pragma GCC unroll 3
+      for (int c = 0; c < 3; ++c) d[0][c] = x[c][o], d[1][c] = y[c][o];
+    }
+    const lod32::CubeLane lane = lod32::cube_lane<kLod, true>(dir, d, kBias ? bias[o] : 0.0f, size);
+    face[o] = lane.face, s[o] = lane.s, t[o] = lane.t, lambda[o] = lane.lambda;
+  }
+}
+
+// Cube maps by the binary32 rule: every lane of the block, active or not
+// (block_values), then the levels of the active ones.
+template <bool kLod, bool kBias>
+[[gnu::always_inline]] inline void block_cube_binary32(SampleBlock& b, const float (&size)[3], float* lambda) {
+  const LookupArgs& args = *b.args;
+  const uint32_t count = std::min(kStageLanes, args.lanes - b.begin);
+  float part[3][3][kStageLanes], part_bias[kStageLanes];  // [r, d/dx, d/dy][component]
+  const float* r[3];
+  const float* dx[3] = {};
+  const float* dy[3] = {};
+  for (int c = 0; c < 3; ++c) {
+    r[c] = block_values(args.coord[c], b.begin, count, part[0][c]);
+    if (kLod) {
+      dx[c] = block_values(args.ddx[c], b.begin, count, part[1][c]);
+      dy[c] = block_values(args.ddy[c], b.begin, count, part[2][c]);
+    }
+  }
+  const float* bias = kBias ? block_values(args.bias, b.begin, count, part_bias) : nullptr;
+  stage_cube_binary32<kLod, kBias>(r, dx, dy, bias, size, b.face, b.face_st[0], b.face_st[1], lambda);
+}
+
 template <MipFilter Mip>
 void cube_levels_binary32(Texture::Data& data, const SamplePlan& plan, SampleBlock& b) {
-  const LookupArgs& args = *b.args;
-  const CubeLodInputs in(data, plan, args);
-  const bool have_derivs = in.have_derivs, use_lod = in.use_lod;
-  const double(&size)[3] = in.size;
-  float lam[kStageLanes];
-  for (uint32_t k = 0; k < b.n; ++k) {
-    const uint32_t o = b.lane[k];
-    double dd[2][3];
-    const CubeFace cf = lane_face(args, b.begin + o, have_derivs, dd);
-    b.face[o] = cf.face, b.face_st[0][o] = cf.s, b.face_st[1][o] = cf.t;
-    lam[k] = binary32_lambda<2>(args.bias ? args.bias[b.begin + o] : 0.0f, use_lod ? dd : nullptr, size, 2);
+  const CubeLodInputs in(data, plan, *b.args);
+  const float size[3] = {static_cast<float>(in.size[0]), static_cast<float>(in.size[1]), 1.0f};
+  float lambda[kStageLanes];  // by lane offset
+  const bool bias = b.args->bias != nullptr;
+  if (in.use_lod) {
+    bias ? block_cube_binary32<true, true>(b, size, lambda) : block_cube_binary32<true, false>(b, size, lambda);
+  } else {
+    bias ? block_cube_binary32<false, true>(b, size, lambda) : block_cube_binary32<false, false>(b, size, lambda);
   }
+  float lam[kStageLanes];
+  for (uint32_t k = 0; k < b.n; ++k) lam[k] = lambda[b.lane[k]];
   pick_block_levels<Mip>(data, b, lam);
 }
 
