@@ -198,7 +198,9 @@ class Rasterizer {
   // Per polygon vertex after the divide: fixed-point window x, y, 1/w, depth.
   std::vector<int64_t> fx_, fy_;
   std::vector<double> inv_w_, depth_;
-  std::vector<double> dvb_, dvc_;  // per triangle: varyings of vertex 1 and 2 minus vertex 0
+  // Per triangle and varying_ entry: its component at vertex 0 and minus it
+  // at vertices 1 and 2, each four times (rasterizer.cpp).
+  std::vector<double> varying_lanes_;
   // Per triangle: the varying components that differ between its vertices,
   // and those equal at all three with their value.
   struct Flat {

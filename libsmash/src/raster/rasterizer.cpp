@@ -26,6 +26,7 @@
 #include "smash/raster.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -45,7 +46,22 @@ constexpr int64_t kHalf = kOne / 2;                    // a pixel centre's offse
 // Quads per coverage block: a block is kBlockQuads quads of one quad row
 // (8 x 2 pixels), classified at its corners before its quads are visited.
 constexpr int64_t kBlockQuads = 4;
-enum class Block : uint8_t { Empty, Partial, Full };
+// A covered-lane mask (bit l: lane l of a quad is live): its live lanes,
+// and its live flags as the four bytes of FragmentBatch::live.
+constexpr std::array<uint8_t, 16> kLiveLanes = [] {
+  std::array<uint8_t, 16> n{};
+  for (uint32_t m = 0; m < 16; ++m) n[m] = uint8_t((m & 1) + (m >> 1 & 1) + (m >> 2 & 1) + (m >> 3 & 1));
+  return n;
+}();
+constexpr std::array<std::array<uint8_t, 4>, 16> kLiveBytes = [] {
+  std::array<std::array<uint8_t, 4>, 16> bytes{};
+  for (uint32_t m = 0; m < 16; ++m)
+    for (uint32_t l = 0; l < 4; ++l) bytes[m][l] = uint8_t(m >> l & 1);
+  return bytes;
+}();
+// Per varying component of a triangle: its value at vertex 0 and its
+// differences to vertices 1 and 2, each four times (a quad's lanes).
+constexpr size_t kVaryingLaneDoubles = 12;
 
 int64_t floor_div(int64_t a, int64_t b) {  // b > 0
   int64_t q = a / b;
@@ -136,8 +152,7 @@ Rasterizer::Rasterizer(const RasterConfig& config, uint32_t varyings, uint32_t b
   fy_.assign(raster::kMaxClipVertices, 0);
   inv_w_.assign(raster::kMaxClipVertices, 0.0);
   depth_.assign(raster::kMaxClipVertices, 0.0);
-  dvb_.assign(size_t(varyings) * 4, 0.0);
-  dvc_.assign(size_t(varyings) * 4, 0.0);
+  varying_lanes_.assign(size_t(varyings) * 4 * kVaryingLaneDoubles, 0.0);
   varying_.reserve(size_t(varyings) * 4);
   flat_.reserve(size_t(varyings) * 4);
 }
@@ -314,19 +329,29 @@ bool Rasterizer::raster_fan(uint32_t n, int64_t total) {
   varying_.clear();
   flat_.clear();
   for (uint32_t k = 0; k < comps; ++k) {
-    dvb_[k] = vb[k] - va[k];
-    dvc_[k] = vc[k] - va[k];
-    if (dvb_[k] == 0 && dvc_[k] == 0 && !(va[k] == 0 && std::signbit(va[k])))
+    const double to1 = vb[k] - va[k], to2 = vc[k] - va[k];
+    if (to1 == 0 && to2 == 0 && !(va[k] == 0 && std::signbit(va[k]))) {
       flat_.push_back({k, float(va[k])});
-    else
-      varying_.push_back(k);
+      continue;
+    }
+    // Each of the formula's three terms as a vector of the quad's lanes,
+    // so a quad's component is two multiplies and two adds of memory.
+    double* lanes = &varying_lanes_[varying_.size() * kVaryingLaneDoubles];
+    std::fill_n(lanes, 4, va[k]);
+    std::fill_n(lanes + 4, 4, to1);
+    std::fill_n(lanes + 8, 4, to2);
+    varying_.push_back(k);
   }
+  const uint32_t* const varying_components = varying_.data();
+  const double* const varying_lanes = varying_lanes_.data();
+  const size_t varying_count = varying_.size();
 
   // Edge functions step from quad to quad (one pixel is kOne in fixed
   // point). They are integers below 2^50 (see the top), so they are held in
-  // double, where the steps are exact too: the coverage tests compare the
-  // same integers, and the lane arithmetic below needs no conversion. They
-  // and the Planes interpolation are vectors of the quad's four lanes.
+  // double, where the steps are exact too (a step of several quads at once
+  // as well): the coverage tests compare the same integers, and the lane
+  // arithmetic below needs no conversion. They and the Planes interpolation
+  // are vectors of the quad's four lanes.
   const double step[3] = {double(e0.a * kOne), double(e1.a * kOne), double(e2.a * kOne)};
   const double e_min[3] = {double(e0.min), double(e1.min), double(e2.min)};
   const Edge* edges[3] = {&e0, &e1, &e2};
@@ -334,6 +359,10 @@ bool Rasterizer::raster_fan(uint32_t n, int64_t total) {
   const bool whole = config_.whole_quads;
   const uint32_t triangle_number = uint32_t(stats_.triangles_in - 1);
   const int64_t qx0 = px_lo & ~int64_t(1);  // every row's first quad
+  // A quad's lanes inside the framebuffer (bit l for lane l): all but on
+  // its last column (odd width) or row (odd height).
+  const uint32_t x_inside = qx_last + 1 < W ? 0xFu : 0x5u;
+  uint64_t quads = 0, live = 0;  // into stats_ at the end
   Lanes4d row_e[3];
   int64_t qy_row = -1;  // the row row_e is for (none yet)
   for (int64_t qy = qy_first; qy <= py_hi; qy += 2) {
@@ -350,117 +379,128 @@ bool Rasterizer::raster_fan(uint32_t n, int64_t total) {
         row_e[k] += down;
       }
     qy_row = qy;
+    const bool last_row = qy + 1 >= H;
+    const uint32_t row_inside = last_row ? x_inside & 0x3u : x_inside;
+    // The row's lanes' y (the last row's second clamped to the framebuffer).
+    const uint16_t y_top = uint16_t(qy), y_bottom = uint16_t(std::min(qy + 1, H - 1));
+    const lanes::Lanes4u16 row_y = {y_top, y_top, y_bottom, y_bottom};
     Lanes4d e[3] = {row_e[0], row_e[1], row_e[2]};
-    Block block = Block::Partial;
-    for (int64_t qx = qx0; qx <= px_hi; qx += 2) {
-      if (qx != qx0)
-        for (int k = 0; k < 3; ++k) e[k] += 2 * step[k];
+    for (int64_t block_x = qx0; block_x <= px_hi; block_x += 2 * kBlockQuads) {
       // Coverage per block of kBlockQuads quads (one quad row): an edge
       // function is linear, so over the block's pixel centres it is least
       // and greatest at the corners. A block outside an edge at all four is
-      // empty; one inside every edge at all four (and inside the
-      // framebuffer) is fully covered and needs no per-lane test. The quads
-      // are still visited in order, so the emission order is unchanged.
-      if ((qx - qx0) % (2 * kBlockQuads) == 0) {
-        const int64_t last = std::min(qx + 2 * (kBlockQuads - 1), qx_last);
-        bool empty = false, full = last + 1 < W && qy + 1 < H;
-        for (int k = 0; k < 3; ++k) {
-          const double right = double(last - qx) * step[k];
-          const double c[4] = {e[k][0], e[k][2], e[k][1] + right, e[k][3] + right};
-          const double lo = std::min({c[0], c[1], c[2], c[3]}), hi = std::max({c[0], c[1], c[2], c[3]});
-          empty = empty || hi < e_min[k];
-          full = full && lo >= e_min[k];
+      // empty and skipped in one step; one inside every edge at all four
+      // (and inside the framebuffer) is fully covered and needs no per-lane
+      // test. The quads are visited in order, so the emission order is
+      // unchanged. e is for the block's first quad.
+      const int64_t last = std::min(block_x + 2 * (kBlockQuads - 1), qx_last);
+      bool empty = false, full = last + 1 < W && !last_row;
+      for (int k = 0; k < 3; ++k) {
+        const double right = double(last - block_x) * step[k];
+        const double c[4] = {e[k][0], e[k][2], e[k][1] + right, e[k][3] + right};
+        const double lo = std::min({c[0], c[1], c[2], c[3]}), hi = std::max({c[0], c[1], c[2], c[3]});
+        empty = empty || hi < e_min[k];
+        full = full && lo >= e_min[k];
+      }
+      ++(empty ? stats_.blocks_empty : full ? stats_.blocks_full : stats_.blocks_partial);
+      if (empty) {
+        for (int k = 0; k < 3; ++k) e[k] += double(2 * kBlockQuads) * step[k];
+        continue;
+      }
+      for (int64_t qx = block_x; qx <= last; qx += 2, e[0] += 2 * step[0], e[1] += 2 * step[1], e[2] += 2 * step[2]) {
+        // Bit l: lane l is a live pixel.
+        uint32_t covered = 0xF;
+        if (!full) {
+          // & rather than &&: no branch per test.
+          const Lanes4i inside = (e[0] >= e_min[0]) & (e[1] >= e_min[1]) & (e[2] >= e_min[2]);
+          covered = uint32_t((inside[0] & 1) | (inside[1] & 2) | (inside[2] & 4) | (inside[3] & 8));
+          if (qx == qx_last) covered &= row_inside;  // the framebuffer's last column
+          else if (last_row) covered &= 0x3u;
+          if (covered == 0) continue;
         }
-        block = empty ? Block::Empty : full ? Block::Full : Block::Partial;
-        ++(empty ? stats_.blocks_empty : full ? stats_.blocks_full : stats_.blocks_partial);
-      }
-      if (block == Block::Empty) continue;
-      bool covered[4] = {true, true, true, true};
-      uint32_t ncovered = 4;
-      if (block == Block::Partial) {
-        ncovered = 0;
-        // & rather than &&: no branch per test.
-        const Lanes4i inside = (e[0] >= e_min[0]) & (e[1] >= e_min[1]) & (e[2] >= e_min[2]);
-        for (int l = 0; l < 4; ++l) covered[l] = inside[l] != 0;
-        if (qx + 1 >= W || qy + 1 >= H)  // a quad on the framebuffer's last column or row
-          for (int l = 0; l < 4; ++l) covered[l] &= (qx + (l & 1) < W) & (qy + (l >> 1) < H);
-        for (int l = 0; l < 4; ++l) ncovered += covered[l] ? 1u : 0u;
-      }
-      if (ncovered == 0) continue;
+        const uint32_t ncovered = kLiveLanes[covered];
 
-      // Lane l's depth and perspective-corrected barycentrics, by the
-      // configured rule.
-      Lanes4d depth_d, r1, r2;
-      if (planes) {
-        depth_d = d0 + e[1] * kd1 + e[2] * kd2;
-        const Lanes4d p1 = e[1] * k1, p2 = e[2] * k2, sum = e[0] * k0 + p1 + p2;
-        const Lanes4d q = 1.0 / (sum < q_floor ? q_floor : sum);  // std::max(sum, q_floor)
-        r1 = p1 * q;
-        r2 = p2 * q;
-      } else {
-        for (uint32_t l = 0; l < 4; ++l) {
-          const double b0 = e[0][l] / darea;
-          const double b1 = e[1][l] / darea;
-          const double b2 = e[2][l] / darea;
-          depth_d[l] = d0 + b1 * d01 + b2 * d02;
-          const double p0 = b0 * iw0, p1 = b1 * iw1, p2 = b2 * iw2;
-          const double q = std::max(p0 + p1 + p2, q_floor);
-          r1[l] = p1 / q;
-          r2[l] = p2 / q;
+        // Lane l's depth and perspective-corrected barycentrics, by the
+        // configured rule.
+        Lanes4d depth_d, r1, r2;
+        if (planes) {
+          depth_d = d0 + e[1] * kd1 + e[2] * kd2;
+          const Lanes4d p1 = e[1] * k1, p2 = e[2] * k2, sum = e[0] * k0 + p1 + p2;
+          const Lanes4d q = 1.0 / (sum < q_floor ? q_floor : sum);  // std::max(sum, q_floor)
+          r1 = p1 * q;
+          r2 = p2 * q;
+        } else {
+          for (uint32_t l = 0; l < 4; ++l) {
+            const double b0 = e[0][l] / darea;
+            const double b1 = e[1][l] / darea;
+            const double b2 = e[2][l] / darea;
+            depth_d[l] = d0 + b1 * d01 + b2 * d02;
+            const double p0 = b0 * iw0, p1 = b1 * iw1, p2 = b2 * iw2;
+            const double q = std::max(p0 + p1 + p2, q_floor);
+            r1[l] = p1 / q;
+            r2[l] = p2 / q;
+          }
         }
+        // std::clamp(d, 0.0, 1.0) per lane (a NaN stays NaN, -0 stays -0).
+        const Lanes4f depth = __builtin_convertvector(depth_d < 0.0 ? 0.0 : (1.0 < depth_d ? 1.0 : depth_d), Lanes4f);
+        if (!whole && batch_.count + 4 > batch_.capacity) deliver();
+        const uint32_t cap = batch_.capacity;
+        const uint32_t base = batch_.count;
+        if (batch_.starts.empty() || batch_.starts.back().triangle != triangle_number)
+          batch_.starts.push_back({base, triangle_number});
+        // The batch's arrays, once: a store through uint8_t (live) could
+        // otherwise alias the vectors' own pointers.
+        float* const out = batch_.values.data() + base;
+        uint16_t* const out_x = batch_.x.data() + base;
+        uint16_t* const out_y = batch_.y.data() + base;
+        uint8_t* const out_live = batch_.live.data() + base;
+        float* const out_depth = batch_.depth.data() + base;
+        if (whole) {
+          // The lanes' x (the last column's right one clamped to the
+          // framebuffer), y and live flags four at a time.
+          const uint16_t x_left = uint16_t(qx), x_right = uint16_t(std::min(qx + 1, W - 1));
+          const lanes::Lanes4u16 quad_x = {x_left, x_right, x_left, x_right};
+          std::memcpy(out_x, &quad_x, sizeof quad_x);
+          std::memcpy(out_y, &row_y, sizeof row_y);
+          std::memcpy(out_live, &kLiveBytes[covered], 4);
+          std::memcpy(out_depth, &depth, sizeof depth);
+          // The four lanes of a component as one vector.
+          for (size_t j = 0; j < varying_count; ++j) {
+            const double* lanes = varying_lanes + j * kVaryingLaneDoubles;
+            Lanes4d from, to1, to2;
+            std::memcpy(&from, lanes, sizeof from);
+            std::memcpy(&to1, lanes + 4, sizeof to1);
+            std::memcpy(&to2, lanes + 8, sizeof to2);
+            const Lanes4f v = __builtin_convertvector(from + r1 * to1 + r2 * to2, Lanes4f);
+            std::memcpy(out + size_t(varying_components[j]) * cap, &v, sizeof v);
+          }
+          for (const Flat& f : flat_) std::fill_n(out + size_t(f.component) * cap, 4, f.value);
+        } else {
+          // Only the covered lanes, each at the next free lane (the same
+          // values: a lane's results do not depend on where it is stored).
+          for (uint32_t l = 0, j = 0; l < 4; ++l) {
+            if (!(covered >> l & 1)) continue;
+            out_x[j] = uint16_t(qx + (l & 1));
+            out_y[j] = uint16_t(qy + (l >> 1));
+            out_live[j] = 1;
+            out_depth[j] = depth[l];
+            for (size_t i = 0; i < varying_count; ++i) {
+              const double* lanes = varying_lanes + i * kVaryingLaneDoubles;
+              out[size_t(varying_components[i]) * cap + j] = float(lanes[0] + r1[l] * lanes[4] + r2[l] * lanes[8]);
+            }
+            for (const Flat& f : flat_) out[size_t(f.component) * cap + j] = f.value;
+            ++j;
+          }
+        }
+        batch_.count += whole ? 4 : ncovered;
+        ++quads;
+        live += ncovered;
+        if (whole && batch_.count == batch_.capacity) deliver();
       }
-      float depth[4];
-      for (uint32_t l = 0; l < 4; ++l) {
-        const double d = depth_d[l];
-        depth[l] = float(std::clamp(d, 0.0, 1.0));
-      }
-      if (!whole && batch_.count + 4 > batch_.capacity) deliver();
-      const uint32_t cap = batch_.capacity;
-      const uint32_t base = batch_.count;
-      if (batch_.starts.empty() || batch_.starts.back().triangle != triangle_number)
-        batch_.starts.push_back({base, triangle_number});
-      // The batch's arrays, once: a store through uint8_t (live) could
-      // otherwise alias the vectors' own pointers.
-      float* const out = batch_.values.data() + base;
-      uint16_t* const out_x = batch_.x.data() + base;
-      uint16_t* const out_y = batch_.y.data() + base;
-      uint8_t* const out_live = batch_.live.data() + base;
-      float* const out_depth = batch_.depth.data() + base;
-      if (whole) {
-        for (uint32_t l = 0; l < 4; ++l) {
-          const int64_t px = qx + (l & 1), py = qy + (l >> 1);
-          out_x[l] = uint16_t(std::min(px, W - 1));
-          out_y[l] = uint16_t(std::min(py, H - 1));
-          out_live[l] = covered[l] ? 1 : 0;
-          out_depth[l] = depth[l];
-        }
-        // The four lanes of a component as one vector.
-        for (uint32_t k : varying_) {
-          const Lanes4f v = __builtin_convertvector(va[k] + r1 * dvb_[k] + r2 * dvc_[k], Lanes4f);
-          std::memcpy(out + size_t(k) * cap, &v, sizeof v);
-        }
-        for (const Flat& f : flat_) std::fill_n(out + size_t(f.component) * cap, 4, f.value);
-      } else {
-        // Only the covered lanes, each at the next free lane (the same
-        // values: a lane's results do not depend on where it is stored).
-        for (uint32_t l = 0, j = 0; l < 4; ++l) {
-          if (!covered[l]) continue;
-          const int64_t px = qx + (l & 1), py = qy + (l >> 1);
-          out_x[j] = uint16_t(px);
-          out_y[j] = uint16_t(py);
-          out_live[j] = 1;
-          out_depth[j] = depth[l];
-          for (uint32_t k : varying_) out[size_t(k) * cap + j] = float(va[k] + r1[l] * dvb_[k] + r2[l] * dvc_[k]);
-          for (const Flat& f : flat_) out[size_t(f.component) * cap + j] = f.value;
-          ++j;
-        }
-      }
-      batch_.count += whole ? 4 : ncovered;
-      ++stats_.quads;
-      stats_.fragments_live += ncovered;
-      if (whole && batch_.count == batch_.capacity) deliver();
     }
   }
+  stats_.quads += quads;
+  stats_.fragments_live += live;
 }
 
 void Rasterizer::raster_triangle(uint32_t i0, uint32_t i1, uint32_t i2) {
