@@ -326,5 +326,103 @@ TEST(RasterConfigErrors, OddScissorEdges) {
   }
 }
 
+// Rasterizer::bounds, the tiled draw's binning: it classifies a triangle as
+// triangle() does (the same triangle counts) and every quad triangle()
+// emits for it lies at a pixel of its box (none without a box); tiles given
+// only the triangles whose box holds one of their pixels emit exactly their
+// quads of the unscissored rasterizer, bit for bit and in order. Small
+// triangles (a few pixels, as a tessellated sphere's), ones spanning tiles,
+// clipped ones, degenerate ones (two vertices equal, collinear), back
+// faces, one not finite.
+TEST(RasterBounds, TilesGivenTheTrianglesOfTheirBoxesEmitTheirQuads) {
+  constexpr uint32_t W = 61, H = 47;  // odd: the last tiles reach past the edge
+  std::mt19937 rng(79);
+  std::uniform_real_distribution<double> pos(-1.3, 1.3), w(0.2, 3.0), val(-10, 10), win(-4.0, 65.0), size(0.3, 6.0);
+  std::vector<Tri> tris;
+  for (int i = 0; i < 120; ++i) {
+    Tri t;
+    if (i % 2 == 0) {  // small, in window coordinates
+      const double cx = win(rng), cy = win(rng);
+      for (auto& v : t) v = win_vertex(W, H, cx + size(rng), cy + size(rng), {float(val(rng)), 0, 0, 1});
+    } else {
+      for (auto& v : t) {
+        const double ww = i % 7 == 0 ? w(rng) - 1.0 : w(rng);  // some behind the eye
+        v = clip_vertex(pos(rng) * ww, pos(rng) * ww, pos(rng) * ww * 0.5, ww, {float(val(rng)), 0, 0, 1});
+      }
+    }
+    tris.push_back(t);
+  }
+  const std::vector<float> one = {1, 0, 0, 1};  // the varying
+  tris.push_back({win_vertex(W, H, 3, 3, one), win_vertex(W, H, 3, 3, one), win_vertex(W, H, 20, 9, one)});  // two equal
+  tris.push_back({win_vertex(W, H, 3, 3, one), win_vertex(W, H, 10, 6, one), win_vertex(W, H, 17, 9, one)});  // collinear
+  tris.push_back({clip_vertex(std::nan(""), 0, 0, 1, one), clip_vertex(1, 0, 0, 1, one), clip_vertex(0, 1, 0, 1, one)});
+  const Output base = render(W, H, 1, tris, CullMode::Back);
+  ASSERT_EQ(base.bad_lanes, 0u);
+  ASSERT_GT(base.stats.quads, 300u);
+  ASSERT_GT(base.stats.triangles_clipped, 3u);
+
+  RasterConfig config;
+  config.width = W;
+  config.height = H;
+  config.cull = CullMode::Back;
+  Rasterizer classify(config, 1, 4, nullptr);
+  std::vector<std::optional<smash::PixelBox>> boxes;
+  for (const Tri& t : tris) boxes.push_back(classify.bounds(t[0], t[1], t[2]));
+  EXPECT_EQ(classify.stats().triangles_in, base.stats.triangles_in);
+  EXPECT_EQ(classify.stats().triangles_culled, base.stats.triangles_culled);
+  EXPECT_EQ(classify.stats().triangles_clipped, base.stats.triangles_clipped);
+  EXPECT_EQ(classify.stats().triangles_drawn, base.stats.triangles_drawn);
+  EXPECT_EQ(classify.stats().quads, 0u);
+  EXPECT_FALSE(boxes[tris.size() - 3] || boxes[tris.size() - 2] || boxes[tris.size() - 1]);  // the last three
+  size_t spanning = 0;  // triangles whose box spans tiles of 16
+  for (size_t i = 0; i < tris.size(); ++i) {
+    SCOPED_TRACE("triangle " + std::to_string(i));
+    const Output alone = render(W, H, 1, {tris[i]}, CullMode::Back);
+    if (!boxes[i]) {
+      EXPECT_EQ(alone.stats.quads, 0u);
+      continue;
+    }
+    const smash::PixelBox& b = *boxes[i];
+    ASSERT_TRUE(b.x0 <= b.x1 && b.x1 < W && b.y0 <= b.y1 && b.y1 < H);
+    spanning += b.x0 / 16 != b.x1 / 16 || b.y0 / 16 != b.y1 / 16;
+    for (size_t q = 0; q + 4 <= alone.frags.size(); q += 4) {
+      const uint32_t qx = alone.frags[q].x, qy = alone.frags[q].y;  // the quad's top-left pixel
+      EXPECT_TRUE(qx + 1 >= b.x0 && qx <= b.x1 && qy + 1 >= b.y0 && qy <= b.y1) << qx << "," << qy;
+      for (size_t l = q; l < q + 4; ++l) {
+        const Frag& f = alone.frags[l];
+        EXPECT_TRUE(!f.live || (f.x >= b.x0 && f.x <= b.x1 && f.y >= b.y0 && f.y <= b.y1)) << f.x << "," << f.y;
+      }
+    }
+  }
+  EXPECT_GT(spanning, 10u);
+
+  for (uint32_t tile : {2u, 16u, 64u}) {
+    uint64_t quads = 0;
+    for (uint32_t ty = 0; ty * tile < H; ++ty)
+      for (uint32_t tx = 0; tx * tile < W; ++tx) {
+        SCOPED_TRACE("tiles of " + std::to_string(tile) + ", tile " + std::to_string(tx) + "," + std::to_string(ty));
+        std::vector<Tri> binned;
+        for (size_t i = 0; i < tris.size(); ++i)
+          if (boxes[i] && boxes[i]->x0 / tile <= tx && tx <= boxes[i]->x1 / tile && boxes[i]->y0 / tile <= ty &&
+              ty <= boxes[i]->y1 / tile)
+            binned.push_back(tris[i]);
+        RasterConfig sc;
+        sc.scissor_x0 = tx * tile;
+        sc.scissor_y0 = ty * tile;
+        sc.scissor_x1 = (tx + 1) * tile;
+        sc.scissor_y1 = (ty + 1) * tile;
+        const Output o = render(W, H, 1, binned, CullMode::Back, 64, sc);
+        EXPECT_EQ(o.bad_lanes, 0u);
+        std::vector<Frag> expected;
+        for (size_t q = 0; q + 4 <= base.frags.size(); q += 4)
+          if (base.frags[q].x / tile == tx && base.frags[q].y / tile == ty)
+            expected.insert(expected.end(), base.frags.begin() + q, base.frags.begin() + q + 4);
+        EXPECT_TRUE(o.frags == expected) << o.frags.size() << " fragments against " << expected.size();
+        quads += o.stats.quads;
+      }
+    EXPECT_EQ(quads, base.stats.quads) << "tiles of " << tile;
+  }
+}
+
 }  // namespace
 }  // namespace raster_test

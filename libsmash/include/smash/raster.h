@@ -20,6 +20,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -134,6 +135,12 @@ struct RasterStats {
   uint64_t blocks_empty = 0, blocks_partial = 0, blocks_full = 0;
 };
 
+// Pixels [x0, x1] x [y0, y1], both ends included (Rasterizer::bounds).
+struct PixelBox {
+  uint32_t x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  bool operator==(const PixelBox&) const = default;
+};
+
 class Rasterizer {
  public:
   // `varyings` = the number of vertex outputs before the position.
@@ -159,6 +166,16 @@ class Rasterizer {
   void triangle(std::span<const float> v0, std::span<const float> v1, std::span<const float> v2);
   // Delivers the fragments still buffered.
   void flush();
+  // Classifies one triangle as triangle() does, counting it in the same
+  // statistics, but scan-converts nothing: the box of the pixels whose
+  // centre lies in the bounding box of the triangle as it reaches scan
+  // conversion (after clipping and snapping; the union over a clipped
+  // polygon's fan), within the framebuffer (the scissor and bands aside),
+  // or nothing when no part of it reaches scan conversion there. Every
+  // quad triangle() emits for it holds a pixel of the box (with a scissor
+  // of even edges: only the scissor's part of the box), so tiles can be
+  // given exactly the triangles they draw. Throws as triangle() does.
+  std::optional<PixelBox> bounds(std::span<const float> v0, std::span<const float> v1, std::span<const float> v2);
 
   const RasterStats& stats() const { return stats_; }
 
@@ -192,6 +209,8 @@ class Rasterizer {
   FragmentBatch batch_;
   FragmentSink sink_;
   RasterStats stats_;
+  bool bounding_ = false;            // in bounds(): raster_triangle extends bounds_
+  std::optional<PixelBox> bounds_;  // bounds()' box so far
   uint32_t stride_ = 0;               // doubles per vertex: (varyings + 1) * 4
   double guard_x_ = 0, guard_y_ = 0;  // guard-band factors G per axis
   std::vector<double> poly_, scratch_;  // clip polygons

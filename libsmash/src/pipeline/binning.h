@@ -7,6 +7,8 @@
 #include <span>
 #include <vector>
 
+#include "smash/raster.h"
+
 namespace smash::detail {
 
 // The framebuffer cut into square tiles of `size` pixels (even, so quads
@@ -34,13 +36,10 @@ class Bins {
   void reset(TileGrid grid);
 
   // Adds triangle `triangle` (its number, in primitive order) to every tile
-  // it may cover, from its vertices' clip-space positions (x, y, z, w). The
-  // test is conservative: with every w at or above the rasterizer's clip
-  // plane w = kMinW the triangle, clipped or not, lies within the window
-  // box of its projected vertices (widened a pixel for the snapping); with
-  // any w below it, or a position not finite, it goes to every tile and
-  // the rasterizer decides.
-  void add(uint32_t triangle, const float* p0, const float* p1, const float* p2);
+  // that holds a pixel of `box`: Rasterizer::bounds, the pixels its scan
+  // conversion visits, so each tile gets exactly the triangles that may
+  // emit quads there (a tile's even edges keep quads whole).
+  void add(uint32_t triangle, const PixelBox& box);
 
   const TileGrid& grid() const { return grid_; }
   // The triangles of tile t, in the order added.

@@ -15,7 +15,6 @@
 #include <bit>
 #include <map>
 #include <mutex>
-#include <numeric>
 #include <optional>
 #include <string>
 #include <thread>
@@ -654,70 +653,78 @@ class Context::Impl {
       // tile's triangles in primitive order, so no stage after the vertex
       // stage is left to one thread. Per-pixel results do not depend on the
       // tile and each pixel belongs to one tile, so the image is the one a
-      // single rasterizer makes.
+      // single rasterizer makes. (At one thread the tiles cost more
+      // instructions than one rasterizer, and were no faster measurably:
+      // docs/performance.md, "Scan conversion per quad; binning by the
+      // rasterizer's boxes".)
       triangles.clear();
       triangles.reserve(detail::triangle_count(prims));
       detail::assemble(prims, [&](uint32_t a, uint32_t b, uint32_t c) { triangles.push_back({a, b, c}); });
       // Binned in parallel, a range of triangles per work item into its own
       // Bins; a tile's list is the ranges' lists in range order
       // (detail::gather_tile), so each tile still sees its triangles in
-      // primitive order. Four ranges a thread, for the balance.
+      // primitive order. Four ranges a thread, for the balance. Each range
+      // classifies its triangles with a rasterizer of its own
+      // (Rasterizer::bounds): a culled triangle goes to no tile, a drawn
+      // one to the tiles its scan conversion visits, and the ranges'
+      // statistics are the triangle counts.
       const detail::TileGrid grid{rc.width, rc.height, kTileSize};
       const uint32_t triangle_count = uint32_t(triangles.size());
       const uint32_t range = std::max(kMinBinRange, (triangle_count + 4 * pool->size() - 1) / (4 * pool->size()));
       const uint32_t ranges = std::max(1u, (triangle_count + range - 1) / range);
       while (bin_parts.size() < ranges) bin_parts.emplace_back(grid);
       const std::span<detail::Bins> parts = std::span(bin_parts).first(ranges);
-      const uint32_t position = (nout - 1) * 4;
+      std::vector<RasterStats> range_stats(ranges);
       pool->parallel_for(ranges, [&](uint32_t r, uint32_t) {
         detail::Bins& bins = parts[r];
         bins.reset(grid);
+        Rasterizer classify(rc, nout - 1, 4, nullptr);  // emits nothing: the smallest batch
         for (uint32_t t = r * range; t < std::min(triangle_count, (r + 1) * range); ++t)
-          bins.add(t, &vertex(triangles[t][0])[position], &vertex(triangles[t][1])[position],
-                   &vertex(triangles[t][2])[position]);
+          if (const std::optional<PixelBox> box =
+                  classify.bounds(vertex(triangles[t][0]), vertex(triangles[t][1]), vertex(triangles[t][2])))
+            bins.add(t, *box);
+        range_stats[r] = classify.stats();
       });
       const uint32_t tiles = grid.count();
-      // Item 0 classifies every triangle, through an empty scissor, for the
-      // statistics' triangle counts (a triangle may lie in several tiles or
-      // in none); item 1 + t renders tile t.
-      std::vector<uint32_t> every(options.stats ? triangles.size() : 0);
-      std::iota(every.begin(), every.end(), 0u);
+      // raster_stats[0]: the triangle counts, the ranges' together;
+      // raster_stats[1 + t]: tile t's rasterizer (its quads and fragments).
       raster_stats.resize(tiles + 1);
-      std::vector<detail::FragmentCounters> item_counted(tiles + 1);
+      for (const RasterStats& r : range_stats) {
+        raster_stats[0].triangles_in += r.triangles_in;
+        raster_stats[0].triangles_culled += r.triangles_culled;
+        raster_stats[0].triangles_clipped += r.triangles_clipped;
+        raster_stats[0].triangles_drawn += r.triangles_drawn;
+      }
+      std::vector<detail::FragmentCounters> tile_counted(tiles);
       std::vector<detail::ShadedFragments> shading(pool->size());  // per worker
       std::vector<std::vector<uint32_t>> gathered(pool->size());   // per worker
-      control.set_total(tiles + 1);
+      control.set_total(tiles);
       control.report(0);  // the first call, before any fragment
-      pool->parallel_for(tiles + 1, [&](uint32_t item, uint32_t worker) {
+      pool->parallel_for(tiles, [&](uint32_t tile, uint32_t worker) {
         control.check();
         RasterConfig trc = rc;
-        std::span<const uint32_t> binned = every;
-        if (item == 0) {
-          trc.scissor_x1 = trc.scissor_y1 = 0;
-        } else {
-          binned = detail::gather_tile(parts, item - 1, gathered[worker]);
-          const detail::TileGrid::Rect r = grid.rect(item - 1);
-          trc.scissor_x0 = r.x0;
-          trc.scissor_y0 = r.y0;
-          trc.scissor_x1 = r.x1;
-          trc.scissor_y1 = r.y1;
-        }
+        const std::span<const uint32_t> binned = detail::gather_tile(parts, tile, gathered[worker]);
+        const detail::TileGrid::Rect r = grid.rect(tile);
+        trc.scissor_x0 = r.x0;
+        trc.scissor_y0 = r.y0;
+        trc.scissor_x1 = r.x1;
+        trc.scissor_y1 = r.y1;
         if (!binned.empty()) {
           detail::ShadedFragments& s = shading[worker];
           Rasterizer raster(trc, nout - 1, kFragmentLanes, [&](FragmentBatch& f) {
             std::swap(s.frags, f);
             shade(s, worker, control);
-            composite(s, item_counted[item], binned);
+            composite(s, tile_counted[tile], binned);
           });
           for (uint32_t t : binned)
             raster.triangle(vertex(triangles[t][0]), vertex(triangles[t][1]), vertex(triangles[t][2]));
           raster.flush();
-          raster_stats[item] = raster.stats();
+          raster_stats[1 + tile] = raster.stats();
         }
         control.item_done();
         control.report(worker);
       }, control.poll());
-      for (const detail::FragmentCounters& c : item_counted) fragment_counted += c;
+      for (const detail::FragmentCounters& c : tile_counted) fragment_counted += c;
     } else {
       // One rasterizer; its batches are shaded in parallel a window at a
       // time and composited in the order they were produced.
@@ -739,7 +746,7 @@ class Context::Impl {
     }
     if (options.stats) {
       fragment_counted.add_to(stats, 1);
-      // Triangle counts are the first rasterizer's, which saw every triangle;
+      // Triangle counts are raster_stats[0]'s, which saw every triangle;
       // quads and fragments are every rasterizer's (each quad in one tile).
       const RasterStats& r = raster_stats[0];
       stats.triangles += r.triangles_in;

@@ -105,6 +105,20 @@ int64_t doubled_area(int64_t x0, int64_t y0, int64_t x1, int64_t y1, int64_t x2,
   return (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0);
 }
 
+// The pixels whose centre lies in the bounding box of a snapped triangle,
+// within a framebuffer of W x H pixels: [px_lo, px_hi] x [py_lo, py_hi],
+// empty when a low end is above its high end.
+struct CentreBox {
+  int64_t px_lo, px_hi, py_lo, py_hi;
+  bool empty() const { return px_lo > px_hi || py_lo > py_hi; }
+};
+CentreBox centre_box(int64_t x0, int64_t y0, int64_t x1, int64_t y1, int64_t x2, int64_t y2, int64_t W, int64_t H) {
+  return {std::max<int64_t>(ceil_div(std::min({x0, x1, x2}) - kHalf, kOne), 0),
+          std::min(floor_div(std::max({x0, x1, x2}) - kHalf, kOne), W - 1),
+          std::max<int64_t>(ceil_div(std::min({y0, y1, y2}) - kHalf, kOne), 0),
+          std::min(floor_div(std::max({y0, y1, y2}) - kHalf, kOne), H - 1)};
+}
+
 }  // namespace
 
 void FragmentBatch::reset(uint32_t varyings_, uint32_t capacity_) {
@@ -202,7 +216,7 @@ void Rasterizer::triangle(std::span<const float> v0, std::span<const float> v1, 
     snap(3);
     const int64_t area = snapped_area(3);
     if (faces_drawn(area)) {
-      convert_varyings();
+      if (!bounding_) convert_varyings();  // bounds() reads only the positions
       drawn = raster_fan(3, area);
     }
   }
@@ -284,14 +298,11 @@ bool Rasterizer::raster_fan(uint32_t n, int64_t total) {
   // Pixels whose centre lies in the bounding box, clamped to the framebuffer
   // and the scissor (whose even edges keep the quads the unscissored ones).
   const int64_t W = config_.width, H = config_.height;
-  int64_t px_lo = ceil_div(std::min({x0, x1, x2}) - kHalf, kOne);
-  int64_t px_hi = floor_div(std::max({x0, x1, x2}) - kHalf, kOne);
-  int64_t py_lo = ceil_div(std::min({y0, y1, y2}) - kHalf, kOne);
-  int64_t py_hi = floor_div(std::max({y0, y1, y2}) - kHalf, kOne);
-  px_lo = std::max<int64_t>(px_lo, config_.scissor_x0);
-  py_lo = std::max<int64_t>(py_lo, config_.scissor_y0);
-  px_hi = std::min({px_hi, W - 1, int64_t(config_.scissor_x1) - 1});
-  py_hi = std::min({py_hi, H - 1, int64_t(config_.scissor_y1) - 1});
+  const CentreBox box = centre_box(x0, y0, x1, y1, x2, y2, W, H);
+  const int64_t px_lo = std::max<int64_t>(box.px_lo, config_.scissor_x0);
+  const int64_t py_lo = std::max<int64_t>(box.py_lo, config_.scissor_y0);
+  const int64_t px_hi = std::min(box.px_hi, int64_t(config_.scissor_x1) - 1);
+  const int64_t py_hi = std::min(box.py_hi, int64_t(config_.scissor_y1) - 1);
   if (px_lo > px_hi || py_lo > py_hi) return;
   const int64_t stripe = config_.band_rows, bands = config_.band_count, band = config_.band_index;
   // This band's first quad row at or after qy (a multiple of 2).
@@ -504,6 +515,16 @@ bool Rasterizer::raster_fan(uint32_t n, int64_t total) {
 }
 
 void Rasterizer::raster_triangle(uint32_t i0, uint32_t i1, uint32_t i2) {
+  if (bounding_) {  // bounds(): the pixels scan conversion would visit
+    const CentreBox box = centre_box(fx_[i0], fy_[i0], fx_[i1], fy_[i1], fx_[i2], fy_[i2], config_.width,
+                                     config_.height);
+    if (box.empty()) return;
+    const PixelBox b{uint32_t(box.px_lo), uint32_t(box.py_lo), uint32_t(box.px_hi), uint32_t(box.py_hi)};
+    bounds_ = bounds_ ? PixelBox{std::min(bounds_->x0, b.x0), std::min(bounds_->y0, b.y0),
+                                 std::max(bounds_->x1, b.x1), std::max(bounds_->y1, b.y1)}
+                      : b;
+    return;
+  }
   namespace isa = formats::math::detail;
   using Variant = void (Rasterizer::*)(uint32_t, uint32_t, uint32_t);
   static const Variant variant = isa::best_batch_isa() == isa::BatchIsa::Avx2 ? &Rasterizer::scan_triangle_avx2
@@ -514,6 +535,18 @@ void Rasterizer::raster_triangle(uint32_t i0, uint32_t i1, uint32_t i2) {
 void Rasterizer::scan_triangle_baseline(uint32_t i0, uint32_t i1, uint32_t i2) { scan_triangle(i0, i1, i2); }
 SMASH_MATH_AVX2 void Rasterizer::scan_triangle_avx2(uint32_t i0, uint32_t i1, uint32_t i2) {
   scan_triangle(i0, i1, i2);
+}
+
+std::optional<PixelBox> Rasterizer::bounds(std::span<const float> v0, std::span<const float> v1,
+                                           std::span<const float> v2) {
+  bounding_ = true;
+  struct Restore {  // also when triangle() throws
+    bool& bounding;
+    ~Restore() { bounding = false; }
+  } restore{bounding_};
+  bounds_.reset();
+  triangle(v0, v1, v2);
+  return bounds_;
 }
 
 void Rasterizer::deliver() {
