@@ -42,7 +42,13 @@ class Compositor {
                      const std::function<void(uint32_t lane, const LaneOutcome&)>& observe) const;
 
  private:
-  template <class Observe> uint64_t composite_lanes(const Batch& b, Framebuffer& fb, DepthTest test, Observe&& observe) const;
+  // Both composite()s choose, once per batch, the instance of the depth
+  // test and colour storage: one body, so the traced form applies the
+  // untraced one's rules lane for lane, with `observe` told each outcome.
+  template <class Observe>
+  uint64_t dispatch(const Batch& b, Framebuffer& fb, DepthTest test, Observe&& observe) const;
+  template <DepthTest kTest, bool kColorF32, class Observe>
+  uint64_t composite_lanes(const Batch& b, Framebuffer& fb, Observe&& observe) const;
   formats::ParamDecl color_, depth_, position_;
 };
 

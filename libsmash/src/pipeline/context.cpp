@@ -212,6 +212,10 @@ class Context::Impl {
   std::optional<detail::VertexStage> vertex_stage;
   std::optional<detail::FragmentStage> fragment_stage;
   std::optional<detail::Compositor> compositor;
+  // The fragment batches of draw_fragments (a window of them, or one per
+  // worker), kept from draw to draw so their arrays are not allocated,
+  // zeroed and faulted in again for every draw.
+  std::vector<detail::ShadedFragments> fragment_batches;
   bool fragment_position_passes = false;  // detail::position_passes_through(level 1)
   // The engine of each level, bound from the downloaded program, and one
   // worker of it per thread.
@@ -564,7 +568,7 @@ class Context::Impl {
 
   // Shades the buffered fragment batches in parallel, then composites them
   // in the order the rasterizer produced them.
-  void drain(std::vector<detail::ShadedFragments>& window, uint32_t& used, detail::FragmentCounters& counted,
+  void drain(std::span<detail::ShadedFragments> window, uint32_t& used, detail::FragmentCounters& counted,
              DrawControl& control) {
     pool->parallel_for(used, [&](uint32_t i, uint32_t worker) { shade(window[i], worker, control); },
                        control.poll());
@@ -684,7 +688,8 @@ class Context::Impl {
       std::iota(every.begin(), every.end(), 0u);
       raster_stats.resize(tiles + 1);
       std::vector<detail::FragmentCounters> item_counted(tiles + 1);
-      std::vector<detail::ShadedFragments> shading(pool->size());  // per worker
+      fragment_batches.resize(std::max<size_t>(fragment_batches.size(), pool->size()));
+      const std::span<detail::ShadedFragments> shading(fragment_batches);  // per worker
       std::vector<std::vector<uint32_t>> gathered(pool->size());   // per worker
       control.set_total(tiles + 1);
       control.report(0);  // the first call, before any fragment
@@ -721,7 +726,8 @@ class Context::Impl {
     } else {
       // One rasterizer; its batches are shaded in parallel a window at a
       // time and composited in the order they were produced.
-      std::vector<detail::ShadedFragments> window(kWindowBatches);
+      fragment_batches.resize(std::max<size_t>(fragment_batches.size(), kWindowBatches));
+      const std::span<detail::ShadedFragments> window = std::span(fragment_batches).first(kWindowBatches);
       uint32_t used = 0;
       Rasterizer raster(rc, nout - 1, kFragmentLanes, [&](FragmentBatch& f) {
         std::swap(window[used++].frags, f);

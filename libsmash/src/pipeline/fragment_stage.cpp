@@ -20,9 +20,20 @@ void fill_lanes(float* row, uint32_t n, float v) {
   for (; lane < n; ++lane) row[lane] = v;
 }
 
-// out[lane] = float(in[lane]) for the lanes [0, n), four at a time.
+// out[lane] = float(in[lane]) for the lanes [0, n), eight at a time (by
+// way of int32, which SSE2 converts in one instruction where u16x4 to f32x4
+// took GCC 12 about six a lane), then four.
 void float_lanes(const uint16_t* in, float* out, uint32_t n) {
+  using Lanes8u16 = uint16_t __attribute__((vector_size(16)));
+  using Lanes8i32 = int32_t __attribute__((vector_size(32)));
+  using Lanes8f = float __attribute__((vector_size(32)));
   uint32_t lane = 0;
+  for (; lane + 8 <= n; lane += 8) {
+    Lanes8u16 ints;
+    std::memcpy(&ints, in + lane, sizeof ints);
+    const Lanes8f floats = __builtin_convertvector(__builtin_convertvector(ints, Lanes8i32), Lanes8f);
+    std::memcpy(out + lane, &floats, sizeof floats);
+  }
   for (; lane + 4 <= n; lane += 4) {
     Lanes4u16 ints;
     std::memcpy(&ints, in + lane, sizeof ints);

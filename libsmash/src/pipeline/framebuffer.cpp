@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 
 #include "smash/context.h"
@@ -17,16 +18,22 @@ Framebuffer::Framebuffer(uint32_t width, uint32_t height, bool with_depth)
 }
 
 void Framebuffer::clear(const std::array<float, 4>& color, float depth) {
-  // Four stores a pixel, which the compiler makes one 16-byte store.
+  // Sixteen floats a store (four 16-byte stores with SSE2): four pixels of
+  // colour, or sixteen of depth; GCC 12 at -O2 kept the loops of a pixel at
+  // a time and std::fill at about 8 instructions a pixel each.
+  using Floats16 = float __attribute__((vector_size(64)));
   const float r = color[0], g = color[1], b = color[2], a = color[3];
-  float* p = color_.data();
-  for (size_t i = 0, n = color_.size(); i < n; i += 4) {
-    p[i] = r;
-    p[i + 1] = g;
-    p[i + 2] = b;
-    p[i + 3] = a;
-  }
-  std::fill(depth_.begin(), depth_.end(), depth);
+  const Floats16 four_pixels = {r, g, b, a, r, g, b, a, r, g, b, a, r, g, b, a};
+  const Floats16 depths = Floats16{} + depth;
+  const auto fill = [](std::vector<float>& v, const Floats16& pattern) {
+    if (v.empty()) return;  // no depth buffer
+    float* p = v.data();
+    size_t i = 0;
+    for (const size_t n = v.size(); i + 16 <= n; i += 16) std::memcpy(p + i, &pattern, sizeof pattern);
+    std::memcpy(p + i, &pattern, (v.size() - i) * sizeof(float));  // the rest: whole pixels of the pattern
+  };
+  fill(color_, four_pixels);
+  fill(depth_, depths);
 }
 
 std::array<float, 4> Framebuffer::pixel(uint32_t x, uint32_t y) const {

@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <random>
 
 #include "pipeline/compositor.h"
 #include "pipeline_test_util.h"
@@ -146,4 +148,150 @@ TEST(Compositor, PositionsBeyondTheExactIntegersGoThroughStorage) {
     EXPECT_EQ(Compositor(outputs).composite(lanes({{0.5f, 0, c.x, c.y}}), fb, DepthTest::Off), 1u);
     EXPECT_EQ(red(fb, c.px, c.py), 0.5f);
   }
+}
+
+// Random batches against a model of the compositor's rules written out
+// lane by lane (every position through its storage and the floor, no
+// shortcut): live, helper and killed lanes, integer and fractional
+// positions in and out of the framebuffer, NaN and -0, several lanes on one
+// pixel, each depth test, colour, depth and position storages. Both
+// composite()s (the untraced form's instances per depth test and colour
+// storage, the traced form with its observer) must give the model's pixels
+// bit for bit, its count and, traced, each lane's fate.
+namespace {
+
+struct ModelLane {
+  smash::FragmentFate fate;
+  uint32_t lane;
+};
+
+uint64_t model_composite(const formats::PacketLayout& outputs, const Batch& b, Framebuffer& fb, DepthTest test,
+                         std::vector<ModelLane>& fates) {
+  const formats::ParamDecl &color = outputs.params[0], &depth = outputs.params[1], &position = outputs.params[2];
+  const auto through = [](const formats::ParamDecl& p, float v) {
+    return formats::storage_round_trip(v, p.storage, p.normalized);
+  };
+  uint64_t written = 0;
+  for (uint32_t lane = 0; lane < b.count; ++lane) {
+    if (!b.live.empty() && !b.live[lane]) continue;
+    if (b.killed[lane]) {
+      fates.push_back({smash::FragmentFate::Killed, lane});
+      continue;
+    }
+    const float x = through(position, b.out(2, 0, lane));
+    const float y = position.components >= 2 ? through(position, b.out(2, 1, lane)) : 0.0f;
+    const bool normalized = position.storage != formats::Storage::F32 && position.normalized;
+    const float fx = std::floor(normalized ? x * float(fb.width()) : x + 0.5f);
+    const float fy = std::floor(normalized ? y * float(fb.height()) : y + 0.5f);
+    if (!(fx >= 0 && fy >= 0 && fx < float(fb.width()) && fy < float(fb.height()))) {
+      fates.push_back({smash::FragmentFate::OutsideFramebuffer, lane});
+      continue;
+    }
+    const uint32_t px = uint32_t(fx), py = uint32_t(fy);
+    const float z = through(depth, b.out(1, 0, lane));
+    if (test != DepthTest::Off) {
+      const float d = *fb.depth_at(px, py);
+      if (!(test == DepthTest::Always || (test == DepthTest::Less ? z < d : z <= d))) {
+        fates.push_back({smash::FragmentFate::DepthFailed, lane});
+        continue;
+      }
+      *fb.depth_at(px, py) = z;
+    }
+    float rgba[4] = {0, 0, 0, 1};
+    for (uint32_t c = 0; c < color.components; ++c) rgba[c] = through(color, b.out(0, c, lane));
+    std::memcpy(fb.color_at(px, py), rgba, sizeof rgba);
+    fates.push_back({smash::FragmentFate::Written, lane});
+    ++written;
+  }
+  return written;
+}
+
+}  // namespace
+
+TEST(Compositor, EveryDepthTestAndStorageAsTheLaneByLaneRules) {
+  using formats::Storage;
+  struct Layout {
+    formats::ParamDecl color, depth, position;
+  };
+  const std::vector<Layout> layouts = {
+      {param(Storage::F32, 4), param(Storage::F32, 1), param(Storage::F32, 2)},
+      {param(Storage::F32, 3), param(Storage::F32, 1), param(Storage::U16, 2, false)},  // Phong's
+      {param(Storage::F32, 1), param(Storage::U16, 1), param(Storage::U8, 2, false)},
+      {param(Storage::U8, 3), param(Storage::F32, 1), param(Storage::U16, 2, false)},
+      {param(Storage::U16, 4), param(Storage::U8, 1), param(Storage::F32, 3)},
+      {param(Storage::U8, 2), param(Storage::F32, 1), param(Storage::U16, 2, true)},  // normalized position
+      {param(Storage::F32, 4), param(Storage::F32, 1), param(Storage::U16, 1, false)},  // y reads 0
+  };
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::mt19937 rng(18);
+  const auto pick = [&](uint32_t n) { return uint32_t(rng() % n); };
+  const auto unit = [&] { return float(rng() % 1024) / 1023.0f; };
+  const uint32_t w = 5, h = 3;
+  uint64_t lanes_seen = 0, fast_lanes = 0;
+  for (size_t li = 0; li < layouts.size(); ++li) {
+    const Layout& l = layouts[li];
+    const formats::PacketLayout outputs{{l.color, l.depth, l.position}};
+    const bool normalized = l.position.storage != Storage::F32 && l.position.normalized;
+    for (DepthTest test : {DepthTest::Off, DepthTest::Less, DepthTest::LessEqual, DepthTest::Always}) {
+      for (int round = 0; round < 12; ++round) {
+        SCOPED_TRACE(testing::Message() << "layout " << li << " test " << int(test) << " round " << round);
+        const uint32_t count = 1 + pick(37);  // also the lanes past the last four
+        Batch b(count, 0, 3);
+        if (pick(4) != 0) {  // else no live flags: every lane live
+          b.live.resize(count);
+          for (auto& v : b.live) v = pick(5) != 0;
+        }
+        for (auto& v : b.killed) v = pick(8) == 0;
+        for (uint32_t lane = 0; lane < count; ++lane) {
+          for (uint32_t c = 0; c < 4; ++c) b.out(0, c, lane) = pick(10) == 0 ? -0.25f + 1.5f * unit() : unit();
+          b.out(1, 0, lane) = float(pick(5)) * 0.25f;  // ties between lanes on one pixel
+          for (uint32_t c = 0; c < 2; ++c) {
+            const uint32_t size = c == 0 ? w : h;
+            const uint32_t kind = pick(10);
+            float v = normalized ? (float(pick(size)) + 0.5f) / float(size) : float(pick(size));
+            if (kind == 0) v = nan;
+            else if (kind == 1) v = -0.0f;
+            else if (kind == 2) v = -1.0f;
+            else if (kind == 3) v = float(size + pick(300));  // past the edge, past u8's codes
+            else if (kind == 4) v += 0.5f;                     // ties of the rounding
+            else if (kind == 5) v = unit() * float(size);
+            b.out(2, c, lane) = v;
+          }
+          b.out(2, 2, lane) = 7.0f;
+          const float x = b.out(2, 0, lane), y = b.out(2, 1, lane);
+          fast_lanes += !normalized && x >= 0 && y >= 0 && x < w && y < h && x == std::floor(x) && y == std::floor(y);
+        }
+        lanes_seen += count;
+        Framebuffer start(w, h, true);
+        for (uint32_t y = 0; y < h; ++y)
+          for (uint32_t x = 0; x < w; ++x) {
+            for (uint32_t c = 0; c < 4; ++c) start.color_at(x, y)[c] = unit();
+            *start.depth_at(x, y) = float(pick(5)) * 0.25f;
+          }
+        Framebuffer expected = start, untraced = start, traced = start;
+        std::vector<ModelLane> fates;
+        const uint64_t n = model_composite(outputs, b, expected, test, fates);
+        const Compositor compositor(outputs);
+        EXPECT_EQ(compositor.composite(b, untraced, test), n);
+        std::vector<ModelLane> observed;
+        EXPECT_EQ(compositor.composite(b, traced, test,
+                                       [&](uint32_t lane, const Compositor::LaneOutcome& o) {
+                                         observed.push_back({o.fate, lane});
+                                       }),
+                  n);
+        EXPECT_TRUE(smash_test::same_bits(untraced.color(), expected.color()));
+        EXPECT_TRUE(smash_test::same_bits(untraced.depth(), expected.depth()));
+        EXPECT_TRUE(smash_test::same_bits(traced.color(), expected.color()));
+        EXPECT_TRUE(smash_test::same_bits(traced.depth(), expected.depth()));
+        ASSERT_EQ(observed.size(), fates.size());
+        for (size_t i = 0; i < fates.size(); ++i) {
+          EXPECT_EQ(observed[i].lane, fates[i].lane);
+          EXPECT_EQ(int(observed[i].fate), int(fates[i].fate)) << "lane " << fates[i].lane;
+        }
+      }
+    }
+  }
+  // The batches reach the shortcut and its every alternative.
+  EXPECT_GT(fast_lanes, lanes_seen / 6);
+  EXPECT_LT(fast_lanes, lanes_seen * 3 / 4);
 }
