@@ -83,14 +83,18 @@ uint64_t Compositor::composite_lanes(const Batch& b, Framebuffer& fb, Observe&& 
   const float* color_out[4] = {};
   for (uint32_t c = 0; c < color_components; ++c) color_out[c] = row(0, c);
   uint64_t written = 0;
+  // Pixel p's colour and depth (the pointers read once: the stores below
+  // could alias the framebuffer's members as far as the compiler knows).
+  float* const color_base = fb.color_at(0, 0);
+  float* const depth_base = kTest != DepthTest::Off ? fb.depth_at(0, 0) : nullptr;
 
   // The rules from the pixel on: the depth test, then the colour as the
   // program left it (`color`: the components of the layout, then 0, 0, 1)
   // through its storage into the pixel.
-  const auto write = [&](uint32_t lane, uint32_t px, uint32_t py, float z, const Vec4& color) [[gnu::always_inline]] {
+  const auto write = [&](uint32_t lane, size_t pixel, float z, const Vec4& color) [[gnu::always_inline]] {
     std::optional<float> before;
     if constexpr (kTest != DepthTest::Off) {
-      float* d = fb.depth_at(px, py);
+      float* d = depth_base + pixel;
       before = *d;
       const bool pass = kTest == DepthTest::Always || (kTest == DepthTest::Less ? z < *d : z <= *d);
       if (!pass) {
@@ -101,7 +105,7 @@ uint64_t Compositor::composite_lanes(const Batch& b, Framebuffer& fb, Observe&& 
     }
     // (StorageRoundTrip gives the missing components 0, 0, 0, 1 as well.)
     const Vec4 stored = kColorF32 ? color : color_through(color);
-    std::memcpy(fb.color_at(px, py), stored.data(), 16);
+    std::memcpy(color_base + pixel * 4, stored.data(), 16);
     observe(lane, LaneOutcome{FragmentFate::Written, z, before, stored});
     ++written;
   };
@@ -124,7 +128,7 @@ uint64_t Compositor::composite_lanes(const Batch& b, Framebuffer& fb, Observe&& 
       observe(lane, LaneOutcome{FragmentFate::OutsideFramebuffer, 0, std::nullopt, {}});
       return;
     }
-    write(lane, uint32_t(fx), uint32_t(fy), lane_depth(lane), lane_color(lane));
+    write(lane, size_t(fy) * w + size_t(fx), lane_depth(lane), lane_color(lane));
   };
   // Every rule of one lane: helper and killed lanes dropped, the pixel its
   // position names, then write().
@@ -137,7 +141,7 @@ uint64_t Compositor::composite_lanes(const Batch& b, Framebuffer& fb, Observe&& 
     const float vx = x_out[lane], vy = y_out[lane];
     // (int32_t(v) is v's truncation: v < bound <= 2^23 + 1 here.)
     if (vx >= 0 && vx < x_bound && vy >= 0 && vy < y_bound && float(int32_t(vx)) == vx && float(int32_t(vy)) == vy)
-      return write(lane, uint32_t(vx), uint32_t(vy), lane_depth(lane), lane_color(lane));
+      return write(lane, size_t(vy) * w + size_t(vx), lane_depth(lane), lane_color(lane));
     write_through_storage(lane);
   };
 
@@ -147,6 +151,15 @@ uint64_t Compositor::composite_lanes(const Batch& b, Framebuffer& fb, Observe&& 
   // transposition, and an f32 depth loaded as lane_depth() does; a lane that passes goes to write() directly, any other
   // through composite_lane(), which then takes one of its other branches.
   const Lanes4i32 byte_of_lane = {0xff, 0xff00, 0xff0000, int32_t(0xff000000u)};
+  // The colour rows to transpose: the layout's components, then rows of
+  // 0, 0 and 1 (four lanes read at `lane & mask`, which is 0 for those).
+  static constexpr float kZeros[4] = {0, 0, 0, 0}, kOnes[4] = {1, 1, 1, 1};
+  const float* color_rows[4] = {kZeros, kZeros, kZeros, kOnes};
+  uint32_t color_lane_mask[4] = {0, 0, 0, 0};
+  for (uint32_t c = 0; c < color_components; ++c) {
+    color_rows[c] = color_out[c];
+    color_lane_mask[c] = ~0u;
+  }
   uint32_t lane = 0;
   for (; lane + 4 <= b.count; lane += 4) {
     uint32_t live4 = ~0u, killed4;
@@ -162,14 +175,11 @@ uint64_t Compositor::composite_lanes(const Batch& b, Framebuffer& fb, Observe&& 
     const Lanes4i32 pixel = ((int32_t(live4) & byte_of_lane) != 0) & ((int32_t(killed4) & byte_of_lane) == 0) &
                             inside & (__builtin_convertvector(ix, Lanes4f) == x) &
                             (__builtin_convertvector(iy, Lanes4f) == y);
-    Lanes4f z;
+    Lanes4f z{};
     if (z_f32) std::memcpy(&z, z_out + lane, sizeof z);
     Lanes4f rows[4];
-    for (uint32_t c = 0; c < 4; ++c)
-      if (c < color_components)
-        std::memcpy(&rows[c], color_out[c] + lane, sizeof rows[c]);
-      else
-        rows[c] = Lanes4f{} + (c == 3 ? 1.0f : 0.0f);
+#pragma GCC unroll 4
+    for (uint32_t c = 0; c < 4; ++c) std::memcpy(&rows[c], color_rows[c] + (lane & color_lane_mask[c]), sizeof rows[c]);
     const Lanes4f rg01 = __builtin_shufflevector(rows[0], rows[1], 0, 4, 1, 5);
     const Lanes4f ba01 = __builtin_shufflevector(rows[2], rows[3], 0, 4, 1, 5);
     const Lanes4f rg23 = __builtin_shufflevector(rows[0], rows[1], 2, 6, 3, 7);
@@ -180,14 +190,16 @@ uint64_t Compositor::composite_lanes(const Batch& b, Framebuffer& fb, Observe&& 
     const auto write_pixel = [&](uint32_t k) [[gnu::always_inline]] {
       Vec4 color;
       std::memcpy(color.data(), &colors[k], sizeof color);
-      write(lane + k, uint32_t(ix[k]), uint32_t(iy[k]), z_f32 ? z[k] : lane_depth(lane + k), color);
+      write(lane + k, size_t(iy[k]) * w + size_t(ix[k]), z_f32 ? z[k] : lane_depth(lane + k), color);
     };
     uint64_t mask[2];  // the four lanes' -1 or 0 in two words
     std::memcpy(mask, &pixel, sizeof mask);
     if ((mask[0] & mask[1]) == ~uint64_t(0)) {  // the common case: no branch per lane
+#pragma GCC unroll 4
       for (uint32_t k = 0; k < 4; ++k) write_pixel(k);
       continue;
     }
+#pragma GCC unroll 4
     for (uint32_t k = 0; k < 4; ++k) {
       if (pixel[k])
         write_pixel(k);
