@@ -78,10 +78,13 @@ TEST(FragmentStage, InputsAreTheVaryingsThenDepthAndPosition) {
 // Pixel indices up to the largest framebuffer's stay exact.
 TEST(FragmentStage, DepthAndPositionOfEveryLaneAlsoPastTheLastFour) {
   FragmentBatch f;
-  f.reset(2, 8);
-  f.count = 7;
-  const uint16_t xs[7] = {0, 1, 255, 256, 4097, 12345, 16383}, ys[7] = {16383, 9999, 3, 2, 1, 0, 8191};
-  for (uint32_t l = 0; l < 7; ++l) {
+  // 15 lanes: eight converted at once, then four, then three alone.
+  constexpr uint32_t n = 15;
+  f.reset(2, 16);
+  f.count = n;
+  const uint16_t xs[n] = {0, 1, 255, 256, 4097, 12345, 16383, 7, 8, 9, 32767, 511, 512, 16382, 3};
+  const uint16_t ys[n] = {16383, 9999, 3, 2, 1, 0, 8191, 65535, 100, 4, 5, 6, 1023, 1024, 2};
+  for (uint32_t l = 0; l < n; ++l) {
     for (uint32_t v = 0; v < 2; ++v)
       for (uint32_t c = 0; c < 4; ++c) f.value(v, c, l) = float(l + c);
     f.depth[l] = 1.0f - float(l) / 16;
@@ -91,8 +94,8 @@ TEST(FragmentStage, DepthAndPositionOfEveryLaneAlsoPastTheLastFour) {
   }
   const Shaded r = shade(fragment_text("", kPassThrough), f);
   const smash::Batch& b = r.s.batch;
-  ASSERT_EQ(b.count, 7u);
-  for (uint32_t l = 0; l < 7; ++l) {
+  ASSERT_EQ(b.count, n);
+  for (uint32_t l = 0; l < n; ++l) {
     SCOPED_TRACE("lane " + std::to_string(l));
     const float depth[4] = {1.0f - float(l) / 16, 0, 0, 1}, position[4] = {float(xs[l]), float(ys[l]), 0, 1};
     for (uint32_t c = 0; c < 4; ++c) {

@@ -5,19 +5,29 @@
 
 #include <cmath>
 #include <limits>
+#include <tuple>
 
 #include "smash/framebuffer.h"
 
 using smash::Framebuffer;
 
 TEST(Framebuffer, ClearWritesEveryChannelOfEveryPixel) {
-  Framebuffer fb(3, 5, true);
-  fb.clear({0.25f, -1.5f, 2.0f, 0.125f}, 0.75f);
-  for (uint32_t y = 0; y < 5; ++y)
-    for (uint32_t x = 0; x < 3; ++x) {
-      EXPECT_EQ(fb.pixel(x, y), (std::array<float, 4>{0.25f, -1.5f, 2.0f, 0.125f}));
-      EXPECT_EQ(*fb.depth_at(x, y), 0.75f);
-    }
+  // Sizes below, at and past clear's blocks (4 pixels of colour, 16 of
+  // depth) and their remainders; and a framebuffer without depth.
+  for (auto [w, h, depth] : {std::tuple{3u, 5u, true}, std::tuple{1u, 1u, true}, std::tuple{7u, 9u, true},
+                             std::tuple{4u, 4u, true}, std::tuple{5u, 3u, false}}) {
+    SCOPED_TRACE(testing::Message() << w << "x" << h);
+    Framebuffer fb(w, h, depth);
+    fb.clear({0.25f, -1.5f, 2.0f, 0.125f}, 0.75f);
+    for (uint32_t y = 0; y < h; ++y)
+      for (uint32_t x = 0; x < w; ++x) {
+        EXPECT_EQ(fb.pixel(x, y), (std::array<float, 4>{0.25f, -1.5f, 2.0f, 0.125f}));
+        if (depth) {
+          EXPECT_EQ(*fb.depth_at(x, y), 0.75f);
+        }
+      }
+    EXPECT_EQ(fb.has_depth(), depth);
+  }
 }
 
 TEST(Framebuffer, Rgba8RoundsClampedChannelsToTheNearestCode) {
