@@ -91,7 +91,7 @@ uint64_t Compositor::composite_lanes(const Batch& b, Framebuffer& fb, Observe&& 
   // The rules from the pixel on: the depth test, then the colour as the
   // program left it (`color`: the components of the layout, then 0, 0, 1)
   // through its storage into the pixel.
-  const auto write = [&](uint32_t lane, size_t pixel, float z, const Vec4& color) [[gnu::always_inline]] {
+  const auto write = [&](uint32_t lane, size_t pixel, float z, const Vec4& color) __attribute__((always_inline)) {
     std::optional<float> before;
     if constexpr (kTest != DepthTest::Off) {
       float* d = depth_base + pixel;
@@ -110,17 +110,17 @@ uint64_t Compositor::composite_lanes(const Batch& b, Framebuffer& fb, Observe&& 
     ++written;
   };
   // The depth through its storage, and the colour as write() takes it.
-  const auto lane_depth = [&](uint32_t lane) [[gnu::always_inline]] {
+  const auto lane_depth = [&](uint32_t lane) __attribute__((always_inline)) {
     return z_f32 ? z_out[lane] : z_through({z_out[lane], 0, 0, 1})[0];
   };
-  const auto lane_color = [&](uint32_t lane) [[gnu::always_inline]] {
+  const auto lane_color = [&](uint32_t lane) __attribute__((always_inline)) {
     Vec4 color{0, 0, 0, 1};
     for (uint32_t c = 0; c < color_components; ++c) color[c] = color_out[c][lane];
     return color;
   };
   // A position that is not a pixel index: through its storage and the floor
   // (dropped outside the framebuffer), then write().
-  const auto write_through_storage = [&](uint32_t lane) [[gnu::noinline]] {
+  const auto write_through_storage = [&](uint32_t lane) __attribute__((noinline)) {
     Vec4 xy = xy_through({x_out[lane], y_out[lane], 0, 1});
     float fx = xy_normalized ? math::floor_exact(xy[0] * float(w)) : math::floor_exact(xy[0] + 0.5f);
     float fy = xy_normalized ? math::floor_exact(xy[1] * float(h)) : math::floor_exact(xy[1] + 0.5f);
@@ -132,7 +132,7 @@ uint64_t Compositor::composite_lanes(const Batch& b, Framebuffer& fb, Observe&& 
   };
   // Every rule of one lane: helper and killed lanes dropped, the pixel its
   // position names, then write().
-  const auto composite_lane = [&](uint32_t lane) [[gnu::always_inline]] {
+  const auto composite_lane = [&](uint32_t lane) __attribute__((always_inline)) {
     if (!(all_live || b.live[lane])) return;
     if (b.killed[lane]) {
       observe(lane, LaneOutcome{FragmentFate::Killed, 0, std::nullopt, {}});
@@ -187,7 +187,7 @@ uint64_t Compositor::composite_lanes(const Batch& b, Framebuffer& fb, Observe&& 
     const Lanes4f colors[4] = {
         __builtin_shufflevector(rg01, ba01, 0, 1, 4, 5), __builtin_shufflevector(rg01, ba01, 2, 3, 6, 7),
         __builtin_shufflevector(rg23, ba23, 0, 1, 4, 5), __builtin_shufflevector(rg23, ba23, 2, 3, 6, 7)};
-    const auto write_pixel = [&](uint32_t k) [[gnu::always_inline]] {
+    const auto write_pixel = [&](uint32_t k) __attribute__((always_inline)) {
       Vec4 color;
       std::memcpy(color.data(), &colors[k], sizeof color);
       write(lane + k, size_t(iy[k]) * w + size_t(ix[k]), z_f32 ? z[k] : lane_depth(lane + k), color);
