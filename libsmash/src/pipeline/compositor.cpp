@@ -1,6 +1,7 @@
 #include "pipeline/compositor.h"
 
 #include <algorithm>
+#include <bit>
 #include <cstring>
 
 #include "formats/semantics/math.h"
@@ -85,8 +86,10 @@ uint64_t Compositor::composite_lanes(const Batch& b, Framebuffer& fb, Observe&& 
   uint64_t written = 0;
   // Pixel p's colour and depth (the pointers read once: the stores below
   // could alias the framebuffer's members as far as the compiler knows).
-  float* const color_base = fb.color_at(0, 0);
-  float* const depth_base = kTest != DepthTest::Off ? fb.depth_at(0, 0) : nullptr;
+  // (A framebuffer of no pixels, or a test without a depth buffer, which
+  // the context does not draw with, has none to point at.)
+  float* const color_base = w && h ? fb.color_at(0, 0) : nullptr;
+  float* const depth_base = kTest != DepthTest::Off && fb.has_depth() ? fb.depth_at(0, 0) : nullptr;
 
   // The rules from the pixel on: the depth test, then the colour as the
   // program left it (`color`: the components of the layout, then 0, 0, 1)
@@ -148,8 +151,10 @@ uint64_t Compositor::composite_lanes(const Batch& b, Framebuffer& fb, Observe&& 
   // Four lanes at a time, in lane order: the test composite_lane() starts
   // with (live, not killed, a position that is a pixel index) made for the
   // four at once, their colours gathered as lane_color() does, by a
-  // transposition, and an f32 depth loaded as lane_depth() does; a lane that passes goes to write() directly, any other
-  // through composite_lane(), which then takes one of its other branches.
+  // transposition, and an f32 depth loaded as lane_depth() does; a lane
+  // that passes goes to write() directly, any other through
+  // composite_lane(), which then takes one of its other branches.
+  static_assert(std::endian::native == std::endian::little, "byte_of_lane: lane k's flag is byte k of a word");
   const Lanes4i32 byte_of_lane = {0xff, 0xff00, 0xff0000, int32_t(0xff000000u)};
   // The colour rows to transpose: the layout's components, then rows of
   // 0, 0 and 1 (four lanes read at `lane & mask`, which is 0 for those).
