@@ -168,6 +168,25 @@ TEST(RasterBands, EachBandEmitsItsStripesOfTheUnbandedFragments) {
   }
 }
 
+// The scissor of tile (tx, ty) of a grid of size x size pixel tiles.
+RasterConfig tile_scissor(uint32_t tx, uint32_t ty, uint32_t size) {
+  RasterConfig sc;
+  sc.scissor_x0 = tx * size;
+  sc.scissor_y0 = ty * size;
+  sc.scissor_x1 = (tx + 1) * size;
+  sc.scissor_y1 = (ty + 1) * size;
+  return sc;
+}
+
+// The quads of `frags` (four lanes each, in order) that lie in that tile:
+// a quad's first lane holds its corner.
+std::vector<Frag> quads_in_tile(const std::vector<Frag>& frags, uint32_t tx, uint32_t ty, uint32_t size) {
+  std::vector<Frag> in;
+  for (size_t q = 0; q + 4 <= frags.size(); q += 4)
+    if (frags[q].x / size == tx && frags[q].y / size == ty) in.insert(in.end(), frags.begin() + q, frags.begin() + q + 4);
+  return in;
+}
+
 // Scissors (tiles): each tile emits exactly the quads of the unscissored
 // rasterizer that lie in it, bit for bit and in the same order, so tiles
 // cover every pixel once; an empty scissor emits nothing and still counts
@@ -193,17 +212,9 @@ TEST(RasterScissor, EachTileEmitsItsQuadsOfTheUnscissoredFragments) {
     for (uint32_t ty = 0; ty * size < H; ++ty)
       for (uint32_t tx = 0; tx * size < W; ++tx) {
         SCOPED_TRACE("tiles of " + std::to_string(size) + ", tile " + std::to_string(tx) + "," + std::to_string(ty));
-        RasterConfig sc;
-        sc.scissor_x0 = tx * size;
-        sc.scissor_y0 = ty * size;
-        sc.scissor_x1 = (tx + 1) * size;
-        sc.scissor_y1 = (ty + 1) * size;
-        const Output o = render(W, H, 1, tris, CullMode::None, 64, sc);
+        const Output o = render(W, H, 1, tris, CullMode::None, 64, tile_scissor(tx, ty, size));
         EXPECT_EQ(o.bad_lanes, 0u);
-        std::vector<Frag> expected;
-        for (size_t q = 0; q + 4 <= base.frags.size(); q += 4)
-          if (base.frags[q].x / size == tx && base.frags[q].y / size == ty)  // a quad's first lane holds its corner
-            expected.insert(expected.end(), base.frags.begin() + q, base.frags.begin() + q + 4);
+        const std::vector<Frag> expected = quads_in_tile(base.frags, tx, ty, size);
         EXPECT_TRUE(o.frags == expected) << o.frags.size() << " fragments against " << expected.size();
         EXPECT_EQ(o.stats.triangles_drawn, base.stats.triangles_drawn);
         quads += o.stats.quads;
@@ -406,17 +417,9 @@ TEST(RasterBounds, TilesGivenTheTrianglesOfTheirBoxesEmitTheirQuads) {
           if (boxes[i] && boxes[i]->x0 / tile <= tx && tx <= boxes[i]->x1 / tile && boxes[i]->y0 / tile <= ty &&
               ty <= boxes[i]->y1 / tile)
             binned.push_back(tris[i]);
-        RasterConfig sc;
-        sc.scissor_x0 = tx * tile;
-        sc.scissor_y0 = ty * tile;
-        sc.scissor_x1 = (tx + 1) * tile;
-        sc.scissor_y1 = (ty + 1) * tile;
-        const Output o = render(W, H, 1, binned, CullMode::Back, 64, sc);
+        const Output o = render(W, H, 1, binned, CullMode::Back, 64, tile_scissor(tx, ty, tile));
         EXPECT_EQ(o.bad_lanes, 0u);
-        std::vector<Frag> expected;
-        for (size_t q = 0; q + 4 <= base.frags.size(); q += 4)
-          if (base.frags[q].x / tile == tx && base.frags[q].y / tile == ty)
-            expected.insert(expected.end(), base.frags.begin() + q, base.frags.begin() + q + 4);
+        const std::vector<Frag> expected = quads_in_tile(base.frags, tx, ty, tile);
         EXPECT_TRUE(o.frags == expected) << o.frags.size() << " fragments against " << expected.size();
         quads += o.stats.quads;
       }
